@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.22)
+project(pnsimp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PNSIMP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PNSIMP_BUILD_BENCH "Build the Google Benchmark kernels and bench tools" ON)
+option(PNSIMP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+add_library(pnsimp_warnings INTERFACE)
+target_compile_options(pnsimp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+if(PNSIMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(pnsimp
+  src/mesh/triangle_mesh.cpp
+  src/mesh/mesh_info.cpp
+  src/io/mesh_io.cpp
+  src/io/obj.cpp
+  src/io/off.cpp
+  src/io/ply.cpp
+  src/io/stl.cpp
+  src/io/gltf.cpp
+  src/pn/pn_triangle.cpp
+  src/tessellation/tessellate.cpp
+  src/shapes/shapes.cpp
+)
+add_library(pnsimp::pnsimp ALIAS pnsimp)
+target_include_directories(pnsimp
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
+  nlohmann_json::nlohmann_json Eigen3::Eigen)
+set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp)
+set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pnsimp EXPORT pnsimpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS pnsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pnsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT pnsimpTargets NAMESPACE pnsimp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
+configure_package_config_file(cmake/pnsimpConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
+
+if(PNSIMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PNSIMP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

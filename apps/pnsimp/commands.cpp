@@ -1,0 +1,153 @@
+// info, tessellate and demo.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/tessellate.h"
+
+namespace pnsimp::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+nlohmann::json info_json(const MeshInfo& i, const ReadReport* r) {
+    nlohmann::json j = {
+        {"vertices", i.vertices}, {"triangles", i.faces}, {"edges", i.edges},
+        {"boundary_edges", i.boundary_edges}, {"boundary_loops", i.boundary_loops},
+        {"non_manifold_edges", i.non_manifold_edges}, {"non_manifold_vertices", i.non_manifold_vertices},
+        {"components", i.components}, {"euler_characteristic", i.euler_characteristic},
+        {"genus", i.genus >= 0 ? nlohmann::json(i.genus) : nlohmann::json(nullptr)},
+        {"duplicate_positions", i.duplicate_positions}, {"unreferenced_vertices", i.unreferenced_vertices},
+        {"degenerate_faces", i.degenerate_faces}, {"zero_area_faces", i.zero_area_faces},
+        {"misoriented_edges", i.misoriented_edges}, {"manifold", i.manifold()}, {"closed", i.closed()},
+        {"bbox_min", {i.bbox.min.x, i.bbox.min.y, i.bbox.min.z}},
+        {"bbox_max", {i.bbox.max.x, i.bbox.max.y, i.bbox.max.z}}, {"bbox_diagonal", i.bbox.diagonal()}};
+    if (r) {
+        j["format"] = r->format;
+        j["compressed"] = r->compressed;
+        j["faces"] = r->source_faces;
+        j["polygons_triangulated"] = r->polygons_split;
+        j["stl_corners_welded"] = r->welded;
+        j["has_normals"] = r->file_normals;
+    }
+    return j;
+}
+
+void print_info(const std::string& name, const MeshInfo& i, const ReadReport* r) {
+    fmt::print("{}\n", name);
+    if (r)
+        fmt::print("  format               {}{}\n  faces in file        {} ({} polygons fan-triangulated)\n", r->format,
+                   r->compressed ? " (gzip)" : "", r->source_faces, r->polygons_split);
+    if (r && r->welded) fmt::print("  STL corners welded   {}\n", r->welded);
+    fmt::print("  vertices             {}\n  triangles            {}\n  edges                {}\n", i.vertices, i.faces, i.edges);
+    fmt::print("  bounding box         [{:.6g}, {:.6g}, {:.6g}] – [{:.6g}, {:.6g}, {:.6g}]\n", i.bbox.min.x, i.bbox.min.y,
+               i.bbox.min.z, i.bbox.max.x, i.bbox.max.y, i.bbox.max.z);
+    fmt::print("  diagonal             {:.6g}\n", i.bbox.diagonal());
+    fmt::print("  boundary             {} edges in {} loops{}\n", i.boundary_edges, i.boundary_loops, i.closed() ? " (closed)" : "");
+    fmt::print("  non-manifold         {} edges, {} vertices{}\n", i.non_manifold_edges, i.non_manifold_vertices,
+               i.manifold() ? " (manifold)" : "");
+    fmt::print("  components           {}\n", i.components);
+    if (i.genus >= 0) fmt::print("  genus                {}\n", i.genus);
+    else fmt::print("  genus                n/a (not manifold)\n");
+    fmt::print("  euler characteristic {}\n", i.euler_characteristic);
+    fmt::print("  duplicate positions  {}\n  unreferenced verts   {}\n", i.duplicate_positions, i.unreferenced_vertices);
+    fmt::print("  degenerate faces     {} (repeated index), {} zero-area\n", i.degenerate_faces, i.zero_area_faces);
+    fmt::print("  misoriented edges    {}\n", i.misoriented_edges);
+    if (r) fmt::print("  normals in file      {}\n", r->file_normals ? "yes" : "no");
+}
+
+}  // namespace
+
+Command add_info(CLI::App& app) {
+    auto* cmd = app.add_subcommand("info", "Print size, bounding box, topology and defects of a mesh file");
+    auto path = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    cmd->add_option("FILE", *path, "Mesh file (.obj .off .ply .stl .gltf .glb, optionally .gz)")->required();
+    cmd->add_flag("--json", *json, "Print one JSON object instead of text");
+    return [=] {
+        const ReadResult r = read_mesh(*path);
+        const MeshInfo info = compute_info(r.mesh);
+        if (*json) {
+            nlohmann::json j = info_json(info, &r.report);
+            j["file"] = *path;
+            fmt::print("{}\n", j.dump(2));
+        } else {
+            print_info(*path, info, &r.report);
+        }
+        return 0;
+    };
+}
+
+Command add_tessellate(CLI::App& app) {
+    auto* cmd = app.add_subcommand("tessellate", "Tessellate the curved PN surface of a mesh (SPEC §1)");
+    struct Opts {
+        std::string in, out;
+        int factor = 0, levels = -1, threads = 0;
+        bool file_normals = false, ascii = false, quiet = false;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("IN", o->in, "Base mesh")->required();
+    cmd->add_option("-o,--output", o->out, "Output mesh (format by extension)")->required();
+    auto* f = cmd->add_option("--factor", o->factor, "N segments per edge, 1..1024 (F·N² triangles)")->check(CLI::Range(1, 1024));
+    auto* l = cmd->add_option("--levels", o->levels, "K recursive 1-to-4 splits, i.e. N = 2^K, 0..10")->check(CLI::Range(0, 10));
+    f->excludes(l);
+    l->excludes(f);
+    cmd->add_flag("--file-normals", o->file_normals,
+                  "Use the normals stored in the file (default: angle-weighted normals of the faces)");
+    cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII (default: binary little-endian)");
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
+    cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+    return [=] {
+        if (o->factor == 0 && o->levels < 0) throw Error(ErrorKind::InvalidArgument, "tessellate: give --factor N or --levels K");
+        const int n = o->factor ? o->factor : (1 << o->levels);
+        ReadResult r = read_mesh(o->in);
+        const bool used_file = o->file_normals && r.mesh.has_normals();
+        if (o->file_normals && !r.mesh.has_normals())
+            throw Error(ErrorKind::InvalidArgument, o->in + ": --file-normals given but the file has no per-vertex normals");
+        if (!used_file) r.mesh.normals = angle_weighted_normals(r.mesh);
+        const auto t0 = Clock::now();
+        const TriangleMesh out = tessellate(r.mesh, n, o->threads);
+        const double dt = seconds_since(t0);
+        WriteOptions w;
+        w.ascii = o->ascii;
+        write_mesh(o->out, out, w);
+        if (!o->quiet)
+            fmt::print("tessellated {} triangles at N = {} ({} normals) into {} vertices, {} triangles in {:.3f} s -> {}\n",
+                       r.mesh.num_faces(), n, used_file ? "file" : "angle-weighted", out.num_vertices(), out.num_faces(),
+                       dt, o->out);
+        return 0;
+    };
+}
+
+Command add_demo(CLI::App& app) {
+    auto* cmd = app.add_subcommand("demo", "Run the main job end to end on a built-in shape (no input files needed)");
+    auto dir = std::make_shared<std::string>("pnsimp-demo");
+    cmd->add_option("--output-dir", *dir, "Folder for the demo's output files")->capture_default_str();
+    return [=] {
+        namespace fs = std::filesystem;
+        fs::create_directories(*dir);
+        const TriangleMesh shape = shapes::dome_cylinder(48);
+        const std::string in_path = (fs::path(*dir) / "dome_cylinder.ply").string();
+        write_mesh(in_path, shape);
+        fmt::print("Built-in input: a capped cylinder (flat bottom with a sharp rim, hemispherical dome), written to {}\n\n", in_path);
+        print_info(in_path, compute_info(shape), nullptr);
+        for (int n : {2, 4}) {
+            const auto t0 = Clock::now();
+            const TriangleMesh t = tessellate(shape, n, 0);
+            const std::string out = (fs::path(*dir) / fmt::format("dome_cylinder_pn{}.ply", n)).string();
+            write_mesh(out, t);
+            fmt::print("\nPN tessellation at N = {}: {:.3f} s -> {}\n", n, seconds_since(t0), out);
+            print_info(out, compute_info(t), nullptr);
+        }
+        return 0;
+    };
+}
+
+}  // namespace pnsimp::cli

@@ -1,0 +1,15 @@
+// The pnsimp subcommands: each registers its options on the CLI11 app and returns the function
+// that runs it. Errors propagate as pnsimp::Error and are mapped to exit codes in main.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace pnsimp::cli {
+
+using Command = std::function<int()>;
+
+Command add_info(CLI::App& app);
+Command add_tessellate(CLI::App& app);
+Command add_demo(CLI::App& app);
+
+}  // namespace pnsimp::cli

@@ -1,0 +1,47 @@
+// pnsimp command-line tool: dispatch and the one place where errors become messages and exit
+// codes (0 success, 2 usage error, 1 any other failure).
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <map>
+
+#include "commands.h"
+#include "pnsimp/errors.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"pnsimp — simplify dense triangle meshes into curved PN triangles, and tessellate them back.\n"
+                 "Method: Wu, Zheng, Yang, Cai, 'Simplification of Meshes into Curved PN Triangles', APSIPA 2010."};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "pnsimp 0.1.0");
+    std::map<const CLI::App*, pnsimp::cli::Command> commands;
+    auto reg = [&](pnsimp::cli::Command (*add)(CLI::App&)) {
+        const std::size_t before = app.get_subcommands({}).size();
+        pnsimp::cli::Command run = add(app);
+        commands[app.get_subcommands({})[before]] = std::move(run);
+    };
+    reg(pnsimp::cli::add_info);
+    reg(pnsimp::cli::add_tessellate);
+    reg(pnsimp::cli::add_demo);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    try {
+        for (const CLI::App* sub : app.get_subcommands())
+            if (auto it = commands.find(sub); it != commands.end()) return it->second();
+        return 2;
+    } catch (const pnsimp::Error& e) {
+        std::fflush(stdout);
+        fmt::print(stderr, "pnsimp: error: {}\n", e.what());
+        return e.kind() == pnsimp::ErrorKind::InvalidArgument ? 2 : 1;
+    } catch (const std::bad_alloc&) {
+        fmt::print(stderr, "pnsimp: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "pnsimp: error: {}\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,58 @@
+// pnsimp — reading and writing meshes: OBJ, PLY, OFF, STL, glTF 2.0 (.gltf/.glb), and *.gz of each.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pnsimp/triangle_mesh.h"
+
+namespace pnsimp {
+
+/// What a reader saw besides the triangles.
+struct ReadReport {
+    std::string format;              ///< "obj", "ply-binary-le", "off", "stl-ascii", "glb", ...
+    bool compressed = false;         ///< the file was gzip-compressed
+    std::size_t source_faces = 0;    ///< polygons as stored (before fan triangulation)
+    std::size_t polygons_split = 0;  ///< polygons with more than 3 corners, fan-triangulated
+    std::size_t welded = 0;          ///< STL only: corners merged with a bit-identical position
+    bool file_normals = false;       ///< the file carried per-vertex normals (kept in mesh.normals)
+};
+
+struct ReadResult {
+    TriangleMesh mesh;
+    ReadReport report;
+};
+
+/// Reads a mesh; the format is chosen by extension (case-insensitive; a trailing ".gz" means
+/// gzip). Polygons are fan-triangulated (v0 v1 v2, v0 v2 v3, ...). STL corners with bit-identical
+/// positions are welded. glTF: triangles of every mesh reachable from the default scene (all
+/// nodes if there is none), node transforms applied.
+/// Throws Error: Io (cannot open/read), Unsupported (extension or format feature), Parse
+/// (malformed or truncated: the message names the file and the line or element), InvalidMesh
+/// (NaN/Inf coordinate, index out of range or negative, face with < 3 corners, no face at all).
+ReadResult read_mesh(const std::string& path);
+
+/// A named float per vertex, written as a PLY vertex property (other formats ignore it).
+struct VertexProperty {
+    std::string name;
+    std::vector<float> values;  ///< #V values
+};
+
+struct WriteOptions {
+    bool ascii = false;          ///< PLY and STL: ASCII instead of binary little-endian
+    bool write_normals = true;   ///< write mesh.normals where the format has normals
+    std::vector<VertexProperty> vertex_properties;                ///< PLY only
+    std::vector<std::array<std::uint8_t, 3>> vertex_colors;       ///< PLY only: empty or #V RGB
+};
+
+/// Writes by extension: .obj .ply .off .stl .gltf .glb, optionally followed by .gz.
+/// The data goes to a temporary file in the same folder that is renamed over `path` only when
+/// complete, so a failure never leaves a partial file nor touches an existing one.
+/// Throws Error: Io, Unsupported.
+void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
+
+/// Writes bytes to `path` through a temporary file and rename (used by every writer).
+void write_file_atomically(const std::string& path, const std::string& bytes);
+
+}  // namespace pnsimp

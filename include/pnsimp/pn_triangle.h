@@ -1,0 +1,45 @@
+// pnsimp — curved PN triangles (Vlachos, Peters, Boyd, Mitchell 2001; SPEC §1–§2).
+#pragma once
+#include <array>
+
+#include "pnsimp/vec3.h"
+
+namespace pnsimp {
+
+/// One curved PN triangle: a cubic Bézier geometry patch and a quadratic normal patch built
+/// from three corners P1..P3 and their unit normals N1..N3. Parameters (u, v), w = 1 − u − v;
+/// (u, v) = (0, 0) is P1, (1, 0) is P2, (0, 1) is P3.
+struct PNTriangle {
+    // Geometry control points, named as in SPEC §1.
+    Vec3 b300, b030, b003, b210, b120, b021, b012, b102, b201, b111;
+    // Normal control points (n110, n011, n101 already normalized).
+    Vec3 n200, n020, n002, n110, n011, n101;
+
+    /// SPEC §1. Normals must be unit length. A flat triangle whose normals all equal the face
+    /// normal gives a planar patch.
+    static PNTriangle build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
+                            const Vec3& n2, const Vec3& n3);
+
+    /// b(u, v), the cubic patch.
+    Vec3 position(double u, double v) const;
+    /// normalize(n(u, v)), the quadratic normal patch; zero only if the patch normal vanishes.
+    Vec3 normal(double u, double v) const;
+};
+
+/// Inner control point of a boundary cubic next to Pi on edge (Pi, Pj): (2 Pi + Pj − w_ij Ni)/3.
+Vec3 pn_edge_control(const Vec3& pi, const Vec3& pj, const Vec3& ni);
+
+/// Midpoint of the boundary curve between Pi and Pj (SPEC §1):
+/// m_ij = (Pi + Pj)/2 − [((Pj − Pi)·Ni) Ni + ((Pi − Pj)·Nj) Nj] / 8.
+Vec3 pn_edge_midpoint(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj);
+
+/// Point of the boundary cubic (Pi, b_i, b_j, Pj) at t ∈ [0, 1] (Bernstein form).
+Vec3 pn_edge_point(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, double t);
+
+/// The four-way split of SPEC §2 at the boundary midpoints m12, m23, m31:
+/// [0] A1 = (P1, m12, m31), [1] A2 = (P2, m23, m12), [2] A3 = (P3, m31, m23), [3] C = (m12, m23, m31).
+using SubTriangle = std::array<Vec3, 3>;
+std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, const Vec3& p3,
+                                             const Vec3& n1, const Vec3& n2, const Vec3& n3);
+
+}  // namespace pnsimp

@@ -1,0 +1,30 @@
+// The per-format readers and writers behind read_mesh / write_mesh (internal).
+// Readers take the whole (decompressed) file in memory; writers return the file's bytes.
+#pragma once
+#include <string>
+#include <string_view>
+
+#include "pnsimp/mesh_io.h"
+
+namespace pnsimp::io {
+
+ReadResult read_obj(std::string_view data, const std::string& source);
+ReadResult read_off(std::string_view data, const std::string& source);
+ReadResult read_ply(std::string_view data, const std::string& source);
+ReadResult read_stl(std::string_view data, const std::string& source);
+/// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
+ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);
+
+std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options);
+std::string write_off(const TriangleMesh& mesh, const WriteOptions& options);
+std::string write_ply(const TriangleMesh& mesh, const WriteOptions& options);
+std::string write_stl(const TriangleMesh& mesh, const WriteOptions& options);
+std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bool binary);
+
+/// Shortest decimal text that reads back to exactly `v` (std::to_chars).
+void append_number(std::string& out, double v);
+
+/// Appends a face of `n` corners (already 0-based and range-checked) fan-triangulated.
+void add_polygon(TriangleMesh& mesh, const std::uint32_t* corners, std::size_t n, ReadReport& report);
+
+}  // namespace pnsimp::io

@@ -1,0 +1,206 @@
+// read_mesh / write_mesh: extension dispatch, gzip (zlib), and atomic writes.
+#include <zlib.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+#include "io/formats.h"
+#include "pnsimp/errors.h"
+
+namespace pnsimp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return s;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Largest decompressed size accepted: a guard against gzip bombs (documented in the README).
+constexpr std::size_t kMaxInflated = std::size_t(8) << 30;
+
+std::string read_whole_file(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a mesh file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    std::string data;
+    in.seekg(0, std::ios::end);
+    const auto size = in.tellg();
+    if (size < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
+    data.resize(std::size_t(size));
+    in.seekg(0);
+    in.read(data.data(), size);
+    if (!in) throw Error(ErrorKind::Io, path + ": read failed");
+    return data;
+}
+
+std::string gunzip(const std::string& data, const std::string& path) {
+    z_stream zs{};
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
+    std::string out;
+    out.resize(std::max<std::size_t>(data.size() * 4, 1 << 16));
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+    zs.avail_in = uInt(data.size());
+    int rc = Z_OK;
+    std::size_t produced = 0;
+    while (rc != Z_STREAM_END) {
+        if (produced == out.size()) {
+            if (out.size() >= kMaxInflated) {
+                inflateEnd(&zs);
+                throw Error(ErrorKind::Parse, path + ": decompresses to more than 8 GiB; refused");
+            }
+            out.resize(std::min(out.size() * 2, kMaxInflated));
+        }
+        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+        zs.avail_out = uInt(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        const uInt before = zs.avail_out;
+        rc = inflate(&zs, Z_NO_FLUSH);
+        produced += before - zs.avail_out;
+        if (rc == Z_STREAM_END) {
+            // Concatenated gzip members: continue if more input remains.
+            if (zs.avail_in > 0) {
+                inflateReset(&zs);
+                rc = Z_OK;
+            }
+            continue;
+        }
+        if (rc == Z_BUF_ERROR && zs.avail_in == 0) {
+            inflateEnd(&zs);
+            throw Error(ErrorKind::Parse, path + ": gzip stream is truncated");
+        }
+        if (rc != Z_OK && rc != Z_BUF_ERROR) {
+            const std::string msg = zs.msg ? zs.msg : "corrupt data";
+            inflateEnd(&zs);
+            throw Error(ErrorKind::Parse, path + ": gzip: " + msg);
+        }
+    }
+    inflateEnd(&zs);
+    out.resize(produced);
+    return out;
+}
+
+std::string gzip(const std::string& data) {
+    z_stream zs{};
+    deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
+    std::string out;
+    out.resize(deflateBound(&zs, uLong(data.size())) + 64);
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+    zs.avail_in = uInt(data.size());
+    zs.next_out = reinterpret_cast<Bytef*>(out.data());
+    zs.avail_out = uInt(out.size());
+    deflate(&zs, Z_FINISH);
+    out.resize(zs.total_out);
+    deflateEnd(&zs);
+    return out;
+}
+
+// Strips ".gz"; returns the inner extension (".obj", ...).
+std::string inner_extension(const std::string& path, bool& compressed) {
+    std::string name = lower(fs::path(path).filename().string());
+    compressed = ends_with(name, ".gz");
+    if (compressed) name.resize(name.size() - 3);
+    const auto dot = name.rfind('.');
+    return dot == std::string::npos ? std::string() : name.substr(dot);
+}
+
+}  // namespace
+
+ReadResult read_mesh(const std::string& path) {
+    bool compressed = false;
+    const std::string ext = inner_extension(path, compressed);
+    static const char* known[] = {".obj", ".off", ".ply", ".stl", ".gltf", ".glb"};
+    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return ext == k; }) == std::end(known))
+        throw Error(ErrorKind::Unsupported,
+                    path + ": unknown mesh format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
+    std::string data = read_whole_file(path);
+    if (compressed) data = gunzip(data, path);
+    ReadResult r;
+    if (ext == ".obj") r = io::read_obj(data, path);
+    else if (ext == ".off") r = io::read_off(data, path);
+    else if (ext == ".ply") r = io::read_ply(data, path);
+    else if (ext == ".stl") r = io::read_stl(data, path);
+    else {
+        const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
+        r = io::read_gltf(data, path, dir, ext == ".glb");
+    }
+    r.report.compressed = compressed;
+    if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, path + ": the file contains no faces");
+    validate(r.mesh, path);
+    r.report.file_normals = r.mesh.has_normals();
+    return r;
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+    const fs::path target(path);
+    std::error_code ec;
+    if (fs::is_directory(target, ec)) throw Error(ErrorKind::Io, path + ": is a directory");
+    fs::path dir = target.parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::Io, path + ": folder " + dir.string() + " does not exist");
+    const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                                std::to_string(std::random_device{}()));
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+        out.flush();
+        if (!out) {
+            out.close();
+            fs::remove(tmp, ec);
+            throw Error(ErrorKind::Io, path + ": write failed (disk full?)");
+        }
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        std::error_code ec2;
+        fs::remove(tmp, ec2);
+        throw Error(ErrorKind::Io, path + ": cannot rename temporary file into place (" + ec.message() + ")");
+    }
+}
+
+void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
+    bool compressed = false;
+    const std::string ext = inner_extension(path, compressed);
+    validate(mesh, path);
+    std::string bytes;
+    if (ext == ".obj") bytes = io::write_obj(mesh, options);
+    else if (ext == ".off") bytes = io::write_off(mesh, options);
+    else if (ext == ".ply") bytes = io::write_ply(mesh, options);
+    else if (ext == ".stl") bytes = io::write_stl(mesh, options);
+    else if (ext == ".gltf" || ext == ".glb") bytes = io::write_gltf(mesh, options, ext == ".glb");
+    else
+        throw Error(ErrorKind::Unsupported,
+                    path + ": cannot write format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
+    if (compressed) bytes = gzip(bytes);
+    write_file_atomically(path, bytes);
+}
+
+namespace io {
+
+void append_number(std::string& out, double v) {
+    char buf[32];
+    if (v == 0) v = 0;  // no "-0"
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+}
+
+void add_polygon(TriangleMesh& mesh, const std::uint32_t* c, std::size_t n, ReadReport& report) {
+    ++report.source_faces;
+    if (n > 3) ++report.polygons_split;
+    for (std::size_t k = 1; k + 1 < n; ++k) mesh.triangles.push_back({c[0], c[k], c[k + 1]});
+}
+
+}  // namespace io
+}  // namespace pnsimp

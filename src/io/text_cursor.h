@@ -1,0 +1,108 @@
+// A line-aware cursor over an in-memory text buffer for the OBJ, OFF, PLY-ASCII and STL-ASCII
+// readers (internal). Numbers are parsed with std::from_chars: locale-free and exact.
+#pragma once
+#include <charconv>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "pnsimp/errors.h"
+
+namespace pnsimp::io {
+
+class TextCursor {
+public:
+    TextCursor(std::string_view text, std::string source) : s_(text), source_(std::move(source)) {}
+
+    bool at_end() const { return pos_ >= s_.size(); }
+    std::size_t line() const { return line_; }
+    const std::string& source() const { return source_; }
+
+    /// Skips spaces and tabs (not newlines).
+    void skip_blanks() {
+        while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t' || s_[pos_] == '\r')) ++pos_;
+    }
+    /// Skips all whitespace including newlines, and '#' comments when `comments` is set.
+    void skip_space(bool comments) {
+        while (pos_ < s_.size()) {
+            const char c = s_[pos_];
+            if (c == '\n') {
+                ++line_;
+                ++pos_;
+            } else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+                ++pos_;
+            } else if (comments && c == '#') {
+                skip_line();
+            } else {
+                break;
+            }
+        }
+    }
+    bool at_line_end() {
+        skip_blanks();
+        return pos_ >= s_.size() || s_[pos_] == '\n' || s_[pos_] == '#';
+    }
+    /// Moves past the next newline.
+    void skip_line() {
+        while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
+        if (pos_ < s_.size()) {
+            ++pos_;
+            ++line_;
+        }
+    }
+    /// The next blank-separated token on this line (empty at line end).
+    std::string_view token() {
+        skip_blanks();
+        const std::size_t b = pos_;
+        while (pos_ < s_.size() && !is_space(s_[pos_])) ++pos_;
+        return s_.substr(b, pos_ - b);
+    }
+    /// Next token anywhere (crossing newlines), skipping comments when asked.
+    std::string_view any_token(bool comments) {
+        skip_space(comments);
+        return token();
+    }
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw Error(ErrorKind::Parse, source_ + ": line " + std::to_string(line_) + ": " + what);
+    }
+
+    static bool parse_double(std::string_view t, double& out) {
+        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+        if (t.empty()) return false;
+        const auto r = std::from_chars(t.data(), t.data() + t.size(), out);
+        return r.ec == std::errc() && r.ptr == t.data() + t.size();
+    }
+    static bool parse_int(std::string_view t, long long& out) {
+        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+        if (t.empty()) return false;
+        const auto r = std::from_chars(t.data(), t.data() + t.size(), out);
+        return r.ec == std::errc() && r.ptr == t.data() + t.size();
+    }
+    /// A number token that must be present and well-formed (NaN/Inf accepted here, refused by
+    /// validate() with the vertex number).
+    double number(const char* what) {
+        const std::string_view t = token();
+        double d;
+        if (t.empty()) fail(std::string("expected ") + what + ", found end of line");
+        if (!parse_double(t, d)) fail(std::string("expected ") + what + ", found '" + std::string(t.substr(0, 40)) + "'");
+        return d;
+    }
+    long long integer(const char* what, bool cross_lines = false, bool comments = false) {
+        const std::string_view t = cross_lines ? any_token(comments) : token();
+        long long v;
+        if (t.empty()) fail(std::string("expected ") + what + (at_end() ? ", file ends here" : ", found end of line"));
+        if (!parse_int(t, v)) fail(std::string("expected ") + what + ", found '" + std::string(t.substr(0, 40)) + "'");
+        return v;
+    }
+    std::size_t offset() const { return pos_; }
+    std::size_t remaining() const { return s_.size() - pos_; }
+
+private:
+    static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+    std::string_view s_;
+    std::string source_;
+    std::size_t pos_ = 0, line_ = 1;
+};
+
+}  // namespace pnsimp::io

@@ -1,0 +1,75 @@
+// Bounding box, validation and angle-weighted vertex normals of TriangleMesh.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "pnsimp/errors.h"
+#include "pnsimp/triangle_mesh.h"
+
+namespace pnsimp {
+
+double BoundingBox::diagonal() const { return norm(max - min); }
+
+BoundingBox bounding_box(const std::vector<Vec3>& positions) {
+    if (positions.empty()) return {};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    BoundingBox b{{inf, inf, inf}, {-inf, -inf, -inf}};
+    for (const Vec3& p : positions) {
+        for (int k = 0; k < 3; ++k) {
+            b.min[k] = std::min(b.min[k], p[k]);
+            b.max[k] = std::max(b.max[k], p[k]);
+        }
+    }
+    return b;
+}
+
+void validate(const TriangleMesh& mesh, const std::string& source) {
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!is_finite(mesh.positions[i]))
+            throw Error(ErrorKind::InvalidMesh,
+                        source + ": vertex " + std::to_string(i + 1) + ": coordinate is NaN or infinite");
+    const std::size_t nv = mesh.positions.size();
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+        for (std::uint32_t v : mesh.triangles[f])
+            if (v >= nv)
+                throw Error(ErrorKind::InvalidMesh, source + ": face " + std::to_string(f + 1) +
+                                                        ": vertex index " + std::to_string(v) +
+                                                        " out of range (" + std::to_string(nv) +
+                                                        " vertices)");
+    if (!mesh.normals.empty()) {
+        if (mesh.normals.size() != nv)
+            throw Error(ErrorKind::InvalidMesh, source + ": " + std::to_string(mesh.normals.size()) +
+                                                    " normals for " + std::to_string(nv) + " vertices");
+        for (std::size_t i = 0; i < nv; ++i)
+            if (!is_finite(mesh.normals[i]))
+                throw Error(ErrorKind::InvalidMesh,
+                            source + ": normal " + std::to_string(i + 1) + " is NaN or infinite");
+    }
+}
+
+std::vector<Vec3> angle_weighted_normals(const TriangleMesh& mesh) {
+    std::vector<Vec3> n(mesh.positions.size(), Vec3{});
+    for (const Triangle& t : mesh.triangles) {
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+        const Vec3& a = mesh.positions[t[0]];
+        const Vec3& b = mesh.positions[t[1]];
+        const Vec3& c = mesh.positions[t[2]];
+        const Vec3 fn = normalized(cross(b - a, c - a));
+        if (squared_norm(fn) == 0) continue;
+        const Vec3* p[3] = {&a, &b, &c};
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 e1 = normalized(*p[(k + 1) % 3] - *p[k]);
+            const Vec3 e2 = normalized(*p[(k + 2) % 3] - *p[k]);
+            const double angle = std::acos(std::clamp(dot(e1, e2), -1.0, 1.0));
+            n[t[k]] += fn * angle;
+        }
+    }
+    for (Vec3& v : n) {
+        v = normalized(v);
+        if (squared_norm(v) == 0) v = {0, 0, 1};
+    }
+    return n;
+}
+
+}  // namespace pnsimp

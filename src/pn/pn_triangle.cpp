@@ -1,0 +1,81 @@
+// Curved PN triangles: Vlachos, Peters, Boyd, Mitchell, "Curved PN Triangles", I3D 2001.
+// Formulas as restated in SPEC §1; the four-way split of SPEC §2.
+#include "pnsimp/pn_triangle.h"
+
+namespace pnsimp {
+namespace {
+
+// SPEC §1: v_ij = 2 (Pj − Pi)·(Ni + Nj) / |Pj − Pi|², and the mid-edge normal
+// normalize(Ni + Nj − v_ij (Pj − Pi)). A zero-length edge gives normalize(Ni + Nj).
+Vec3 mid_normal(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {
+    const Vec3 d = pj - pi;
+    const double l2 = squared_norm(d);
+    const double v = l2 > 0 ? 2.0 * dot(d, ni + nj) / l2 : 0.0;
+    return normalized(ni + nj - v * d);
+}
+
+}  // namespace
+
+Vec3 pn_edge_control(const Vec3& pi, const Vec3& pj, const Vec3& ni) {
+    const double w = dot(pj - pi, ni);  // w_ij = (Pj − Pi)·Ni
+    return (2.0 * pi + pj - w * ni) / 3.0;
+}
+
+Vec3 pn_edge_midpoint(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {
+    // SPEC §1: m_ij = (Pi + Pj)/2 − [((Pj − Pi)·Ni) Ni + ((Pi − Pj)·Nj) Nj] / 8
+    return 0.5 * (pi + pj) - (dot(pj - pi, ni) * ni + dot(pi - pj, nj) * nj) / 8.0;
+}
+
+Vec3 pn_edge_point(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, double t) {
+    const Vec3 bi = pn_edge_control(pi, pj, ni), bj = pn_edge_control(pj, pi, nj);
+    const double s = 1.0 - t;
+    return (s * s * s) * pi + (3.0 * s * s * t) * bi + (3.0 * s * t * t) * bj + (t * t * t) * pj;
+}
+
+PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1, const Vec3& n2,
+                             const Vec3& n3) {
+    PNTriangle t;
+    t.b300 = p1;
+    t.b030 = p2;
+    t.b003 = p3;
+    t.b210 = pn_edge_control(p1, p2, n1);
+    t.b120 = pn_edge_control(p2, p1, n2);
+    t.b021 = pn_edge_control(p2, p3, n2);
+    t.b012 = pn_edge_control(p3, p2, n3);
+    t.b102 = pn_edge_control(p3, p1, n3);
+    t.b201 = pn_edge_control(p1, p3, n1);
+    const Vec3 e = (t.b210 + t.b120 + t.b021 + t.b012 + t.b102 + t.b201) / 6.0;
+    const Vec3 v = (p1 + p2 + p3) / 3.0;
+    t.b111 = e + (e - v) / 2.0;  // SPEC §1: b111 = E + (E − V)/2
+    t.n200 = n1;
+    t.n020 = n2;
+    t.n002 = n3;
+    t.n110 = mid_normal(p1, p2, n1, n2);
+    t.n011 = mid_normal(p2, p3, n2, n3);
+    t.n101 = mid_normal(p3, p1, n3, n1);
+    return t;
+}
+
+Vec3 PNTriangle::position(double u, double v) const {
+    const double w = 1.0 - u - v;
+    return (w * w * w) * b300 + (u * u * u) * b030 + (v * v * v) * b003 + (3 * w * w * u) * b210 +
+           (3 * w * u * u) * b120 + (3 * w * w * v) * b201 + (3 * u * u * v) * b021 + (3 * w * v * v) * b102 +
+           (3 * u * v * v) * b012 + (6 * w * u * v) * b111;
+}
+
+Vec3 PNTriangle::normal(double u, double v) const {
+    const double w = 1.0 - u - v;
+    return normalized((w * w) * n200 + (u * u) * n020 + (v * v) * n002 + (w * u) * n110 + (u * v) * n011 +
+                      (w * v) * n101);
+}
+
+std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
+                                             const Vec3& n2, const Vec3& n3) {
+    const Vec3 m12 = pn_edge_midpoint(p1, p2, n1, n2);
+    const Vec3 m23 = pn_edge_midpoint(p2, p3, n2, n3);
+    const Vec3 m31 = pn_edge_midpoint(p3, p1, n3, n1);
+    return {SubTriangle{p1, m12, m31}, SubTriangle{p2, m23, m12}, SubTriangle{p3, m31, m23},
+            SubTriangle{m12, m23, m31}};
+}
+
+}  // namespace pnsimp

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+add_executable(pnsimp_tests
+  test_pn_triangle.cpp
+  test_tessellate.cpp
+  test_mesh_io.cpp
+  test_mesh_info.cpp
+)
+target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_warnings GTest::gtest GTest::gtest_main)
+target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(pnsimp_tests PRIVATE
+  PNSIMP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  PNSIMP_CLI="$<TARGET_FILE:pnsimp_cli>")
+add_dependencies(pnsimp_tests pnsimp_cli)
+include(GoogleTest)
+gtest_discover_tests(pnsimp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
