@@ -209,14 +209,14 @@ std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool bin
     std::vector<double> lo(3, 0), hi(3, 0);
     if (nv) lo = {1e300, 1e300, 1e300}, hi = {-1e300, -1e300, -1e300};
     for (const Vec3& p : mesh.positions) {
-        const float f[3] = {float(p.x), float(p.y), float(p.z)};
+        const float f[3] = {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f};  // +0.0f: no −0
         for (int k = 0; k < 3; ++k) lo[std::size_t(k)] = std::min(lo[std::size_t(k)], double(f[k])), hi[std::size_t(k)] = std::max(hi[std::size_t(k)], double(f[k]));
         append(f, 12);
     }
     const std::size_t normal_offset = buffer.data.size();
     if (normals)
         for (const Vec3& n : mesh.normals) {
-            const float f[3] = {float(n.x), float(n.y), float(n.z)};
+            const float f[3] = {float(n.x) + 0.0f, float(n.y) + 0.0f, float(n.z) + 0.0f};
             append(f, 12);
         }
     const std::size_t index_offset = buffer.data.size();

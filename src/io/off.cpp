@@ -36,7 +36,7 @@ ReadResult read_off(std::string_view data, const std::string& source) {
     c.skip_line();
     for (long long i = 0; i < nv; ++i) {
         c.skip_space(true);
-        if (c.at_end()) c.fail("file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
+        if (c.at_end()) c.fail("file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices (truncated)");
         Vec3& p = r.mesh.positions[std::size_t(i)];
         p.x = c.number("x coordinate");
         p.y = c.number("y coordinate");
@@ -54,7 +54,7 @@ ReadResult read_off(std::string_view data, const std::string& source) {
     std::vector<std::uint32_t> corners;
     for (long long f = 0; f < nf; ++f) {
         c.skip_space(true);
-        if (c.at_end()) c.fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+        if (c.at_end()) c.fail("file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces (truncated)");
         const long long n = c.integer("face corner count");
         if (n < 3) c.fail("face with " + std::to_string(n) + " corner(s); a face needs at least 3");
         if ((unsigned long long)n > c.remaining()) c.fail("face claims " + std::to_string(n) + " corners");

@@ -260,6 +260,7 @@ std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {
     out += "element face " + std::to_string(mesh.triangles.size()) + "\n";
     out += "property list uchar int vertex_indices\nend_header\n";
     auto put_f = [&](float f) {
+        if (f == 0) f = 0;  // one zero: a re-write of what was read gives the same bytes
         if (o.ascii) {
             append_number(out, f);  // float → double is exact, so the text reads back to f
             out += ' ';

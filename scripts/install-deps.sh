@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package pnsimp needs to build, test and benchmark. Idempotent: when
+# everything is already installed it changes nothing. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  g++ make cmake pkg-config ca-certificates
+  libeigen3-dev        # small dense solves (quadric minimisation, curvature tensors)
+  libcli11-dev         # command-line parsing
+  libfmt-dev           # output formatting
+  nlohmann-json3-dev   # --json reports, glTF JSON (through tinygltf)
+  libtinygltf-dev      # glTF 2.0 / GLB reading and writing
+  libstb-dev           # image headers tinygltf includes
+  zlib1g-dev           # *.gz reading and writing
+  libtbb-dev           # threads (tessellation, measurement, per-vertex passes)
+  libgtest-dev         # unit tests
+  libbenchmark-dev     # micro-benchmarks
+  libmeshoptimizer-dev # reference simplifier, linked only into the benchmarks
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: run as root (missing: ${missing[*]})" >&2; exit 1; }
+  SUDO=sudo
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${packages[@]}"

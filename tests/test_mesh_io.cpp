@@ -1,0 +1,273 @@
+// Readers and writers: round trips, polygon handling, and refusal of bad input (library and CLI).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "pnsimp/errors.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/shapes.h"
+#include "test_util.h"
+
+using namespace pnsimp;
+using pnsimp::test::TempDir;
+
+namespace {
+
+// Not inlined: GCC 12 at -O3 folded the vectorised double→float→double round trip of x and y
+// into a no-op here (seen in this test), which made the comparison wrong, not the reader.
+[[gnu::noinline]] double round_to_float(double v) { return double(float(v)); }
+Vec3 to_float(const Vec3& p) { return {round_to_float(p.x), round_to_float(p.y), round_to_float(p.z)}; }
+
+// Every triangle of `b` has the same corner positions, in the same order, as in `a` (after the
+// optional float rounding); vertex order may differ (STL welding renumbers).
+void expect_same_geometry(const TriangleMesh& a, const TriangleMesh& b, bool as_float) {
+    ASSERT_EQ(a.num_faces(), b.num_faces());
+    for (std::size_t f = 0; f < a.num_faces(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 pa = a.positions[a.triangles[f][std::size_t(k)]];
+            const Vec3 expected = as_float ? to_float(pa) : pa;
+            ASSERT_EQ(expected, b.positions[b.triangles[f][std::size_t(k)]]) << "face " << f;
+        }
+}
+
+TriangleMesh sample_mesh() {
+    TriangleMesh m = shapes::torus(9, 7, 1.0, 0.3);
+    for (Vec3& p : m.positions) p = p * 1.7 + Vec3{0.1, -0.2, 1.0 / 3.0};  // not float-exact
+    return m;
+}
+
+}  // namespace
+
+TEST(MeshIO, RoundTripEveryFormat) {
+    TempDir tmp;
+    const TriangleMesh m = sample_mesh();
+    struct Case {
+        const char* name;
+        bool float_positions, ordered_vertices, normals;
+        bool ascii;
+    } cases[] = {
+        {"m.obj", false, true, true, false},     {"m.off", false, true, true, false},
+        {"m.ply", true, true, true, false},      {"m_ascii.ply", true, true, true, true},
+        {"m.stl", true, false, false, false},    {"m_ascii.stl", true, false, false, true},
+        {"m.gltf", true, true, true, false},     {"m.glb", true, true, true, false},
+        {"m.obj.gz", false, true, true, false},  {"m.ply.gz", true, true, true, false},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        WriteOptions o;
+        o.ascii = c.ascii;
+        write_mesh(tmp.file(c.name), m, o);
+        const ReadResult r = read_mesh(tmp.file(c.name));
+        expect_same_geometry(m, r.mesh, c.float_positions);
+        if (c.ordered_vertices) {
+            ASSERT_EQ(r.mesh.num_vertices(), m.num_vertices());
+            EXPECT_EQ(r.mesh.triangles, m.triangles);
+        } else {
+            EXPECT_EQ(r.mesh.num_vertices(), m.num_vertices());  // welded back to the torus
+        }
+        EXPECT_EQ(r.report.file_normals, c.normals);
+        if (c.normals) {
+            for (std::size_t i = 0; i < m.num_vertices(); ++i)
+                EXPECT_NEAR(norm(r.mesh.normals[i] - m.normals[i]), 0.0, 1e-6);
+        }
+        // Binary formats: a second write of what was read gives the same bytes.
+        if (!c.ascii && c.float_positions) {
+            const std::string again = tmp.file(std::string("again_") + c.name);
+            write_mesh(again, r.mesh, o);
+            if (c.ordered_vertices) {
+                // Compared as a flag so that a failure does not print two whole files.
+                const bool same = pnsimp::test::read_text(again) == pnsimp::test::read_text(tmp.file(c.name));
+                EXPECT_TRUE(same) << "re-writing what was read changed the bytes";
+            }
+        }
+    }
+}
+
+TEST(MeshIO, ObjPolygonsNegativeIndicesAndCornerForms) {
+    TempDir tmp;
+    pnsimp::test::write_text(tmp.file("q.obj"),
+                             "# quad and pentagon\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 0.5 0\n"
+                             "vt 0 0\nvn 0 0 1\n"
+                             "f 1/1/1 2/1/1 3/1/1 4/1/1\n"
+                             "f -5//1 -1//1 -2//1\n"
+                             "f 1/1 3/1 4/1\n");
+    const ReadResult r = read_mesh(tmp.file("q.obj"));
+    EXPECT_EQ(r.report.source_faces, 3u);
+    EXPECT_EQ(r.report.polygons_split, 1u);
+    ASSERT_EQ(r.mesh.num_faces(), 4u);
+    EXPECT_EQ(r.mesh.triangles[0], (Triangle{0, 1, 2}));
+    EXPECT_EQ(r.mesh.triangles[1], (Triangle{0, 2, 3}));
+    EXPECT_EQ(r.mesh.triangles[2], (Triangle{0, 4, 3}));
+    EXPECT_FALSE(r.report.file_normals);  // not every corner carries a normal
+}
+
+TEST(MeshIO, PlyBigEndianListTypesAndExtraProperties) {
+    TempDir tmp;
+    std::string s = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                    "property double z\nproperty uchar red\nelement face 1\nproperty uchar flags\n"
+                    "property list ushort uint vertex_index\nelement extra 1\nproperty list uchar float junk\nend_header\n";
+    auto be = [&](const void* p, std::size_t n) {
+        const char* c = static_cast<const char*>(p);
+        for (std::size_t i = 0; i < n; ++i) s += c[n - 1 - i];
+    };
+    const double xyz[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}};
+    for (auto& v : xyz) {
+        for (double d : v) be(&d, 8);
+        s += char(7);
+    }
+    s += char(1);
+    const std::uint16_t n = 3;
+    be(&n, 2);
+    for (std::uint32_t i : {0u, 1u, 2u}) be(&i, 4);
+    s += char(1);
+    const float junk = 5;
+    be(&junk, 4);
+    pnsimp::test::write_text(tmp.file("be.ply"), s);
+    const ReadResult r = read_mesh(tmp.file("be.ply"));
+    EXPECT_EQ(r.report.format, "ply-binary-be");
+    ASSERT_EQ(r.mesh.num_vertices(), 3u);
+    EXPECT_EQ(r.mesh.positions[2], (Vec3{0, 2, 0}));
+    EXPECT_EQ(r.mesh.triangles.at(0), (Triangle{0, 1, 2}));
+}
+
+TEST(MeshIO, GltfNodeTransformsAreApplied) {
+    TempDir tmp;
+    // A triangle in a buffer, instanced by a node translated by (10, 0, 0) and scaled by 2.
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::string bin(reinterpret_cast<const char*>(pos), 36);
+    pnsimp::test::write_text(tmp.file("t.bin"), bin);
+    pnsimp::test::write_text(tmp.file("t.gltf"), R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+      "nodes":[{"translation":[10,0,0],"children":[1]},{"scale":[2,2,2],"mesh":0}],
+      "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+      "buffers":[{"uri":"t.bin","byteLength":36}],"bufferViews":[{"buffer":0,"byteLength":36}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}]})");
+    const ReadResult r = read_mesh(tmp.file("t.gltf"));
+    ASSERT_EQ(r.mesh.num_vertices(), 3u);
+    EXPECT_EQ(r.mesh.positions[0], (Vec3{10, 0, 0}));
+    EXPECT_EQ(r.mesh.positions[1], (Vec3{12, 0, 0}));
+    EXPECT_EQ(r.mesh.positions[2], (Vec3{10, 2, 0}));
+}
+
+TEST(MeshIO, StlWeldsBitIdenticalCorners) {
+    TempDir tmp;
+    pnsimp::test::write_text(tmp.file("a.stl"),
+                             "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n"
+                             " endloop\nendfacet\nfacet normal 0 0 1\n outer loop\n  vertex 1 0 0\n  vertex 1 1 0\n"
+                             "  vertex 0 1 0\n endloop\nendfacet\nendsolid t\n");
+    const ReadResult r = read_mesh(tmp.file("a.stl"));
+    EXPECT_EQ(r.mesh.num_vertices(), 4u);
+    EXPECT_EQ(r.report.welded, 2u);
+    EXPECT_EQ(compute_info(r.mesh).boundary_edges, 4u);
+}
+
+// ---- bad input: library errors and the CLI's one-line messages ------------------------------
+
+namespace {
+
+struct BadCase {
+    const char* file;
+    std::string content;
+    const char* expect;  // a fragment the message must contain
+};
+
+std::vector<BadCase> bad_cases() {
+    std::string ply_bin = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    std::string ply_trunc = ply_bin + std::string(20, '\0');
+    std::string ply_huge = "ply\nformat binary_little_endian 1.0\nelement vertex 2147483648\nproperty float x\n"
+                           "property float y\nproperty float z\nend_header\n" + std::string(100, '\0');
+    std::string stl_trunc(84, '\0');
+    stl_trunc[80] = 10;  // claims 10 triangles, holds none
+    return {
+        {"malformed.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n", "line 2"},
+        {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "NaN"},
+        {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "NaN or infinite"},
+        {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "out of range"},
+        {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "index 0"},
+        {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "out of range"},
+        {"twocorners.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "at least 3"},
+        {"twocorners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "at least 3"},
+        {"empty.obj", "", "no faces"},
+        {"verticesonly.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                             "property float z\nend_header\n0 0 0\n", "no faces"},
+        {"truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n", "truncated"},
+        {"truncated2.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n  \n\n\n\n\n\n\n\n", "truncated"},
+        {"truncated.ply", ply_trunc, "truncated"},
+        {"huge.ply", ply_huge, "more than the file"},
+        {"truncated.stl", stl_trunc, "truncated"},
+        {"notply.ply", "hello\n", "not a PLY"},
+        {"noheaderend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "end_header"},
+        {"bad.gltf", "{ this is not json", "bad.gltf"},
+        {"bad.obj.gz", "not gzip data at all", "gzip"},
+        {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
+    };
+}
+
+}  // namespace
+
+TEST(MeshIO, LibraryRefusesBadInputNamingTheFile) {
+    TempDir tmp;
+    for (const BadCase& c : bad_cases()) {
+        SCOPED_TRACE(c.file);
+        const std::string path = tmp.file(c.file);
+        pnsimp::test::write_text(path, c.content);
+        try {
+            read_mesh(path);
+            ADD_FAILURE() << "no error for " << c.file;
+        } catch (const Error& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find(path), std::string::npos) << msg;
+            EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
+            EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+        }
+    }
+    EXPECT_THROW(read_mesh(tmp.file("does-not-exist.obj")), Error);
+    EXPECT_THROW(read_mesh(tmp.path().string() + "/"), Error);
+}
+
+TEST(MeshIO, CliRefusesBadInputWithExitCodeAndNoOutput) {
+    TempDir tmp;
+    const std::string existing = tmp.file("existing.ply");
+    pnsimp::test::write_text(existing, "precious");
+    for (const BadCase& c : bad_cases()) {
+        SCOPED_TRACE(c.file);
+        const std::string path = tmp.file(c.file);
+        pnsimp::test::write_text(path, c.content);
+        const auto info = pnsimp::test::run_cli("info '" + path + "'");
+        EXPECT_EQ(info.exit_code, 1) << info.err;
+        EXPECT_NE(info.err.find(path), std::string::npos) << info.err;
+        EXPECT_NE(info.err.find(c.expect), std::string::npos) << info.err;
+        const auto tess = pnsimp::test::run_cli("tessellate '" + path + "' -o '" + existing + "' --factor 2");
+        EXPECT_EQ(tess.exit_code, 1) << tess.err;
+        EXPECT_EQ(pnsimp::test::read_text(existing), "precious");
+    }
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path())) ++files;
+    EXPECT_EQ(files, bad_cases().size() + 1) << "no temporary or partial file is left behind";
+    const auto missing = pnsimp::test::run_cli("info '" + tmp.file("nope.obj") + "'");
+    EXPECT_EQ(missing.exit_code, 1);
+    EXPECT_NE(missing.err.find("cannot open"), std::string::npos) << missing.err;
+}
+
+TEST(MeshIO, CliUsageErrorsExitWith2) {
+    EXPECT_EQ(pnsimp::test::run_cli("").exit_code, 2);
+    EXPECT_EQ(pnsimp::test::run_cli("info").exit_code, 2);
+    EXPECT_EQ(pnsimp::test::run_cli("frobnicate x").exit_code, 2);
+    EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 0").exit_code, 2);
+    EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 2 --levels 1").exit_code, 2);
+    const auto help = pnsimp::test::run_cli("tessellate --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("--factor"), std::string::npos);
+}
+
+TEST(MeshIO, CliTessellateWritesExactCounts) {
+    TempDir tmp;
+    write_mesh(tmp.file("s.obj"), shapes::icosphere(1));
+    const auto r = pnsimp::test::run_cli("tessellate '" + tmp.file("s.obj") + "' -o '" + tmp.file("t.ply") + "' --levels 2 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const ReadResult t = read_mesh(tmp.file("t.ply"));
+    EXPECT_EQ(t.mesh.num_faces(), 80u * 16u);
+    EXPECT_EQ(t.mesh.num_vertices(), 42u + 120u * 3u + 80u * 3u);
+    EXPECT_TRUE(t.report.file_normals);
+}

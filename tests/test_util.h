@@ -1,0 +1,79 @@
+// Helpers shared by the tests: a private temporary folder, running the CLI, finding shared data.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace pnsimp::test {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        path_ = fs::temp_directory_path() / ("pnsimp-test-" + std::to_string(rd()) + std::to_string(rd()));
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+inline void write_text(const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+inline std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+struct CliResult {
+    int exit_code = -1;  ///< exit status, or 128 + signal
+    std::string out, err;
+};
+
+/// Runs the pnsimp binary with `args` (already shell-quoted as needed).
+inline CliResult run_cli(const std::string& args) {
+    TempDir tmp;
+    const std::string o = tmp.file("stdout"), e = tmp.file("stderr");
+    const std::string cmd = std::string("'") + PNSIMP_CLI + "' " + args + " >'" + o + "' 2>'" + e + "' </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
+    r.out = read_text(o);
+    r.err = read_text(e);
+    return r;
+}
+
+/// ../shared/data beside the project, or empty when this machine has none.
+inline std::string shared_data() {
+    const fs::path p(PNSIMP_SHARED_DATA);
+    std::error_code ec;
+    return fs::is_directory(p, ec) ? fs::canonical(p).string() : std::string();
+}
+
+#define PNSIMP_REQUIRE_SHARED_DATA()                                                       \
+    do {                                                                                   \
+        if (pnsimp::test::shared_data().empty())                                           \
+            GTEST_SKIP() << "../shared/data is absent on this machine; skipping real-mesh test"; \
+    } while (0)
+
+}  // namespace pnsimp::test
