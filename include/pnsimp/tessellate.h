@@ -14,4 +14,8 @@ namespace pnsimp {
 /// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 1);
 
+/// The same, into `out`, reusing its storage: re-tessellating into the same mesh (a level-of-
+/// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`.
+void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 1);
+
 }  // namespace pnsimp

@@ -31,6 +31,13 @@ void run_parallel(std::size_t n, int threads, F&& f) {
 }  // namespace
 
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
+    TriangleMesh out;
+    tessellate_into(base, factor, out, threads);
+    return out;
+}
+
+void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads) {
+    if (&base == &out) throw Error(ErrorKind::InvalidArgument, "tessellate_into: output must differ from the base mesh");
     if (factor < 1 || factor > 1024)
         throw Error(ErrorKind::InvalidArgument, "tessellation factor must be between 1 and 1024, got " + std::to_string(factor));
     if (!base.has_normals()) throw Error(ErrorKind::InvalidArgument, "tessellation needs a mesh with vertex normals");
@@ -61,7 +68,6 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     const std::size_t ne = edges.size();
     const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
 
-    TriangleMesh out;
     const std::size_t total_v = nv + ne * per_edge + nf * per_face;
     out.positions.resize(total_v);
     out.normals.resize(total_v);
@@ -126,7 +132,6 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     });
     for (Vec3& n : out.normals)
         if (squared_norm(n) == 0) n = {0, 0, 1};
-    return out;
 }
 
 }  // namespace pnsimp
