@@ -40,6 +40,12 @@ add_library(pnsimp
   src/pn/pn_triangle.cpp
   src/tessellation/tessellate.cpp
   src/shapes/shapes.cpp
+  src/math/quadric.cpp
+  src/quadric/pn_quadrics.cpp
+  src/curvature/mean_curvature.cpp
+  src/curvature/feature_weights.cpp
+  src/collapse/collapse_engine.cpp
+  src/collapse/simplify.cpp
 )
 add_library(pnsimp::pnsimp ALIAS pnsimp)
 target_include_directories(pnsimp
@@ -49,7 +55,8 @@ target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb
   nlohmann_json::nlohmann_json Eigen3::Eigen)
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp)
+add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
+  apps/pnsimp/report.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 

@@ -11,5 +11,7 @@ using Command = std::function<int()>;
 Command add_info(CLI::App& app);
 Command add_tessellate(CLI::App& app);
 Command add_demo(CLI::App& app);
+Command add_simplify(CLI::App& app);
+Command add_features(CLI::App& app);
 
 }  // namespace pnsimp::cli

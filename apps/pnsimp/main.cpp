@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
         commands[app.get_subcommands({})[before]] = std::move(run);
     };
     reg(pnsimp::cli::add_info);
+    reg(pnsimp::cli::add_simplify);
+    reg(pnsimp::cli::add_features);
     reg(pnsimp::cli::add_tessellate);
     reg(pnsimp::cli::add_demo);
     try {

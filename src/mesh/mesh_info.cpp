@@ -4,6 +4,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "mesh/topology.h"
 #include "mesh/union_find.h"
 #include "pnsimp/triangle_mesh.h"
 
@@ -26,6 +27,59 @@ struct PositionHash {
 };
 
 }  // namespace
+
+std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh) {
+    const std::size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
+    std::vector<char> flags(nv, 0);
+    // Non-manifold vertices: the link of v (opposite edges of its triangles) is one
+    // edge-connected piece iff the triangles around v form one fan.
+    std::vector<std::uint32_t> start(nv + 1, 0), incident(3 * nf);
+    for (const Triangle& t : mesh.triangles)
+        if (!is_degenerate(t))
+            for (auto v : t) ++start[v + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t f = 0; f < nf; ++f)
+            if (!is_degenerate(mesh.triangles[f]))
+                for (auto v : mesh.triangles[f]) incident[fill[v]++] = std::uint32_t(f);
+    }
+    std::vector<std::uint32_t> link;
+    std::vector<std::uint32_t> parent;
+    for (std::size_t v = 0; v < nv; ++v) {
+        const std::uint32_t b = start[v], e = start[v + 1];
+        if (e - b < 2) continue;
+        link.clear();
+        for (std::uint32_t i = b; i < e; ++i)
+            for (auto w : mesh.triangles[incident[i]])
+                if (w != v) link.push_back(w);
+        std::sort(link.begin(), link.end());
+        link.erase(std::unique(link.begin(), link.end()), link.end());
+        parent.resize(link.size());
+        std::iota(parent.begin(), parent.end(), 0u);
+        auto find = [&](std::uint32_t x) {
+            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            return x;
+        };
+        auto local = [&](std::uint32_t w) {
+            return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+        };
+        std::size_t pieces = link.size();
+        for (std::uint32_t i = b; i < e; ++i) {
+            std::uint32_t other[2], n = 0;
+            for (auto w : mesh.triangles[incident[i]])
+                if (w != v) other[n++] = w;
+            const auto x = find(local(other[0])), y = find(local(other[1]));
+            if (x != y) {
+                parent[x] = y;
+                --pieces;
+            }
+        }
+        if (pieces > 1) flags[v] = 1;
+    }
+
+    return flags;
+}
 
 MeshInfo compute_info(const TriangleMesh& mesh) {
     MeshInfo info;
@@ -98,51 +152,9 @@ MeshInfo compute_info(const TriangleMesh& mesh) {
     for (std::size_t v = 0; v < nv; ++v)
         if (referenced[v] && comp.find(std::uint32_t(v)) == v) ++info.components;
 
-    // Non-manifold vertices: the link of v (opposite edges of its triangles) is one
-    // edge-connected piece iff the triangles around v form one fan.
-    std::vector<std::uint32_t> start(nv + 1, 0), incident(3 * nf);
-    for (const Triangle& t : mesh.triangles)
-        if (!is_degenerate(t))
-            for (auto v : t) ++start[v + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
     {
-        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t f = 0; f < nf; ++f)
-            if (!is_degenerate(mesh.triangles[f]))
-                for (auto v : mesh.triangles[f]) incident[fill[v]++] = std::uint32_t(f);
-    }
-    std::vector<std::uint32_t> link;
-    std::vector<std::uint32_t> parent;
-    for (std::size_t v = 0; v < nv; ++v) {
-        const std::uint32_t b = start[v], e = start[v + 1];
-        if (e - b < 2) continue;
-        link.clear();
-        for (std::uint32_t i = b; i < e; ++i)
-            for (auto w : mesh.triangles[incident[i]])
-                if (w != v) link.push_back(w);
-        std::sort(link.begin(), link.end());
-        link.erase(std::unique(link.begin(), link.end()), link.end());
-        parent.resize(link.size());
-        std::iota(parent.begin(), parent.end(), 0u);
-        auto find = [&](std::uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
-            return x;
-        };
-        auto local = [&](std::uint32_t w) {
-            return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
-        };
-        std::size_t pieces = link.size();
-        for (std::uint32_t i = b; i < e; ++i) {
-            std::uint32_t other[2], n = 0;
-            for (auto w : mesh.triangles[incident[i]])
-                if (w != v) other[n++] = w;
-            const auto x = find(local(other[0])), y = find(local(other[1]));
-            if (x != y) {
-                parent[x] = y;
-                --pieces;
-            }
-        }
-        if (pieces > 1) ++info.non_manifold_vertices;
+        const std::vector<char> nm = non_manifold_vertex_flags(mesh);
+        info.non_manifold_vertices = std::size_t(std::count(nm.begin(), nm.end(), 1));
     }
 
     info.euler_characteristic = (long long)nref - (long long)info.edges + (long long)nf;

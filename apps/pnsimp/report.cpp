@@ -1,0 +1,71 @@
+#include "report.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+namespace pnsimp::cli {
+
+ProgressLine::ProgressLine(bool enabled, std::string what)
+    : enabled_(enabled && ::isatty(STDERR_FILENO)), what_(std::move(what)), start_(std::chrono::steady_clock::now()) {}
+
+bool ProgressLine::update(double f) {
+    if (!enabled_) return true;
+    if (std::chrono::steady_clock::now() - start_ < std::chrono::seconds(1)) return true;
+    fmt::print(stderr, "\r{}: {:3.0f} %", what_, 100 * f);
+    std::fflush(stderr);
+    shown_ = true;
+    return true;
+}
+
+void ProgressLine::finish() {
+    if (shown_) fmt::print(stderr, "\r{}: done  \n", what_);
+}
+
+nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
+    const char* inherit = o.inheritance == WeightInheritance::Max ? "max" : o.inheritance == WeightInheritance::Sum ? "sum" : "mean";
+    return {
+        {"metric", o.metric == Metric::PN ? "pn" : "qem"},
+        {"lambda", o.lambda},
+        {"features", o.features && o.metric == Metric::PN},
+        {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
+        {"feature_inheritance", inherit},
+        {"normals", s.normals_source},
+        {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
+        {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
+        {"collapses", s.collapses},
+        {"stop_reason", s.stop == StopReason::Target ? "target reached" : "no legal collapse left"},
+        {"degenerate_input_faces_dropped", s.degenerate_input_faces},
+        {"locked_vertices", s.locked_vertices},
+        {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
+                      {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
+        {"max_cost", s.max_cost},
+        {"seconds", {{"setup", s.time_setup}, {"curvature", s.time_curvature}, {"queue", s.time_queue},
+                     {"collapses", s.time_collapse}, {"output", s.time_output},
+                     {"total", s.time_setup + s.time_curvature + s.time_queue + s.time_collapse + s.time_output}}},
+    };
+}
+
+void print_report(std::FILE* out, const nlohmann::json& j) {
+    const auto& t = j["seconds"];
+    const auto& r = j["rejected"];
+    fmt::print(out, "{} -> {}\n", j.value("input", ""), j.value("output", ""));
+    fmt::print(out, "  metric        {}{} (normals: {})\n", j["metric"].get<std::string>(),
+               j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>());
+    fmt::print(out, "  vertices      {} -> {}\n  faces         {} -> {}\n", j["input_vertices"].get<std::size_t>(),
+               j["output_vertices"].get<std::size_t>(), j["input_faces"].get<std::size_t>(), j["output_faces"].get<std::size_t>());
+    fmt::print(out, "  stopped       {} after {} collapses\n", j["stop_reason"].get<std::string>(), j["collapses"].get<std::size_t>());
+    fmt::print(out, "  rejected      {} link, {} flip, {} boundary, {} locked\n", r["link_condition"].get<std::size_t>(),
+               r["normal_flip"].get<std::size_t>(), r["boundary"].get<std::size_t>(), r["locked"].get<std::size_t>());
+    if (j["degenerate_input_faces_dropped"].get<std::size_t>() || j["locked_vertices"].get<std::size_t>())
+        fmt::print(out, "  input         {} degenerate faces dropped, {} non-manifold vertices locked\n",
+                   j["degenerate_input_faces_dropped"].get<std::size_t>(), j["locked_vertices"].get<std::size_t>());
+    fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
+    fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f})\n",
+               t["total"].get<double>(), t["setup"].get<double>(), t["curvature"].get<double>(), t["queue"].get<double>(),
+               t["collapses"].get<double>(), t["output"].get<double>());
+    if (j.contains("tessellation"))
+        fmt::print(out, "  tessellation  N = {}: {} faces -> {}\n", j["tessellation"]["factor"].get<int>(),
+                   j["tessellation"]["faces"].get<std::size_t>(), j["tessellation"]["file"].get<std::string>());
+}
+
+}  // namespace pnsimp::cli

@@ -1,0 +1,162 @@
+// pnsimp simplify and pnsimp features.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/features.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
+#include "report.h"
+
+namespace pnsimp::cli {
+
+Command add_simplify(CLI::App& app) {
+    auto* cmd = app.add_subcommand("simplify", "Simplify a mesh into a base mesh of curved PN triangles (or flat QEM)");
+    struct Opts {
+        std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max";
+        std::size_t faces = 0, vertices = 0;
+        double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
+        std::vector<double> lambda;
+        bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false;
+        int tessellate = 0, threads = 0;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("IN", o->in, "Input mesh")->required();
+    cmd->add_option("-o,--output", o->out, "Base mesh to write, with the normals that define its PN surface")->required();
+    auto* gf = cmd->add_option("--faces", o->faces, "Target face count");
+    auto* gr = cmd->add_option("--ratio", o->ratio, "Target as a fraction of the input faces, (0, 1]");
+    auto* gv = cmd->add_option("--vertices", o->vertices, "Target vertex count");
+    gf->excludes(gr)->excludes(gv);
+    gr->excludes(gv);
+    cmd->add_option("--metric", o->metric, "pn: the paper's PN metric (SPEC §3); qem: Garland–Heckbert planes")
+        ->check(CLI::IsMember({"pn", "qem"}))
+        ->capture_default_str();
+    cmd->add_option("--preset", o->preset,
+                    "paper: the paper's method exactly (pn, lambda 0.5,0.25,0.25, features on, max inheritance, step rule)")
+        ->check(CLI::IsMember({"paper"}));
+    auto* ff = cmd->add_flag("--features", o->features, "Weight PN costs by the mean-curvature feature metric (SPEC §4)");
+    auto* nf = cmd->add_flag("--no-features", o->no_features, "No feature weights (the default)");
+    ff->excludes(nf);
+    cmd->add_option("--lambda", o->lambda, "PN mix L1,L2,L3 of Q_v, Q_w, Q_e, summing to 1 (default 0.5,0.25,0.25)")
+        ->delimiter(',')
+        ->expected(3);
+    cmd->add_option("--feature-scale", o->feature_scale, "l: weight of feature vertices")->capture_default_str();
+    cmd->add_option("--feature-percentile", o->feature_percentile, "α is this percentile of F")->capture_default_str();
+    cmd->add_option("--feature-rule", o->rule, "step: the paper's l·F/α above α; ramp: 1 + (l − 1)·clamp(F/α − 1, 0, 1)")
+        ->check(CLI::IsMember({"step", "ramp"}))
+        ->capture_default_str();
+    cmd->add_option("--inherit", o->inherit, "Feature weight of a merged vertex: max, sum or mean")
+        ->check(CLI::IsMember({"max", "sum", "mean"}))
+        ->capture_default_str();
+    cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals (default: angle-weighted normals)");
+    cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
+        ->capture_default_str();
+    cmd->add_option("--boundary-weight", o->boundary_weight, "Weight of the boundary-preserving planes")->capture_default_str();
+    auto* tn = cmd->add_option("--tessellate", o->tessellate, "Also tessellate the result at factor N")->check(CLI::Range(1, 1024));
+    auto* to = cmd->add_option("--tessellated-output", o->tess_out, "Where to write the tessellation");
+    tn->needs(to);
+    to->needs(tn);
+    cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
+    cmd->add_flag("-q,--quiet", o->quiet, "No report and no progress line");
+    return [=] {
+        if (!o->faces && !o->vertices && o->ratio == 0)
+            throw Error(ErrorKind::InvalidArgument, "simplify: give --faces N, --ratio R or --vertices N");
+        SimplifyOptions s;
+        s.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
+        s.target_faces = o->faces;
+        s.target_vertices = o->vertices;
+        s.target_ratio = o->ratio;
+        s.features = o->features;
+        s.feature.scale = o->feature_scale;
+        s.feature.percentile = o->feature_percentile;
+        s.feature.rule = o->rule == "ramp" ? WeightRule::Ramp : WeightRule::Step;
+        s.inheritance = o->inherit == "sum" ? WeightInheritance::Sum
+                        : o->inherit == "mean" ? WeightInheritance::Mean
+                                               : WeightInheritance::Max;
+        if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
+        s.use_file_normals = o->file_normals;
+        s.max_normal_change_deg = o->max_change;
+        s.boundary_weight = o->boundary_weight;
+        s.threads = o->threads;
+        if (o->preset == "paper") {
+            if (o->metric == "qem") throw Error(ErrorKind::InvalidArgument, "--preset paper uses the PN metric; drop --metric qem");
+            s.metric = Metric::PN;
+            s.lambda = {0.5, 0.25, 0.25};
+            s.features = !o->no_features;
+            s.inheritance = WeightInheritance::Max;
+            s.feature = FeatureOptions{};
+        }
+        const ReadResult r = read_mesh(o->in);
+        ProgressLine progress(!o->quiet && !o->json, "simplifying");
+        s.progress = [&](double f) { return progress.update(f); };
+        SimplifyResult res = simplify(r.mesh, s);
+        progress.finish();
+        TriangleMesh tess;
+        if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads);
+        WriteOptions w;
+        w.ascii = o->ascii;
+        write_mesh(o->out, res.mesh, w);
+        if (o->tessellate) write_mesh(o->tess_out, tess, w);
+        nlohmann::json j = report_json(res.stats, s);
+        j["input"] = o->in;
+        j["output"] = o->out;
+        if (o->tessellate) j["tessellation"] = {{"factor", o->tessellate}, {"file", o->tess_out},
+                                                {"vertices", tess.num_vertices()}, {"faces", tess.num_faces()}};
+        if (o->json) fmt::print("{}\n", j.dump(2));
+        else if (!o->quiet) print_report(stderr, j);
+        return 0;
+    };
+}
+
+Command add_features(CLI::App& app) {
+    auto* cmd = app.add_subcommand("features", "Write the paper's feature metric F and weight w per vertex (Fig. 6) as PLY");
+    struct Opts {
+        std::string in, out, rule = "step";
+        double scale = 7, percentile = 70;
+        bool file_normals = false;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("IN", o->in, "Input mesh")->required();
+    cmd->add_option("-o,--output", o->out, "Output PLY with properties H, F, w and a blue-to-red colour of F")->required();
+    cmd->add_option("--feature-scale", o->scale, "l")->capture_default_str();
+    cmd->add_option("--feature-percentile", o->percentile, "α percentile")->capture_default_str();
+    cmd->add_option("--feature-rule", o->rule, "step or ramp")->check(CLI::IsMember({"step", "ramp"}))->capture_default_str();
+    cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals");
+    return [=] {
+        ReadResult r = read_mesh(o->in);
+        if (!(o->file_normals && r.mesh.has_normals())) r.mesh.normals = angle_weighted_normals(r.mesh);
+        FeatureOptions fo;
+        fo.scale = o->scale;
+        fo.percentile = o->percentile;
+        fo.rule = o->rule == "ramp" ? WeightRule::Ramp : WeightRule::Step;
+        const FeatureField f = compute_features(r.mesh, r.mesh.normals, fo);
+        WriteOptions w;
+        auto as_float = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+        w.vertex_properties = {{"H", as_float(f.mean_curvature)}, {"F", as_float(f.metric)}, {"w", as_float(f.weight)}};
+        // Colour: F on a log scale around α, blue (low) to red (high), as in the paper's Fig. 6.
+        w.vertex_colors.resize(r.mesh.num_vertices());
+        for (std::size_t i = 0; i < r.mesh.num_vertices(); ++i) {
+            const double x = f.alpha > 0 && f.metric[i] > 0 ? std::clamp(0.5 + 0.25 * std::log10(f.metric[i] / f.alpha), 0.0, 1.0)
+                                                            : (f.metric[i] > 0 ? 1.0 : 0.0);
+            w.vertex_colors[i] = {std::uint8_t(255 * x), std::uint8_t(255 * (1 - std::abs(2 * x - 1))), std::uint8_t(255 * (1 - x))};
+        }
+        const std::string ext = o->out.size() >= 4 ? o->out.substr(o->out.size() - 4) : "";
+        if (ext != ".ply") throw Error(ErrorKind::InvalidArgument, o->out + ": features are written as PLY (use a .ply name)");
+        write_mesh(o->out, r.mesh, w);
+        std::size_t featured = 0;
+        for (double x : f.weight) featured += x > 1;
+        fmt::print("{}: alpha = {:.6g}; {} of {} vertices above alpha (weight > 1) -> {}\n", o->in, f.alpha, featured,
+                   r.mesh.num_vertices(), o->out);
+        return 0;
+    };
+}
+
+}  // namespace pnsimp::cli

@@ -1,0 +1,91 @@
+// pnsimp — edge-collapse simplification with the paper's PN metric or Garland–Heckbert QEM.
+//
+// Wu, Zheng, Yang, Cai, "Simplification of Meshes into Curved PN Triangles", APSIPA 2010,
+// as restated in SPEC §3–§5:
+//   1. vertex normals (angle-weighted by default) and the PN patch of every input face, split in
+//      four at its boundary midpoints;
+//   2. vertex quadrics Q_v (corner sub-triangles) and edge-midpoint quadrics Q_m;
+//   3. optional feature weights from mean curvature (SPEC §4);
+//   4. every edge gets its optimal position v* and weighted cost in a priority queue;
+//   5. pop the cheapest legal edge, collapse it, accumulate quadrics, refresh affected costs;
+//   6. stop at the target (faces or vertices) or when no legal collapse is left.
+// The QEM metric replaces 2.–3. with area-weighted plane quadrics of the flat input faces.
+#pragma once
+#include <array>
+#include <functional>
+#include <string>
+
+#include "pnsimp/features.h"
+#include "pnsimp/triangle_mesh.h"
+
+namespace pnsimp {
+
+enum class Metric {
+    PN,   ///< SPEC §3: λ1 Q_v + λ2 Q_w + λ3 Q_e on the PN reference surface
+    QEM,  ///< Garland & Heckbert 1997: area-weighted face planes, optimal placement
+};
+
+/// What a merged vertex's feature weight becomes (SPEC §4; the paper does not say).
+enum class WeightInheritance { Max, Sum, Mean };
+
+struct SimplifyOptions {
+    Metric metric = Metric::PN;
+    // Target: the first of these that is set (> 0) is used; faces take precedence.
+    std::size_t target_faces = 0;     ///< stop when #F ≤ this
+    std::size_t target_vertices = 0;  ///< stop when #V ≤ this
+    double target_ratio = 0;          ///< (0, 1]: stop when #F ≤ ratio · input #F
+
+    std::array<double, 3> lambda = {0.5, 0.25, 0.25};  ///< PN mix (Q_v, Q_w, Q_e); must sum to 1
+    bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
+    FeatureOptions feature;          ///< l, percentile, rule
+    WeightInheritance inheritance = WeightInheritance::Max;
+    bool use_file_normals = false;   ///< PN: the mesh's own normals instead of angle-weighted ones
+
+    /// A collapse is refused if any face around the new vertex turns by more than this angle
+    /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
+    /// creases; a face that is turned by ≥ 90° is a flip.
+    double max_normal_change_deg = 60.0;
+    /// Weight of the boundary-preserving planes (Garland & Heckbert): perpendicular to each open
+    /// boundary edge's face; relative to one face plane.
+    double boundary_weight = 10.0;
+
+    int threads = 0;  ///< 0 = all cores; the result does not depend on it
+    /// Called about every 1 % of the collapses with the fraction done; return false to cancel
+    /// (simplify then throws Error(Cancelled)).
+    std::function<bool(double)> progress;
+};
+
+enum class StopReason { Target, NoLegalCollapse };
+
+struct SimplifyStats {
+    std::size_t input_vertices = 0, input_faces = 0, output_vertices = 0, output_faces = 0;
+    std::size_t collapses = 0;
+    std::size_t degenerate_input_faces = 0;  ///< repeated-index faces dropped before simplifying
+    std::size_t locked_vertices = 0;         ///< on non-manifold edges or vertices: never moved
+    // Candidates popped from the queue and refused, by reason.
+    std::size_t rejected_link = 0;      ///< would break manifoldness (link condition)
+    std::size_t rejected_flip = 0;      ///< a face would turn more than max_normal_change_deg or vanish
+    std::size_t rejected_boundary = 0;  ///< would join two boundaries through the interior
+    std::size_t rejected_locked = 0;    ///< both ends locked
+    double max_cost = 0;                ///< largest (weighted) cost accepted, in model units²
+    double time_setup = 0, time_curvature = 0, time_queue = 0, time_collapse = 0, time_output = 0;  ///< s
+    StopReason stop = StopReason::Target;
+    std::string normals_source;  ///< "angle-weighted" or "file"
+};
+
+struct SimplifyResult {
+    /// The base mesh with the per-vertex normals that define its PN surface (PN: the carried
+    /// normals normalize(n1 + n2) of SPEC §3; QEM: angle-weighted normals of the output).
+    TriangleMesh mesh;
+    SimplifyStats stats;
+};
+
+/// Simplifies `input` (not modified). Degenerate faces are dropped; non-manifold edges and
+/// vertices are locked (never moved or removed); boundaries are kept (no hole opened or closed).
+/// Does not promise to reach the target: it stops early when no legal collapse is left and says
+/// so in stats.stop. Deterministic: same input and options give the same output.
+/// Throws Error(InvalidArgument) for no target, a target above the input size, λ not summing
+/// to 1 or negative, and Error(Cancelled) if `progress` returns false.
+SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options);
+
+}  // namespace pnsimp

@@ -1,0 +1,391 @@
+// The edge-collapse engine (SPEC §5). Lazy deletion by per-vertex version stamps; ties broken
+// on the vertex indices, so the same input always gives the same output.
+#include "collapse/collapse_engine.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "mesh/topology.h"
+#include "pnsimp/errors.h"
+#include "quadric/pn_quadrics.h"
+
+namespace pnsimp {
+namespace {
+
+bool heap_after(const auto& x, const auto& y) {  // min-heap on cost, then indices
+    if (x.cost != y.cost) return x.cost > y.cost;
+    if (x.a != y.a) return x.a > y.a;
+    return x.b > y.b;
+}
+
+template <class T>
+void erase_value(std::vector<T>& v, const T& x) {
+    v.erase(std::remove(v.begin(), v.end(), x), v.end());
+}
+
+}  // namespace
+
+CollapseEngine::CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
+                               const SimplifyOptions& options, SimplifyStats& stats)
+    : opt_(options),
+      stats_(stats),
+      pos_(mesh.positions),
+      normal_(std::move(normals)),
+      weight_(std::move(weights)),
+      cos_max_change_(std::cos(options.max_normal_change_deg * std::numbers::pi / 180.0)) {
+    build_adjacency(mesh);
+    build_quadrics();
+}
+
+void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
+    const std::size_t nv = mesh.positions.size();
+    tri_ = mesh.triangles;
+    faces_ = tri_.size();
+    face_alive_.assign(faces_, 1);
+    vertex_faces_.assign(nv, {});
+    for (std::size_t f = 0; f < faces_; ++f)
+        for (auto v : tri_[f]) vertex_faces_[v].push_back(std::uint32_t(f));
+    vertex_alive_.assign(nv, 0);
+    for (std::size_t v = 0; v < nv; ++v) vertex_alive_[v] = !vertex_faces_[v].empty();
+    vertices_ = std::size_t(std::count(vertex_alive_.begin(), vertex_alive_.end(), 1));
+
+    // Undirected edges with their face counts.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(3 * faces_);
+    for (const Triangle& t : tri_)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+            keys.push_back(std::min(a, b) << 32 | std::max(a, b));
+        }
+    std::sort(keys.begin(), keys.end());
+    neighbors_.assign(nv, {});
+    locked_ = non_manifold_vertex_flags(mesh);
+    boundary_.assign(nv, 0);
+    std::uint32_t edges = 0;
+    for (std::size_t i = 0; i < keys.size();) {
+        std::size_t j = i;
+        while (j < keys.size() && keys[j] == keys[i]) ++j;
+        const auto a = std::uint32_t(keys[i] >> 32), b = std::uint32_t(keys[i]);
+        neighbors_[a].push_back({b, edges});
+        neighbors_[b].push_back({a, edges});
+        ++edges;
+        if (j - i == 1) boundary_[a] = boundary_[b] = 1;
+        if (j - i > 2) locked_[a] = locked_[b] = 1;
+        i = j;
+    }
+    stats_.locked_vertices = std::size_t(std::count(locked_.begin(), locked_.end(), 1));
+    edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
+    stamp_.assign(nv, 0);
+    mark_.assign(nv, 0);
+}
+
+std::uint32_t CollapseEngine::edge_id(std::uint32_t a, std::uint32_t b) const {
+    for (const Neighbor& n : neighbors_[a])
+        if (n.v == b) return n.edge;
+    return UINT32_MAX;
+}
+
+void CollapseEngine::build_quadrics() {
+    vertex_quadric_.assign(pos_.size(), Quadric{});
+    const bool pn = opt_.metric == Metric::PN;
+    for (std::size_t f = 0; f < faces_; ++f) {
+        const Triangle& t = tri_[f];
+        const Vec3 &p0 = pos_[t[0]], &p1 = pos_[t[1]], &p2 = pos_[t[2]];
+        if (pn) {
+            // SPEC §3: Q_v(i) += K(corner sub-triangle at i); Q_m(i,j) += K(A_i) + K(A_j) + K(C).
+            const auto K = pn_subtriangle_quadrics(p0, p1, p2, normal_[t[0]], normal_[t[1]], normal_[t[2]]);
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
+                vertex_quadric_[i] += K[std::size_t(k)];
+                Quadric& e = edge_quadric_[edge_id(i, j)];
+                e += K[std::size_t(k)];
+                e += K[std::size_t((k + 1) % 3)];
+                e += K[3];
+            }
+        } else {
+            // Garland & Heckbert: plane of the face, weighted by its area.
+            const Vec3 c = cross(p1 - p0, p2 - p0);
+            const double area = 0.5 * norm(c);
+            if (area > 0) {
+                const Quadric q = Quadric::triangle(p0, p1, p2, area);
+                for (auto v : t) vertex_quadric_[v] += q;
+            }
+        }
+    }
+    // Boundary-preserving planes (Garland & Heckbert 1997 §6.1): through each open edge,
+    // perpendicular to its face. Weighted like a face plane of the edge's squared length (QEM)
+    // or like one sub-triangle plane (PN, whose planes are unweighted), times boundary_weight.
+    for (std::size_t f = 0; f < faces_; ++f) {
+        const Triangle& t = tri_[f];
+        const Vec3 fn = normalized(cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]));
+        if (squared_norm(fn) == 0) continue;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
+            if (!boundary_[i] || !boundary_[j]) continue;
+            int uses = 0;
+            for (auto g : vertex_faces_[i]) {
+                const Triangle& u = tri_[g];
+                if (u[0] == j || u[1] == j || u[2] == j) ++uses;
+            }
+            if (uses != 1) continue;
+            const Vec3 e = pos_[j] - pos_[i];
+            const Vec3 n = normalized(cross(e, fn));
+            const double w = opt_.boundary_weight * (pn ? 1.0 : squared_norm(e));
+            const Quadric q = Quadric::plane(n, -dot(n, pos_[i]), w);
+            vertex_quadric_[i] += q;
+            vertex_quadric_[j] += q;
+        }
+    }
+}
+
+Vec3 CollapseEngine::merged_normal(std::uint32_t a, std::uint32_t b) const {
+    // SPEC §3: n = normalize(n1 + n2); near zero, the area-weighted normal of the faces around.
+    const Vec3 s = normal_[a] + normal_[b];
+    if (squared_norm(s) > 1e-8) return normalized(s);
+    Vec3 acc{};
+    for (auto v : {a, b})
+        for (auto f : vertex_faces_[v]) {
+            const Triangle& t = tri_[f];
+            acc += cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]);
+        }
+    const Vec3 n = normalized(acc);
+    return squared_norm(n) > 0 ? n : normal_[a];
+}
+
+CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_t b) const {
+    Candidate c;
+    Quadric q;
+    if (opt_.metric == Metric::QEM) {
+        q = vertex_quadric_[a] + vertex_quadric_[b];
+        c.normal = normal_[a];
+    } else {
+        const auto& L = opt_.lambda;
+        c.normal = merged_normal(a, b);
+        // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
+        // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
+        Quadric qw;
+        for (auto v : {a, b}) {
+            const std::uint32_t other = v == a ? b : a;
+            for (const Neighbor& n : neighbors_[v])
+                if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], c.normal);
+        }
+        q = L[0] * (vertex_quadric_[a] + vertex_quadric_[b]);
+        q += L[1] * qw;
+        q += L[2] * pn_edge_end_quadric(pos_[a], pos_[b]);
+    }
+    if (locked_[a]) c.position = pos_[a];
+    else if (locked_[b]) c.position = pos_[b];
+    else c.position = minimize_quadric(q, 0.5 * (pos_[a] + pos_[b]));
+    c.cost = std::max(0.0, q.evaluate(c.position));
+    if (!weight_.empty()) c.cost *= weight_[a] + weight_[b];  // SPEC §4
+    return c;
+}
+
+CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, const Candidate& c) const {
+    if (locked_[a] && locked_[b]) return Veto::Locked;
+    // Faces on the edge and their opposite vertices.
+    std::uint32_t opposite[2];
+    int shared = 0;
+    for (auto f : vertex_faces_[a]) {
+        const Triangle& t = tri_[f];
+        if (t[0] != b && t[1] != b && t[2] != b) continue;
+        if (shared == 2) return Veto::Link;  // non-manifold edge
+        for (auto v : t)
+            if (v != a && v != b) opposite[shared] = v;
+        ++shared;
+    }
+    if (shared == 0) return Veto::Link;
+    if (shared == 2 && boundary_[a] && boundary_[b]) return Veto::Boundary;  // would pinch
+    // Link condition: the common neighbours of a and b are exactly the opposite vertices.
+    int common = 0;
+    for (const Neighbor& na : neighbors_[a]) {
+        if (na.v == b) continue;
+        for (const Neighbor& nb : neighbors_[b])
+            if (nb.v == na.v) {
+                if (na.v != opposite[0] && (shared < 2 || na.v != opposite[1])) return Veto::Link;
+                ++common;
+            }
+    }
+    if (common != shared) return Veto::Link;
+    const std::size_t degree = neighbors_[a].size() + neighbors_[b].size() - 2 - std::size_t(common);
+    const bool on_boundary = boundary_[a] || boundary_[b];
+    if (degree < (on_boundary ? 2u : 3u)) return Veto::Link;
+    // Normal change of every surviving face around the new vertex.
+    for (auto v : {a, b})
+        for (auto f : vertex_faces_[v]) {
+            const Triangle& t = tri_[f];
+            int ends = 0;
+            for (auto w : t) ends += (w == a || w == b);
+            if (ends == 2) continue;  // removed by the collapse
+            Vec3 p[3];
+            for (int k = 0; k < 3; ++k) p[k] = (t[std::size_t(k)] == v) ? c.position : pos_[t[std::size_t(k)]];
+            const Vec3 before = cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]);
+            const Vec3 after = cross(p[1] - p[0], p[2] - p[0]);
+            const double la = norm(after);
+            const double scale = squared_norm(p[1] - p[0]) + squared_norm(p[2] - p[0]) + squared_norm(p[2] - p[1]);
+            if (!(la > 1e-10 * scale)) return Veto::Flip;  // sliver or zero area
+            const double lb = norm(before);
+            if (lb > 0 && dot(before, after) < cos_max_change_ * la * lb) return Veto::Flip;
+            // PN: the vertex normal must stay on the outer side of its faces, or the patch folds.
+            if (opt_.metric == Metric::PN && dot(c.normal, after) <= 0) return Veto::Flip;
+        }
+    return Veto::None;
+}
+
+void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c) {
+    // Faces on the edge disappear.
+    for (auto f : std::vector<std::uint32_t>(vertex_faces_[keep])) {
+        const Triangle& t = tri_[f];
+        if (t[0] != gone && t[1] != gone && t[2] != gone) continue;
+        face_alive_[f] = 0;
+        --faces_;
+        for (auto v : t) erase_value(vertex_faces_[v], f);
+    }
+    // The rest of gone's faces move to keep.
+    for (auto f : vertex_faces_[gone]) {
+        for (auto& v : tri_[f])
+            if (v == gone) v = keep;
+        vertex_faces_[keep].push_back(f);
+    }
+    vertex_faces_[gone].clear();
+    // Edges: (gone, p) becomes (keep, p); where (keep, p) exists, its quadric absorbs it.
+    auto& nk = neighbors_[keep];
+    nk.erase(std::remove_if(nk.begin(), nk.end(), [&](const Neighbor& n) { return n.v == gone; }), nk.end());
+    for (const Neighbor& ng : neighbors_[gone]) {
+        if (ng.v == keep) continue;
+        auto& np = neighbors_[ng.v];
+        np.erase(std::remove_if(np.begin(), np.end(), [&](const Neighbor& n) { return n.v == gone; }), np.end());
+        const std::uint32_t existing = edge_id(keep, ng.v);
+        if (existing != UINT32_MAX) {
+            if (!edge_quadric_.empty()) edge_quadric_[existing] += edge_quadric_[ng.edge];  // SPEC §3, after the collapse
+        } else {
+            nk.push_back({ng.v, ng.edge});
+            np.push_back({keep, ng.edge});
+        }
+    }
+    neighbors_[gone].clear();
+    vertex_alive_[gone] = 0;
+    --vertices_;
+    vertex_quadric_[keep] += vertex_quadric_[gone];
+    pos_[keep] = c.position;
+    normal_[keep] = c.normal;
+    if (!weight_.empty()) {
+        double& w = weight_[keep];
+        const double g = weight_[gone];
+        switch (opt_.inheritance) {
+            case WeightInheritance::Max: w = std::max(w, g); break;
+            case WeightInheritance::Sum: w = w + g; break;
+            case WeightInheritance::Mean: w = 0.5 * (w + g); break;
+        }
+    }
+    boundary_[keep] = boundary_[keep] || boundary_[gone];
+    ++stamp_[keep];
+    ++stamp_[gone];
+}
+
+void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
+    ++mark_round_;
+    for (auto v : vs) mark_[v] = mark_round_;
+    for (auto v : vs)
+        for (const Neighbor& n : neighbors_[v]) {
+            if (mark_[n.v] == mark_round_ && n.v < v) continue;  // pushed from the other end
+            const std::uint32_t a = std::min(v, n.v), b = std::max(v, n.v);
+            const Candidate c = evaluate(a, b);
+            heap_.push_back({c.cost, a, b, stamp_[a], stamp_[b]});
+            std::push_heap(heap_.begin(), heap_.end(), [](const Entry& x, const Entry& y) { return heap_after(x, y); });
+        }
+}
+
+void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
+    using Clock = std::chrono::steady_clock;
+    auto t0 = Clock::now();
+    // Initial costs, in parallel (each edge independent), then one heap.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    for (std::uint32_t a = 0; a < neighbors_.size(); ++a)
+        for (const Neighbor& n : neighbors_[a])
+            if (a < n.v) edges.emplace_back(a, n.v);
+    heap_.resize(edges.size());
+    tbb::task_arena arena(opt_.threads <= 0 ? tbb::task_arena::automatic : opt_.threads);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                const auto [a, b] = edges[i];
+                heap_[i] = {evaluate(a, b).cost, a, b, 0, 0};
+            }
+        });
+    });
+    const auto cmp = [](const Entry& x, const Entry& y) { return heap_after(x, y); };
+    std::make_heap(heap_.begin(), heap_.end(), cmp);
+    stats_.time_queue = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    t0 = Clock::now();
+    const std::size_t start_faces = faces_;
+    const std::size_t total = start_faces > face_target ? start_faces - face_target : 1;
+    std::size_t next_report = 0;
+    std::vector<std::uint32_t> touched;
+    stats_.stop = StopReason::NoLegalCollapse;
+    while (true) {
+        if (faces_ <= face_target || vertices_ <= vertex_target) {
+            stats_.stop = StopReason::Target;
+            break;
+        }
+        if (heap_.empty()) break;
+        std::pop_heap(heap_.begin(), heap_.end(), cmp);
+        const Entry e = heap_.back();
+        heap_.pop_back();
+        if (!vertex_alive_[e.a] || !vertex_alive_[e.b] || stamp_[e.a] != e.stamp_a || stamp_[e.b] != e.stamp_b) continue;
+        const Candidate c = evaluate(e.a, e.b);
+        switch (check(e.a, e.b, c)) {
+            case Veto::None: break;
+            case Veto::Link: ++stats_.rejected_link; continue;
+            case Veto::Boundary: ++stats_.rejected_boundary; continue;
+            case Veto::Flip: ++stats_.rejected_flip; continue;
+            case Veto::Locked: ++stats_.rejected_locked; continue;
+        }
+        std::uint32_t keep = e.a, gone = e.b;
+        if (locked_[gone]) std::swap(keep, gone);
+        collapse(keep, gone, c);
+        ++stats_.collapses;
+        stats_.max_cost = std::max(stats_.max_cost, c.cost);
+        // Costs that changed: QEM, the edges at the new vertex; PN, also every edge of its
+        // neighbours (their midpoint terms and normals involve the new vertex).
+        touched.assign(1, keep);
+        if (opt_.metric == Metric::PN) {
+            for (const Neighbor& n : neighbors_[keep]) {
+                touched.push_back(n.v);
+                ++stamp_[n.v];
+            }
+        }
+        push_edges_of(touched);
+        if (opt_.progress) {
+            const std::size_t done = start_faces - faces_;
+            if (done >= next_report) {
+                next_report = done + std::max<std::size_t>(1, total / 100);
+                if (!opt_.progress(std::min(1.0, double(done) / double(total))))
+                    throw Error(ErrorKind::Cancelled, "simplification cancelled");
+            }
+        }
+    }
+    stats_.time_collapse = std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+TriangleMesh CollapseEngine::extract() const {
+    TriangleMesh out;
+    std::vector<std::uint32_t> remap(pos_.size(), UINT32_MAX);
+    for (std::size_t v = 0; v < pos_.size(); ++v)
+        if (vertex_alive_[v]) {
+            remap[v] = std::uint32_t(out.positions.size());
+            out.positions.push_back(pos_[v]);
+            out.normals.push_back(normal_[v]);
+        }
+    for (std::size_t f = 0; f < tri_.size(); ++f)
+        if (face_alive_[f]) out.triangles.push_back({remap[tri_[f][0]], remap[tri_[f][1]], remap[tri_[f][2]]});
+    return out;
+}
+
+}  // namespace pnsimp

@@ -1,0 +1,67 @@
+// The edge-collapse engine shared by both metrics (internal). SPEC §5.
+// Cost model (QEM or PN) · placement (quadric minimiser, or a locked end) · veto-only legality
+// (link condition, boundary, normal change) · stop condition · progress callback.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "math/quadric.h"
+#include "pnsimp/simplify.h"
+
+namespace pnsimp {
+
+class CollapseEngine {
+public:
+    /// `mesh` in normalised coordinates (centred, unit bounding-box diagonal), no degenerate
+    /// faces; `normals` #V unit normals (PN metric); `weights` #V feature weights or empty.
+    CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
+                   const SimplifyOptions& options, SimplifyStats& stats);
+
+    /// Runs collapses until `face_target` / `vertex_target` is reached or nothing legal is left.
+    void run(std::size_t face_target, std::size_t vertex_target);
+
+    /// The current mesh, compacted (vertices and faces in their original order), with the
+    /// engine's normals.
+    TriangleMesh extract() const;
+
+private:
+    struct Neighbor {
+        std::uint32_t v;     // the other end
+        std::uint32_t edge;  // index into edge_quadric_
+    };
+    struct Entry {
+        double cost;
+        std::uint32_t a, b, stamp_a, stamp_b;
+    };
+    struct Candidate {
+        double cost = 0;
+        Vec3 position, normal;
+    };
+    enum class Veto { None, Link, Boundary, Flip, Locked };
+
+    void build_adjacency(const TriangleMesh& mesh);
+    void build_quadrics();
+    std::uint32_t edge_id(std::uint32_t a, std::uint32_t b) const;
+    Candidate evaluate(std::uint32_t a, std::uint32_t b) const;
+    Veto check(std::uint32_t a, std::uint32_t b, const Candidate& c) const;
+    void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
+    void push_edges_of(const std::vector<std::uint32_t>& vertices);
+    Vec3 merged_normal(std::uint32_t a, std::uint32_t b) const;
+
+    const SimplifyOptions& opt_;
+    SimplifyStats& stats_;
+    std::vector<Vec3> pos_, normal_;
+    std::vector<double> weight_;
+    std::vector<Quadric> vertex_quadric_, edge_quadric_;
+    std::vector<Triangle> tri_;
+    std::vector<char> face_alive_, vertex_alive_, locked_, boundary_;
+    std::vector<std::vector<std::uint32_t>> vertex_faces_;
+    std::vector<std::vector<Neighbor>> neighbors_;
+    std::vector<std::uint32_t> stamp_, mark_;
+    std::uint32_t mark_round_ = 0;
+    std::vector<Entry> heap_;
+    std::size_t faces_ = 0, vertices_ = 0;
+    double cos_max_change_;
+};
+
+}  // namespace pnsimp
