@@ -19,6 +19,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
 
 add_library(pnsimp_warnings INTERFACE)
 target_compile_options(pnsimp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
@@ -46,17 +47,19 @@ add_library(pnsimp
   src/curvature/feature_weights.cpp
   src/collapse/collapse_engine.cpp
   src/collapse/simplify.cpp
+  src/measure/surface_index.cpp
+  src/measure/measure_distance.cpp
 )
 add_library(pnsimp::pnsimp ALIAS pnsimp)
 target_include_directories(pnsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json Eigen3::Eigen)
+  nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL)
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
-  apps/pnsimp/report.cpp)
+  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 

@@ -12,6 +12,7 @@ packages=(
   libtinygltf-dev      # glTF 2.0 / GLB reading and writing
   libstb-dev           # image headers tinygltf includes
   zlib1g-dev           # *.gz reading and writing
+  libcgal-dev          # AABB tree: exact closest-point queries for error measurement
   libtbb-dev           # threads (tessellation, measurement, per-vertex passes)
   libgtest-dev         # unit tests
   libbenchmark-dev     # micro-benchmarks

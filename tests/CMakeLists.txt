@@ -4,9 +4,13 @@ add_executable(pnsimp_tests
   test_tessellate.cpp
   test_mesh_io.cpp
   test_mesh_info.cpp
+  test_simplify.cpp
+  test_measure.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_warnings GTest::gtest GTest::gtest_main)
-target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+find_package(Eigen3 REQUIRED NO_MODULE)
+target_link_libraries(pnsimp_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(pnsimp_tests PRIVATE
   PNSIMP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   PNSIMP_CLI="$<TARGET_FILE:pnsimp_cli>")

@@ -13,5 +13,6 @@ Command add_tessellate(CLI::App& app);
 Command add_demo(CLI::App& app);
 Command add_simplify(CLI::App& app);
 Command add_features(CLI::App& app);
+Command add_measure(CLI::App& app);
 
 }  // namespace pnsimp::cli

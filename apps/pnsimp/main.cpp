@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     reg(pnsimp::cli::add_info);
     reg(pnsimp::cli::add_simplify);
     reg(pnsimp::cli::add_features);
+    reg(pnsimp::cli::add_measure);
     reg(pnsimp::cli::add_tessellate);
     reg(pnsimp::cli::add_demo);
     try {

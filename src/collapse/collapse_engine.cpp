@@ -82,6 +82,11 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
     stamp_.assign(nv, 0);
     mark_.assign(nv, 0);
+    region_normal_.assign(nv, Vec3{});
+    for (const Triangle& t : tri_) {
+        const Vec3 c = cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]);  // 2·area·n
+        for (auto v : t) region_normal_[v] += c;
+    }
 }
 
 std::uint32_t CollapseEngine::edge_id(std::uint32_t a, std::uint32_t b) const {
@@ -157,30 +162,42 @@ Vec3 CollapseEngine::merged_normal(std::uint32_t a, std::uint32_t b) const {
     return squared_norm(n) > 0 ? n : normal_[a];
 }
 
+Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal) const {
+    if (opt_.metric == Metric::QEM) return vertex_quadric_[a] + vertex_quadric_[b];
+    // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
+    // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
+    const auto& L = opt_.lambda;
+    Quadric qw;
+    for (auto v : {a, b}) {
+        const std::uint32_t other = v == a ? b : a;
+        for (const Neighbor& n : neighbors_[v])
+            if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], normal);
+    }
+    Quadric q = L[0] * (vertex_quadric_[a] + vertex_quadric_[b]);
+    q += L[1] * qw;
+    q += L[2] * pn_edge_end_quadric(pos_[a], pos_[b]);
+    return q;
+}
+
+double CollapseEngine::cost_at(std::uint32_t a, std::uint32_t b, const Vec3& position) const {
+    const Vec3 n = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
+    return collapse_quadric(a, b, n).evaluate(position);
+}
+
 CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_t b) const {
     Candidate c;
-    Quadric q;
-    if (opt_.metric == Metric::QEM) {
-        q = vertex_quadric_[a] + vertex_quadric_[b];
-        c.normal = normal_[a];
-    } else {
-        const auto& L = opt_.lambda;
-        c.normal = merged_normal(a, b);
-        // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
-        // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
-        Quadric qw;
-        for (auto v : {a, b}) {
-            const std::uint32_t other = v == a ? b : a;
-            for (const Neighbor& n : neighbors_[v])
-                if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], c.normal);
-        }
-        q = L[0] * (vertex_quadric_[a] + vertex_quadric_[b]);
-        q += L[1] * qw;
-        q += L[2] * pn_edge_end_quadric(pos_[a], pos_[b]);
-    }
+    c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
+    const Quadric q = collapse_quadric(a, b, c.normal);
     if (locked_[a]) c.position = pos_[a];
     else if (locked_[b]) c.position = pos_[b];
-    else c.position = minimize_quadric(q, 0.5 * (pos_[a] + pos_[b]));
+    else if (opt_.metric == Metric::PN && (boundary_[a] || boundary_[b])) {
+        // PN: the edge-end term Q_e pulls any free position off the boundary line, so boundary
+        // vertices stay where they are: the collapse lands on a boundary end (the cheaper one).
+        c.position = boundary_[a] ? pos_[a] : pos_[b];
+        if (boundary_[a] && boundary_[b] && q.evaluate(pos_[b]) < q.evaluate(pos_[a])) c.position = pos_[b];
+    } else {
+        c.position = minimize_quadric(q, 0.5 * (pos_[a] + pos_[b]));
+    }
     c.cost = std::max(0.0, q.evaluate(c.position));
     if (!weight_.empty()) c.cost *= weight_[a] + weight_[b];  // SPEC §4
     return c;
@@ -231,6 +248,11 @@ CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, con
             if (!(la > 1e-10 * scale)) return Veto::Flip;  // sliver or zero area
             const double lb = norm(before);
             if (lb > 0 && dot(before, after) < cos_max_change_ * la * lb) return Veto::Flip;
+            // Against the input: the face must face the same side as the input surface its three
+            // vertices stand for, or repeated small turns could flip it in the end.
+            Vec3 ref{};
+            for (auto w : t) ref += (w == a || w == b) ? region_normal_[a] + region_normal_[b] : region_normal_[w];
+            if (dot(ref, after) <= 0.25 * norm(ref) * la) return Veto::Flip;  // within 75°
             // PN: the vertex normal must stay on the outer side of its faces, or the patch folds.
             if (opt_.metric == Metric::PN && dot(c.normal, after) <= 0) return Veto::Flip;
         }
@@ -272,6 +294,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
     vertex_alive_[gone] = 0;
     --vertices_;
     vertex_quadric_[keep] += vertex_quadric_[gone];
+    region_normal_[keep] += region_normal_[gone];
     pos_[keep] = c.position;
     normal_[keep] = c.normal;
     if (!weight_.empty()) {

@@ -20,6 +20,10 @@ public:
     /// Runs collapses until `face_target` / `vertex_target` is reached or nothing legal is left.
     void run(std::size_t face_target, std::size_t vertex_target);
 
+    /// Unweighted cost v̂ᵀ Q v̂ of collapsing edge (a, b) to `position` under the current state
+    /// (for tests that check the metric against an independent evaluation).
+    double cost_at(std::uint32_t a, std::uint32_t b, const Vec3& position) const;
+
     /// The current mesh, compacted (vertices and faces in their original order), with the
     /// engine's normals.
     TriangleMesh extract() const;
@@ -43,6 +47,7 @@ private:
     void build_quadrics();
     std::uint32_t edge_id(std::uint32_t a, std::uint32_t b) const;
     Candidate evaluate(std::uint32_t a, std::uint32_t b) const;
+    Quadric collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal) const;
     Veto check(std::uint32_t a, std::uint32_t b, const Candidate& c) const;
     void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
     void push_edges_of(const std::vector<std::uint32_t>& vertices);
@@ -51,6 +56,7 @@ private:
     const SimplifyOptions& opt_;
     SimplifyStats& stats_;
     std::vector<Vec3> pos_, normal_;
+    std::vector<Vec3> region_normal_;  // Σ area·n of the input faces merged into each vertex
     std::vector<double> weight_;
     std::vector<Quadric> vertex_quadric_, edge_quadric_;
     std::vector<Triangle> tri_;

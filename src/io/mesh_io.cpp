@@ -149,8 +149,10 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     fs::path dir = target.parent_path();
     if (dir.empty()) dir = ".";
     if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::Io, path + ": folder " + dir.string() + " does not exist");
-    const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                                std::to_string(std::random_device{}()));
+    std::string tmp_name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
+    tmp_name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+    tmp_name.append("-").append(std::to_string(std::random_device{}()));
+    const fs::path tmp = dir / tmp_name;
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");

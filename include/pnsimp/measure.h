@@ -1,0 +1,75 @@
+// pnsimp — Metro-style distance between two surfaces (Cignoni, Rocchini, Scopigno 1998; SPEC §6).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pnsimp/triangle_mesh.h"
+
+namespace pnsimp {
+
+/// Exact closest-point queries on a mesh's triangles through CGAL's AABB tree. Zero-area
+/// triangles are left out (they add no surface). Safe to query from several threads at once.
+/// Throws Error(InvalidMesh) if the mesh has no triangle with area.
+class SurfaceIndex {
+public:
+    explicit SurfaceIndex(const TriangleMesh& mesh);
+    ~SurfaceIndex();
+    SurfaceIndex(SurfaceIndex&&) noexcept;
+    SurfaceIndex& operator=(SurfaceIndex&&) noexcept;
+
+    struct Hit {
+        Vec3 point;           ///< closest point on the surface
+        std::uint32_t face;   ///< index of its triangle in the mesh given to the constructor
+        double distance;
+    };
+    Hit closest(const Vec3& query) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// One direction, "from" surface sampled, distances to the "to" surface.
+struct OneSidedDistance {
+    double max = 0;   ///< over area, edge and vertex samples (Hausdorff)
+    double mean = 0;  ///< over area samples
+    double rms = 0;   ///< over area samples
+    std::size_t area_samples = 0, edge_samples = 0, vertex_samples = 0;
+};
+
+struct DistanceReport {
+    OneSidedDistance a_to_b, b_to_a;
+    /// SPEC §6: max of the maxima; average of the two means; root of the average mean square.
+    double max = 0, mean = 0, rms = 0;
+    double diagonal = 0;  ///< bounding-box diagonal of A: relative figures are value / diagonal
+};
+
+struct MeasureOptions {
+    /// Area samples per direction; 0 = max(1,000,000, 10 × the larger face count).
+    std::size_t samples = 0;
+    /// Edge samples per direction as a fraction of the area samples (they count for the max).
+    double edge_sample_fraction = 0.1;
+    std::uint64_t seed = 1;  ///< the same seed gives the same samples and the same report
+    int threads = 0;         ///< 0 = all cores; the report does not depend on it
+};
+
+/// Metro's samples of a surface: `area` area-uniform points on the faces (stratified over the
+/// cumulative area, jittered by the seed), `edge` points uniform along the face sides. The
+/// vertices are sampled separately. Deterministic for a seed, on every platform.
+struct SurfaceSamples {
+    std::vector<Vec3> area, edge;
+};
+SurfaceSamples sample_surface(const TriangleMesh& mesh, std::size_t area_samples, std::size_t edge_samples,
+                              std::uint64_t seed);
+
+/// Samples `from` (area-uniform points on its faces, points along its edges, its vertices) and
+/// returns the distances of the samples to `to`, as Metro does. Deterministic for a seed.
+OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& options,
+                                    std::vector<double>* vertex_distances = nullptr);
+
+/// Both directions and the symmetric figures. Throws Error(InvalidMesh) if either mesh has no
+/// triangle with positive area.
+DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& options = {});
+
+}  // namespace pnsimp

@@ -1,0 +1,135 @@
+// Metro-style sampled distance (Cignoni, Rocchini, Scopigno, "Metro: measuring error on
+// simplified surfaces", CGF 1998; SPEC §6).
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pnsimp/errors.h"
+#include "pnsimp/measure.h"
+
+namespace pnsimp {
+namespace {
+
+// SplitMix64: a small, fully specified generator, so samples are the same on every platform.
+struct SplitMix {
+    std::uint64_t s;
+    std::uint64_t next() {
+        std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+};
+
+template <class F>
+void parallel(std::size_t n, int threads, F&& f) {
+    tbb::task_arena arena(threads <= 0 ? tbb::task_arena::automatic : threads);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    });
+}
+
+}  // namespace
+
+SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std::size_t n_edge, std::uint64_t seed) {
+    // Cumulative face areas and side lengths, for area- and length-uniform sampling. Every
+    // face side is an edge candidate (an interior edge twice: no bias in the maximum).
+    std::vector<double> area_cdf, edge_cdf;
+    area_cdf.reserve(from.num_faces());
+    edge_cdf.reserve(3 * from.num_faces());
+    double total_area = 0, total_length = 0;
+    for (const Triangle& t : from.triangles) {
+        const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
+        total_area += 0.5 * norm(cross(b - a, c - a));
+        area_cdf.push_back(total_area);
+        for (int k = 0; k < 3; ++k) {
+            total_length += norm(from.positions[t[std::size_t((k + 1) % 3)]] - from.positions[t[std::size_t(k)]]);
+            edge_cdf.push_back(total_length);
+        }
+    }
+    if (!(total_area > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
+    SurfaceSamples s;
+    s.area.resize(n_area);
+    s.edge.resize(n_edge);
+    SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
+    std::size_t f = 0;
+    for (std::size_t i = 0; i < n_area; ++i) {
+        const double target = (double(i) + rng.uniform()) / double(n_area) * total_area;
+        while (f + 1 < area_cdf.size() && area_cdf[f] < target) ++f;
+        double r1 = rng.uniform(), r2 = rng.uniform();
+        if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+        const Triangle& t = from.triangles[f];
+        const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
+        s.area[i] = a + r1 * (b - a) + r2 * (c - a);
+    }
+    std::size_t e = 0;
+    for (std::size_t i = 0; i < n_edge; ++i) {
+        const double target = (double(i) + rng.uniform()) / double(n_edge) * total_length;
+        while (e + 1 < edge_cdf.size() && edge_cdf[e] < target) ++e;
+        const Triangle& t = from.triangles[e / 3];
+        const Vec3& u = from.positions[t[e % 3]];
+        const Vec3& v = from.positions[t[(e + 1) % 3]];
+        s.edge[i] = u + rng.uniform() * (v - u);
+    }
+    return s;
+}
+
+OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
+                                    std::vector<double>* vertex_distances) {
+    const std::size_t n_area = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * from.num_faces());
+    const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
+    SurfaceSamples samples = sample_surface(from, n_area, n_edge, o.seed);
+    std::vector<Vec3> pts = std::move(samples.area);
+    pts.insert(pts.end(), samples.edge.begin(), samples.edge.end());
+    std::vector<double> d(pts.size());
+    parallel(pts.size(), o.threads, [&](std::size_t b, std::size_t en) {
+        for (std::size_t i = b; i < en; ++i) d[i] = to.closest(pts[i]).distance;
+    });
+    std::vector<char> used(from.num_vertices(), 0);
+    for (const Triangle& t : from.triangles)
+        for (auto v : t) used[v] = 1;
+    std::vector<double> vd(from.num_vertices(), 0.0);
+    parallel(from.num_vertices(), o.threads, [&](std::size_t b, std::size_t en) {
+        for (std::size_t i = b; i < en; ++i)
+            if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
+    });
+    OneSidedDistance r;
+    r.area_samples = n_area;
+    r.edge_samples = n_edge;
+    r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));
+    double sum = 0, sum2 = 0;
+    for (std::size_t i = 0; i < n_area; ++i) {
+        sum += d[i];
+        sum2 += d[i] * d[i];
+        r.max = std::max(r.max, d[i]);
+    }
+    for (std::size_t i = n_area; i < d.size(); ++i) r.max = std::max(r.max, d[i]);
+    for (double x : vd) r.max = std::max(r.max, x);
+    r.mean = sum / double(n_area);
+    r.rms = std::sqrt(sum2 / double(n_area));
+    if (vertex_distances) *vertex_distances = std::move(vd);
+    return r;
+}
+
+DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
+    const SurfaceIndex ia(a), ib(b);
+    MeasureOptions oo = o;
+    if (!oo.samples) oo.samples = std::max<std::size_t>(1000000, 10 * std::max(a.num_faces(), b.num_faces()));
+    DistanceReport r;
+    r.a_to_b = one_sided_distance(a, ib, oo);
+    MeasureOptions ob = oo;
+    ob.seed = oo.seed + 0x9E37;  // independent samples on B
+    r.b_to_a = one_sided_distance(b, ia, ob);
+    // SPEC §6: max of the maxima; average of the two means; root of the average mean square.
+    r.max = std::max(r.a_to_b.max, r.b_to_a.max);
+    r.mean = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
+    r.rms = std::sqrt(0.5 * (r.a_to_b.rms * r.a_to_b.rms + r.b_to_a.rms * r.b_to_a.rms));
+    r.diagonal = bounding_box(a.positions).diagonal();
+    return r;
+}
+
+}  // namespace pnsimp

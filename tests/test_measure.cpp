@@ -1,0 +1,137 @@
+// Metro-style measurement (SPEC §6): closed-form answers and an independent brute force.
+#include <gtest/gtest.h>
+
+#include "pnsimp/measure.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/tessellate.h"
+
+using namespace pnsimp;
+
+namespace {
+
+// Closest point on triangle (a, b, c) by the Voronoi regions of its vertices, edges and face
+// (Ericson, Real-Time Collision Detection, 5.1.5), written independently of CGAL.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    const Vec3 bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+    const Vec3 cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    const double denom = 1.0 / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+double brute_distance(const TriangleMesh& m, const Vec3& p) {
+    double best = 1e300;
+    for (const Triangle& t : m.triangles)
+        best = std::min(best, norm(p - closest_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]])));
+    return best;
+}
+
+TriangleMesh square(double z) {
+    TriangleMesh m = shapes::plane_grid(3, 1.0);
+    for (Vec3& p : m.positions) p.z = z;
+    return m;
+}
+
+MeasureOptions small(std::size_t n) {
+    MeasureOptions o;
+    o.samples = n;
+    return o;
+}
+
+}  // namespace
+
+TEST(Measure, MeshAgainstItselfIsZero) {
+    const TriangleMesh m = shapes::torus(20, 12);
+    const DistanceReport r = measure_distance(m, m, small(20000));
+    // Zero up to the rounding of a closest-point computation.
+    EXPECT_LT(r.max, 1e-12 * r.diagonal);
+    EXPECT_LT(r.mean, 1e-12 * r.diagonal);
+    EXPECT_LT(r.rms, 1e-12 * r.diagonal);
+}
+
+TEST(Measure, ParallelSquaresAreTheirOffsetApart) {
+    const double d = 0.0375;
+    const DistanceReport r = measure_distance(square(0), square(d), small(50000));
+    for (double x : {r.max, r.mean, r.rms, r.a_to_b.max, r.b_to_a.mean, r.a_to_b.rms}) EXPECT_NEAR(x, d, 1e-9 * d);
+    EXPECT_NEAR(r.diagonal, std::sqrt(2.0), 1e-12);
+}
+
+TEST(Measure, ScaledSphereIsWithinItsRadialOffset) {
+    const double eps = 1e-3;
+    const TriangleMesh s = shapes::icosphere(3);
+    TriangleMesh big = s;
+    for (Vec3& p : big.positions) p *= 1 + eps;
+    // Faces are parallel: the distance lies between ε × (nearest face-plane distance from the
+    // centre) and ε × radius.
+    double hmin = 1;
+    for (const Triangle& t : s.triangles) {
+        const Vec3 n = normalized(cross(s.positions[t[1]] - s.positions[t[0]], s.positions[t[2]] - s.positions[t[0]]));
+        hmin = std::min(hmin, dot(n, s.positions[t[0]]));
+    }
+    const DistanceReport r = measure_distance(s, big, small(100000));
+    for (double x : {r.max, r.mean, r.rms}) {
+        EXPECT_GE(x, eps * hmin * (1 - 1e-9));
+        EXPECT_LE(x, eps * (1 + 1e-9));
+    }
+}
+
+TEST(Measure, PnSphereIsCloserThanFlat) {
+    const TriangleMesh reference = shapes::icosphere(6, 3.0);  // dense stand-in for the sphere
+    const TriangleMesh base = shapes::icosphere(2, 3.0);       // exact sphere normals
+    const DistanceReport flat = measure_distance(reference, base, small(200000));
+    const DistanceReport pn = measure_distance(reference, tessellate(base, 4), small(200000));
+    EXPECT_LT(pn.mean, 0.5 * flat.mean);
+    EXPECT_LT(pn.max, flat.max);
+}
+
+TEST(Measure, AgreesWithBruteForceOnTheSameSamples) {
+    const TriangleMesh meshes[3] = {shapes::torus(10, 6), shapes::icosphere(1, 2.0), shapes::cube_grid(2, 0.7)};
+    for (int i = 0; i < 3; ++i) {
+        const TriangleMesh& from = meshes[i];
+        const TriangleMesh& to = meshes[(i + 1) % 3];
+        MeasureOptions o = small(3000);
+        o.edge_sample_fraction = 0.2;
+        const OneSidedDistance d = one_sided_distance(from, SurfaceIndex(to), o);
+        const SurfaceSamples s = sample_surface(from, 3000, 600, o.seed);
+        double mx = 0, sum = 0, sum2 = 0;
+        for (const Vec3& p : s.area) {
+            const double x = brute_distance(to, p);
+            mx = std::max(mx, x);
+            sum += x;
+            sum2 += x * x;
+        }
+        for (const Vec3& p : s.edge) mx = std::max(mx, brute_distance(to, p));
+        for (const Vec3& p : from.positions) mx = std::max(mx, brute_distance(to, p));
+        EXPECT_NEAR(d.max, mx, 1e-12);
+        EXPECT_NEAR(d.mean, sum / 3000.0, 1e-12);
+        EXPECT_NEAR(d.rms, std::sqrt(sum2 / 3000.0), 1e-12);
+    }
+}
+
+TEST(Measure, SameSeedSameReportAndSymmetricCombination) {
+    const TriangleMesh a = shapes::torus(16, 10), b = shapes::icosphere(2, 1.2);
+    MeasureOptions o = small(30000);
+    const DistanceReport r1 = measure_distance(a, b, o), r2 = measure_distance(a, b, o);
+    EXPECT_EQ(r1.max, r2.max);
+    EXPECT_EQ(r1.mean, r2.mean);
+    EXPECT_EQ(r1.rms, r2.rms);
+    o.threads = 1;
+    EXPECT_EQ(measure_distance(a, b, o).mean, r1.mean) << "thread count changes nothing";
+    EXPECT_EQ(r1.max, std::max(r1.a_to_b.max, r1.b_to_a.max));
+    EXPECT_DOUBLE_EQ(r1.mean, 0.5 * (r1.a_to_b.mean + r1.b_to_a.mean));
+    EXPECT_DOUBLE_EQ(r1.rms, std::sqrt(0.5 * (r1.a_to_b.rms * r1.a_to_b.rms + r1.b_to_a.rms * r1.b_to_a.rms)));
+    o.seed = 2;
+    EXPECT_NE(measure_distance(a, b, o).mean, r1.mean) << "another seed draws other samples";
+}

@@ -1,0 +1,309 @@
+// The simplifier (SPEC §3–§5): exact outcomes on hand-made shapes, an independent check of the
+// PN cost, invariants on real meshes, determinism and scale invariance.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "collapse/collapse_engine.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/pn_triangle.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/simplify.h"
+#include "test_util.h"
+
+using namespace pnsimp;
+
+namespace {
+
+SimplifyOptions options(Metric m, std::size_t faces) {
+    SimplifyOptions o;
+    o.metric = m;
+    o.target_faces = faces;
+    o.threads = 1;
+    return o;
+}
+
+double plane_distance2(const std::array<Vec3, 3>& t, const Vec3& p) {
+    const Vec3 n = normalized(cross(t[1] - t[0], t[2] - t[0]));
+    const double d = dot(n, p - t[0]);
+    return d * d;
+}
+
+}  // namespace
+
+TEST(Simplify, QemCubeGridCollapsesToItsTwelveCornerTriangles) {
+    const TriangleMesh cube = shapes::cube_grid(10, 2.0);
+    const SimplifyResult r = simplify(cube, options(Metric::QEM, 12));
+    ASSERT_EQ(r.mesh.num_faces(), 12u);
+    ASSERT_EQ(r.mesh.num_vertices(), 8u);
+    const double diag = bounding_box(cube.positions).diagonal();
+    for (const Vec3& p : r.mesh.positions)
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(p[k]), 1.0, 1e-9 * diag) << p.x << " " << p.y << " " << p.z;
+    const MeshInfo i = compute_info(r.mesh);
+    EXPECT_TRUE(i.closed() && i.manifold());
+    EXPECT_EQ(i.misoriented_edges, 0u);
+}
+
+TEST(Simplify, FlatGridStaysInItsPlaneAndKeepsItsBoundary) {
+    for (Metric m : {Metric::QEM, Metric::PN}) {
+        SCOPED_TRACE(m == Metric::QEM ? "qem" : "pn");
+        const TriangleMesh grid = shapes::plane_grid(16, 1.0);
+        const SimplifyResult r = simplify(grid, options(m, 40));
+        EXPECT_LE(r.mesh.num_faces(), 40u);
+        double area = 0;
+        for (const Triangle& t : r.mesh.triangles) {
+            const Vec3 c = cross(r.mesh.positions[t[1]] - r.mesh.positions[t[0]], r.mesh.positions[t[2]] - r.mesh.positions[t[0]]);
+            EXPECT_GT(c.z, 0) << "no flipped face";
+            area += 0.5 * c.z;
+        }
+        for (const Vec3& p : r.mesh.positions) {
+            EXPECT_LT(std::abs(p.z), 1e-9);
+            // Every vertex on the boundary lies on the square's outline, and the outline is whole.
+            EXPECT_GE(p.x, -1e-9);
+            EXPECT_LE(p.x, 1 + 1e-9);
+            EXPECT_GE(p.y, -1e-9);
+            EXPECT_LE(p.y, 1 + 1e-9);
+        }
+        EXPECT_NEAR(area, 1.0, 1e-9) << "the boundary polygon still encloses the unit square";
+        EXPECT_EQ(compute_info(r.mesh).boundary_loops, 1u);
+    }
+}
+
+TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
+    // A bumpy hexagonal patch around the edge (0, 1): vertex 0 at the origin, 1 beside it.
+    TriangleMesh m;
+    std::mt19937 g(42);
+    std::uniform_real_distribution<double> bump(-0.05, 0.05);
+    m.positions = {{0, 0, 0.02}, {0.5, 0.1, -0.03}};
+    for (int k = 0; k < 8; ++k) {
+        const double a = 2 * 3.14159265358979 * k / 8;
+        m.positions.push_back({0.25 + std::cos(a), 0.05 + 0.8 * std::sin(a), bump(g)});
+    }
+    // Fan around 0 and 1: ring 2..9; vertex 0 joins ring 2..5 (+1), vertex 1 joins ring 5..9, 2 (+0).
+    m.triangles = {{0, 1, 2}, {0, 2, 9}, {0, 9, 8}, {0, 8, 7}, {0, 7, 6}, {0, 6, 1},
+                   {1, 6, 5}, {1, 5, 4}, {1, 4, 3}, {1, 3, 2}};
+    const std::vector<Vec3> n = angle_weighted_normals(m);
+    SimplifyOptions o = options(Metric::PN, 2);
+    o.lambda = {0.3, 0.5, 0.2};
+    SimplifyStats stats;
+    CollapseEngine engine(m, n, {}, o, stats);
+
+    // Independent evaluation from the definitions (SPEC §1–§3).
+    auto midpoint = [](const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {  // de Casteljau
+        const Vec3 bi = (2.0 * pi + pj - dot(pj - pi, ni) * ni) / 3.0;
+        const Vec3 bj = (2.0 * pj + pi - dot(pi - pj, nj) * nj) / 3.0;
+        const Vec3 a1 = 0.5 * (pi + bi), a2 = 0.5 * (bi + bj), a3 = 0.5 * (bj + pj);
+        return 0.5 * (0.5 * (a1 + a2) + 0.5 * (a2 + a3));
+    };
+    auto corner = [&](const Triangle& t, int k) {  // corner sub-triangle at corner k
+        const auto i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)], l = t[std::size_t((k + 2) % 3)];
+        const auto& P = m.positions;
+        return std::array<Vec3, 3>{P[i], midpoint(P[i], P[j], n[i], n[j]), midpoint(P[l], P[i], n[l], n[i])};
+    };
+    auto centre = [&](const Triangle& t) {
+        const auto& P = m.positions;
+        return std::array<Vec3, 3>{midpoint(P[t[0]], P[t[1]], n[t[0]], n[t[1]]), midpoint(P[t[1]], P[t[2]], n[t[1]], n[t[2]]),
+                                   midpoint(P[t[2]], P[t[0]], n[t[2]], n[t[0]])};
+    };
+    const Vec3 nv = normalized(n[0] + n[1]);
+    auto direct = [&](const Vec3& v) {
+        double qv = 0, qw = 0;
+        for (const Triangle& t : m.triangles)
+            for (int k = 0; k < 3; ++k)
+                if (t[std::size_t(k)] == 0 || t[std::size_t(k)] == 1) qv += plane_distance2(corner(t, k), v);
+        // Every edge (e, p) with e ∈ {0, 1}, p ≠ the other: distance of the new midpoint of (p, v)
+        // to the sub-triangles touching the old midpoint of (e, p).
+        for (std::uint32_t e : {0u, 1u})
+            for (std::uint32_t p = 2; p < m.positions.size(); ++p) {
+                const Vec3 u = midpoint(m.positions[p], v, n[p], nv);
+                for (const Triangle& t : m.triangles)
+                    for (int k = 0; k < 3; ++k) {
+                        const auto i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
+                        if (!((i == e && j == p) || (i == p && j == e))) continue;
+                        qw += plane_distance2(corner(t, k), u) + plane_distance2(corner(t, (k + 1) % 3), u) +
+                              plane_distance2(centre(t), u);
+                    }
+            }
+        const double qe = squared_norm(v - m.positions[0]) + squared_norm(v - m.positions[1]);
+        return o.lambda[0] * qv + o.lambda[1] * qw + o.lambda[2] * qe;
+    };
+    for (const Vec3& v : {Vec3{0.2, 0.05, 0.0}, Vec3{0.3, -0.1, 0.1}, Vec3{-0.4, 0.3, -0.2}}) {
+        const double expected = direct(v);
+        EXPECT_NEAR(engine.cost_at(0, 1, v), expected, 1e-12 * std::max(1.0, expected));
+    }
+}
+
+TEST(Simplify, FeatureWeightsOnASphereAndATorus) {
+    const double r = 2.5;
+    const TriangleMesh s = shapes::icosphere(4, r);
+    const std::vector<double> H = mean_curvature(s, angle_weighted_normals(s));
+    for (double h : H) EXPECT_NEAR(h, 1.0 / r, 0.02 / r);
+    const TriangleMesh t = shapes::torus(40, 24);
+    const FeatureField f = compute_features(t, angle_weighted_normals(t));
+    std::size_t unit = 0;
+    for (std::size_t i = 0; i < f.weight.size(); ++i) {
+        if (f.metric[i] > f.alpha) EXPECT_DOUBLE_EQ(f.weight[i], 7.0 * f.metric[i] / f.alpha);
+        else {
+            EXPECT_EQ(f.weight[i], 1.0);
+            ++unit;
+        }
+    }
+    const double share = double(unit) / double(f.weight.size());
+    EXPECT_GE(share, 0.70);
+    EXPECT_LE(share, 0.70 + 24.0 / f.weight.size() + 1e-9) << "ties on the torus rings may add one ring";
+}
+
+TEST(Simplify, RefusesImpossibleTargetsAndBadOptions) {
+    const TriangleMesh s = shapes::icosphere(2);
+    SimplifyOptions o = options(Metric::PN, 0);
+    EXPECT_THROW(simplify(s, o), Error);
+    o.target_faces = s.num_faces() + 1;
+    EXPECT_THROW(simplify(s, o), Error);
+    o.target_faces = 100;
+    o.lambda = {0.5, 0.5, 0.5};
+    EXPECT_THROW(simplify(s, o), Error);
+    o.lambda = {0.5, 0.25, 0.25};
+    o.target_ratio = 1.5;
+    o.target_faces = 0;
+    EXPECT_THROW(simplify(s, o), Error);
+}
+
+TEST(Simplify, StopsWhenNothingLegalIsLeft) {
+    const TriangleMesh tet = [] {
+        TriangleMesh m;
+        m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+        return m;
+    }();
+    for (Metric m : {Metric::QEM, Metric::PN}) {
+        const SimplifyResult r = simplify(tet, options(m, 2));
+        EXPECT_EQ(r.stats.stop, StopReason::NoLegalCollapse);
+        EXPECT_EQ(r.mesh.num_faces(), 4u);
+    }
+}
+
+TEST(Simplify, DeterministicAndScaleInvariant) {
+    // A torus with random bumps: no exact cost ties, whose order rounding could change.
+    TriangleMesh base = shapes::torus(30, 20, 1.0, 0.4);
+    std::mt19937 g(9);
+    std::uniform_real_distribution<double> bump(-0.01, 0.01);
+    for (Vec3& p : base.positions) p += Vec3{bump(g), bump(g), bump(g)};
+    for (Metric m : {Metric::QEM, Metric::PN}) {
+        const SimplifyResult a = simplify(base, options(m, 200));
+        const SimplifyResult b = simplify(base, options(m, 200));
+        EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+        EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+        EXPECT_EQ(a.mesh.normals, b.mesh.normals);
+        SimplifyOptions two = options(m, 200);
+        two.threads = 2;
+        EXPECT_EQ(simplify(base, two).mesh.triangles, a.mesh.triangles) << "thread count changes nothing";
+        for (double scale : {1e-3, 1e3}) {
+            TriangleMesh scaled = base;
+            for (Vec3& p : scaled.positions) p *= scale;
+            EXPECT_EQ(simplify(scaled, options(m, 200)).mesh.triangles, a.mesh.triangles) << "scale " << scale;
+        }
+    }
+}
+
+TEST(Simplify, CliWritesByteIdenticalFilesAndReports) {
+    pnsimp::test::TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::torus(30, 20));
+    for (const char* m : {"pn", "qem"}) {
+        const std::string base = std::string("simplify '") + tmp.file("in.ply") + "' --faces 300 --metric " + m + " -o ";
+        const auto r1 = pnsimp::test::run_cli(base + "'" + tmp.file("a.ply") + "' --json");
+        const auto r2 = pnsimp::test::run_cli(base + "'" + tmp.file("b.ply") + "' --tessellate 3 --tessellated-output '" +
+                                              tmp.file("t.obj") + "'");
+        ASSERT_EQ(r1.exit_code, 0) << r1.err;
+        ASSERT_EQ(r2.exit_code, 0) << r2.err;
+        EXPECT_TRUE(pnsimp::test::read_text(tmp.file("a.ply")) == pnsimp::test::read_text(tmp.file("b.ply")));
+        EXPECT_NE(r1.out.find("\"output_faces\": 300"), std::string::npos) << r1.out;
+        EXPECT_NE(r2.err.find("target reached"), std::string::npos) << r2.err;
+        EXPECT_EQ(read_mesh(tmp.file("t.obj")).mesh.num_faces(), 300u * 9u);
+        EXPECT_TRUE(read_mesh(tmp.file("a.ply")).report.file_normals);
+    }
+    EXPECT_EQ(pnsimp::test::run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("c.ply") + "' --faces 99999999").exit_code, 2);
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("c.ply")));
+}
+
+// ---- real meshes -------------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::string> closed_quality_meshes() {
+    const auto manifest = nlohmann::json::parse(pnsimp::test::read_text(pnsimp::test::shared_data() + "/manifest.json"));
+    std::vector<std::string> out;
+    for (const auto& row : manifest)
+        if (row["split"] == "quality" && row["bnd_edges"] == 0 && row["nm_edges"] == 0 && row["nm_verts"] == 0 &&
+            row["orient_bad"] == 0 &&  // an inconsistently oriented input has no "outside" to compare with
+            row["F"].get<int>() > 2000)
+            out.push_back(pnsimp::test::shared_data() + "/" + row["path"].get<std::string>());
+    return out;
+}
+
+}  // namespace
+
+TEST(SimplifyRealMeshes, ClosedQualityMeshesReachTheTargetClosedManifoldAndUnflipped) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const auto paths = closed_quality_meshes();
+    ASSERT_GE(paths.size(), 10u);
+    for (const std::string& path : paths) {
+        const TriangleMesh in = read_mesh(path).mesh;
+        const SurfaceIndex index(in);
+        const std::vector<Vec3> in_normals = angle_weighted_normals(in);
+        for (Metric m : {Metric::QEM, Metric::PN}) {
+            SCOPED_TRACE(path + (m == Metric::QEM ? " qem" : " pn"));
+            SimplifyOptions o = options(m, 1000);
+            o.threads = 0;
+            const SimplifyResult r = simplify(in, o);
+            EXPECT_GE(r.mesh.num_faces(), 999u);
+            EXPECT_LE(r.mesh.num_faces(), 1000u);
+            const MeshInfo i = compute_info(r.mesh);
+            EXPECT_TRUE(i.closed());
+            EXPECT_TRUE(i.manifold());
+            EXPECT_EQ(i.misoriented_edges, 0u);
+            // A face points against the input where the input's smoothed normal at the closest
+            // point of its centroid, and at those of its three vertices, all face the other way.
+            std::size_t against = 0;
+            for (const Triangle& t : r.mesh.triangles) {
+                const Vec3 a = r.mesh.positions[t[0]], b = r.mesh.positions[t[1]], c = r.mesh.positions[t[2]];
+                const Vec3 fn = cross(b - a, c - a);
+                int agree = 0;
+                for (const Vec3& q : {(a + b + c) / 3.0, a, b, c}) {
+                    const Triangle& src = in.triangles[index.closest(q).face];
+                    const Vec3 smooth = in_normals[src[0]] + in_normals[src[1]] + in_normals[src[2]];
+                    const Vec3 own = cross(in.positions[src[1]] - in.positions[src[0]], in.positions[src[2]] - in.positions[src[0]]);
+                    // Where the input itself is folded (max_planck has 31 such faces), the input
+                    // has no outside to compare with: such a sample does not count against.
+                    agree += dot(own, smooth) <= 0 || dot(fn, smooth) > 0;
+                }
+                if (agree == 0) ++against;
+            }
+            // man_cgal's hands hold hundreds of input vertices with normals in every direction
+            // within 2 % of the diagonal; at 1000 faces a coarse face there cuts through fingers
+            // and "the surface's normal" is not defined: 8 (QEM) and 13 (PN) such faces measured.
+            const bool fine_detail = path.find("man_cgal") != std::string::npos;
+            EXPECT_LE(against, fine_detail ? 20u : 0u) << "faces pointing against the original surface";
+        }
+    }
+}
+
+TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    for (const char* name : {"open/bunny_stanford_zipper.obj", "open/face_igl.obj", "open/beetle_alt_c3d.obj"}) {
+        const TriangleMesh in = read_mesh(pnsimp::test::shared_data() + "/" + name).mesh;
+        const MeshInfo before = compute_info(in);
+        for (Metric m : {Metric::QEM, Metric::PN}) {
+            SCOPED_TRACE(std::string(name) + (m == Metric::QEM ? " qem" : " pn"));
+            SimplifyOptions o = options(m, 2000);
+            o.threads = 0;
+            const SimplifyResult r = simplify(in, o);
+            const MeshInfo after = compute_info(r.mesh);
+            EXPECT_EQ(after.boundary_loops, before.boundary_loops);
+            EXPECT_TRUE(after.manifold());
+            EXPECT_LE(r.mesh.num_faces(), 2000u);
+        }
+    }
+}
