@@ -1,3 +1,7 @@
 find_package(benchmark REQUIRED)
+find_package(meshoptimizer REQUIRED)
 add_executable(pnsimp_bench bench_io.cpp bench_tessellate.cpp)
 target_link_libraries(pnsimp_bench PRIVATE pnsimp pnsimp_warnings benchmark::benchmark benchmark::benchmark_main)
+# The reference simplifier links only here.
+add_executable(pnsimp_compare compare_simplifiers.cpp)
+target_link_libraries(pnsimp_compare PRIVATE pnsimp pnsimp_warnings meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)

@@ -8,7 +8,9 @@
 #include "commands.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/mesh_io.h"
+#include "pnsimp/measure.h"
 #include "pnsimp/shapes.h"
+#include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
 
 namespace pnsimp::cli {
@@ -129,23 +131,52 @@ Command add_tessellate(CLI::App& app) {
 Command add_demo(CLI::App& app) {
     auto* cmd = app.add_subcommand("demo", "Run the main job end to end on a built-in shape (no input files needed)");
     auto dir = std::make_shared<std::string>("pnsimp-demo");
+    auto faces = std::make_shared<std::size_t>(400);
     cmd->add_option("--output-dir", *dir, "Folder for the demo's output files")->capture_default_str();
+    cmd->add_option("--faces", *faces, "Base faces to simplify to")->capture_default_str();
     return [=] {
         namespace fs = std::filesystem;
         fs::create_directories(*dir);
-        const TriangleMesh shape = shapes::dome_cylinder(48);
+        const TriangleMesh shape = shapes::dome_cylinder(96);
         const std::string in_path = (fs::path(*dir) / "dome_cylinder.ply").string();
         write_mesh(in_path, shape);
-        fmt::print("Built-in input: a capped cylinder (flat bottom with a sharp rim, hemispherical dome), written to {}\n\n", in_path);
+        fmt::print("Built-in input: a capped cylinder (flat bottom with a sharp rim, hemispherical dome), {}\n\n", in_path);
         print_info(in_path, compute_info(shape), nullptr);
-        for (int n : {2, 4}) {
-            const auto t0 = Clock::now();
-            const TriangleMesh t = tessellate(shape, n, 0);
-            const std::string out = (fs::path(*dir) / fmt::format("dome_cylinder_pn{}.ply", n)).string();
-            write_mesh(out, t);
-            fmt::print("\nPN tessellation at N = {}: {:.3f} s -> {}\n", n, seconds_since(t0), out);
-            print_info(out, compute_info(t), nullptr);
+        struct Row {
+            std::string name;
+            SimplifyStats stats;
+            DistanceReport flat, pn;
+        };
+        std::vector<Row> rows;
+        MeasureOptions mo;
+        mo.samples = 300000;
+        for (Metric m : {Metric::QEM, Metric::PN}) {
+            SimplifyOptions o;
+            o.metric = m;
+            o.target_faces = *faces;
+            const SimplifyResult r = simplify(shape, o);
+            const std::string name = m == Metric::QEM ? "qem" : "pn";
+            const std::string base = (fs::path(*dir) / ("dome_cylinder_" + name + ".ply")).string();
+            const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + name + "_pn4.ply")).string();
+            const TriangleMesh t = tessellate(r.mesh, 4, 0);
+            write_mesh(base, r.mesh);
+            write_mesh(tess, t);
+            rows.push_back({name, r.stats, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
+            fmt::print("\n{} base -> {} ({} faces), PN tessellation N = 4 -> {} ({} faces)\n", name, base, r.mesh.num_faces(), tess,
+                       t.num_faces());
         }
+        const double d = rows[0].flat.diagonal;
+        fmt::print("\nSide by side (error vs the input, % of its bounding-box diagonal {:.4g}; Metro-style, {} samples per direction):\n",
+                   d, mo.samples);
+        fmt::print("{:<8} {:>7} {:>7} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "metric", "faces", "verts", "time s",
+                   "flat max", "flat mean", "flat rms", "PN4 max", "PN4 mean", "PN4 rms");
+        for (const Row& r : rows) {
+            const double t = r.stats.time_setup + r.stats.time_curvature + r.stats.time_queue + r.stats.time_collapse + r.stats.time_output;
+            fmt::print("{:<8} {:>7} {:>7} {:>9.3f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f}\n", r.name,
+                       r.stats.output_faces, r.stats.output_vertices, t, 100 * r.flat.max / d, 100 * r.flat.mean / d,
+                       100 * r.flat.rms / d, 100 * r.pn.max / d, 100 * r.pn.mean / d, 100 * r.pn.rms / d);
+        }
+        fmt::print("\n(PN rows: the paper's metric; its base is meant to be used through its PN surface, the PN4 columns.)\n");
         return 0;
     };
 }

@@ -1,0 +1,127 @@
+// Times pnsimp (QEM and PN metrics) and meshoptimizer 0.18's meshopt_simplify on the same
+// in-memory input, alternating A B C A B C, excluding file I/O; measures each output's
+// symmetric error against the input with pnsimp's Metro-style measure.
+//
+//   pnsimp_compare [--runs K] [--samples N] [--json FILE] --targets 1000,5000,1% MESH...
+// MESH is a file, or gen:torus:F (a generated smooth torus of about F faces).
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/simplify.h"
+
+using namespace pnsimp;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+TriangleMesh load(const std::string& name) {
+    if (name.rfind("gen:torus:", 0) == 0) {
+        const double f = std::stod(name.substr(10));
+        const int nu = int(std::sqrt(f / 2.0 * 2.0)), nv = std::max(3, int(f / 2.0 / nu));
+        return shapes::torus(nu, nv, 1.0, 0.35);
+    }
+    return read_mesh(name).mesh;
+}
+
+TriangleMesh run_meshopt(const TriangleMesh& in, std::size_t target_faces) {
+    std::vector<float> pos(3 * in.num_vertices());
+    for (std::size_t i = 0; i < in.num_vertices(); ++i)
+        for (int k = 0; k < 3; ++k) pos[3 * i + std::size_t(k)] = float(in.positions[i][k]);
+    std::vector<unsigned> idx(3 * in.num_faces()), out(idx.size());
+    for (std::size_t f = 0; f < in.num_faces(); ++f)
+        for (int k = 0; k < 3; ++k) idx[3 * f + std::size_t(k)] = in.triangles[f][std::size_t(k)];
+    const std::size_t n = meshopt_simplify(out.data(), idx.data(), idx.size(), pos.data(), in.num_vertices(), 12,
+                                           3 * target_faces, 1.0f, 0, nullptr);
+    TriangleMesh m;
+    m.positions = in.positions;
+    for (std::size_t i = 0; i + 2 < n; i += 3) m.triangles.push_back({out[i], out[i + 1], out[i + 2]});
+    return m;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int runs = 3;
+    std::size_t samples = 1000000;
+    std::string json_path, targets_arg = "1%";
+    std::vector<std::string> meshes;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--runs" && i + 1 < argc) runs = std::stoi(argv[++i]);
+        else if (a == "--samples" && i + 1 < argc) samples = std::stoul(argv[++i]);
+        else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+        else if (a == "--targets" && i + 1 < argc) targets_arg = argv[++i];
+        else meshes.push_back(a);
+    }
+    if (meshes.empty()) {
+        std::fprintf(stderr, "usage: pnsimp_compare [--runs K] [--samples N] [--json FILE] --targets 1000,1%% MESH...\n");
+        return 2;
+    }
+    nlohmann::json all = nlohmann::json::array();
+    std::printf("%-28s %8s %8s | %9s %9s %9s | %7s %7s | %11s %11s %11s\n", "mesh", "in F", "target", "qem s", "pn s",
+                "meshopt s", "qem/mo", "pn/mo", "qem rms %", "pn rms %", "mo rms %");
+    for (const std::string& name : meshes) {
+        const TriangleMesh in = load(name);
+        std::vector<std::size_t> targets;
+        std::size_t start = 0;
+        while (start <= targets_arg.size()) {
+            const std::size_t end = std::min(targets_arg.find(',', start), targets_arg.size());
+            const std::string t = targets_arg.substr(start, end - start);
+            if (!t.empty()) targets.push_back(t.back() == '%' ? std::size_t(std::llround(std::stod(t) / 100 * double(in.num_faces())))
+                                                              : std::stoul(t));
+            start = end + 1;
+        }
+        for (std::size_t target : targets) {
+            std::vector<double> tq, tp, tm;
+            TriangleMesh oq, op, om;
+            for (int r = 0; r < runs; ++r) {  // alternating A B C
+                SimplifyOptions o;
+                o.target_faces = target;
+                o.metric = Metric::QEM;
+                auto t0 = Clock::now();
+                oq = simplify(in, o).mesh;
+                tq.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                o.metric = Metric::PN;
+                t0 = Clock::now();
+                op = simplify(in, o).mesh;
+                tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                t0 = Clock::now();
+                om = run_meshopt(in, target);
+                tm.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+            }
+            MeasureOptions mo;
+            mo.samples = samples;
+            const DistanceReport eq = measure_distance(in, oq, mo), ep = measure_distance(in, op, mo), em = measure_distance(in, om, mo);
+            const double d = eq.diagonal;
+            const double mq = median(tq), mp = median(tp), mm = median(tm);
+            std::printf("%-28s %8zu %8zu | %9.3f %9.3f %9.3f | %7.2f %7.2f | %11.5f %11.5f %11.5f\n",
+                        name.substr(name.find_last_of('/') + 1).c_str(), in.num_faces(), target, mq, mp, mm, mq / mm, mp / mm,
+                        100 * eq.rms / d, 100 * ep.rms / d, 100 * em.rms / d);
+            std::fflush(stdout);
+            all.push_back({{"mesh", name}, {"input_faces", in.num_faces()}, {"target", target},
+                           {"qem", {{"seconds", mq}, {"faces", oq.num_faces()}, {"rms_rel", eq.rms / d}, {"mean_rel", eq.mean / d}, {"max_rel", eq.max / d}}},
+                           {"pn_flat", {{"seconds", mp}, {"faces", op.num_faces()}, {"rms_rel", ep.rms / d}, {"mean_rel", ep.mean / d}, {"max_rel", ep.max / d}}},
+                           {"meshopt", {{"seconds", mm}, {"faces", om.num_faces()}, {"rms_rel", em.rms / d}, {"mean_rel", em.mean / d}, {"max_rel", em.max / d}}},
+                           {"runs", runs}});
+        }
+    }
+    if (!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";
+    return 0;
+}
