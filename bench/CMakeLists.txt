@@ -5,3 +5,8 @@ target_link_libraries(pnsimp_bench PRIVATE pnsimp pnsimp_warnings benchmark::ben
 # The reference simplifier links only here.
 add_executable(pnsimp_compare compare_simplifiers.cpp)
 target_link_libraries(pnsimp_compare PRIVATE pnsimp pnsimp_warnings meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
+# The paper's experiment: pnsimp variants against meshoptimizer and CGAL's simplifiers.
+find_package(CGAL REQUIRED)
+add_executable(pnsimp_experiment experiment.cpp)
+target_link_libraries(pnsimp_experiment PRIVATE pnsimp pnsimp_warnings meshoptimizer::meshoptimizer CGAL::CGAL Eigen3::Eigen
+  nlohmann_json::nlohmann_json)

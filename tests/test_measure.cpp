@@ -135,3 +135,20 @@ TEST(Measure, SameSeedSameReportAndSymmetricCombination) {
     o.seed = 2;
     EXPECT_NE(measure_distance(a, b, o).mean, r1.mean) << "another seed draws other samples";
 }
+
+TEST(Measure, RegionFiguresCoverOnlyTheRegion) {
+    // Two parallel squares; the region is the left half of A's vertices (x < 0.5). Distances are
+    // all d, so the region figures equal d, and an empty region gives zeros.
+    const double d = 0.02;
+    const TriangleMesh a = square(0), b = square(d);
+    std::vector<char> left(a.num_vertices()), none(a.num_vertices(), 0);
+    for (std::size_t i = 0; i < left.size(); ++i) left[i] = a.positions[i].x < 0.5;
+    const DistanceReport r = measure_distance_in_region(a, b, left, small(20000));
+    EXPECT_NEAR(r.mean, d, 1e-12);
+    EXPECT_NEAR(r.max, d, 1e-12);
+    EXPECT_GT(r.a_to_b.area_samples, 5000u);
+    EXPECT_LT(r.a_to_b.area_samples, 15000u);
+    const DistanceReport z = measure_distance_in_region(a, b, none, small(20000));
+    EXPECT_EQ(z.a_to_b.area_samples, 0u);
+    EXPECT_EQ(z.mean, 0.0);
+}

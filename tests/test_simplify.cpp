@@ -307,3 +307,26 @@ TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
         }
     }
 }
+
+TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
+    pnsimp::test::TempDir tmp;
+    write_mesh(tmp.file("a.ply"), shapes::torus(24, 16));
+    TriangleMesh b = shapes::torus(24, 16);
+    for (Vec3& p : b.positions) p *= 1.01;
+    write_mesh(tmp.file("b.ply"), b);
+    const auto m = pnsimp::test::run_cli("measure '" + tmp.file("a.ply") + "' '" + tmp.file("b.ply") +
+                                         "' --samples 20000 --json --feature-region --per-vertex '" + tmp.file("d.ply") + "'");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    const auto j = nlohmann::json::parse(m.out);
+    EXPECT_GT(j["symmetric"]["mean"].get<double>(), 0.0);
+    EXPECT_TRUE(j.contains("feature_region"));
+    const ReadResult d = read_mesh(tmp.file("d.ply"));
+    EXPECT_EQ(d.mesh.num_vertices(), b.num_vertices());
+    const auto f = pnsimp::test::run_cli("features '" + tmp.file("a.ply") + "' -o '" + tmp.file("f.ply") + "'");
+    ASSERT_EQ(f.exit_code, 0) << f.err;
+    const std::string header = pnsimp::test::read_text(tmp.file("f.ply")).substr(0, 600);
+    EXPECT_NE(header.find("property float F"), std::string::npos);
+    EXPECT_NE(header.find("property float w"), std::string::npos);
+    EXPECT_NE(header.find("property uchar red"), std::string::npos);
+    EXPECT_EQ(pnsimp::test::run_cli("features '" + tmp.file("a.ply") + "' -o '" + tmp.file("f.obj") + "'").exit_code, 2);
+}

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/features.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/tessellate.h"
@@ -18,13 +19,13 @@ nlohmann::json one_side(const OneSidedDistance& d, double diag) {
             {"vertex_samples", d.vertex_samples}};
 }
 
-TriangleMesh load_for_measure(const std::string& path, int pn_factor, bool file_normals) {
+// A mesh as measured: itself, or its PN surface tessellated at `pn_factor` (defined by the
+// normals the file carries).
+TriangleMesh load_for_measure(const std::string& path, int pn_factor) {
     ReadResult r = read_mesh(path);
     if (pn_factor <= 1) return std::move(r.mesh);
-    if (!file_normals || !r.mesh.has_normals()) {
-        if (!r.mesh.has_normals())
-            throw Error(ErrorKind::InvalidArgument, path + ": --pn-factor needs per-vertex normals in the file (the PN surface is defined by them)");
-    }
+    if (!r.mesh.has_normals())
+        throw Error(ErrorKind::InvalidArgument, path + ": --pn-factor needs per-vertex normals in the file (they define the PN surface)");
     return tessellate(r.mesh, pn_factor, 0);
 }
 
@@ -37,7 +38,8 @@ Command add_measure(CLI::App& app) {
         std::size_t samples = 0;
         std::uint64_t seed = 1;
         int fa = 1, fb = 1, threads = 0;
-        bool json = false;
+        bool json = false, feature_region = false;
+        std::string per_vertex;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("A", o->a, "Reference mesh (relative figures use its bounding-box diagonal)")->required();
@@ -51,21 +53,54 @@ Command add_measure(CLI::App& app) {
         ->check(CLI::Range(1, 64));
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the report does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->add_flag("--feature-region", o->feature_region,
+                  "Also report the figures restricted to samples whose nearest vertex of A is in the top 30 % of the "
+                  "feature metric F (SPEC §4)");
+    cmd->add_option("--per-vertex", o->per_vertex, "Write B as PLY with each vertex's distance to A and a heat-map colour");
     return [=] {
-        const TriangleMesh A = load_for_measure(o->a, o->fa, true);
-        const TriangleMesh B = load_for_measure(o->b, o->fb, true);
+        const TriangleMesh A = load_for_measure(o->a, o->fa);
+        const TriangleMesh B = load_for_measure(o->b, o->fb);
         MeasureOptions mo;
         mo.samples = o->samples;
         mo.seed = o->seed;
         mo.threads = o->threads;
         const DistanceReport r = measure_distance(A, B, mo);
         const double diag = r.diagonal > 0 ? r.diagonal : 1.0;
+        DistanceReport fr;
+        if (o->feature_region) {
+            const FeatureField f = compute_features(A, A.has_normals() ? A.normals : angle_weighted_normals(A));
+            std::vector<char> region(A.num_vertices());
+            for (std::size_t i = 0; i < region.size(); ++i) region[i] = f.metric[i] > f.alpha;
+            fr = measure_distance_in_region(A, B, region, mo);
+        }
+        if (!o->per_vertex.empty()) {
+            if (o->per_vertex.size() < 4 || o->per_vertex.substr(o->per_vertex.size() - 4) != ".ply")
+                throw Error(ErrorKind::InvalidArgument, o->per_vertex + ": --per-vertex writes PLY (use a .ply name)");
+            std::vector<double> vd;
+            one_sided_distance(B, SurfaceIndex(A), mo, &vd);
+            double mx = 0;
+            for (double x : vd) mx = std::max(mx, x);
+            WriteOptions w;
+            w.vertex_properties = {{"distance", std::vector<float>(vd.begin(), vd.end())}};
+            w.vertex_colors.resize(vd.size());
+            for (std::size_t i = 0; i < vd.size(); ++i) {
+                const double x = mx > 0 ? vd[i] / mx : 0;  // blue (0) → green → red (max)
+                w.vertex_colors[i] = {std::uint8_t(255 * std::clamp(2 * x - 1, 0.0, 1.0)),
+                                      std::uint8_t(255 * (1 - std::abs(2 * x - 1))),
+                                      std::uint8_t(255 * std::clamp(1 - 2 * x, 0.0, 1.0))};
+            }
+            write_mesh(o->per_vertex, B, w);
+        }
         if (o->json) {
             nlohmann::json j = {{"a", o->a}, {"b", o->b}, {"pn_factor_a", o->fa}, {"pn_factor_b", o->fb},
                                 {"diagonal", r.diagonal}, {"a_to_b", one_side(r.a_to_b, diag)},
                                 {"b_to_a", one_side(r.b_to_a, diag)},
                                 {"symmetric", {{"max", r.max}, {"mean", r.mean}, {"rms", r.rms}, {"max_rel", r.max / diag},
                                                {"mean_rel", r.mean / diag}, {"rms_rel", r.rms / diag}}}};
+            if (o->feature_region)
+                j["feature_region"] = {{"a_to_b", one_side(fr.a_to_b, diag)}, {"b_to_a", one_side(fr.b_to_a, diag)},
+                                       {"symmetric", {{"max", fr.max}, {"mean", fr.mean}, {"rms", fr.rms}, {"max_rel", fr.max / diag},
+                                                      {"mean_rel", fr.mean / diag}, {"rms_rel", fr.rms / diag}}}};
             fmt::print("{}\n", j.dump(2));
             return 0;
         }
@@ -81,6 +116,12 @@ Command add_measure(CLI::App& app) {
         row("A -> B", r.a_to_b.max, r.a_to_b.mean, r.a_to_b.rms, s(r.a_to_b));
         row("B -> A", r.b_to_a.max, r.b_to_a.mean, r.b_to_a.rms, s(r.b_to_a));
         row("symmetric", r.max, r.mean, r.rms, "");
+        if (o->feature_region) {
+            fmt::print("feature region (nearest vertex of A in the top 30 % of F):\n");
+            row("A -> B", fr.a_to_b.max, fr.a_to_b.mean, fr.a_to_b.rms, fmt::format("{}", fr.a_to_b.area_samples));
+            row("B -> A", fr.b_to_a.max, fr.b_to_a.mean, fr.b_to_a.rms, fmt::format("{}", fr.b_to_a.area_samples));
+            row("symmetric", fr.max, fr.mean, fr.rms, "");
+        }
         return 0;
     };
 }

@@ -59,6 +59,7 @@ struct MeasureOptions {
 /// vertices are sampled separately. Deterministic for a seed, on every platform.
 struct SurfaceSamples {
     std::vector<Vec3> area, edge;
+    std::vector<std::uint32_t> area_face;  ///< the face each area sample lies on
 };
 SurfaceSamples sample_surface(const TriangleMesh& mesh, std::size_t area_samples, std::size_t edge_samples,
                               std::uint64_t seed);
@@ -67,6 +68,14 @@ SurfaceSamples sample_surface(const TriangleMesh& mesh, std::size_t area_samples
 /// returns the distances of the samples to `to`, as Metro does. Deterministic for a seed.
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& options,
                                     std::vector<double>* vertex_distances = nullptr);
+
+/// The same figures restricted to a region of A given per vertex of A (e.g. the top 30 % of the
+/// feature metric, SPEC §4): a sample counts when its nearest vertex of A is in the region: for
+/// samples on A, the nearest corner of their face; for samples on B, the nearest corner of the
+/// face of A closest to them. Vertices of B count for the max when their closest point's
+/// nearest corner is in the region. Figures are 0 for a direction with no sample in the region.
+DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleMesh& b,
+                                          const std::vector<char>& a_region, const MeasureOptions& options = {});
 
 /// Both directions and the symmetric figures. Throws Error(InvalidMesh) if either mesh has no
 /// triangle with positive area.

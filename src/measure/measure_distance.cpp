@@ -54,6 +54,7 @@ SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std:
     if (!(total_area > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
     SurfaceSamples s;
     s.area.resize(n_area);
+    s.area_face.resize(n_area);
     s.edge.resize(n_edge);
     SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
     std::size_t f = 0;
@@ -65,6 +66,7 @@ SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std:
         const Triangle& t = from.triangles[f];
         const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
         s.area[i] = a + r1 * (b - a) + r2 * (c - a);
+        s.area_face[i] = std::uint32_t(f);
     }
     std::size_t e = 0;
     for (std::size_t i = 0; i < n_edge; ++i) {
@@ -115,6 +117,76 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
     return r;
 }
 
+namespace {
+
+std::uint32_t nearest_corner(const TriangleMesh& m, std::uint32_t face, const Vec3& p) {
+    const Triangle& t = m.triangles[face];
+    std::uint32_t best = t[0];
+    for (auto v : t)
+        if (squared_norm(m.positions[v] - p) < squared_norm(m.positions[best] - p)) best = v;
+    return best;
+}
+
+struct Accumulator {
+    double max = 0, sum = 0, sum2 = 0;
+    std::size_t n = 0;
+    void add_area(double d) { max = std::max(max, d); sum += d; sum2 += d * d; ++n; }
+    OneSidedDistance result() const {
+        OneSidedDistance r;
+        r.max = max;
+        r.area_samples = n;
+        if (n) r.mean = sum / double(n), r.rms = std::sqrt(sum2 / double(n));
+        return r;
+    }
+};
+
+void combine(DistanceReport& r, const TriangleMesh& a) {
+    // SPEC §6: max of the maxima; average of the two means; root of the average mean square.
+    r.max = std::max(r.a_to_b.max, r.b_to_a.max);
+    r.mean = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
+    r.rms = std::sqrt(0.5 * (r.a_to_b.rms * r.a_to_b.rms + r.b_to_a.rms * r.b_to_a.rms));
+    r.diagonal = bounding_box(a.positions).diagonal();
+}
+
+}  // namespace
+
+DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleMesh& b, const std::vector<char>& region,
+                                          const MeasureOptions& o) {
+    if (region.size() != a.num_vertices()) throw Error(ErrorKind::InvalidArgument, "measure: region needs one flag per vertex of A");
+    const SurfaceIndex ia(a), ib(b);
+    const std::size_t n = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * std::max(a.num_faces(), b.num_faces()));
+    DistanceReport r;
+    {  // A → B: the nearest corner of the sample's own face decides.
+        const SurfaceSamples s = sample_surface(a, n, 0, o.seed);
+        std::vector<double> d(n);
+        parallel(n, o.threads, [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t i = lo; i < hi; ++i) d[i] = ib.closest(s.area[i]).distance;
+        });
+        Accumulator acc;
+        for (std::size_t i = 0; i < n; ++i)
+            if (region[nearest_corner(a, s.area_face[i], s.area[i])]) acc.add_area(d[i]);
+        r.a_to_b = acc.result();
+    }
+    {  // B → A: the nearest corner of the closest face of A decides.
+        const SurfaceSamples s = sample_surface(b, n, 0, o.seed + 0x9E37);
+        std::vector<double> d(n);
+        std::vector<char> in(n);
+        parallel(n, o.threads, [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t i = lo; i < hi; ++i) {
+                const SurfaceIndex::Hit h = ia.closest(s.area[i]);
+                d[i] = h.distance;
+                in[i] = region[nearest_corner(a, h.face, h.point)];
+            }
+        });
+        Accumulator acc;
+        for (std::size_t i = 0; i < n; ++i)
+            if (in[i]) acc.add_area(d[i]);
+        r.b_to_a = acc.result();
+    }
+    combine(r, a);
+    return r;
+}
+
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
     const SurfaceIndex ia(a), ib(b);
     MeasureOptions oo = o;
@@ -124,11 +196,7 @@ DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, co
     MeasureOptions ob = oo;
     ob.seed = oo.seed + 0x9E37;  // independent samples on B
     r.b_to_a = one_sided_distance(b, ia, ob);
-    // SPEC §6: max of the maxima; average of the two means; root of the average mean square.
-    r.max = std::max(r.a_to_b.max, r.b_to_a.max);
-    r.mean = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
-    r.rms = std::sqrt(0.5 * (r.a_to_b.rms * r.a_to_b.rms + r.b_to_a.rms * r.b_to_a.rms));
-    r.diagonal = bounding_box(a.positions).diagonal();
+    combine(r, a);
     return r;
 }
 

@@ -1,0 +1,243 @@
+// The paper's experiment (issue: measurement and experiment), re-runnable by anyone:
+// for every mesh of the `quality` split of ../shared/data and every base target, run
+//   (a) qem flat            (b) qem base + PN tessellation N = 2, 4, 8
+//   (c) pn base + PN N      (d) --preset paper flat     (e) --preset paper + PN N
+//   (f) meshoptimizer 0.18 flat   (g) CGAL Lindstrom–Turk flat   (h) CGAL Garland–Heckbert flat
+//   and, for the equal-storage view, qem flat at 2K and 1.33K faces,
+// and measure each against the input with pnsimp's Metro-style measure. One JSON object per
+// line is appended to the output file as each cell finishes; cells already there are skipped,
+// so an interrupted run continues where it stopped.
+//
+//   pnsimp_experiment --data ../shared/data --out bench/results/experiment.jsonl
+//                     [--samples 300000] [--targets 1000,2000,3000,5000,1%] [--only NAME,...]
+// CGAL's Garland–Heckbert policies inline Eigen code that GCC 12 flags as maybe-uninitialized;
+// the warning is in third-party headers, not here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Count_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/GarlandHeckbert_policies.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_placement.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+#include <meshoptimizer.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "pnsimp/errors.h"
+#include "pnsimp/features.h"
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
+
+using namespace pnsimp;
+using Clock = std::chrono::steady_clock;
+namespace SMS = CGAL::Surface_mesh_simplification;
+using K = CGAL::Simple_cartesian<double>;
+using SM = CGAL::Surface_mesh<K::Point_3>;
+
+namespace {
+
+double seconds(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::optional<TriangleMesh> run_cgal(const TriangleMesh& in, std::size_t target, bool lindstrom_turk) {
+    SM sm;
+    std::vector<SM::Vertex_index> v;
+    for (const Vec3& p : in.positions) v.push_back(sm.add_vertex(K::Point_3(p.x, p.y, p.z)));
+    for (const Triangle& t : in.triangles)
+        if (sm.add_face(v[t[0]], v[t[1]], v[t[2]]) == SM::null_face()) return std::nullopt;  // not a valid surface mesh
+    // CGAL 5.5 stops on an edge count: E = 3F/2 on a closed mesh (actual faces are recorded).
+    SMS::Count_stop_predicate<SM> stop(3 * target / 2 + 1);
+    if (lindstrom_turk) {
+        SMS::edge_collapse(sm, stop, CGAL::parameters::get_cost(SMS::LindstromTurk_cost<SM>())
+                                         .get_placement(SMS::LindstromTurk_placement<SM>()));
+    } else {
+        SMS::GarlandHeckbert_plane_policies<SM, K> gh(sm);
+        SMS::edge_collapse(sm, stop, CGAL::parameters::get_cost(gh.get_cost()).get_placement(gh.get_placement()));
+    }
+    sm.collect_garbage();
+    TriangleMesh out;
+    for (auto vi : sm.vertices()) {
+        const auto& p = sm.point(vi);
+        out.positions.push_back({p.x(), p.y(), p.z()});
+    }
+    for (auto f : sm.faces()) {
+        Triangle t;
+        int k = 0;
+        for (auto h : CGAL::halfedges_around_face(sm.halfedge(f), sm)) t[std::size_t(k++ % 3)] = std::uint32_t(sm.target(h));
+        out.triangles.push_back(t);
+    }
+    return out;
+}
+
+TriangleMesh run_meshopt(const TriangleMesh& in, std::size_t target) {
+    std::vector<float> pos(3 * in.num_vertices());
+    for (std::size_t i = 0; i < in.num_vertices(); ++i)
+        for (int k = 0; k < 3; ++k) pos[3 * i + std::size_t(k)] = float(in.positions[i][k]);
+    std::vector<unsigned> idx(3 * in.num_faces()), out(idx.size());
+    for (std::size_t f = 0; f < in.num_faces(); ++f)
+        for (int k = 0; k < 3; ++k) idx[3 * f + std::size_t(k)] = in.triangles[f][std::size_t(k)];
+    const std::size_t n = meshopt_simplify(out.data(), idx.data(), idx.size(), pos.data(), in.num_vertices(), 12, 3 * target, 1.0f, 0, nullptr);
+    TriangleMesh m;
+    std::vector<std::uint32_t> remap(in.num_vertices(), UINT32_MAX);
+    for (std::size_t i = 0; i + 2 < n; i += 3) {
+        Triangle t;
+        for (int k = 0; k < 3; ++k) {
+            std::uint32_t& r = remap[out[i + std::size_t(k)]];
+            if (r == UINT32_MAX) {
+                r = std::uint32_t(m.positions.size());
+                m.positions.push_back(in.positions[out[i + std::size_t(k)]]);
+            }
+            t[std::size_t(k)] = r;
+        }
+        m.triangles.push_back(t);
+    }
+    return m;
+}
+
+std::size_t referenced_vertices(const TriangleMesh& m) {
+    std::vector<char> used(m.num_vertices(), 0);
+    for (const Triangle& t : m.triangles)
+        for (auto v : t) used[v] = 1;
+    return std::size_t(std::count(used.begin(), used.end(), 1));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string data = "../shared/data", out_path = "bench/results/experiment.jsonl", targets_arg = "1000,2000,3000,5000,1%";
+    std::size_t samples = 300000;
+    std::set<std::string> only;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string a = argv[i], v = argv[i + 1];
+        if (a == "--data") data = v;
+        else if (a == "--out") out_path = v;
+        else if (a == "--samples") samples = std::stoul(v);
+        else if (a == "--targets") targets_arg = v;
+        else if (a == "--only") {
+            std::stringstream ss(v);
+            for (std::string x; std::getline(ss, x, ',');) only.insert(x);
+        } else {
+            std::fprintf(stderr, "unknown option %s\n", a.c_str());
+            return 2;
+        }
+    }
+    std::ifstream mf(data + "/manifest.json");
+    if (!mf) {
+        std::fprintf(stderr, "pnsimp_experiment: %s/manifest.json not found (give --data)\n", data.c_str());
+        return 1;
+    }
+    const auto manifest = nlohmann::json::parse(mf);
+    std::set<std::string> done;
+    {
+        std::ifstream prev(out_path);
+        for (std::string line; std::getline(prev, line);)
+            if (!line.empty()) {
+                const auto j = nlohmann::json::parse(line);
+                done.insert(j["mesh"].get<std::string>() + "/" + std::to_string(j["target"].get<std::size_t>()));
+            }
+    }
+    std::ofstream out(out_path, std::ios::app);
+    MeasureOptions mo;
+    mo.samples = samples;
+    for (const auto& row : manifest) {
+        if (row["split"] != "quality") continue;
+        const std::string name = row["short"];
+        if (!only.empty() && !only.count(name)) continue;
+        ReadResult rr;
+        try {
+            rr = read_mesh(data + "/" + row["path"].get<std::string>());
+        } catch (const Error& e) {
+            std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+            continue;
+        }
+        const TriangleMesh& in = rr.mesh;
+        const FeatureField feat = compute_features(in, angle_weighted_normals(in));
+        std::vector<char> region(in.num_vertices());
+        for (std::size_t i = 0; i < region.size(); ++i) region[i] = feat.metric[i] > feat.alpha;
+        std::vector<std::size_t> targets;
+        std::stringstream ts(targets_arg);
+        for (std::string t; std::getline(ts, t, ',');)
+            targets.push_back(t.back() == '%' ? std::size_t(std::llround(std::stod(t) / 100 * double(in.num_faces()))) : std::stoul(t));
+        for (std::size_t target : targets) {
+            if (target < 50 || 2 * target > in.num_faces()) continue;  // too small, or not a simplification
+            if (done.count(name + "/" + std::to_string(target))) continue;
+            const auto cell_start = Clock::now();
+            nlohmann::json cell = {{"mesh", name}, {"cat", row["cat"]}, {"input_faces", in.num_faces()}, {"target", target},
+                                   {"samples", samples}, {"variants", nlohmann::json::object()}};
+            auto record = [&](const std::string& key, const TriangleMesh& m, double secs, bool pn_base, bool with_region) {
+                nlohmann::json v = {{"faces", m.num_faces()}, {"vertices", referenced_vertices(m)}, {"seconds", secs}};
+                try {
+                    const DistanceReport d = measure_distance(in, m, mo);
+                    v["max_rel"] = d.max / d.diagonal;
+                    v["mean_rel"] = d.mean / d.diagonal;
+                    v["rms_rel"] = d.rms / d.diagonal;
+                    if (with_region) {
+                        const DistanceReport fr = measure_distance_in_region(in, m, region, mo);
+                        v["region_mean_rel"] = fr.mean / d.diagonal;
+                        v["region_rms_rel"] = fr.rms / d.diagonal;
+                        v["region_max_rel"] = fr.max / d.diagonal;
+                    }
+                } catch (const Error& e) {
+                    v["error"] = e.what();
+                }
+                v["bytes"] = (pn_base ? 24 : 12) * referenced_vertices(m) + 12 * m.num_faces();  // SPEC §6 storage
+                cell["variants"][key] = v;
+            };
+            auto simplify_timed = [&](SimplifyOptions o, double& secs) {
+                o.target_faces = target;
+                const auto t0 = Clock::now();
+                SimplifyResult r = simplify(in, o);
+                secs = seconds(t0);
+                return r.mesh;
+            };
+            double s = 0;
+            SimplifyOptions qem;
+            qem.metric = Metric::QEM;
+            const TriangleMesh a = simplify_timed(qem, s);
+            record("a_qem_flat", a, s, false, true);
+            for (int n : {2, 4, 8}) record("b_qem_pn" + std::to_string(n), tessellate(a, n, 0), s, true, false);
+            SimplifyOptions pn;
+            const TriangleMesh c = simplify_timed(pn, s);
+            record("c_pn_flat", c, s, true, false);
+            for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
+            SimplifyOptions paper;  // --preset paper: λ = (0.5, 0.25, 0.25), features on, max inheritance
+            paper.features = true;
+            const TriangleMesh d = simplify_timed(paper, s);
+            record("d_paper_flat", d, s, true, true);
+            for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);
+            auto t0 = Clock::now();
+            const TriangleMesh f = run_meshopt(in, target);
+            record("f_meshopt", f, seconds(t0), false, false);
+            for (bool lt : {true, false}) {
+                t0 = Clock::now();
+                const auto g = run_cgal(in, target, lt);
+                const double secs = seconds(t0);
+                if (g) record(lt ? "g_cgal_lt" : "h_cgal_gh", *g, secs, false, false);
+                else cell["variants"][lt ? "g_cgal_lt" : "h_cgal_gh"] = {{"error", "not a valid CGAL surface mesh (non-manifold input)"}};
+            }
+            for (double k : {2.0, 4.0 / 3.0}) {
+                SimplifyOptions q2 = qem;
+                q2.target_faces = std::size_t(std::llround(k * double(target)));
+                if (q2.target_faces >= in.num_faces()) continue;
+                t0 = Clock::now();
+                const TriangleMesh m = simplify(in, q2).mesh;
+                record(k == 2.0 ? "qem_flat_2x" : "qem_flat_1.33x", m, seconds(t0), false, false);
+            }
+            cell["cell_seconds"] = seconds(cell_start);
+            out << cell.dump() << "\n";
+            out.flush();
+            std::fprintf(stderr, "%-18s %6zu faces: %.1f s\n", name.c_str(), target, seconds(cell_start));
+        }
+    }
+    return 0;
+}
