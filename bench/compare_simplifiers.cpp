@@ -4,7 +4,6 @@
 //
 //   pnsimp_compare [--runs K] [--samples N] [--json FILE] --targets 1000,5000,1% MESH...
 // MESH is a file, or gen:torus:F (a generated smooth torus of about F faces).
-#include <meshoptimizer.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "meshopt_reference.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/shapes.h"
@@ -35,20 +35,6 @@ TriangleMesh load(const std::string& name) {
     return read_mesh(name).mesh;
 }
 
-TriangleMesh run_meshopt(const TriangleMesh& in, std::size_t target_faces) {
-    std::vector<float> pos(3 * in.num_vertices());
-    for (std::size_t i = 0; i < in.num_vertices(); ++i)
-        for (int k = 0; k < 3; ++k) pos[3 * i + std::size_t(k)] = float(in.positions[i][k]);
-    std::vector<unsigned> idx(3 * in.num_faces()), out(idx.size());
-    for (std::size_t f = 0; f < in.num_faces(); ++f)
-        for (int k = 0; k < 3; ++k) idx[3 * f + std::size_t(k)] = in.triangles[f][std::size_t(k)];
-    const std::size_t n = meshopt_simplify(out.data(), idx.data(), idx.size(), pos.data(), in.num_vertices(), 12,
-                                           3 * target_faces, 1.0f, 0, nullptr);
-    TriangleMesh m;
-    m.positions = in.positions;
-    for (std::size_t i = 0; i + 2 < n; i += 3) m.triangles.push_back({out[i], out[i + 1], out[i + 2]});
-    return m;
-}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -103,7 +89,7 @@ int main(int argc, char** argv) {
                 op = simplify(in, o).mesh;
                 tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                 t0 = Clock::now();
-                om = run_meshopt(in, target);
+                om = bench::meshopt_simplify_to(in, target);
                 tm.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
             }
             MeasureOptions mo;

@@ -20,7 +20,6 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_placement.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
-#include <meshoptimizer.h>
 
 #include <chrono>
 #include <cmath>
@@ -32,6 +31,7 @@
 #include <sstream>
 #include <string>
 
+#include "meshopt_reference.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/measure.h"
@@ -79,30 +79,6 @@ std::optional<TriangleMesh> run_cgal(const TriangleMesh& in, std::size_t target,
     return out;
 }
 
-TriangleMesh run_meshopt(const TriangleMesh& in, std::size_t target) {
-    std::vector<float> pos(3 * in.num_vertices());
-    for (std::size_t i = 0; i < in.num_vertices(); ++i)
-        for (int k = 0; k < 3; ++k) pos[3 * i + std::size_t(k)] = float(in.positions[i][k]);
-    std::vector<unsigned> idx(3 * in.num_faces()), out(idx.size());
-    for (std::size_t f = 0; f < in.num_faces(); ++f)
-        for (int k = 0; k < 3; ++k) idx[3 * f + std::size_t(k)] = in.triangles[f][std::size_t(k)];
-    const std::size_t n = meshopt_simplify(out.data(), idx.data(), idx.size(), pos.data(), in.num_vertices(), 12, 3 * target, 1.0f, 0, nullptr);
-    TriangleMesh m;
-    std::vector<std::uint32_t> remap(in.num_vertices(), UINT32_MAX);
-    for (std::size_t i = 0; i + 2 < n; i += 3) {
-        Triangle t;
-        for (int k = 0; k < 3; ++k) {
-            std::uint32_t& r = remap[out[i + std::size_t(k)]];
-            if (r == UINT32_MAX) {
-                r = std::uint32_t(m.positions.size());
-                m.positions.push_back(in.positions[out[i + std::size_t(k)]]);
-            }
-            t[std::size_t(k)] = r;
-        }
-        m.triangles.push_back(t);
-    }
-    return m;
-}
 
 std::size_t referenced_vertices(const TriangleMesh& m) {
     std::vector<char> used(m.num_vertices(), 0);
@@ -210,13 +186,22 @@ int main(int argc, char** argv) {
             const TriangleMesh c = simplify_timed(pn, s);
             record("c_pn_flat", c, s, true, false);
             for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
+            // Beyond the paper (SPEC §7): base vertices on the input surface with its normals.
+            SimplifyOptions pns;
+            pns.base_normals = BaseNormals::Surface;
+            const TriangleMesh cs = simplify_timed(pns, s);
+            for (int n : {2, 4, 8}) record("s_pn_surface_pn" + std::to_string(n), tessellate(cs, n, 0), s, true, false);
+            SimplifyOptions qs = qem;
+            qs.base_normals = BaseNormals::Surface;
+            const TriangleMesh as = simplify_timed(qs, s);
+            for (int n : {2, 4, 8}) record("t_qem_surface_pn" + std::to_string(n), tessellate(as, n, 0), s, true, false);
             SimplifyOptions paper;  // --preset paper: λ = (0.5, 0.25, 0.25), features on, max inheritance
             paper.features = true;
             const TriangleMesh d = simplify_timed(paper, s);
             record("d_paper_flat", d, s, true, true);
             for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);
             auto t0 = Clock::now();
-            const TriangleMesh f = run_meshopt(in, target);
+            const TriangleMesh f = bench::meshopt_simplify_to(in, target);
             record("f_meshopt", f, seconds(t0), false, false);
             for (bool lt : {true, false}) {
                 t0 = Clock::now();

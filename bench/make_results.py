@@ -20,6 +20,9 @@ NAMES = {
     "d_paper_flat": "(d) paper flat", "e_paper_pn2": "(e) paper + PN2", "e_paper_pn4": "(e) paper + PN4",
     "e_paper_pn8": "(e) paper + PN8", "f_meshopt": "(f) meshoptimizer", "g_cgal_lt": "(g) CGAL Lindstrom-Turk",
     "h_cgal_gh": "(h) CGAL Garland-Heckbert", "qem_flat_2x": "qem flat, 2x faces", "qem_flat_1.33x": "qem flat, 1.33x faces",
+    "s_pn_surface_pn2": "pn, surface normals + PN2", "s_pn_surface_pn4": "pn, surface normals + PN4",
+    "s_pn_surface_pn8": "pn, surface normals + PN8", "t_qem_surface_pn2": "qem, surface normals + PN2",
+    "t_qem_surface_pn4": "qem, surface normals + PN4", "t_qem_surface_pn8": "qem, surface normals + PN8",
 }
 
 # CSV of every cell
@@ -73,12 +76,25 @@ out.append(f"- Feature region (samples nearest the top 30 % of F): (d) paper fla
            f"{compare('d_paper_flat', 'a_qem_flat', 'region_mean_rel')}; (e) paper + PN2 vs (c) pn + PN2 (what the feature "
            f"weights buy): {compare('e_paper_pn2', 'c_pn_pn2', 'region_mean_rel')}.\n")
 out.append("A ratio below 1 means the first variant has the lower error.\n")
+out.append("## Beyond the paper: base vertices on the input surface with its normals (SPEC §7)\n")
+for n in (2, 4, 8):
+    out.append(f"- N = {n}: pn with surface normals + PN{n} vs (a) qem flat, same faces: {compare(f's_pn_surface_pn{n}', 'a_qem_flat')}; "
+               f"vs (g) CGAL Lindstrom-Turk: {compare(f's_pn_surface_pn{n}', 'g_cgal_lt')}; "
+               f"vs qem flat at 2x the faces: {compare(f's_pn_surface_pn{n}', 'qem_flat_2x')}; "
+               f"vs the paper's carried normals (c): {compare(f's_pn_surface_pn{n}', f'c_pn_pn{n}')}.")
+    out.append(f"  Hausdorff no worse than (a): {compare(f's_pn_surface_pn{n}', 'a_qem_flat', 'max_rel')} (cells where it is lower).")
+for n in (2, 4, 8):
+    out.append(f"- N = {n}: qem with surface normals + PN{n} vs (a): {compare(f't_qem_surface_pn{n}', 'a_qem_flat')}; "
+               f"vs (g): {compare(f't_qem_surface_pn{n}', 'g_cgal_lt')}.")
+out.append("")
 
+PLOTS_AT = len(out)
 # Per-mesh tables
 out.append("## Every cell\n")
 out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simplification only); bytes of the base mesh "
            "(float32 positions, float32 normals for a PN base, int32 indices).\n")
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
+        "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "t_qem_surface_pn4",
         "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
@@ -107,7 +123,7 @@ try:
         if len(mc) < 2:
             continue
         fig, ax = plt.subplots(figsize=(6, 4))
-        for k in ("a_qem_flat", "b_qem_pn4", "c_pn_pn4", "e_paper_pn2", "e_paper_pn4", "f_meshopt", "g_cgal_lt"):
+        for k in ("a_qem_flat", "b_qem_pn4", "c_pn_pn4", "e_paper_pn2", "e_paper_pn4", "s_pn_surface_pn4", "f_meshopt", "g_cgal_lt"):
             pts = [(c["target"], 100 * val(c, k)) for c in mc if val(c, k) is not None]
             if pts:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=NAMES[k])
@@ -122,9 +138,9 @@ try:
         fig.savefig(path, dpi=90)
         plt.close(fig)
         plots.append((m, os.path.relpath(path, docs)))
-    out.insert(4, "## Plots\n\n" + "\n".join(f"![{m}]({p})" for m, p in plots) + "\n")
+    out.insert(PLOTS_AT, "## Plots: mean error against base faces\n\n" + "\n".join(f"![{m}]({p})" for m, p in plots) + "\n")
 except ImportError:
-    out.insert(4, "(matplotlib is not installed: no plots.)\n")
+    out.insert(PLOTS_AT, "(matplotlib is not installed: no plots.)\n")
 
 open(os.path.join(docs, "results.md"), "w").write("\n".join(out) + "\n")
 print("\n".join(out[:16]))

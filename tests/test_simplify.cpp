@@ -12,6 +12,7 @@
 #include "pnsimp/pn_triangle.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
 #include "test_util.h"
 
 using namespace pnsimp;
@@ -329,4 +330,26 @@ TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
     EXPECT_NE(header.find("property float w"), std::string::npos);
     EXPECT_NE(header.find("property uchar red"), std::string::npos);
     EXPECT_EQ(pnsimp::test::run_cli("features '" + tmp.file("a.ply") + "' -o '" + tmp.file("f.obj") + "'").exit_code, 2);
+}
+
+TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {
+    const TriangleMesh sphere = shapes::icosphere(5, 1.0);  // 20,480 faces
+    double carried_err = 0, surface_err = 0;
+    for (BaseNormals mode : {BaseNormals::Carried, BaseNormals::Surface}) {
+        SimplifyOptions o = options(Metric::PN, 200);
+        o.base_normals = mode;
+        const SimplifyResult r = simplify(sphere, o);
+        ASSERT_EQ(r.mesh.num_faces(), 200u);
+        if (mode == BaseNormals::Surface) {
+            for (std::size_t i = 0; i < r.mesh.num_vertices(); ++i) {
+                const double c = dot(r.mesh.normals[i], normalized(r.mesh.positions[i]));
+                EXPECT_GT(c, std::cos(1.0 * 3.14159265358979 / 180)) << "vertex " << i;
+            }
+        }
+        // Max radial error of the PN tessellation (its vertices, N = 8).
+        double worst = 0;
+        for (const Vec3& p : tessellate(r.mesh, 8).positions) worst = std::max(worst, std::abs(norm(p) - 1.0));
+        (mode == BaseNormals::Carried ? carried_err : surface_err) = worst;
+    }
+    EXPECT_LT(surface_err, carried_err);
 }

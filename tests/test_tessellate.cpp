@@ -80,3 +80,27 @@ TEST(Tessellate, RefusesBadArguments) {
     m.normals.clear();
     EXPECT_THROW(tessellate(m, 2), Error);
 }
+
+TEST(Tessellate, CreaseRuleKeepsCubeFacesFlatAndStaysWatertight) {
+    const TriangleMesh cube = shapes::cube_grid(3, 2.0);  // angle-weighted normals: bent at the creases
+    const TriangleMesh plain = tessellate(cube, 6, 1, 0.0);
+    const TriangleMesh creased = tessellate(cube, 6, 1, 40.0);
+    auto off_faces = [](const TriangleMesh& m) {  // distance of the farthest point from the cube's surface
+        double worst = 0;
+        for (const Vec3& p : m.positions) {
+            const double a = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+            worst = std::max(worst, std::abs(a - 1.0));
+        }
+        return worst;
+    };
+    const double diag = 2.0 * std::sqrt(3.0);
+    EXPECT_LT(off_faces(creased), 1e-9 * diag);
+    EXPECT_GT(off_faces(plain), 1e-3 * diag) << "without the rule the patches bulge at the creases";
+    const MeshInfo i = compute_info(creased);
+    EXPECT_TRUE(i.closed() && i.manifold());
+    EXPECT_EQ(i.duplicate_positions, 0u);
+    EXPECT_EQ(creased.num_faces(), cube.num_faces() * 36);
+    // On a smooth shape with no edge over the angle, the rule changes nothing.
+    const TriangleMesh s = shapes::icosphere(3);
+    EXPECT_EQ(tessellate(s, 4, 1, 40.0).positions, tessellate(s, 4, 1, 0.0).positions);
+}

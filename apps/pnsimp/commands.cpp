@@ -92,6 +92,7 @@ Command add_tessellate(CLI::App& app) {
     struct Opts {
         std::string in, out;
         int factor = 0, levels = -1, threads = 0;
+        double crease = 0;
         bool file_normals = false, ascii = false, quiet = false;
     };
     auto o = std::make_shared<Opts>();
@@ -104,6 +105,11 @@ Command add_tessellate(CLI::App& app) {
     cmd->add_flag("--file-normals", o->file_normals,
                   "Use the normals stored in the file (default: angle-weighted normals of the faces)");
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII (default: binary little-endian)");
+    cmd->add_option("--crease-angle", o->crease,
+                    "Crease rule (SPEC §7): edges whose faces' normals differ by more than this many degrees get straight "
+                    "boundary curves and per-sector normals; 0 = off (the paper's plain PN triangles)")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [=] {
@@ -115,7 +121,7 @@ Command add_tessellate(CLI::App& app) {
             throw Error(ErrorKind::InvalidArgument, o->in + ": --file-normals given but the file has no per-vertex normals");
         if (!used_file) r.mesh.normals = angle_weighted_normals(r.mesh);
         const auto t0 = Clock::now();
-        const TriangleMesh out = tessellate(r.mesh, n, o->threads);
+        const TriangleMesh out = tessellate(r.mesh, n, o->threads, o->crease);
         const double dt = seconds_since(t0);
         WriteOptions w;
         w.ascii = o->ascii;
@@ -150,33 +156,44 @@ Command add_demo(CLI::App& app) {
         std::vector<Row> rows;
         MeasureOptions mo;
         mo.samples = 300000;
-        for (Metric m : {Metric::QEM, Metric::PN}) {
+        struct Variant {
+            std::string name;
+            Metric metric;
+            BaseNormals normals;
+            double crease;
+        };
+        const Variant variants[] = {{"qem", Metric::QEM, BaseNormals::Carried, 0.0},
+                                    {"pn-paper", Metric::PN, BaseNormals::Carried, 0.0},
+                                    {"pn-best", Metric::PN, BaseNormals::Surface, 40.0}};
+        for (const Variant& v : variants) {
             SimplifyOptions o;
-            o.metric = m;
+            o.metric = v.metric;
+            o.base_normals = v.normals;
             o.target_faces = *faces;
             const SimplifyResult r = simplify(shape, o);
-            const std::string name = m == Metric::QEM ? "qem" : "pn";
-            const std::string base = (fs::path(*dir) / ("dome_cylinder_" + name + ".ply")).string();
-            const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + name + "_pn4.ply")).string();
-            const TriangleMesh t = tessellate(r.mesh, 4, 0);
+            const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
+            const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();
+            const TriangleMesh t = tessellate(r.mesh, 4, 0, v.crease);
             write_mesh(base, r.mesh);
             write_mesh(tess, t);
-            rows.push_back({name, r.stats, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
-            fmt::print("\n{} base -> {} ({} faces), PN tessellation N = 4 -> {} ({} faces)\n", name, base, r.mesh.num_faces(), tess,
-                       t.num_faces());
+            rows.push_back({v.name, r.stats, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
+            fmt::print("\n{}: base -> {} ({} faces), PN tessellation N = 4 -> {} ({} faces)\n", v.name, base, r.mesh.num_faces(),
+                       tess, t.num_faces());
         }
         const double d = rows[0].flat.diagonal;
         fmt::print("\nSide by side (error vs the input, % of its bounding-box diagonal {:.4g}; Metro-style, {} samples per direction):\n",
                    d, mo.samples);
-        fmt::print("{:<8} {:>7} {:>7} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "metric", "faces", "verts", "time s",
+        fmt::print("{:<9} {:>6} {:>6} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "variant", "faces", "verts", "time s",
                    "flat max", "flat mean", "flat rms", "PN4 max", "PN4 mean", "PN4 rms");
         for (const Row& r : rows) {
             const double t = r.stats.time_setup + r.stats.time_curvature + r.stats.time_queue + r.stats.time_collapse + r.stats.time_output;
-            fmt::print("{:<8} {:>7} {:>7} {:>9.3f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f}\n", r.name,
+            fmt::print("{:<9} {:>6} {:>6} {:>7.3f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f} {:>10.4f}\n", r.name,
                        r.stats.output_faces, r.stats.output_vertices, t, 100 * r.flat.max / d, 100 * r.flat.mean / d,
                        100 * r.flat.rms / d, 100 * r.pn.max / d, 100 * r.pn.mean / d, 100 * r.pn.rms / d);
         }
-        fmt::print("\n(PN rows: the paper's metric; its base is meant to be used through its PN surface, the PN4 columns.)\n");
+        fmt::print("\nqem: Garland-Heckbert QEM. pn-paper: the paper's PN metric with its carried normals, plain PN triangles.\n"
+                   "pn-best: the PN metric, base vertices moved onto the input with its normals there, and the crease\n"
+                   "rule at 40 degrees (SPEC section 7). A PN base is meant to be used through its PN surface (PN4 columns).\n");
         return 0;
     };
 }

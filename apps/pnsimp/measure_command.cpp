@@ -21,12 +21,12 @@ nlohmann::json one_side(const OneSidedDistance& d, double diag) {
 
 // A mesh as measured: itself, or its PN surface tessellated at `pn_factor` (defined by the
 // normals the file carries).
-TriangleMesh load_for_measure(const std::string& path, int pn_factor) {
+TriangleMesh load_for_measure(const std::string& path, int pn_factor, double crease) {
     ReadResult r = read_mesh(path);
     if (pn_factor <= 1) return std::move(r.mesh);
     if (!r.mesh.has_normals())
         throw Error(ErrorKind::InvalidArgument, path + ": --pn-factor needs per-vertex normals in the file (they define the PN surface)");
-    return tessellate(r.mesh, pn_factor, 0);
+    return tessellate(r.mesh, pn_factor, 0, crease);
 }
 
 }  // namespace
@@ -38,6 +38,7 @@ Command add_measure(CLI::App& app) {
         std::size_t samples = 0;
         std::uint64_t seed = 1;
         int fa = 1, fb = 1, threads = 0;
+        double crease = 0;
         bool json = false, feature_region = false;
         std::string per_vertex;
     };
@@ -51,6 +52,9 @@ Command add_measure(CLI::App& app) {
         ->check(CLI::Range(1, 64));
     cmd->add_option("--pn-factor-b", o->fb, "Measure B through its PN surface tessellated at this factor (needs normals)")
         ->check(CLI::Range(1, 64));
+    cmd->add_option("--crease-angle", o->crease, "With --pn-factor: the crease rule's angle in degrees (0 = off)")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the report does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--feature-region", o->feature_region,
@@ -58,8 +62,8 @@ Command add_measure(CLI::App& app) {
                   "feature metric F (SPEC §4)");
     cmd->add_option("--per-vertex", o->per_vertex, "Write B as PLY with each vertex's distance to A and a heat-map colour");
     return [=] {
-        const TriangleMesh A = load_for_measure(o->a, o->fa);
-        const TriangleMesh B = load_for_measure(o->b, o->fb);
+        const TriangleMesh A = load_for_measure(o->a, o->fa, o->crease);
+        const TriangleMesh B = load_for_measure(o->b, o->fb, o->crease);
         MeasureOptions mo;
         mo.samples = o->samples;
         mo.seed = o->seed;

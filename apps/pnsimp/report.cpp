@@ -30,6 +30,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
         {"feature_inheritance", inherit},
         {"normals", s.normals_source},
+        {"base_normals", o.base_normals == BaseNormals::Surface ? "surface" : "carried"},
+        {"surface_moves_refused", s.surface_moves_refused},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -49,8 +51,9 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     const auto& t = j["seconds"];
     const auto& r = j["rejected"];
     fmt::print(out, "{} -> {}\n", j.value("input", ""), j.value("output", ""));
-    fmt::print(out, "  metric        {}{} (normals: {})\n", j["metric"].get<std::string>(),
-               j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>());
+    fmt::print(out, "  metric        {}{} (input normals: {}; base: {})\n", j["metric"].get<std::string>(),
+               j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>(),
+               j["base_normals"].get<std::string>());
     fmt::print(out, "  vertices      {} -> {}\n  faces         {} -> {}\n", j["input_vertices"].get<std::size_t>(),
                j["output_vertices"].get<std::size_t>(), j["input_faces"].get<std::size_t>(), j["output_faces"].get<std::size_t>());
     fmt::print(out, "  stopped       {} after {} collapses\n", j["stop_reason"].get<std::string>(), j["collapses"].get<std::size_t>());

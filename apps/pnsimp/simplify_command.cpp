@@ -19,12 +19,13 @@ namespace pnsimp::cli {
 Command add_simplify(CLI::App& app) {
     auto* cmd = app.add_subcommand("simplify", "Simplify a mesh into a base mesh of curved PN triangles (or flat QEM)");
     struct Opts {
-        std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max";
+        std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max", normals = "carried";
         std::size_t faces = 0, vertices = 0;
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false;
         int tessellate = 0, threads = 0;
+        double crease = 0;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("IN", o->in, "Input mesh")->required();
@@ -55,6 +56,11 @@ Command add_simplify(CLI::App& app) {
         ->check(CLI::IsMember({"max", "sum", "mean"}))
         ->capture_default_str();
     cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals (default: angle-weighted normals)");
+    cmd->add_option("--normals", o->normals,
+                    "Base vertices and normals: carried (the paper: normalize(n1 + n2) through the collapses) or surface "
+                    "(each vertex moved to its closest point on the input, with the input's smoothed normal there)")
+        ->check(CLI::IsMember({"carried", "surface"}))
+        ->capture_default_str();
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight, "Weight of the boundary-preserving planes")->capture_default_str();
@@ -62,6 +68,9 @@ Command add_simplify(CLI::App& app) {
     auto* to = cmd->add_option("--tessellated-output", o->tess_out, "Where to write the tessellation");
     tn->needs(to);
     to->needs(tn);
+    cmd->add_option("--crease-angle", o->crease, "Crease rule for --tessellate (SPEC §7), degrees; 0 = off")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
@@ -83,6 +92,7 @@ Command add_simplify(CLI::App& app) {
                                                : WeightInheritance::Max;
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
+        s.base_normals = o->normals == "surface" ? BaseNormals::Surface : BaseNormals::Carried;
         s.max_normal_change_deg = o->max_change;
         s.boundary_weight = o->boundary_weight;
         s.threads = o->threads;
@@ -93,6 +103,7 @@ Command add_simplify(CLI::App& app) {
             s.features = !o->no_features;
             s.inheritance = WeightInheritance::Max;
             s.feature = FeatureOptions{};
+            s.base_normals = BaseNormals::Carried;
         }
         const ReadResult r = read_mesh(o->in);
         ProgressLine progress(!o->quiet && !o->json, "simplifying");
@@ -100,7 +111,7 @@ Command add_simplify(CLI::App& app) {
         SimplifyResult res = simplify(r.mesh, s);
         progress.finish();
         TriangleMesh tess;
-        if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads);
+        if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads, o->crease);
         WriteOptions w;
         w.ascii = o->ascii;
         write_mesh(o->out, res.mesh, w);

@@ -20,6 +20,13 @@ struct PNTriangle {
     static PNTriangle build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
                             const Vec3& n2, const Vec3& n3);
 
+    /// The same with the crease rule of SPEC §7: an edge k (corner k → corner k+1) flagged
+    /// `straight[k]` gets a straight boundary cubic (inner control points at 1/3 and 2/3 of the
+    /// edge), so that both patches beside a crease share the straight edge. The normal patch is
+    /// unchanged (it serves shading).
+    static PNTriangle build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
+                            const Vec3& n2, const Vec3& n3, const std::array<bool, 3>& straight);
+
     /// b(u, v), the cubic patch.
     Vec3 position(double u, double v) const;
     /// normalize(n(u, v)), the quadratic normal patch; zero only if the patch normal vanishes.

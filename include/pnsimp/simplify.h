@@ -25,6 +25,15 @@ enum class Metric {
     QEM,  ///< Garland & Heckbert 1997: area-weighted face planes, optimal placement
 };
 
+/// Where the base mesh's vertices and normals come from at the end (SPEC §7, beyond the paper).
+enum class BaseNormals {
+    Carried,  ///< the paper: the engine's positions, normals normalize(n1 + n2) carried through collapses
+              ///< (QEM: angle-weighted normals of the output)
+    Surface,  ///< each vertex moves to its closest point on the input and takes the input's smoothed
+              ///< normal there (barycentric blend of the input's vertex normals); a move that would
+              ///< flip a face around the vertex is not made
+};
+
 /// What a merged vertex's feature weight becomes (SPEC §4; the paper does not say).
 enum class WeightInheritance { Max, Sum, Mean };
 
@@ -40,6 +49,7 @@ struct SimplifyOptions {
     FeatureOptions feature;          ///< l, percentile, rule
     WeightInheritance inheritance = WeightInheritance::Max;
     bool use_file_normals = false;   ///< PN: the mesh's own normals instead of angle-weighted ones
+    BaseNormals base_normals = BaseNormals::Carried;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -71,11 +81,11 @@ struct SimplifyStats {
     double time_setup = 0, time_curvature = 0, time_queue = 0, time_collapse = 0, time_output = 0;  ///< s
     StopReason stop = StopReason::Target;
     std::string normals_source;  ///< "angle-weighted" or "file"
+    std::size_t surface_moves_refused = 0;  ///< BaseNormals::Surface: vertices left in place (a face would flip)
 };
 
 struct SimplifyResult {
-    /// The base mesh with the per-vertex normals that define its PN surface (PN: the carried
-    /// normals normalize(n1 + n2) of SPEC §3; QEM: angle-weighted normals of the output).
+    /// The base mesh with the per-vertex normals that define its PN surface (see BaseNormals).
     TriangleMesh mesh;
     SimplifyStats stats;
 };

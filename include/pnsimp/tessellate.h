@@ -14,8 +14,17 @@ namespace pnsimp {
 /// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 1);
 
+/// Tessellation with the crease rule (SPEC §7): an interior edge whose two faces' normals differ
+/// by more than `crease_angle_deg` (0 = off) is a crease. Its boundary cubic is straight in both
+/// patches, and at a vertex on a crease every face uses the normal of its own sector (the
+/// angle-weighted normal of the faces between two creases), so that both sides of the crease
+/// are bent by their own tangent plane. Still watertight: a non-crease edge has the same sector
+/// at each end in both of its faces. Output normals stay one per vertex (for shading).
+TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, double crease_angle_deg);
+
 /// The same, into `out`, reusing its storage: re-tessellating into the same mesh (a level-of-
 /// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`.
-void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 1);
+void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 1,
+                     double crease_angle_deg = 0);
 
 }  // namespace pnsimp

@@ -5,6 +5,7 @@
 
 #include "collapse/collapse_engine.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
 
 namespace pnsimp {
@@ -29,6 +30,53 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
     if (!(o.max_normal_change_deg > 0 && o.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
     if (!(o.boundary_weight >= 0)) bad("boundary weight must be ≥ 0");
+}
+
+// SPEC §7: each base vertex goes to its closest point on the input and takes the input's
+// smoothed normal there. A move that would turn a face around the vertex by 90° or more, or
+// leave it without area, is not made (the vertex keeps its place and gets the normal of its
+// closest point). Returns how many moves were refused.
+std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const std::vector<Vec3>& input_normals) {
+    const SurfaceIndex index(input);
+    const std::size_t nv = base.num_vertices();
+    std::vector<Vec3> target(nv), normal(nv);
+    for (std::size_t i = 0; i < nv; ++i) {
+        const SurfaceIndex::Hit h = index.closest(base.positions[i]);
+        const Triangle& t = input.triangles[h.face];
+        const Vec3 &a = input.positions[t[0]], &b = input.positions[t[1]], &c = input.positions[t[2]];
+        const Vec3 n = cross(b - a, c - a);
+        const double nn = squared_norm(n);
+        // Barycentric coordinates of the closest point (inside or on its triangle).
+        const double wa = nn > 0 ? std::max(0.0, dot(cross(b - h.point, c - h.point), n) / nn) : 1.0 / 3;
+        const double wb = nn > 0 ? std::max(0.0, dot(cross(c - h.point, a - h.point), n) / nn) : 1.0 / 3;
+        const double wc = std::max(0.0, 1.0 - wa - wb);
+        Vec3 s = normalized(wa * input_normals[t[0]] + wb * input_normals[t[1]] + wc * input_normals[t[2]]);
+        if (squared_norm(s) == 0) s = normalized(n);
+        target[i] = h.point;
+        normal[i] = s;
+    }
+    std::vector<std::vector<std::uint32_t>> faces_of(nv);
+    for (std::size_t f = 0; f < base.num_faces(); ++f)
+        for (auto v : base.triangles[f]) faces_of[v].push_back(std::uint32_t(f));
+    std::size_t refused = 0;
+    for (std::size_t i = 0; i < nv; ++i) {  // in index order: deterministic
+        const Vec3 old = base.positions[i];
+        bool ok = true;
+        for (auto f : faces_of[i]) {
+            const Triangle& t = base.triangles[f];
+            auto at = [&](std::uint32_t v) { return v == i ? target[i] : base.positions[v]; };
+            const Vec3 before = cross(base.positions[t[1]] - base.positions[t[0]], base.positions[t[2]] - base.positions[t[0]]);
+            const Vec3 after = cross(at(t[1]) - at(t[0]), at(t[2]) - at(t[0]));
+            if (!(dot(before, after) > 0)) ok = false;
+        }
+        if (ok) base.positions[i] = target[i];
+        else {
+            base.positions[i] = old;
+            ++refused;
+        }
+        base.normals[i] = normal[i];
+    }
+    return refused;
 }
 
 }  // namespace
@@ -73,6 +121,7 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     st.time_curvature = since(t0);
 
     t0 = Clock::now();
+    const std::vector<Vec3> input_normals = normals;
     CollapseEngine engine(work, std::move(normals), std::move(weights), options, st);
     st.time_setup += since(t0);
 
@@ -84,8 +133,12 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
 
     t0 = Clock::now();
     result.mesh = engine.extract();
+    if (options.base_normals == BaseNormals::Surface) {
+        st.surface_moves_refused = move_to_surface(result.mesh, work, input_normals);
+    } else if (options.metric == Metric::QEM) {
+        result.mesh.normals = angle_weighted_normals(result.mesh);
+    }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
-    if (options.metric == Metric::QEM) result.mesh.normals = angle_weighted_normals(result.mesh);
     st.output_vertices = result.mesh.num_vertices();
     st.output_faces = result.mesh.num_faces();
     st.max_cost *= scale * scale;

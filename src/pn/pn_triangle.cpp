@@ -34,16 +34,25 @@ Vec3 pn_edge_point(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& n
 
 PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1, const Vec3& n2,
                              const Vec3& n3) {
+    return build(p1, p2, p3, n1, n2, n3, {false, false, false});
+}
+
+PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1, const Vec3& n2,
+                             const Vec3& n3, const std::array<bool, 3>& straight) {
     PNTriangle t;
     t.b300 = p1;
     t.b030 = p2;
     t.b003 = p3;
-    t.b210 = pn_edge_control(p1, p2, n1);
-    t.b120 = pn_edge_control(p2, p1, n2);
-    t.b021 = pn_edge_control(p2, p3, n2);
-    t.b012 = pn_edge_control(p3, p2, n3);
-    t.b102 = pn_edge_control(p3, p1, n3);
-    t.b201 = pn_edge_control(p1, p3, n1);
+    // SPEC §7 crease rule: a straight edge's inner control points sit at 1/3 and 2/3 of it.
+    auto control = [](bool flat, const Vec3& pi, const Vec3& pj, const Vec3& ni) {
+        return flat ? (2.0 * pi + pj) / 3.0 : pn_edge_control(pi, pj, ni);
+    };
+    t.b210 = control(straight[0], p1, p2, n1);
+    t.b120 = control(straight[0], p2, p1, n2);
+    t.b021 = control(straight[1], p2, p3, n2);
+    t.b012 = control(straight[1], p3, p2, n3);
+    t.b102 = control(straight[2], p3, p1, n3);
+    t.b201 = control(straight[2], p1, p3, n1);
     const Vec3 e = (t.b210 + t.b120 + t.b021 + t.b012 + t.b102 + t.b201) / 6.0;
     const Vec3 v = (p1 + p2 + p3) / 3.0;
     t.b111 = e + (e - v) / 2.0;  // SPEC §1: b111 = E + (E − V)/2
