@@ -183,6 +183,7 @@ int main(int argc, char** argv) {
             record("a_qem_flat", a, s, false, true);
             for (int n : {2, 4, 8}) record("b_qem_pn" + std::to_string(n), tessellate(a, n, 0), s, true, false);
             SimplifyOptions pn;
+            pn.base_normals = BaseNormals::Carried;  // (c): the paper's metric and normals, default λ, no features
             const TriangleMesh c = simplify_timed(pn, s);
             record("c_pn_flat", c, s, true, false);
             for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
             for (int n : {2, 4, 8}) record("t_qem_surface_pn" + std::to_string(n), tessellate(as, n, 0), s, true, false);
             SimplifyOptions paper;  // --preset paper: λ = (0.5, 0.25, 0.25), features on, max inheritance
             paper.features = true;
+            paper.base_normals = BaseNormals::Carried;
             const TriangleMesh d = simplify_timed(paper, s);
             record("d_paper_flat", d, s, true, true);
             for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);

@@ -43,9 +43,9 @@ def val(c, k, f="mean_rel"):
     return v.get(f)
 
 
-def compare(x, y, f="mean_rel"):
+def compare(x, y, f="mean_rel", subset=None):
     """In how many cells x < y, and the median ratio x / y."""
-    pairs = [(val(c, x, f), val(c, y, f)) for c in cells]
+    pairs = [(val(c, x, f), val(c, y, f)) for c in (cells if subset is None else subset)]
     pairs = [(p, q) for p, q in pairs if p is not None and q is not None and q > 0]
     if not pairs:
         return "n/a"
@@ -86,6 +86,23 @@ for n in (2, 4, 8):
 for n in (2, 4, 8):
     out.append(f"- N = {n}: qem with surface normals + PN{n} vs (a): {compare(f't_qem_surface_pn{n}', 'a_qem_flat')}; "
                f"vs (g): {compare(f't_qem_surface_pn{n}', 'g_cgal_lt')}.")
+out.append("")
+
+# Per category: where the method wins and where it does not.
+CATS = [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD, sharp features"), ("dirty", "dirty inputs")]
+out.append("## By kind of mesh (mean error; wins / cells, median ratio)\n")
+pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn_pn2", "a_qem_flat", "(c) pn + PN2 vs (a)"),
+                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), ("s_pn_surface_pn4", "g_cgal_lt", "pn surface + PN4 vs (g) LT"),
+                 ("s_pn_surface_pn4", "qem_flat_2x", "pn surface + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
+                 ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
+out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
+out.append("|---|" + "---|" * len(CATS))
+for x, y, label in pairs_to_show:
+    row = []
+    for cat, _ in CATS:
+        sub = [c for c in cells if c["cat"] == cat]
+        row.append(compare(x, y, "mean_rel", sub).replace(" cells, median ratio", ",").replace(" of ", "/"))
+    out.append(f"| {label} | " + " | ".join(row) + " |")
 out.append("")
 
 PLOTS_AT = len(out)

@@ -5,10 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-command -v python3 >/dev/null && python3 -c "import matplotlib" 2>/dev/null || {
-  [ "$(id -u)" -eq 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3-matplotlib; }
+# Debian's python3 with matplotlib draws the plots (the results without plots if it cannot be had).
+PY=/usr/bin/python3
+"$PY" -c "import matplotlib" 2>/dev/null || {
+  [ "$(id -u)" -eq 0 ] && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3 python3-matplotlib; } || true
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2 --target pnsimp_experiment
 mkdir -p bench/results
 ./build/bench/pnsimp_experiment --data ../shared/data --out bench/results/experiment.jsonl "$@"
-python3 bench/make_results.py bench/results/experiment.jsonl docs
+"$PY" bench/make_results.py bench/results/experiment.jsonl docs

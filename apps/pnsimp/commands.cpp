@@ -162,9 +162,9 @@ Command add_demo(CLI::App& app) {
             BaseNormals normals;
             double crease;
         };
-        const Variant variants[] = {{"qem", Metric::QEM, BaseNormals::Carried, 0.0},
+        const Variant variants[] = {{"qem", Metric::QEM, BaseNormals::Auto, 0.0},
                                     {"pn-paper", Metric::PN, BaseNormals::Carried, 0.0},
-                                    {"pn-best", Metric::PN, BaseNormals::Surface, 40.0}};
+                                    {"pn-best", Metric::PN, BaseNormals::Auto, 40.0}};
         for (const Variant& v : variants) {
             SimplifyOptions o;
             o.metric = v.metric;

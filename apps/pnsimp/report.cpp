@@ -30,7 +30,7 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
         {"feature_inheritance", inherit},
         {"normals", s.normals_source},
-        {"base_normals", o.base_normals == BaseNormals::Surface ? "surface" : "carried"},
+        {"base_normals", s.base_normals},
         {"surface_moves_refused", s.surface_moves_refused},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},

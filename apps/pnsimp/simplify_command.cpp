@@ -19,7 +19,7 @@ namespace pnsimp::cli {
 Command add_simplify(CLI::App& app) {
     auto* cmd = app.add_subcommand("simplify", "Simplify a mesh into a base mesh of curved PN triangles (or flat QEM)");
     struct Opts {
-        std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max", normals = "carried";
+        std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max", normals = "auto";
         std::size_t faces = 0, vertices = 0;
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
@@ -57,9 +57,10 @@ Command add_simplify(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals (default: angle-weighted normals)");
     cmd->add_option("--normals", o->normals,
-                    "Base vertices and normals: carried (the paper: normalize(n1 + n2) through the collapses) or surface "
-                    "(each vertex moved to its closest point on the input, with the input's smoothed normal there)")
-        ->check(CLI::IsMember({"carried", "surface"}))
+                    "Base vertices and normals: carried (the paper: normalize(n1 + n2) through the collapses), surface "
+                    "(each vertex moved to its closest point on the input, with the input's smoothed normal there), or "
+                    "auto (surface for --metric pn, carried for qem; measured in docs/results.md)")
+        ->check(CLI::IsMember({"auto", "carried", "surface"}))
         ->capture_default_str();
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
@@ -92,7 +93,9 @@ Command add_simplify(CLI::App& app) {
                                                : WeightInheritance::Max;
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
-        s.base_normals = o->normals == "surface" ? BaseNormals::Surface : BaseNormals::Carried;
+        s.base_normals = o->normals == "surface" ? BaseNormals::Surface
+                         : o->normals == "carried" ? BaseNormals::Carried
+                                                   : BaseNormals::Auto;
         s.max_normal_change_deg = o->max_change;
         s.boundary_weight = o->boundary_weight;
         s.threads = o->threads;

@@ -27,6 +27,7 @@ enum class Metric {
 
 /// Where the base mesh's vertices and normals come from at the end (SPEC §7, beyond the paper).
 enum class BaseNormals {
+    Auto,     ///< Surface for the PN metric (measured best, docs/results.md), Carried for QEM
     Carried,  ///< the paper: the engine's positions, normals normalize(n1 + n2) carried through collapses
               ///< (QEM: angle-weighted normals of the output)
     Surface,  ///< each vertex moves to its closest point on the input and takes the input's smoothed
@@ -49,7 +50,7 @@ struct SimplifyOptions {
     FeatureOptions feature;          ///< l, percentile, rule
     WeightInheritance inheritance = WeightInheritance::Max;
     bool use_file_normals = false;   ///< PN: the mesh's own normals instead of angle-weighted ones
-    BaseNormals base_normals = BaseNormals::Carried;
+    BaseNormals base_normals = BaseNormals::Auto;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -81,6 +82,7 @@ struct SimplifyStats {
     double time_setup = 0, time_curvature = 0, time_queue = 0, time_collapse = 0, time_output = 0;  ///< s
     StopReason stop = StopReason::Target;
     std::string normals_source;  ///< "angle-weighted" or "file"
+    std::string base_normals;  ///< "surface" or "carried": what the base mesh got
     std::size_t surface_moves_refused = 0;  ///< BaseNormals::Surface: vertices left in place (a face would flip)
 };
 

@@ -133,12 +133,15 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
 
     t0 = Clock::now();
     result.mesh = engine.extract();
-    if (options.base_normals == BaseNormals::Surface) {
+    const bool surface = options.base_normals == BaseNormals::Surface ||
+                         (options.base_normals == BaseNormals::Auto && options.metric == Metric::PN);
+    if (surface) {
         st.surface_moves_refused = move_to_surface(result.mesh, work, input_normals);
     } else if (options.metric == Metric::QEM) {
         result.mesh.normals = angle_weighted_normals(result.mesh);
     }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
+    st.base_normals = surface ? "surface" : "carried";
     st.output_vertices = result.mesh.num_vertices();
     st.output_faces = result.mesh.num_faces();
     st.max_cost *= scale * scale;
