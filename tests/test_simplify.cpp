@@ -353,3 +353,25 @@ TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {
     }
     EXPECT_LT(surface_err, carried_err);
 }
+
+TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
+    const TriangleMesh cube = shapes::cube_grid(8, 2.0);  // 768 faces
+    SimplifyOptions o = options(Metric::PN, 60);
+    o.crease_angle_deg = 40;
+    const SimplifyResult r = simplify(cube, o);
+    EXPECT_EQ(r.stats.crease_edges, 12u * 8u);
+    EXPECT_LE(r.mesh.num_faces(), 60u);
+    auto off_cube = [](const TriangleMesh& m) {
+        double worst = 0;
+        for (const Vec3& p : m.positions) worst = std::max(worst, std::abs(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) - 1.0));
+        return worst;
+    };
+    const double diag = 2.0 * std::sqrt(3.0);
+    EXPECT_LT(off_cube(r.mesh), 1e-9 * diag) << "every base vertex still on the cube";
+    int corners = 0;
+    for (const Vec3& p : r.mesh.positions) corners += std::abs(p.x) == 1.0 && std::abs(p.y) == 1.0 && std::abs(p.z) == 1.0;
+    EXPECT_EQ(corners, 8) << "corners where three creases meet stay";
+    EXPECT_LT(off_cube(tessellate(r.mesh, 4, 1, 40.0)), 1e-6 * diag) << "flat faces stay flat through the PN surface";
+    const MeshInfo i = compute_info(r.mesh);
+    EXPECT_TRUE(i.closed() && i.manifold());
+}

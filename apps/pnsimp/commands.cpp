@@ -170,6 +170,7 @@ Command add_demo(CLI::App& app) {
             o.metric = v.metric;
             o.base_normals = v.normals;
             o.target_faces = *faces;
+            o.crease_angle_deg = v.crease;
             const SimplifyResult r = simplify(shape, o);
             const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
             const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();

@@ -38,6 +38,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"stop_reason", s.stop == StopReason::Target ? "target reached" : "no legal collapse left"},
         {"degenerate_input_faces_dropped", s.degenerate_input_faces},
         {"locked_vertices", s.locked_vertices},
+        {"crease_angle", o.crease_angle_deg},
+        {"crease_edges", s.crease_edges},
         {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
                       {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
         {"max_cost", s.max_cost},
@@ -62,6 +64,8 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     if (j["degenerate_input_faces_dropped"].get<std::size_t>() || j["locked_vertices"].get<std::size_t>())
         fmt::print(out, "  input         {} degenerate faces dropped, {} non-manifold vertices locked\n",
                    j["degenerate_input_faces_dropped"].get<std::size_t>(), j["locked_vertices"].get<std::size_t>());
+    if (j["crease_angle"].get<double>() > 0)
+        fmt::print(out, "  creases       {} input edges over {}°\n", j["crease_edges"].get<std::size_t>(), j["crease_angle"].get<double>());
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
     fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f})\n",
                t["total"].get<double>(), t["setup"].get<double>(), t["curvature"].get<double>(), t["queue"].get<double>(),

@@ -69,7 +69,10 @@ Command add_simplify(CLI::App& app) {
     auto* to = cmd->add_option("--tessellated-output", o->tess_out, "Where to write the tessellation");
     tn->needs(to);
     to->needs(tn);
-    cmd->add_option("--crease-angle", o->crease, "Crease rule for --tessellate (SPEC §7), degrees; 0 = off")
+    cmd->add_option("--crease-angle", o->crease,
+                    "Creases (SPEC §7), degrees; 0 = off: edges whose faces turn more than this are kept through the "
+                    "simplification (crease vertices slide along them, corners stay) and, with --tessellate, get "
+                    "straight PN curves")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
@@ -97,6 +100,7 @@ Command add_simplify(CLI::App& app) {
                          : o->normals == "carried" ? BaseNormals::Carried
                                                    : BaseNormals::Auto;
         s.max_normal_change_deg = o->max_change;
+        s.crease_angle_deg = o->crease;
         s.boundary_weight = o->boundary_weight;
         s.threads = o->threads;
         if (o->preset == "paper") {
@@ -107,6 +111,7 @@ Command add_simplify(CLI::App& app) {
             s.inheritance = WeightInheritance::Max;
             s.feature = FeatureOptions{};
             s.base_normals = BaseNormals::Carried;
+            s.crease_angle_deg = 0;
         }
         const ReadResult r = read_mesh(o->in);
         ProgressLine progress(!o->quiet && !o->json, "simplifying");

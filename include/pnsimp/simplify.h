@@ -56,6 +56,11 @@ struct SimplifyOptions {
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
     /// creases; a face that is turned by ≥ 90° is a flip.
     double max_normal_change_deg = 60.0;
+    /// Creases (SPEC §7): an interior edge whose two faces' normals differ by more than this angle
+    /// (degrees; 0 = off) is a crease. Crease vertices (two crease edges) may only slide along
+    /// their crease into a neighbour on it; corners (one, or three or more crease edges) stay; a
+    /// collapse onto a crease or corner vertex keeps that vertex's position.
+    double crease_angle_deg = 0.0;
     /// Weight of the boundary-preserving planes (Garland & Heckbert): perpendicular to each open
     /// boundary edge's face; relative to one face plane.
     double boundary_weight = 10.0;
@@ -73,6 +78,7 @@ struct SimplifyStats {
     std::size_t collapses = 0;
     std::size_t degenerate_input_faces = 0;  ///< repeated-index faces dropped before simplifying
     std::size_t locked_vertices = 0;         ///< on non-manifold edges or vertices: never moved
+    std::size_t crease_edges = 0;            ///< input edges over crease_angle_deg
     // Candidates popped from the queue and refused, by reason.
     std::size_t rejected_link = 0;      ///< would break manifoldness (link condition)
     std::size_t rejected_flip = 0;      ///< a face would turn more than max_normal_change_deg or vanish

@@ -79,6 +79,31 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
         i = j;
     }
     stats_.locked_vertices = std::size_t(std::count(locked_.begin(), locked_.end(), 1));
+    // Creases (SPEC §7): interior edges whose two faces turn by more than the angle.
+    crease_edge_.assign(edges, 0);
+    crease_degree_.assign(nv, 0);
+    if (opt_.crease_angle_deg > 0) {
+        const double cos_max = std::cos(opt_.crease_angle_deg * std::numbers::pi / 180.0);
+        std::vector<Vec3> fn(faces_);
+        std::vector<std::uint32_t> first(edges, UINT32_MAX), uses(edges, 0);
+        for (std::size_t f = 0; f < faces_; ++f) {
+            const Triangle& t = tri_[f];
+            fn[f] = normalized(cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]));
+        }
+        std::vector<std::uint32_t> second(edges, UINT32_MAX);
+        for (std::size_t f = 0; f < faces_; ++f)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t e = edge_id(tri_[f][std::size_t(k)], tri_[f][std::size_t((k + 1) % 3)]);
+                (uses[e]++ == 0 ? first[e] : second[e]) = std::uint32_t(f);
+            }
+        for (std::uint32_t a = 0; a < nv; ++a)
+            for (const Neighbor& n : neighbors_[a])
+                if (a < n.v && uses[n.edge] == 2 && dot(fn[first[n.edge]], fn[second[n.edge]]) < cos_max) {
+                    crease_edge_[n.edge] = 1;
+                    ++stats_.crease_edges;
+                }
+        for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
+    }
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
     stamp_.assign(nv, 0);
     mark_.assign(nv, 0);
@@ -148,6 +173,23 @@ void CollapseEngine::build_quadrics() {
     }
 }
 
+void CollapseEngine::update_crease_degree(std::uint32_t v) {
+    unsigned d = 0;
+    for (const Neighbor& n : neighbors_[v]) d += crease_edge_[n.edge] ? 1u : 0u;
+    crease_degree_[v] = std::uint8_t(std::min(d, 255u));
+}
+
+bool CollapseEngine::removable(std::uint32_t v, bool along_crease) const {
+    if (locked_[v]) return false;
+    const unsigned d = crease_degree_[v];
+    return d == 0 || (d == 2 && along_crease);  // corners (1 or ≥ 3 creases) stay
+}
+
+bool CollapseEngine::pinned(std::uint32_t v) const {
+    // PN: boundary vertices stay where they are (its edge-end term would pull them off the line).
+    return locked_[v] || crease_degree_[v] > 0 || (opt_.metric == Metric::PN && boundary_[v]);
+}
+
 Vec3 CollapseEngine::merged_normal(std::uint32_t a, std::uint32_t b) const {
     // SPEC §3: n = normalize(n1 + n2); near zero, the area-weighted normal of the faces around.
     const Vec3 s = normal_[a] + normal_[b];
@@ -188,15 +230,18 @@ CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_
     Candidate c;
     c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
     const Quadric q = collapse_quadric(a, b, c.normal);
-    if (locked_[a]) c.position = pos_[a];
-    else if (locked_[b]) c.position = pos_[b];
-    else if (opt_.metric == Metric::PN && (boundary_[a] || boundary_[b])) {
-        // PN: the edge-end term Q_e pulls any free position off the boundary line, so boundary
-        // vertices stay where they are: the collapse lands on a boundary end (the cheaper one).
-        c.position = boundary_[a] ? pos_[a] : pos_[b];
-        if (boundary_[a] && boundary_[b] && q.evaluate(pos_[b]) < q.evaluate(pos_[a])) c.position = pos_[b];
-    } else {
+    const bool crease = crease_edge_[edge_id(a, b)] != 0;
+    const bool ra = removable(a, crease), rb = removable(b, crease);
+    if (!ra && !rb) {  // vetoed in check(); a cost is still needed for the queue
+        c.position = pos_[a];
+    } else if (ra && rb && !pinned(a) && !pinned(b)) {
         c.position = minimize_quadric(q, 0.5 * (pos_[a] + pos_[b]));
+    } else {
+        // Half-edge collapse onto a pinned end: the one that must stay, or the cheaper one.
+        const bool a_ok = rb && (pinned(a) || !ra);  // a may stay
+        const bool b_ok = ra && (pinned(b) || !rb);
+        c.keep_a = a_ok && (!b_ok || q.evaluate(pos_[a]) <= q.evaluate(pos_[b]));
+        c.position = c.keep_a ? pos_[a] : pos_[b];
     }
     c.cost = std::max(0.0, q.evaluate(c.position));
     if (!weight_.empty()) c.cost *= weight_[a] + weight_[b];  // SPEC §4
@@ -204,7 +249,10 @@ CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_
 }
 
 CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, const Candidate& c) const {
-    if (locked_[a] && locked_[b]) return Veto::Locked;
+    {
+        const bool crease = crease_edge_[edge_id(a, b)] != 0;
+        if (!removable(a, crease) && !removable(b, crease)) return Veto::Locked;
+    }
     // Faces on the edge and their opposite vertices.
     std::uint32_t opposite[2];
     int shared = 0;
@@ -285,6 +333,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
         const std::uint32_t existing = edge_id(keep, ng.v);
         if (existing != UINT32_MAX) {
             if (!edge_quadric_.empty()) edge_quadric_[existing] += edge_quadric_[ng.edge];  // SPEC §3, after the collapse
+            crease_edge_[existing] = crease_edge_[existing] || crease_edge_[ng.edge];
         } else {
             nk.push_back({ng.v, ng.edge});
             np.push_back({keep, ng.edge});
@@ -307,6 +356,10 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
         }
     }
     boundary_[keep] = boundary_[keep] || boundary_[gone];
+    if (opt_.crease_angle_deg > 0) {
+        update_crease_degree(keep);
+        for (const Neighbor& n : neighbors_[keep]) update_crease_degree(n.v);
+    }
     ++stamp_[keep];
     ++stamp_[gone];
 }
@@ -371,7 +424,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
             case Veto::Locked: ++stats_.rejected_locked; continue;
         }
         std::uint32_t keep = e.a, gone = e.b;
-        if (locked_[gone]) std::swap(keep, gone);
+        if (!c.keep_a) std::swap(keep, gone);
         collapse(keep, gone, c);
         ++stats_.collapses;
         stats_.max_cost = std::max(stats_.max_cost, c.cost);

@@ -40,6 +40,7 @@ private:
     struct Candidate {
         double cost = 0;
         Vec3 position, normal;
+        bool keep_a = true;  // which end stays (the other is removed)
     };
     enum class Veto { None, Link, Boundary, Flip, Locked };
 
@@ -52,6 +53,9 @@ private:
     void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
     void push_edges_of(const std::vector<std::uint32_t>& vertices);
     Vec3 merged_normal(std::uint32_t a, std::uint32_t b) const;
+    bool removable(std::uint32_t v, bool along_crease) const;
+    bool pinned(std::uint32_t v) const;  // its position may not change
+    void update_crease_degree(std::uint32_t v);
 
     const SimplifyOptions& opt_;
     SimplifyStats& stats_;
@@ -61,6 +65,8 @@ private:
     std::vector<Quadric> vertex_quadric_, edge_quadric_;
     std::vector<Triangle> tri_;
     std::vector<char> face_alive_, vertex_alive_, locked_, boundary_;
+    std::vector<char> crease_edge_;             // per edge id
+    std::vector<std::uint8_t> crease_degree_;   // crease edges at each vertex (capped at 255)
     std::vector<std::vector<std::uint32_t>> vertex_faces_;
     std::vector<std::vector<Neighbor>> neighbors_;
     std::vector<std::uint32_t> stamp_, mark_;
