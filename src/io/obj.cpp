@@ -1,5 +1,6 @@
 // Wavefront OBJ reader and writer. Own parser (not tinyobjloader) because that library reads a
-// malformed number as 0 and does not check index ranges, and pnsimp must refuse both with the
+// malformed number as 0 without a word and only warns (still returning success) on an index out
+// of range; pnsimp must refuse both with the
 // line number; this reader also measured faster (README, "I/O").
 #include <string>
 #include <vector>
