@@ -1,7 +1,6 @@
 // Wavefront OBJ reader and writer. Own parser (not tinyobjloader) because that library reads a
 // malformed number as 0 without a word and only warns (still returning success) on an index out
-// of range; pnsimp must refuse both with the
-// line number; this reader also measured faster (README, "I/O").
+// of range; pnsimp must refuse both, naming the line (README, "Formats").
 #include <string>
 #include <vector>
 
