@@ -1,8 +1,6 @@
 // pnsimp simplify and pnsimp features.
 #include <fmt/core.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 

@@ -179,6 +179,11 @@ void CollapseEngine::update_crease_degree(std::uint32_t v) {
     crease_degree_[v] = std::uint8_t(std::min(d, 255u));
 }
 
+bool CollapseEngine::is_crease(std::uint32_t a, std::uint32_t b) const {
+    // No neighbour search on the hot path when creases are off (the default).
+    return opt_.crease_angle_deg > 0 && crease_edge_[edge_id(a, b)] != 0;
+}
+
 bool CollapseEngine::removable(std::uint32_t v, bool along_crease) const {
     if (locked_[v]) return false;
     const unsigned d = crease_degree_[v];
@@ -230,7 +235,7 @@ CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_
     Candidate c;
     c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
     const Quadric q = collapse_quadric(a, b, c.normal);
-    const bool crease = crease_edge_[edge_id(a, b)] != 0;
+    const bool crease = is_crease(a, b);
     const bool ra = removable(a, crease), rb = removable(b, crease);
     if (!ra && !rb) {  // vetoed in check(); a cost is still needed for the queue
         c.position = pos_[a];
@@ -250,7 +255,7 @@ CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_
 
 CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, const Candidate& c) const {
     {
-        const bool crease = crease_edge_[edge_id(a, b)] != 0;
+        const bool crease = is_crease(a, b);
         if (!removable(a, crease) && !removable(b, crease)) return Veto::Locked;
     }
     // Faces on the edge and their opposite vertices.

@@ -53,6 +53,7 @@ private:
     void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
     void push_edges_of(const std::vector<std::uint32_t>& vertices);
     Vec3 merged_normal(std::uint32_t a, std::uint32_t b) const;
+    bool is_crease(std::uint32_t a, std::uint32_t b) const;
     bool removable(std::uint32_t v, bool along_crease) const;
     bool pinned(std::uint32_t v) const;  // its position may not change
     void update_crease_degree(std::uint32_t v);
