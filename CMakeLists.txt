@@ -20,6 +20,8 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(pnsimp_warnings INTERFACE)
 target_compile_options(pnsimp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
@@ -58,14 +60,23 @@ target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb
   nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL)
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Pictures (OpenGL through OSMesa): a library of its own so the core does not depend on GL.
+add_library(pnsimp_render src/render/render.cpp src/render/png.cpp)
+add_library(pnsimp::render ALIAS pnsimp_render)
+target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> PkgConfig::OSMESA)
+set_target_properties(pnsimp_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(PNSIMP_SANITIZE)
+  target_compile_definitions(pnsimp_render PRIVATE PNSIMP_SANITIZE_BUILD)
+endif()
+
 add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
-  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp)
+  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/render_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS pnsimp EXPORT pnsimpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS pnsimp pnsimp_render EXPORT pnsimpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS pnsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/pnsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pnsimpTargets NAMESPACE pnsimp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)

@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 find_package(meshoptimizer REQUIRED)
-add_executable(pnsimp_bench bench_io.cpp bench_tessellate.cpp)
-target_link_libraries(pnsimp_bench PRIVATE pnsimp pnsimp_warnings benchmark::benchmark benchmark::benchmark_main)
+add_executable(pnsimp_bench bench_io.cpp bench_tessellate.cpp bench_render.cpp)
+target_link_libraries(pnsimp_bench PRIVATE pnsimp pnsimp_render pnsimp_warnings benchmark::benchmark benchmark::benchmark_main)
 # The reference simplifier links only here.
 add_library(pnsimp_meshopt_reference STATIC meshopt_reference.cpp)
 target_link_libraries(pnsimp_meshopt_reference PUBLIC pnsimp PRIVATE pnsimp_warnings meshoptimizer::meshoptimizer)

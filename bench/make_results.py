@@ -159,5 +159,19 @@ try:
 except ImportError:
     out.insert(PLOTS_AT, "(matplotlib is not installed: no plots.)\n")
 
+# Pictures made by bench/make-figures.sh (one per mesh family), if present.
+FIGURES = [("figure_bunny_closed_1000.png", "Closed scan: bunny_closed_pmp.off at 1000 base faces"),
+           ("figure_camelhead_1000.png", "Open surface: camelhead_igl.off at 1000 base faces"),
+           ("figure_fandisk_1000_crease40.png", "CAD part with sharp features: fandisk_c3d.obj at 1000 base faces, crease rule at 40°")]
+have = [(f, t) for f, t in FIGURES if os.path.exists(os.path.join(docs, "img", f))]
+if have:
+    pics = ["## Pictures", "",
+            "`bash bench/make-figures.sh` (`pnsimp figure`): original | pnsimp QEM flat | PN base edges over its PN surface; "
+            "PN tessellated at N = 4 | QEM error heat map | PN error heat map (both heat maps on one scale: distance of the "
+            "surface to the original, % of its diagonal). Captions give the measured symmetric Hausdorff and RMS distance.", ""]
+    for f, t in have:
+        pics += [f"### {t}", "", f"![{t}](img/{f})", ""]
+    out.insert(PLOTS_AT, "\n".join(pics))
+
 open(os.path.join(docs, "results.md"), "w").write("\n".join(out) + "\n")
 print("\n".join(out[:16]))

@@ -17,6 +17,7 @@ packages=(
   libgtest-dev         # unit tests
   libbenchmark-dev     # micro-benchmarks
   libmeshoptimizer-dev # reference simplifier, linked only into the benchmarks
+  libosmesa6-dev       # off-screen OpenGL (Mesa) for `pnsimp render` and `figure`, no display needed
 )
 
 missing=()

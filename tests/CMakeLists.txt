@@ -6,8 +6,9 @@ add_executable(pnsimp_tests
   test_mesh_info.cpp
   test_simplify.cpp
   test_measure.cpp
+  test_render.cpp
 )
-target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_warnings GTest::gtest GTest::gtest_main)
+target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(pnsimp_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 // SPEC §1 tessellation: exact counts, watertightness, and accuracy on spheres.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "pnsimp/errors.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/tessellate.h"
@@ -103,4 +105,30 @@ TEST(Tessellate, CreaseRuleKeepsCubeFacesFlatAndStaysWatertight) {
     // On a smooth shape with no edge over the angle, the rule changes nothing.
     const TriangleMesh s = shapes::icosphere(3);
     EXPECT_EQ(tessellate(s, 4, 1, 40.0).positions, tessellate(s, 4, 1, 0.0).positions);
+}
+
+TEST(Tessellate, EdgePathsRunAlongTheBaseEdgesOfTheOutput) {
+    TriangleMesh base = shapes::torus(12, 8);
+    base.normals = angle_weighted_normals(base);
+    for (int N : {1, 2, 5}) {
+        const TriangleMesh t = tessellate(base, N);
+        const std::vector<std::uint32_t> paths = tessellation_edge_paths(base, N);
+        const std::size_t E = 3 * base.num_faces() / 2;  // closed surface
+        ASSERT_EQ(paths.size(), E * std::size_t(N + 1)) << "N = " << N;
+        std::set<std::pair<std::uint32_t, std::uint32_t>> base_edges, out_edges;
+        for (const auto& f : base.triangles)
+            for (int k = 0; k < 3; ++k) base_edges.insert(std::minmax(f[std::size_t(k)], f[std::size_t((k + 1) % 3)]));
+        for (const auto& f : t.triangles)
+            for (int k = 0; k < 3; ++k) out_edges.insert(std::minmax(f[std::size_t(k)], f[std::size_t((k + 1) % 3)]));
+        std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+        for (std::size_t e = 0; e < paths.size(); e += std::size_t(N) + 1) {
+            const std::uint32_t a = paths[e], b = paths[e + std::size_t(N)];
+            EXPECT_LT(a, b);
+            EXPECT_TRUE(base_edges.count({a, b})) << "path ends are a base edge";
+            EXPECT_TRUE(seen.insert({a, b}).second) << "each edge once";
+            for (std::size_t k = 0; k < std::size_t(N); ++k)
+                EXPECT_TRUE(out_edges.count(std::minmax(paths[e + k], paths[e + k + 1]))) << "consecutive points share an output edge";
+        }
+        EXPECT_EQ(seen.size(), base_edges.size());
+    }
 }

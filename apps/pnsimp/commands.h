@@ -14,5 +14,7 @@ Command add_demo(CLI::App& app);
 Command add_simplify(CLI::App& app);
 Command add_features(CLI::App& app);
 Command add_measure(CLI::App& app);
+Command add_render(CLI::App& app);
+Command add_figure(CLI::App& app);
 
 }  // namespace pnsimp::cli

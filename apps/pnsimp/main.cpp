@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
     reg(pnsimp::cli::add_features);
     reg(pnsimp::cli::add_measure);
     reg(pnsimp::cli::add_tessellate);
+    reg(pnsimp::cli::add_render);
+    reg(pnsimp::cli::add_figure);
     reg(pnsimp::cli::add_demo);
     try {
         app.parse(argc, argv);

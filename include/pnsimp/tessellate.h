@@ -1,5 +1,7 @@
 // pnsimp — watertight tessellation of a base mesh's curved PN surface (SPEC §1).
 #pragma once
+#include <cstdint>
+#include <vector>
 #include "pnsimp/triangle_mesh.h"
 
 namespace pnsimp {
@@ -26,5 +28,10 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, doubl
 /// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`.
 void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 1,
                      double crease_angle_deg = 0);
+
+/// Where the base edges went in the output of `tessellate(base, factor, ...)`: for every unique
+/// edge of a non-degenerate base face, the factor + 1 output vertex indices along it, from its
+/// lower-index end to the other (so E·(factor + 1) indices in all).
+std::vector<std::uint32_t> tessellation_edge_paths(const TriangleMesh& base, int factor);
 
 }  // namespace pnsimp

@@ -30,6 +30,31 @@ void run_parallel(std::size_t n, int threads, F&& f) {
     });
 }
 
+// The non-degenerate faces, their unique undirected edges sorted by (lo, hi) key, and per face
+// corner k the id of edge (t[k], t[k+1]). This order defines the output layout.
+void enumerate_edges(const TriangleMesh& base, std::vector<std::uint32_t>& faces, std::vector<std::uint64_t>& edges,
+                     std::vector<std::uint32_t>& edge_of) {
+    faces.clear();
+    faces.reserve(base.triangles.size());
+    for (std::size_t f = 0; f < base.triangles.size(); ++f)
+        if (!degenerate(base.triangles[f])) faces.push_back(std::uint32_t(f));
+    const std::size_t nf = faces.size();
+    std::vector<std::uint64_t> keys(3 * nf);
+    for (std::size_t i = 0; i < nf; ++i) {
+        const Triangle& t = base.triangles[faces[i]];
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+            keys[3 * i + std::size_t(k)] = (std::min(a, b) << 32 | std::max(a, b));
+        }
+    }
+    edges = keys;
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    edge_of.resize(3 * nf);
+    for (std::size_t i = 0; i < keys.size(); ++i)
+        edge_of[i] = std::uint32_t(std::lower_bound(edges.begin(), edges.end(), keys[i]) - edges.begin());
+}
+
 // SPEC §7 crease rule. An interior edge with exactly two faces whose normals differ by more than
 // the angle is a crease; corners at a vertex are grouped into sectors joined across non-crease
 // edges, and a vertex on a crease gives each corner its sector's angle-weighted normal.
@@ -92,6 +117,23 @@ void mark_creases(const TriangleMesh& base, const std::vector<std::uint32_t>& fa
 
 }  // namespace
 
+std::vector<std::uint32_t> tessellation_edge_paths(const TriangleMesh& base, int factor) {
+    if (factor < 1 || factor > 1024)
+        throw Error(ErrorKind::InvalidArgument, "tessellation factor must be between 1 and 1024, got " + std::to_string(factor));
+    std::vector<std::uint32_t> faces, edge_of;
+    std::vector<std::uint64_t> edges;
+    enumerate_edges(base, faces, edges, edge_of);
+    const std::size_t N = std::size_t(factor), nv = base.positions.size();
+    std::vector<std::uint32_t> paths;
+    paths.reserve(edges.size() * (N + 1));
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        paths.push_back(std::uint32_t(edges[i] >> 32));
+        for (std::size_t k = 1; k < N; ++k) paths.push_back(std::uint32_t(nv + i * (N - 1) + (k - 1)));
+        paths.push_back(std::uint32_t(edges[i]));
+    }
+    return paths;
+}
+
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     TriangleMesh out;
     tessellate_into(base, factor, out, threads, 0.0);
@@ -112,27 +154,11 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     const std::size_t N = std::size_t(factor);
     const std::size_t nv = base.positions.size();
 
-    std::vector<std::uint32_t> faces;  // non-degenerate base faces
-    faces.reserve(base.triangles.size());
-    for (std::size_t f = 0; f < base.triangles.size(); ++f)
-        if (!degenerate(base.triangles[f])) faces.push_back(std::uint32_t(f));
+    std::vector<std::uint32_t> faces;
+    std::vector<std::uint64_t> edges;
+    std::vector<std::uint32_t> edge_of;
+    enumerate_edges(base, faces, edges, edge_of);
     const std::size_t nf = faces.size();
-
-    // Unique undirected edges; per face corner k, the edge (t[k], t[k+1]) id and direction.
-    std::vector<std::uint64_t> keys(3 * nf);
-    for (std::size_t i = 0; i < nf; ++i) {
-        const Triangle& t = base.triangles[faces[i]];
-        for (int k = 0; k < 3; ++k) {
-            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-            keys[3 * i + std::size_t(k)] = (std::min(a, b) << 32 | std::max(a, b));
-        }
-    }
-    std::vector<std::uint64_t> edges(keys);
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    std::vector<std::uint32_t> edge_of(3 * nf);
-    for (std::size_t i = 0; i < keys.size(); ++i)
-        edge_of[i] = std::uint32_t(std::lower_bound(edges.begin(), edges.end(), keys[i]) - edges.begin());
     const std::size_t ne = edges.size();
 
     // Corner normals: the vertex normal, or, at a vertex on a crease, its sector's normal.
