@@ -201,6 +201,14 @@ std::vector<BadCase> bad_cases() {
         {"bad.gltf", "{ this is not json", "bad.gltf"},
         {"bad.obj.gz", "not gzip data at all", "gzip"},
         {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
+        // Found by fuzzing: an index far outside any integer type (was undefined behaviour while
+        // formatting the message).
+        {"hugeindex.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                          "3 0 1 8.9e58\n", "vertex index 8.9e+58 out of range"},
+        {"hugelist.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                         "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                         "4000000000 0 1 2\n", "list length 4000000000 exceeds the file"},
     };
 }
 
@@ -224,6 +232,23 @@ TEST(MeshIO, LibraryRefusesBadInputNamingTheFile) {
     }
     EXPECT_THROW(read_mesh(tmp.file("does-not-exist.obj")), Error);
     EXPECT_THROW(read_mesh(tmp.path().string() + "/"), Error);
+}
+
+TEST(MeshIO, FromMemoryReadsAndRefusesLikeFiles) {
+    const ReadResult ok = read_mesh_from_memory("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "buffer.obj");
+    EXPECT_EQ(ok.mesh.num_faces(), 1u);
+    EXPECT_EQ(ok.report.format, "obj");
+    for (const BadCase& c : bad_cases()) {
+        SCOPED_TRACE(c.file);
+        try {
+            read_mesh_from_memory(c.content, c.file);
+            ADD_FAILURE() << "no error for " << c.file;
+        } catch (const Error& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find(c.file), std::string::npos) << msg;
+            EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
+        }
+    }
 }
 
 TEST(MeshIO, CliRefusesBadInputWithExitCodeAndNoOutput) {

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pnsimp/triangle_mesh.h"
@@ -33,6 +34,10 @@ struct ReadResult {
 /// (NaN/Inf coordinate, index out of range or negative, face with < 3 corners, no face at all).
 ReadResult read_mesh(const std::string& path);
 
+/// The same from bytes in memory: `name` picks the format by its extension (as for read_mesh)
+/// and names the data in messages; a .gltf's external buffers resolve against its folder.
+ReadResult read_mesh_from_memory(std::string_view data, const std::string& name);
+
 /// A named float per vertex, written as a PLY vertex property (other formats ignore it).
 struct VertexProperty {
     std::string name;
@@ -54,5 +59,9 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
 
 /// Writes bytes to `path` through a temporary file and rename (used by every writer).
 void write_file_atomically(const std::string& path, const std::string& bytes);
+
+/// Every temporary file this process makes for `path` starts with this (same folder, hidden,
+/// with the process id): an interrupted program removes them by this prefix.
+std::string temporary_path_prefix(const std::string& path);
 
 }  // namespace pnsimp

@@ -24,6 +24,10 @@ std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bo
 /// Shortest decimal text that reads back to exactly `v` (std::to_chars).
 void append_number(std::string& out, double v);
 
+/// A number read from a file as text for a message: integers as such, anything else (huge, NaN,
+/// fractional) in %.17g, never through an out-of-range integer conversion.
+std::string number_text(double v);
+
 /// Appends a face of `n` corners (already 0-based and range-checked) fan-triangulated.
 void add_polygon(TriangleMesh& mesh, const std::uint32_t* corners, std::size_t n, ReadReport& report);
 

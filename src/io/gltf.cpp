@@ -2,8 +2,11 @@
 // transforms applied; writing one mesh with positions, normals and 32-bit indices.
 #include <tiny_gltf.h>
 
+#include <sys/stat.h>
+
 #include <array>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -109,11 +112,43 @@ bool ignore_images(tinygltf::Image*, const int, std::string*, std::string*, int,
     return true;  // geometry only: images are neither decoded nor needed
 }
 
+// External buffers of a .gltf: regular files only, no shell-style expansion of the URI (tinygltf's
+// default expands it with wordexp), at most 2 GiB each (tinygltf's sizes are 32-bit).
+bool regular_file_exists(const std::string& path, void*) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+std::string no_expansion(const std::string& path, void*) { return path; }
+bool read_regular_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+        if (err) *err += "external buffer " + path + " is not a readable regular file\n";
+        return false;
+    }
+    if (std::uint64_t(st.st_size) > (std::uint64_t(1) << 31)) {
+        if (err) *err += "external buffer " + path + " is larger than 2 GiB\n";
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    out->resize(std::size_t(st.st_size));
+    if (!in.read(reinterpret_cast<char*>(out->data()), std::streamsize(out->size()))) {
+        if (err) *err += "cannot read external buffer " + path + "\n";
+        return false;
+    }
+    return true;
+}
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing is not allowed while reading\n";
+    return false;
+}
+
 }  // namespace
 
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(ignore_images, nullptr);
+    loader.SetFsCallbacks({regular_file_exists, no_expansion, read_regular_file, refuse_write, nullptr});
+    if (data.size() > 0xffffffffu) throw Error(ErrorKind::Unsupported, source + ": glTF data larger than 4 GiB");
     tinygltf::Model model;
     std::string err, warn;
     const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
@@ -180,7 +215,7 @@ ReadResult read_gltf(std::string_view data, const std::string& source, const std
                     const double v = ia.get(i, 0);
                     if (!(v >= 0 && v < double(pos.count())))
                         throw Error(ErrorKind::InvalidMesh, source + ": index " + std::to_string(i) + " = " +
-                                                                std::to_string((long long)v) + " out of range (" +
+                                                                number_text(v) + " out of range (" +
                                                                 std::to_string(pos.count()) + " vertices)");
                     idx.push_back(base + std::uint32_t(v));
                 }

@@ -2,6 +2,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -117,29 +118,57 @@ std::string inner_extension(const std::string& path, bool& compressed) {
 
 }  // namespace
 
-ReadResult read_mesh(const std::string& path) {
-    bool compressed = false;
-    const std::string ext = inner_extension(path, compressed);
+namespace {
+
+// The extension read_mesh dispatches on (".obj", ...), with `compressed` set for a ".gz" suffix.
+std::string known_extension(const std::string& name, bool& compressed) {
+    const std::string ext = inner_extension(name, compressed);
     static const char* known[] = {".obj", ".off", ".ply", ".stl", ".gltf", ".glb"};
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return ext == k; }) == std::end(known))
         throw Error(ErrorKind::Unsupported,
-                    path + ": unknown mesh format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
-    std::string data = read_whole_file(path);
-    if (compressed) data = gunzip(data, path);
+                    name + ": unknown mesh format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
+    return ext;
+}
+
+ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed) {
+    if (compressed) data = gunzip(data, name);
     ReadResult r;
-    if (ext == ".obj") r = io::read_obj(data, path);
-    else if (ext == ".off") r = io::read_off(data, path);
-    else if (ext == ".ply") r = io::read_ply(data, path);
-    else if (ext == ".stl") r = io::read_stl(data, path);
+    if (ext == ".obj") r = io::read_obj(data, name);
+    else if (ext == ".off") r = io::read_off(data, name);
+    else if (ext == ".ply") r = io::read_ply(data, name);
+    else if (ext == ".stl") r = io::read_stl(data, name);
     else {
-        const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
-        r = io::read_gltf(data, path, dir, ext == ".glb");
+        const std::string dir = fs::absolute(fs::path(name)).parent_path().string();
+        r = io::read_gltf(data, name, dir, ext == ".glb");
     }
     r.report.compressed = compressed;
-    if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, path + ": the file contains no faces");
-    validate(r.mesh, path);
+    if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, name + ": the file contains no faces");
+    validate(r.mesh, name);
     r.report.file_normals = r.mesh.has_normals();
     return r;
+}
+
+}  // namespace
+
+ReadResult read_mesh(const std::string& path) {
+    bool compressed = false;
+    const std::string ext = known_extension(path, compressed);
+    return parse(read_whole_file(path), path, ext, compressed);
+}
+
+ReadResult read_mesh_from_memory(std::string_view data, const std::string& name) {
+    bool compressed = false;
+    const std::string ext = known_extension(name, compressed);
+    return parse(std::string(data), name, ext, compressed);
+}
+
+std::string temporary_path_prefix(const std::string& path) {
+    const fs::path target(path);
+    fs::path dir = target.parent_path();
+    if (dir.empty()) dir = ".";
+    std::string name = ".";
+    name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid())).append("-");
+    return (dir / name).string();
 }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
@@ -149,10 +178,9 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     fs::path dir = target.parent_path();
     if (dir.empty()) dir = ".";
     if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::Io, path + ": folder " + dir.string() + " does not exist");
-    std::string tmp_name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
-    tmp_name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
-    tmp_name.append("-").append(std::to_string(std::random_device{}()));
-    const fs::path tmp = dir / tmp_name;
+    std::string tmp_name = temporary_path_prefix(path);  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
+    tmp_name.append(std::to_string(std::random_device{}()));
+    const fs::path tmp(tmp_name);
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");
@@ -190,6 +218,13 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
 }
 
 namespace io {
+
+std::string number_text(double v) {
+    if (v == std::floor(v) && std::abs(v) < 9e15) return std::to_string((long long)v);
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
 
 void append_number(std::string& out, double v) {
     char buf[32];

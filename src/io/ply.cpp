@@ -213,6 +213,9 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
                 if (!(cnt >= 0) || cnt != std::floor(cnt))
                     throw Error(ErrorKind::Parse, source + ": element '" + e.name + "' " + std::to_string(i + 1) +
                                                       ": bad list length");
+                if (cnt > double(data.size()))  // each entry takes at least a byte: refused before allocating
+                    throw Error(ErrorKind::Parse, source + ": element '" + e.name + "' " + std::to_string(i + 1) +
+                                                      ": list length " + number_text(cnt) + " exceeds the file");
                 const auto n = std::size_t(cnt);
                 const bool wanted = is_face && int(k) == iidx;
                 if (wanted) corners.resize(n);
@@ -221,7 +224,7 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
                     if (!wanted) continue;
                     if (!(v >= 0 && v < double(nv)) || v != std::floor(v))
                         throw Error(ErrorKind::InvalidMesh, source + ": face " + std::to_string(i + 1) +
-                                                                ": vertex index " + std::to_string((long long)v) +
+                                                                ": vertex index " + number_text(v) +
                                                                 " out of range (" + std::to_string(nv) + " vertices)");
                     corners[j] = std::uint32_t(v);
                 }
