@@ -11,6 +11,8 @@ endif()
 option(PNSIMP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PNSIMP_BUILD_BENCH "Build the Google Benchmark kernels and bench tools" ON)
 option(PNSIMP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PNSIMP_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
+option(PNSIMP_TSAN "Build everything with ThreadSanitizer" OFF)
 
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -26,6 +28,17 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(pnsimp_warnings INTERFACE)
 target_compile_options(pnsimp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+if(PNSIMP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PNSIMP_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PNSIMP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 if(PNSIMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -34,6 +47,7 @@ endif()
 add_library(pnsimp
   src/mesh/triangle_mesh.cpp
   src/mesh/mesh_info.cpp
+  src/mesh/repair.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/off.cpp
@@ -70,7 +84,8 @@ if(PNSIMP_SANITIZE)
 endif()
 
 add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
-  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/render_command.cpp)
+  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/render_command.cpp
+  apps/pnsimp/interrupt.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 
@@ -92,4 +107,7 @@ if(PNSIMP_BUILD_TESTS)
 endif()
 if(PNSIMP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PNSIMP_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev     # micro-benchmarks
   libmeshoptimizer-dev # reference simplifier, linked only into the benchmarks
   libosmesa6-dev       # off-screen OpenGL (Mesa) for `pnsimp render` and `figure`, no display needed
+  clang libclang-rt-14-dev  # libFuzzer for the fuzz targets (scripts/fuzz.sh)
 )
 
 missing=()

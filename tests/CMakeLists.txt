@@ -7,6 +7,9 @@ add_executable(pnsimp_tests
   test_simplify.cpp
   test_measure.cpp
   test_render.cpp
+  test_repair.cpp
+  test_robustness.cpp
+  test_dirty_set.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

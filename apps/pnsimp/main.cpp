@@ -7,9 +7,11 @@
 #include <map>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "pnsimp/errors.h"
 
 int main(int argc, char** argv) {
+    pnsimp::cli::install_interrupt_handler();  // before any thread starts, so all inherit the mask
     CLI::App app{"pnsimp — simplify dense triangle meshes into curved PN triangles, and tessellate them back.\n"
                  "Method: Wu, Zheng, Yang, Cai, 'Simplification of Meshes into Curved PN Triangles', APSIPA 2010."};
     app.require_subcommand(1);
@@ -34,6 +36,10 @@ int main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
+    for (const CLI::App* sub : app.get_subcommands())
+        for (const CLI::Option* opt : sub->get_options())
+            if (opt->check_lname("output") || opt->check_lname("tessellated-output") || opt->check_lname("per-vertex"))
+                for (const std::string& path : opt->results()) pnsimp::cli::register_output(path);
     try {
         for (const CLI::App* sub : app.get_subcommands())
             if (auto it = commands.find(sub); it != commands.end()) return it->second();

@@ -53,6 +53,8 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     const auto& t = j["seconds"];
     const auto& r = j["rejected"];
     fmt::print(out, "{} -> {}\n", j.value("input", ""), j.value("output", ""));
+    if (j.contains("repair") && j["repair"]["summary"].get<std::string>() != "nothing to repair")
+        fmt::print(out, "  repaired      {}\n", j["repair"]["summary"].get<std::string>());
     fmt::print(out, "  metric        {}{} (input normals: {}; base: {})\n", j["metric"].get<std::string>(),
                j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>(),
                j["base_normals"].get<std::string>());

@@ -8,6 +8,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/mesh_io.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
 #include "report.h"
@@ -22,6 +23,8 @@ Command add_simplify(CLI::App& app) {
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false;
+        bool no_repair = false;
+        double weld = 0;
         int tessellate = 0, threads = 0;
         double crease = 0;
     };
@@ -73,6 +76,15 @@ Command add_simplify(CLI::App& app) {
                     "straight PN curves")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
+    cmd->add_option("--weld", o->weld,
+                    "Repair: merge vertices closer than this fraction of the bounding-box diagonal (0 = only "
+                    "bit-identical positions)")
+        ->check(CLI::Range(0.0, 0.1))
+        ->capture_default_str();
+    cmd->add_flag("--no-repair", o->no_repair,
+                  "Refuse an input that needs repair instead of repairing it (by default duplicate vertices are welded, "
+                  "degenerate and duplicate faces removed, non-manifold vertices split, components oriented "
+                  "consistently and unreferenced vertices removed, each counted in the report)");
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
@@ -111,7 +123,19 @@ Command add_simplify(CLI::App& app) {
             s.base_normals = BaseNormals::Carried;
             s.crease_angle_deg = 0;
         }
-        const ReadResult r = read_mesh(o->in);
+        ReadResult r = read_mesh(o->in);
+        RepairOptions ro;
+        ro.weld = o->weld;
+        RepairReport repaired;
+        if (o->no_repair) {
+            TriangleMesh copy = r.mesh;
+            const RepairReport need = repair(copy, ro);
+            if (need.changed())
+                throw Error(ErrorKind::InvalidMesh, o->in + ": needs repair (" + need.summary() +
+                                                        "); run without --no-repair to repair it");
+        } else {
+            repaired = repair(r.mesh, ro);
+        }
         ProgressLine progress(!o->quiet && !o->json, "simplifying");
         s.progress = [&](double f) { return progress.update(f); };
         SimplifyResult res = simplify(r.mesh, s);
@@ -125,6 +149,11 @@ Command add_simplify(CLI::App& app) {
         nlohmann::json j = report_json(res.stats, s);
         j["input"] = o->in;
         j["output"] = o->out;
+        j["repair"] = {{"summary", repaired.summary()}, {"welded_vertices", repaired.welded_vertices},
+                       {"degenerate_faces_removed", repaired.degenerate_faces}, {"duplicate_faces_removed", repaired.duplicate_faces},
+                       {"non_manifold_vertex_copies", repaired.split_vertices}, {"faces_reoriented", repaired.flipped_faces},
+                       {"non_orientable_components", repaired.non_orientable_components},
+                       {"unreferenced_vertices_removed", repaired.unreferenced_vertices}};
         if (o->tessellate) j["tessellation"] = {{"factor", o->tessellate}, {"file", o->tess_out},
                                                 {"vertices", tess.num_vertices()}, {"faces", tess.num_faces()}};
         if (o->json) fmt::print("{}\n", j.dump(2));

@@ -1,0 +1,284 @@
+// The repair front end: weld, drop degenerate and duplicate faces, split non-manifold vertices,
+// orient components, drop unreferenced vertices. Index-based throughout (sorts, CSR adjacency).
+#include "pnsimp/repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "mesh/union_find.h"
+
+namespace pnsimp {
+namespace {
+
+bool degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
+// Welding: representative of each vertex (the lowest index of its group).
+std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance) {
+    const std::size_t n = P.size();
+    std::vector<std::uint32_t> rep(n);
+    std::iota(rep.begin(), rep.end(), 0u);
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    auto key = [&](std::uint32_t i) { return std::array<double, 3>{P[i].x, P[i].y, P[i].z}; };
+    if (tolerance <= 0) {
+        std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+        for (std::size_t i = 1; i < n; ++i)
+            if (key(order[i]) == key(order[i - 1])) rep[order[i]] = rep[order[i - 1]];  // runs keep the lowest index
+        return rep;
+    }
+    // Tolerance: a grid of cells of that size; pairs in neighbouring cells closer than it join.
+    const double cell = tolerance;
+    auto cell_of = [&](const Vec3& p) {
+        return std::array<long long, 3>{(long long)std::floor(p.x / cell), (long long)std::floor(p.y / cell),
+                                        (long long)std::floor(p.z / cell)};
+    };
+    struct Hash {
+        std::size_t operator()(const std::array<long long, 3>& c) const {
+            return std::size_t(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+        }
+    };
+    std::unordered_map<std::array<long long, 3>, std::vector<std::uint32_t>, Hash> grid;
+    grid.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i) grid[cell_of(P[i])].push_back(i);
+    UnionFind uf(n);
+    const double t2 = tolerance * tolerance;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const auto c = cell_of(P[i]);
+        for (long long dx = -1; dx <= 1; ++dx)
+            for (long long dy = -1; dy <= 1; ++dy)
+                for (long long dz = -1; dz <= 1; ++dz) {
+                    const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                    if (it == grid.end()) continue;
+                    for (std::uint32_t j : it->second)
+                        if (j > i && squared_norm(P[j] - P[i]) <= t2) uf.unite(i, j);
+                }
+    }
+    std::vector<std::uint32_t> lowest(n, UINT32_MAX);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        std::uint32_t& l = lowest[uf.find(i)];
+        if (l == UINT32_MAX) l = i;  // i runs upward: the first seen is the lowest
+        rep[i] = l;
+    }
+    return rep;
+}
+
+// Faces around each vertex, CSR.
+void vertex_faces(const TriangleMesh& m, std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& faces) {
+    const std::size_t nv = m.positions.size();
+    start.assign(nv + 1, 0);
+    for (const Triangle& t : m.triangles)
+        for (auto v : t) ++start[v + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    faces.resize(start[nv]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t f = 0; f < m.triangles.size(); ++f)
+        for (auto v : m.triangles[f]) faces[fill[v]++] = std::uint32_t(f);
+}
+
+std::size_t split_non_manifold(TriangleMesh& m) {
+    std::vector<std::uint32_t> start, inc;
+    vertex_faces(m, start, inc);
+    const std::size_t nv = m.positions.size();
+    std::size_t added = 0;
+    std::vector<std::uint32_t> parent;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+        const std::uint32_t b = start[v], e = start[v + 1];
+        if (e - b < 2) continue;
+        // Faces at v joined when they share an edge (v, w).
+        const std::uint32_t k = e - b;
+        parent.resize(k);
+        std::iota(parent.begin(), parent.end(), 0u);
+        auto find = [&](std::uint32_t x) {
+            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            return x;
+        };
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> spokes;  // (w, local face)
+        for (std::uint32_t i = 0; i < k; ++i)
+            for (auto w : m.triangles[inc[b + i]])
+                if (w != v) spokes.push_back({w, i});
+        std::sort(spokes.begin(), spokes.end());
+        for (std::size_t s = 1; s < spokes.size(); ++s)
+            if (spokes[s].first == spokes[s - 1].first) parent[find(spokes[s].second)] = find(spokes[s - 1].second);
+        // The fan of the first face keeps v; every other fan gets a copy.
+        std::vector<std::uint32_t> copy_of(k, UINT32_MAX);
+        const std::uint32_t keep = find(0);
+        for (std::uint32_t i = 0; i < k; ++i) {
+            const std::uint32_t r = find(i);
+            if (r == keep) continue;
+            if (copy_of[r] == UINT32_MAX) {
+                copy_of[r] = std::uint32_t(m.positions.size());
+                m.positions.push_back(m.positions[v]);
+                if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
+                ++added;
+            }
+            for (auto& x : m.triangles[inc[b + i]])
+                if (x == v) x = copy_of[r];
+        }
+    }
+    return added;
+}
+
+void orient(TriangleMesh& m, RepairReport& report) {
+    const std::size_t nf = m.triangles.size();
+    // Directed half-edges sorted by undirected key: manifold edges are keys with exactly two.
+    struct Half {
+        std::uint64_t key;
+        std::uint32_t face;
+        bool forward;  // lo → hi in this face
+    };
+    std::vector<Half> h;
+    h.reserve(3 * nf);
+    for (std::uint32_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = m.triangles[f][std::size_t(k)], b = m.triangles[f][std::size_t((k + 1) % 3)];
+            h.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), f, a < b});
+        }
+    std::sort(h.begin(), h.end(), [](const Half& x, const Half& y) { return x.key < y.key || (x.key == y.key && x.face < y.face); });
+    // Adjacency across manifold edges: (face, other face, same_direction).
+    std::vector<std::uint32_t> start(nf + 1, 0);
+    std::vector<std::array<std::uint32_t, 3>> pairs;
+    for (std::size_t i = 0; i < h.size();) {
+        std::size_t j = i;
+        while (j < h.size() && h[j].key == h[i].key) ++j;
+        if (j - i == 2 && h[i].face != h[i + 1].face) {
+            const std::uint32_t same = h[i].forward == h[i + 1].forward;  // same direction: inconsistent
+            pairs.push_back({h[i].face, h[i + 1].face, same});
+            pairs.push_back({h[i + 1].face, h[i].face, same});
+        }
+        i = j;
+    }
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& p : pairs) ++start[p[0] + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+
+    std::vector<int> flip(nf, -1);  // -1 unvisited, 0 keep, 1 flip
+    std::vector<std::uint32_t> component, stack;
+    for (std::uint32_t seed = 0; seed < nf; ++seed) {
+        if (flip[seed] != -1) continue;
+        component.clear();
+        stack.assign(1, seed);
+        flip[seed] = 0;
+        bool ok = true;
+        while (!stack.empty()) {
+            const std::uint32_t f = stack.back();
+            stack.pop_back();
+            component.push_back(f);
+            for (std::uint32_t i = start[f]; i < start[f + 1]; ++i) {
+                const std::uint32_t g = pairs[i][1];
+                const int want = flip[f] ^ int(pairs[i][2]);
+                if (flip[g] == -1) {
+                    flip[g] = want;
+                    stack.push_back(g);
+                } else if (flip[g] != want) {
+                    ok = false;
+                }
+            }
+        }
+        if (!ok) {
+            ++report.non_orientable_components;
+            for (std::uint32_t f : component) flip[f] = 0;
+            continue;
+        }
+        // Which way round: closed components outward (positive volume after flipping); open ones
+        // as most of their area already was.
+        bool closed = true;
+        double volume = 0, area_flipped = 0, area = 0;
+        for (std::uint32_t f : component) {
+            if (start[f + 1] - start[f] != 3) closed = false;
+            const Triangle& t = m.triangles[f];
+            const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+            const double s = flip[f] ? -1.0 : 1.0;
+            volume += s * dot(a, cross(b, c));
+            const double ar = norm(cross(b - a, c - a));
+            area += ar;
+            if (flip[f]) area_flipped += ar;
+        }
+        const bool invert = closed ? volume < 0 : area_flipped > 0.5 * area;
+        if (invert)
+            for (std::uint32_t f : component) flip[f] ^= 1;
+    }
+    for (std::uint32_t f = 0; f < nf; ++f)
+        if (flip[f] == 1) {
+            std::swap(m.triangles[f][1], m.triangles[f][2]);
+            ++report.flipped_faces;
+        }
+}
+
+}  // namespace
+
+std::string RepairReport::summary() const {
+    std::string s;
+    auto add = [&](std::size_t n, const char* what) {
+        if (!n) return;
+        if (!s.empty()) s += ", ";
+        s += std::to_string(n) + " " + what;
+    };
+    add(welded_vertices, "vertices welded");
+    add(degenerate_faces, "degenerate faces removed");
+    add(duplicate_faces, "duplicate faces removed");
+    add(split_vertices, "vertex copies made at non-manifold vertices");
+    add(flipped_faces, "faces re-oriented");
+    add(non_orientable_components, "non-orientable components left as they are");
+    add(unreferenced_vertices, "unreferenced vertices removed");
+    return s.empty() ? "nothing to repair" : s;
+}
+
+RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
+    RepairReport r;
+    if (!m.normals.empty() && m.normals.size() != m.positions.size()) m.normals.clear();
+    if (o.weld >= 0 && !m.positions.empty()) {
+        const double tol = o.weld > 0 ? o.weld * bounding_box(m.positions).diagonal() : 0.0;
+        const std::vector<std::uint32_t> rep = weld_map(m.positions, tol);
+        for (std::size_t i = 0; i < rep.size(); ++i) r.welded_vertices += rep[i] != i;
+        if (r.welded_vertices)
+            for (Triangle& t : m.triangles)
+                for (auto& v : t) v = rep[v];
+    }
+    if (o.remove_degenerate_faces) {
+        const std::size_t before = m.triangles.size();
+        m.triangles.erase(std::remove_if(m.triangles.begin(), m.triangles.end(), degenerate), m.triangles.end());
+        r.degenerate_faces = before - m.triangles.size();
+    }
+    if (o.remove_duplicate_faces) {
+        std::vector<std::pair<Triangle, std::uint32_t>> keyed(m.triangles.size());
+        for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+            Triangle k = m.triangles[f];
+            std::sort(k.begin(), k.end());
+            keyed[f] = {k, f};
+        }
+        std::sort(keyed.begin(), keyed.end());
+        std::vector<char> drop(m.triangles.size(), 0);
+        for (std::size_t i = 1; i < keyed.size(); ++i)
+            if (keyed[i].first == keyed[i - 1].first) drop[keyed[i].second] = 1;  // sorted by index within a key
+        std::size_t w = 0;
+        for (std::size_t f = 0; f < m.triangles.size(); ++f)
+            if (!drop[f]) m.triangles[w++] = m.triangles[f];
+        r.duplicate_faces = m.triangles.size() - w;
+        m.triangles.resize(w);
+    }
+    if (o.split_non_manifold_vertices) r.split_vertices = split_non_manifold(m);
+    if (o.orient) orient(m, r);
+    if (o.remove_unreferenced_vertices) {
+        std::vector<std::uint32_t> remap(m.positions.size(), UINT32_MAX);
+        for (const Triangle& t : m.triangles)
+            for (auto v : t) remap[v] = 0;
+        std::uint32_t next = 0;
+        for (std::size_t i = 0; i < remap.size(); ++i)
+            if (remap[i] == 0) {
+                remap[i] = next;
+                m.positions[next] = m.positions[i];
+                if (!m.normals.empty()) m.normals[next] = m.normals[i];
+                ++next;
+            }
+        r.unreferenced_vertices = m.positions.size() - next;
+        m.positions.resize(next);
+        if (!m.normals.empty()) m.normals.resize(next);
+        for (Triangle& t : m.triangles)
+            for (auto& v : t) v = remap[v];
+    }
+    return r;
+}
+
+}  // namespace pnsimp

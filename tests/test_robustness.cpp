@@ -1,0 +1,165 @@
+// Robustness of the tool as a whole: interruption, the repair front end on the command line,
+// and the library called from several threads at once.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
+#include "test_util.h"
+
+extern char** environ;
+
+namespace pnsimp {
+namespace {
+
+using test::run_cli;
+using test::TempDir;
+namespace fs = std::filesystem;
+
+// Starts the CLI with these arguments, stdout and stderr to files; returns its pid.
+pid_t spawn_cli(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> argv;
+    std::string bin = PNSIMP_CLI;
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    EXPECT_EQ(posix_spawn(&pid, PNSIMP_CLI, &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    return pid;
+}
+
+// Waits up to `seconds` for the child; returns its wait status, or -1 on timeout (then kills it).
+int wait_for(pid_t pid, double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < until) {
+        if (waitpid(pid, &status, WNOHANG) == pid) return status;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+}
+
+std::vector<std::string> leftovers(const fs::path& dir, const std::string& name) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind("." + name + ".tmp", 0) == 0) found.push_back(e.path().string());
+    return found;
+}
+
+TEST(Interrupt, SignalDuringSimplifyExitsPromptlyAndLeavesNoPartialOutput) {
+    TempDir tmp;
+    write_mesh(tmp.file("big.ply"), shapes::torus(600, 400));  // 480,000 faces: a run of several seconds
+    test::write_text(tmp.file("kept.ply"), "old");
+    struct Case {
+        int sig;
+        std::string output;
+        bool existed;
+    };
+    for (const Case& c : {Case{SIGINT, "out.ply", false}, Case{SIGTERM, "kept.ply", true}}) {
+        const pid_t pid = spawn_cli({"simplify", tmp.file("big.ply"), "-o", tmp.file(c.output), "--ratio", "0.01", "--metric", "pn",
+                                     "--tessellate", "4", "--tessellated-output", tmp.file("tess_" + c.output)},
+                                    tmp.file("o.txt"), tmp.file("e.txt"));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+        ASSERT_EQ(waitpid(pid, nullptr, WNOHANG), 0) << "the run ended before the signal: make the input larger";
+        const auto sent = std::chrono::steady_clock::now();
+        kill(pid, c.sig);
+        const int status = wait_for(pid, 5.0);
+        const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+        ASSERT_NE(status, -1) << "no exit within 5 s of the signal";
+        ASSERT_TRUE(WIFEXITED(status));
+        EXPECT_EQ(WEXITSTATUS(status), 128 + c.sig);
+        EXPECT_LT(took, 1.0);
+        EXPECT_NE(test::read_text(tmp.file("e.txt")).find("interrupted"), std::string::npos);
+        if (c.existed) EXPECT_TRUE(test::read_text(tmp.file(c.output)) == "old");
+        else EXPECT_FALSE(fs::exists(tmp.file(c.output)));
+        EXPECT_FALSE(fs::exists(tmp.file("tess_" + c.output)));
+        EXPECT_TRUE(leftovers(tmp.path(), c.output).empty());
+        EXPECT_TRUE(leftovers(tmp.path(), "tess_" + c.output).empty());
+    }
+}
+
+TEST(RepairCli, RepairsByDefaultAndRefusesWithNoRepair) {
+    TempDir tmp;
+    // A cube as a soup of 12 separate triangles: needs welding.
+    const TriangleMesh c = shapes::cube_grid(2);
+    TriangleMesh soup;
+    for (const Triangle& t : c.triangles) {
+        const auto b = std::uint32_t(soup.positions.size());
+        for (auto v : t) soup.positions.push_back(c.positions[v]);
+        soup.triangles.push_back({b, b + 1, b + 2});
+    }
+    write_mesh(tmp.file("soup.obj"), soup);
+    const auto ok = run_cli("simplify '" + tmp.file("soup.obj") + "' -o '" + tmp.file("a.ply") + "' --faces 24 --json");
+    ASSERT_EQ(ok.exit_code, 0) << ok.err;
+    EXPECT_NE(ok.out.find("\"welded_vertices\": " + std::to_string(soup.num_vertices() - c.num_vertices())), std::string::npos)
+        << ok.out;
+    const MeshInfo info = compute_info(read_mesh(tmp.file("a.ply")).mesh);
+    EXPECT_TRUE(info.closed());
+    EXPECT_TRUE(info.manifold());
+    EXPECT_LE(info.faces, 24u);
+    const auto refused = run_cli("simplify '" + tmp.file("soup.obj") + "' -o '" + tmp.file("b.ply") + "' --faces 24 --no-repair");
+    EXPECT_EQ(refused.exit_code, 1);
+    EXPECT_NE(refused.err.find("needs repair"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("soup.obj"), std::string::npos);
+    EXPECT_FALSE(fs::exists(tmp.file("b.ply")));
+}
+
+TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
+    // Four jobs, both metrics, each single-threaded inside, run serially and then all at once.
+    std::vector<TriangleMesh> inputs = {shapes::torus(60, 30), shapes::icosphere(4), shapes::cube_grid(12),
+                                        shapes::dome_cylinder(48)};
+    struct Out {
+        TriangleMesh base, tess;
+        double rms = 0;
+    };
+    auto job = [&](std::size_t i) {
+        SimplifyOptions o;
+        o.metric = i % 2 ? Metric::QEM : Metric::PN;
+        o.target_faces = inputs[i].num_faces() / 8;
+        o.crease_angle_deg = i == 2 ? 40 : 0;
+        o.threads = 1;
+        Out out;
+        out.base = simplify(inputs[i], o).mesh;
+        out.tess = tessellate(out.base, 3, 1, o.crease_angle_deg);
+        MeasureOptions mo;
+        mo.samples = 20000;
+        mo.threads = 1;
+        out.rms = measure_distance(inputs[i], out.tess, mo).rms;
+        return out;
+    };
+    std::vector<Out> serial, parallel(inputs.size());
+    for (std::size_t i = 0; i < inputs.size(); ++i) serial.push_back(job(i));
+    for (int round = 0; round < 2; ++round) {
+        std::vector<std::thread> threads;
+        for (std::size_t i = 0; i < inputs.size(); ++i) threads.emplace_back([&, i] { parallel[i] = job(i); });
+        for (auto& t : threads) t.join();
+        for (std::size_t i = 0; i < inputs.size(); ++i) {
+            EXPECT_EQ(parallel[i].base.positions, serial[i].base.positions) << i;
+            EXPECT_EQ(parallel[i].base.normals, serial[i].base.normals) << i;
+            EXPECT_EQ(parallel[i].base.triangles, serial[i].base.triangles) << i;
+            EXPECT_EQ(parallel[i].tess.positions, serial[i].tess.positions) << i;
+            EXPECT_EQ(parallel[i].rms, serial[i].rms) << i;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace pnsimp
