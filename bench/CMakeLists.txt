@@ -1,6 +1,8 @@
 find_package(benchmark REQUIRED)
 find_package(meshoptimizer REQUIRED)
-add_executable(pnsimp_bench bench_io.cpp bench_tessellate.cpp bench_render.cpp)
+add_executable(pnsimp_bench bench_io.cpp bench_tessellate.cpp bench_render.cpp bench_kernels.cpp)
+target_include_directories(pnsimp_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pnsimp_bench PRIVATE Eigen3::Eigen)
 target_link_libraries(pnsimp_bench PRIVATE pnsimp pnsimp_render pnsimp_warnings benchmark::benchmark benchmark::benchmark_main)
 # The reference simplifier links only here.
 add_library(pnsimp_meshopt_reference STATIC meshopt_reference.cpp)

@@ -2,8 +2,10 @@
 // in-memory input, alternating A B C A B C, excluding file I/O; measures each output's
 // symmetric error against the input with pnsimp's Metro-style measure.
 //
-//   pnsimp_compare [--runs K] [--samples N] [--json FILE] --targets 1000,5000,1% MESH...
-// MESH is a file, or gen:torus:F (a generated smooth torus of about F faces).
+//   pnsimp_compare [--runs K] [--samples N] [--pn-features] [--json FILE] --targets 1000,5000,1% MESH...
+// MESH is a file, or gen:torus:F (a generated smooth torus of about F faces). --pn-features
+// runs the PN metric with the paper's feature weights. The PN output is measured both flat and
+// as its PN surface tessellated at N = 4 (how it is meant to be used).
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +22,7 @@
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
 
 using namespace pnsimp;
 using Clock = std::chrono::steady_clock;
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
     int runs = 3;
     std::size_t samples = 1000000;
     std::string json_path, targets_arg = "1%";
+    bool pn_features = false;
     std::vector<std::string> meshes;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
         else if (a == "--samples" && i + 1 < argc) samples = std::stoul(argv[++i]);
         else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
         else if (a == "--targets" && i + 1 < argc) targets_arg = argv[++i];
+        else if (a == "--pn-features") pn_features = true;
         else meshes.push_back(a);
     }
     if (meshes.empty()) {
@@ -61,8 +66,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     nlohmann::json all = nlohmann::json::array();
-    std::printf("%-28s %8s %8s | %9s %9s %9s | %7s %7s | %11s %11s %11s\n", "mesh", "in F", "target", "qem s", "pn s",
-                "meshopt s", "qem/mo", "pn/mo", "qem rms %", "pn rms %", "mo rms %");
+    std::printf("%-28s %8s %8s | %9s %9s %9s | %7s %7s | %11s %11s %11s %11s\n", "mesh", "in F", "target", "qem s", "pn s",
+                "meshopt s", "qem/mo", "pn/mo", "qem rms %", "pn rms %", "pn4 rms %", "mo rms %");
     for (const std::string& name : meshes) {
         const TriangleMesh in = load(name);
         std::vector<std::size_t> targets;
@@ -85,6 +90,7 @@ int main(int argc, char** argv) {
                 oq = simplify(in, o).mesh;
                 tq.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                 o.metric = Metric::PN;
+                o.features = pn_features;
                 t0 = Clock::now();
                 op = simplify(in, o).mesh;
                 tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
@@ -95,15 +101,18 @@ int main(int argc, char** argv) {
             MeasureOptions mo;
             mo.samples = samples;
             const DistanceReport eq = measure_distance(in, oq, mo), ep = measure_distance(in, op, mo), em = measure_distance(in, om, mo);
+            const DistanceReport e4 = measure_distance(in, tessellate(op, 4, 0), mo);
             const double d = eq.diagonal;
             const double mq = median(tq), mp = median(tp), mm = median(tm);
-            std::printf("%-28s %8zu %8zu | %9.3f %9.3f %9.3f | %7.2f %7.2f | %11.5f %11.5f %11.5f\n",
+            std::printf("%-28s %8zu %8zu | %9.3f %9.3f %9.3f | %7.2f %7.2f | %11.5f %11.5f %11.5f %11.5f\n",
                         name.substr(name.find_last_of('/') + 1).c_str(), in.num_faces(), target, mq, mp, mm, mq / mm, mp / mm,
-                        100 * eq.rms / d, 100 * ep.rms / d, 100 * em.rms / d);
+                        100 * eq.rms / d, 100 * ep.rms / d, 100 * e4.rms / d, 100 * em.rms / d);
             std::fflush(stdout);
             all.push_back({{"mesh", name}, {"input_faces", in.num_faces()}, {"target", target},
                            {"qem", {{"seconds", mq}, {"faces", oq.num_faces()}, {"rms_rel", eq.rms / d}, {"mean_rel", eq.mean / d}, {"max_rel", eq.max / d}}},
                            {"pn_flat", {{"seconds", mp}, {"faces", op.num_faces()}, {"rms_rel", ep.rms / d}, {"mean_rel", ep.mean / d}, {"max_rel", ep.max / d}}},
+                           {"pn_n4", {{"seconds", mp}, {"faces", op.num_faces()}, {"rms_rel", e4.rms / d}, {"mean_rel", e4.mean / d}, {"max_rel", e4.max / d}}},
+                           {"pn_features", pn_features}, {"times", {{"qem", tq}, {"pn", tp}, {"meshopt", tm}}},
                            {"meshopt", {{"seconds", mm}, {"faces", om.num_faces()}, {"rms_rel", em.rms / d}, {"mean_rel", em.mean / d}, {"max_rel", em.max / d}}},
                            {"runs", runs}});
         }

@@ -1,8 +1,9 @@
 // Every mesh of ../shared/data (the dirty and robustness splits among them) through what the
 // CLI does: info, repair + simplify with both metrics to 50 % and 10 %, tessellate, measure.
 // Each run must end in a valid output or a pnsimp::Error naming the problem. One test per mesh,
-// so ctest spreads them over the cores. Under the sanitizers, meshes over 150,000 faces run in
-// the release suite only (the same code, 20× slower under ASan).
+// so ctest spreads them over the cores. Under the sanitizers, meshes over 60,000 faces run in
+// the release suite only (the same code, 20× slower under ASan; all of the dirty and robustness
+// splits but two speed-split scans are below that).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,7 +21,7 @@ namespace pnsimp {
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr std::size_t kMaxFaces = 150000;
+constexpr std::size_t kMaxFaces = 60000;
 #else
 constexpr std::size_t kMaxFaces = SIZE_MAX;
 #endif
@@ -28,6 +29,7 @@ constexpr std::size_t kMaxFaces = SIZE_MAX;
 struct Entry {
     std::string path;
     std::size_t faces = 0;
+    friend void PrintTo(const Entry& e, std::ostream* os) { *os << e.path << " (" << e.faces << " faces)"; }
 };
 
 std::vector<Entry> manifest() {

@@ -206,6 +206,7 @@ std::vector<BadCase> bad_cases() {
         {"hugeindex.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                           "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
                           "3 0 1 8.9e58\n", "vertex index 8.9e+58 out of range"},
+        {"forward.obj", "f 1//1 2//1 3000000//1\nvn 0 0 1\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", "vertex index 3000000 out of range"},
         {"hugelist.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                          "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
                          "4000000000 0 1 2\n", "list length 4000000000 exceeds the file"},

@@ -163,3 +163,21 @@ TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
 
 }  // namespace
 }  // namespace pnsimp
+
+namespace pnsimp {
+namespace {
+
+TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
+    TempDir tmp;
+    write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));  // 40,000 faces: about 42 MiB for pn, 19 for qem
+    const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";
+    const auto refused = run_cli(base + " --max-memory 30");
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_NE(refused.err.find("above --max-memory 30"), std::string::npos) << refused.err;
+    EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
+    EXPECT_EQ(run_cli(base + " --max-memory 30 --metric qem").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 60").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace pnsimp

@@ -198,9 +198,14 @@ TEST(Simplify, DeterministicAndScaleInvariant) {
         EXPECT_EQ(a.mesh.positions, b.mesh.positions);
         EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
         EXPECT_EQ(a.mesh.normals, b.mesh.normals);
-        SimplifyOptions two = options(m, 200);
-        two.threads = 2;
-        EXPECT_EQ(simplify(base, two).mesh.triangles, a.mesh.triangles) << "thread count changes nothing";
+        for (int threads : {1, 2, 0}) {  // bit-identical whatever the thread count
+            SimplifyOptions t = options(m, 200);
+            t.threads = threads;
+            const SimplifyResult r = simplify(base, t);
+            EXPECT_EQ(r.mesh.triangles, a.mesh.triangles) << threads << " threads";
+            EXPECT_EQ(r.mesh.positions, a.mesh.positions) << threads << " threads";
+            EXPECT_EQ(r.mesh.normals, a.mesh.normals) << threads << " threads";
+        }
         for (double scale : {1e-3, 1e3}) {
             TriangleMesh scaled = base;
             for (Vec3& p : scaled.positions) p *= scale;

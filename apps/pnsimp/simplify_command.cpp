@@ -24,7 +24,7 @@ Command add_simplify(CLI::App& app) {
         std::vector<double> lambda;
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false;
         bool no_repair = false;
-        double weld = 0;
+        double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
         double crease = 0;
     };
@@ -85,6 +85,10 @@ Command add_simplify(CLI::App& app) {
                   "Refuse an input that needs repair instead of repairing it (by default duplicate vertices are welded, "
                   "degenerate and duplicate faces removed, non-manifold vertices split, components oriented "
                   "consistently and unreferenced vertices removed, each counted in the report)");
+    cmd->add_option("--max-memory", o->max_memory,
+                    "Refuse, before simplifying, an input whose measured memory need exceeds this many MiB (about "
+                    "500 bytes per input face for qem, 1100 for pn; 0 = no limit)")
+        ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
@@ -124,6 +128,15 @@ Command add_simplify(CLI::App& app) {
             s.crease_angle_deg = 0;
         }
         ReadResult r = read_mesh(o->in);
+        if (o->max_memory > 0) {
+            // Peak resident memory measured on the 871,414-face dragon (README, Robustness): 420 bytes
+            // per face for qem, 984 for pn, reading included; rounded up.
+            const double need = double(r.mesh.num_faces()) * (s.metric == Metric::QEM ? 500.0 : 1100.0) / (1 << 20);
+            if (need > o->max_memory)
+                throw Error(ErrorKind::InvalidArgument,
+                            fmt::format("{}: simplifying {} faces with --metric {} needs about {:.0f} MiB, above --max-memory {:.0f}",
+                                        o->in, r.mesh.num_faces(), o->metric, need, o->max_memory));
+        }
         RepairOptions ro;
         ro.weld = o->weld;
         RepairReport repaired;

@@ -313,13 +313,17 @@ CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, con
 }
 
 void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c) {
-    // Faces on the edge disappear.
-    for (auto f : std::vector<std::uint32_t>(vertex_faces_[keep])) {
+    // Faces on the edge disappear (collected first: erasing edits keep's own list). The scratch
+    // list is a member so that a collapse allocates nothing once it has grown.
+    dying_.clear();
+    for (auto f : vertex_faces_[keep]) {
         const Triangle& t = tri_[f];
-        if (t[0] != gone && t[1] != gone && t[2] != gone) continue;
+        if (t[0] == gone || t[1] == gone || t[2] == gone) dying_.push_back(f);
+    }
+    for (auto f : dying_) {
         face_alive_[f] = 0;
         --faces_;
-        for (auto v : t) erase_value(vertex_faces_[v], f);
+        for (auto v : tri_[f]) erase_value(vertex_faces_[v], f);
     }
     // The rest of gone's faces move to keep.
     for (auto f : vertex_faces_[gone]) {

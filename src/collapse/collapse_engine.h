@@ -71,6 +71,7 @@ private:
     std::vector<std::vector<std::uint32_t>> vertex_faces_;
     std::vector<std::vector<Neighbor>> neighbors_;
     std::vector<std::uint32_t> stamp_, mark_;
+    std::vector<std::uint32_t> dying_;  // scratch of collapse(): the faces on the collapsed edge
     std::uint32_t mark_round_ = 0;
     std::vector<Entry> heap_;
     std::size_t faces_ = 0, vertices_ = 0;

@@ -59,7 +59,10 @@ ReadResult read_obj(std::string_view data, const std::string& source) {
                     if (-vi > nv) c.fail("relative vertex index " + std::to_string(vi) + " reaches before the first vertex");
                     vi = nv + vi;
                 } else {
-                    if (vi > 0xffffffffll) c.fail("vertex index " + std::to_string(vi) + " out of range");
+                    // A forward reference is checked at the end, but no file of this size can
+                    // hold that many vertices (each takes at least "v 0 0 0\n").
+                    if (vi > 0xffffffffll || vi > (long long)(data.size() / 8) + nv)
+                        c.fail("vertex index " + std::to_string(vi) + " out of range");
                     if (vi > nv) pending.emplace_back(c.line(), vi);
                     vi -= 1;
                 }
@@ -72,7 +75,8 @@ ReadResult read_obj(std::string_view data, const std::string& source) {
                 c.fail("face with " + std::to_string(corners.size()) + " corner(s); a face needs at least 3");
             for (std::size_t k = 0; k < corners.size(); ++k) {
                 const long long ni = corner_normals[k];
-                if (ni < 0 || ni >= (long long)file_normals.size()) {
+                if (ni < 0 || ni >= (long long)file_normals.size() || corners[k] >= r.mesh.positions.size()) {
+                    // no normal, or a vertex not read yet (forward reference): no per-vertex normals
                     every_corner_has_normal = false;
                     continue;
                 }
