@@ -232,7 +232,7 @@ TEST(RenderCli, ErrorAgainstItselfIsOneColour) {
         std::set<Rgb> c;
         // The mesh's part of the picture: left of the colour bar strip, above the label line.
         for (int y = 0; y < im.height - 40; ++y)
-            for (int x = 0; x < im.width - 110; ++x)
+            for (int x = 0; x < im.width - 135; ++x)
                 if (im.pixel(x, y) != Rgb{255, 255, 255}) c.insert(im.pixel(x, y));
         return c;
     };
@@ -265,19 +265,19 @@ TEST(RenderCli, FigureHasSixPanelsAndReportsBothErrors) {
     TempDir tmp;
     TriangleMesh t = torus(64, 32, 1.0, 0.4);
     write_mesh(tmp.file("t.ply"), t);
-    const auto r = run_cli("figure '" + tmp.file("t.ply") + "' --faces 300 --panel-size 200x150 --samples 20000 -q -o '" +
+    const auto r = run_cli("figure '" + tmp.file("t.ply") + "' --faces 300 --panel-size 300x200 --samples 20000 -q -o '" +
                            tmp.file("f.png") + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Image im = read_png(tmp.file("f.png"));
-    EXPECT_EQ(im.width, 600);
-    EXPECT_EQ(im.height, 300);
+    EXPECT_EQ(im.width, 900);
+    EXPECT_EQ(im.height, 400);
     EXPECT_NE(r.out.find("qem 300 faces"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("pn 300 faces"), std::string::npos) << r.out;
     // Each panel shows the torus: a good share of its pixels are not background.
     for (int p = 0; p < 6; ++p) {
         std::size_t n = 0;
-        for (int y = 0; y < 150; ++y)
-            for (int x = 0; x < 200; ++x) n += im.pixel(200 * (p % 3) + x, 150 * (p / 3) + y) != Rgb{255, 255, 255};
+        for (int y = 0; y < 200; ++y)
+            for (int x = 0; x < 300; ++x) n += im.pixel(300 * (p % 3) + x, 200 * (p / 3) + y) != Rgb{255, 255, 255};
         EXPECT_GT(n, 3000u) << "panel " << p;
     }
     EXPECT_EQ(run_cli("figure '" + tmp.file("t.ply") + "' --faces 999999 -q -o '" + tmp.file("g.png") + "'").exit_code, 2);

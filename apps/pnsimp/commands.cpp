@@ -9,6 +9,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/measure.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
@@ -76,12 +77,16 @@ Command add_info(CLI::App& app) {
     return [=] {
         const ReadResult r = read_mesh(*path);
         const MeshInfo info = compute_info(r.mesh);
+        TriangleMesh copy = r.mesh;
+        const std::string repair_summary = repair(copy).summary();  // what simplify would repair
         if (*json) {
             nlohmann::json j = info_json(info, &r.report);
             j["file"] = *path;
+            j["repair"] = repair_summary;
             fmt::print("{}\n", j.dump(2));
         } else {
             print_info(*path, info, &r.report);
+            fmt::print("  repair (simplify)    {}\n", repair_summary);
         }
         return 0;
     };

@@ -210,18 +210,18 @@ void orient(TriangleMesh& m, RepairReport& report) {
 
 std::string RepairReport::summary() const {
     std::string s;
-    auto add = [&](std::size_t n, const char* what) {
+    auto add = [&](std::size_t n, const char* one, const char* many) {
         if (!n) return;
         if (!s.empty()) s += ", ";
-        s += std::to_string(n) + " " + what;
+        s += std::to_string(n) + " " + (n == 1 ? one : many);
     };
-    add(welded_vertices, "vertices welded");
-    add(degenerate_faces, "degenerate faces removed");
-    add(duplicate_faces, "duplicate faces removed");
-    add(split_vertices, "vertex copies made at non-manifold vertices");
-    add(flipped_faces, "faces re-oriented");
-    add(non_orientable_components, "non-orientable components left as they are");
-    add(unreferenced_vertices, "unreferenced vertices removed");
+    add(welded_vertices, "vertex welded", "vertices welded");
+    add(degenerate_faces, "degenerate face removed", "degenerate faces removed");
+    add(duplicate_faces, "duplicate face removed", "duplicate faces removed");
+    add(split_vertices, "vertex copy made at a non-manifold vertex", "vertex copies made at non-manifold vertices");
+    add(flipped_faces, "face re-oriented", "faces re-oriented");
+    add(non_orientable_components, "non-orientable component left as it is", "non-orientable components left as they are");
+    add(unreferenced_vertices, "unreferenced vertex removed", "unreferenced vertices removed");
     return s.empty() ? "nothing to repair" : s;
 }
 

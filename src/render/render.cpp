@@ -41,6 +41,8 @@ static_assert(sizeof(GLVertex) == 16, "stb_easy_font's vertex layout");
 
 int text_scale(int width) { return width >= 400 ? 2 : 1; }
 int line_height(int width) { return 12 * text_scale(width); }
+// Pixels kept free on the right for the colour bar and its numbers ("1.23e+04" fits).
+int bar_strip(int width) { return 45 + 45 * text_scale(width); }
 
 // Text through stb_easy_font: quads in pixel coordinates (y down), scaled about (x, y).
 void draw_text(const std::string& text, float x, float y, int scale, std::array<std::uint8_t, 3> color) {
@@ -70,7 +72,6 @@ std::string short_number(double x) {
     return b;
 }
 
-constexpr int kBarStrip = 110;  // pixels kept free on the right for the colour bar
 
 }  // namespace
 
@@ -101,7 +102,7 @@ Layout layout_of(const RenderOptions& o) {
     const bool bar = o.color == ColorMode::Scalar;
     Layout l;
     l.top = o.caption.empty() ? 0 : int(o.caption.size()) * line_height(o.width) + 6;
-    l.right = bar ? kBarStrip : 0;
+    l.right = bar ? bar_strip(o.width) : 0;
     l.bottom = bar && !o.scalar_label.empty() ? line_height(o.width) + 4 : 0;
     return l;
 }
@@ -296,7 +297,7 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
                                                                          : std::array<std::uint8_t, 3>{255, 255, 255};
     for (std::size_t l = 0; l < o.caption.size(); ++l) draw_text(o.caption[l], 6, float(4 + l * std::size_t(line_height(W))), ts, ink);
     if (bar) {
-        const float x0 = float(W - kBarStrip + 10), x1 = x0 + 22;
+        const float x1 = float(W - 12), x0 = x1 - 22;  // the bar at the right edge, its numbers to its left
         const float y0 = float(top + 10 + 4 * ts), y1 = float(H - bottom - 10 - 4 * ts);
         std::vector<GLVertex> q;
         const int steps = 64;
@@ -309,8 +310,10 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
         glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &q[0].x);
         glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), q[0].rgba);
         glDrawArrays(GL_QUADS, 0, GLsizei(q.size()));
-        draw_text(short_number(o.scalar_max), x1 + 6, y0 - 3 * float(ts), ts, ink);
-        draw_text(short_number(o.scalar_min), x1 + 6, y1 - 3 * float(ts), ts, ink);
+        for (const auto& [value, y] : {std::pair{o.scalar_max, y0}, std::pair{o.scalar_min, y1}}) {
+            const std::string t = short_number(value);
+            draw_text(t, x0 - 6 - float(text_width(t) * ts), y - 3 * float(ts), ts, ink);
+        }
         if (!o.scalar_label.empty()) {
             const float w = float(text_width(o.scalar_label) * ts);
             draw_text(o.scalar_label, std::max(6.f, float(W) - w - 6), float(H - bottom + 2), ts, ink);
