@@ -46,7 +46,7 @@ void expect_valid(const TriangleMesh& m, const std::string& what) {
     for (const Vec3& p : m.positions) ASSERT_TRUE(is_finite(p)) << what;
     for (const Triangle& t : m.triangles) {
         for (auto v : t) ASSERT_LT(v, m.num_vertices()) << what;
-        ASSERT_FALSE(t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) << what;
+        ASSERT_FALSE(is_degenerate(t)) << what;
     }
     for (const Vec3& n : m.normals) ASSERT_NEAR(norm(n), 1.0, 1e-6) << what;
 }

@@ -17,17 +17,8 @@ double signed_volume(const TriangleMesh& m) {
     return v;
 }
 
-// A cube as a polygon soup: 6 faces × 4 corners of their own, 12 triangles.
-TriangleMesh cube_soup() {
-    TriangleMesh m;
-    const TriangleMesh c = shapes::cube_grid(1);  // 8 vertices, 12 triangles, closed
-    for (const Triangle& t : c.triangles) {
-        const auto b = std::uint32_t(m.positions.size());
-        for (auto v : t) m.positions.push_back(c.positions[v]);
-        m.triangles.push_back({b, b + 1, b + 2});
-    }
-    return m;
-}
+// A cube (8 vertices, 12 triangles, closed) as a soup: 36 vertices, three per triangle.
+TriangleMesh cube_soup() { return test::soup_of(shapes::cube_grid(1)); }
 
 TEST(Repair, WeldsASoupIntoAClosedManifold) {
     TriangleMesh m = cube_soup();

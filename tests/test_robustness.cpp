@@ -100,12 +100,7 @@ TEST(RepairCli, RepairsByDefaultAndRefusesWithNoRepair) {
     TempDir tmp;
     // A cube as a soup of 12 separate triangles: needs welding.
     const TriangleMesh c = shapes::cube_grid(2);
-    TriangleMesh soup;
-    for (const Triangle& t : c.triangles) {
-        const auto b = std::uint32_t(soup.positions.size());
-        for (auto v : t) soup.positions.push_back(c.positions[v]);
-        soup.triangles.push_back({b, b + 1, b + 2});
-    }
+    const TriangleMesh soup = test::soup_of(c);
     write_mesh(tmp.file("soup.obj"), soup);
     const auto ok = run_cli("simplify '" + tmp.file("soup.obj") + "' -o '" + tmp.file("a.ply") + "' --faces 24 --json");
     ASSERT_EQ(ok.exit_code, 0) << ok.err;

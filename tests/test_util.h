@@ -11,9 +11,22 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "pnsimp/triangle_mesh.h"
+
 namespace pnsimp::test {
 
 namespace fs = std::filesystem;
+
+/// The same triangles as a polygon soup: every triangle with three vertices of its own.
+inline TriangleMesh soup_of(const TriangleMesh& mesh) {
+    TriangleMesh soup;
+    for (const Triangle& t : mesh.triangles) {
+        const auto b = std::uint32_t(soup.positions.size());
+        for (auto v : t) soup.positions.push_back(mesh.positions[v]);
+        soup.triangles.push_back({b, b + 1, b + 2});
+    }
+    return soup;
+}
 
 /// A fresh folder under the system temp dir, removed when the object dies.
 class TempDir {

@@ -156,8 +156,9 @@ Command add_render(CLI::App& app) {
         if (o->pn_factor > 1 && !r.mesh.has_normals())
             throw Error(ErrorKind::InvalidArgument, o->in + ": --pn-factor needs per-vertex normals in the file (they define the PN surface)");
         if (!r.mesh.has_normals()) r.mesh.normals = angle_weighted_normals(r.mesh);
-        const TriangleMesh shown = o->pn_factor > 1 ? tessellate(r.mesh, o->pn_factor, 0, o->crease) : r.mesh;
-        if (o->wireframe) ro.wire = wire_segments(r.mesh, o->pn_factor, o->crease);
+        const TriangleMesh tessellated = o->pn_factor > 1 ? tessellate(r.mesh, o->pn_factor, 0, o->crease) : TriangleMesh{};
+        const TriangleMesh& shown = o->pn_factor > 1 ? tessellated : r.mesh;
+        if (o->wireframe) ro.wire = wire_segments(r.mesh, o->pn_factor, shown);
         if (o->color == "normals") {
             ro.color = ColorMode::Normals;
         } else if (o->color == "features") {
@@ -277,7 +278,7 @@ Command add_figure(CLI::App& app) {
             RenderOptions p = ro;
             p.caption = std::move(caption);
             p.flat_shading = flat;
-            if (wire) p.wire = wire_segments(pn, o->pn_factor, o->crease);
+            if (wire) p.wire = wire_segments(pn, o->pn_factor, pn_tess);
             if (e) {
                 p.color = ColorMode::Scalar;
                 p.scalar = *e;

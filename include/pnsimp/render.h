@@ -84,6 +84,9 @@ std::array<std::uint8_t, 3> heat_color(double t);
 /// The edges of a base mesh as line segments; with pn_factor N > 1, each edge follows its PN
 /// boundary curve (the same points `tessellate` makes), in N pieces.
 std::vector<std::array<Vec3, 2>> wire_segments(const TriangleMesh& base, int pn_factor, double crease_angle_deg = 0);
+/// The same from a tessellation already made: `tessellation` must be `tessellate(base, pn_factor,
+/// ...)` (or `base` itself for pn_factor 1); nothing is tessellated again.
+std::vector<std::array<Vec3, 2>> wire_segments(const TriangleMesh& base, int pn_factor, const TriangleMesh& tessellation);
 
 /// Images side by side, `columns` per row, each cell the size of the largest image.
 Image compose_grid(const std::vector<Image>& images, int columns, std::array<std::uint8_t, 3> background);

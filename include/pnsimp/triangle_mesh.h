@@ -24,6 +24,9 @@ struct TriangleMesh {
     bool has_normals() const { return !normals.empty() && normals.size() == positions.size(); }
 };
 
+/// A triangle that repeats a vertex index (no surface, no edges of its own).
+inline bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
 /// Axis-aligned bounding box of the referenced and unreferenced positions alike.
 struct BoundingBox {
     Vec3 min, max;

@@ -99,7 +99,7 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     work.positions.reserve(input.num_vertices());
     for (const Vec3& p : input.positions) work.positions.push_back((p - centre) / scale);
     for (const Triangle& t : input.triangles) {
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) ++st.degenerate_input_faces;
+        if (is_degenerate(t)) ++st.degenerate_input_faces;
         else work.triangles.push_back(t);
     }
     if (work.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "simplify: the mesh has no non-degenerate face");

@@ -57,7 +57,7 @@ std::vector<double> mean_curvature(const TriangleMesh& mesh, const std::vector<V
     std::vector<std::array<double, 3>> acc(nv, {0, 0, 0});
     std::vector<double> wsum(nv, 0);
     for (const Triangle& t : mesh.triangles) {
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+        if (is_degenerate(t)) continue;
         const Vec3 p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
         const Vec3 n[3] = {normals[t[0]], normals[t[1]], normals[t[2]]};
         const Vec3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};

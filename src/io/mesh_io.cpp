@@ -166,7 +166,7 @@ std::string temporary_path_prefix(const std::string& path) {
     const fs::path target(path);
     fs::path dir = target.parent_path();
     if (dir.empty()) dir = ".";
-    std::string name = ".";
+    std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
     name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid())).append("-");
     return (dir / name).string();
 }
@@ -178,7 +178,7 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     fs::path dir = target.parent_path();
     if (dir.empty()) dir = ".";
     if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::Io, path + ": folder " + dir.string() + " does not exist");
-    std::string tmp_name = temporary_path_prefix(path);  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
+    std::string tmp_name = temporary_path_prefix(path);
     tmp_name.append(std::to_string(std::random_device{}()));
     const fs::path tmp(tmp_name);
     {

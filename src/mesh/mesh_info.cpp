@@ -11,8 +11,6 @@
 namespace pnsimp {
 namespace {
 
-bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-
 struct PositionHash {
     std::size_t operator()(const Vec3& p) const {
         std::uint64_t h = 1469598103934665603ull, w;

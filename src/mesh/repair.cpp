@@ -12,8 +12,6 @@
 namespace pnsimp {
 namespace {
 
-bool degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-
 // Welding: representative of each vertex (the lowest index of its group).
 std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance) {
     const std::size_t n = P.size();
@@ -238,7 +236,7 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
     }
     if (o.remove_degenerate_faces) {
         const std::size_t before = m.triangles.size();
-        m.triangles.erase(std::remove_if(m.triangles.begin(), m.triangles.end(), degenerate), m.triangles.end());
+        m.triangles.erase(std::remove_if(m.triangles.begin(), m.triangles.end(), is_degenerate), m.triangles.end());
         r.degenerate_faces = before - m.triangles.size();
     }
     if (o.remove_duplicate_faces) {

@@ -51,7 +51,7 @@ void validate(const TriangleMesh& mesh, const std::string& source) {
 std::vector<Vec3> angle_weighted_normals(const TriangleMesh& mesh) {
     std::vector<Vec3> n(mesh.positions.size(), Vec3{});
     for (const Triangle& t : mesh.triangles) {
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+        if (is_degenerate(t)) continue;
         const Vec3& a = mesh.positions[t[0]];
         const Vec3& b = mesh.positions[t[1]];
         const Vec3& c = mesh.positions[t[2]];

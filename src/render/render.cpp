@@ -39,6 +39,15 @@ struct GLVertex {
 };
 static_assert(sizeof(GLVertex) == 16, "stb_easy_font's vertex layout");
 
+// A point in the GL vertex: pixel coordinates as Camera::project gives them, depth along
+// `to_viewer` (the camera's toward_viewer(), computed once by the caller).
+void place(GLVertex& g, const Camera& cam, const Vec3& to_viewer, const Vec3& p) {
+    const auto xy = cam.project(p);
+    g.x = float(xy[0]);
+    g.y = float(xy[1]);
+    g.z = float(dot(p - cam.center, to_viewer));
+}
+
 int text_scale(int width) { return width >= 400 ? 2 : 1; }
 int line_height(int width) { return 12 * text_scale(width); }
 // Pixels kept free on the right for the colour bar and its numbers ("1.23e+04" fits).
@@ -239,11 +248,8 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
     const std::size_t nv = pos.size();
     std::vector<GLVertex> verts(nv);
     for (std::size_t i = 0; i < nv; ++i) {
-        const Vec3 d = pos[i] - cam.center;
         GLVertex& g = verts[i];
-        g.x = float(cam.cx + cam.scale * dot(d, cam.right));
-        g.y = float(cam.cy - cam.scale * dot(d, cam.up));
-        g.z = float(dot(d, to_viewer));
+        place(g, cam, to_viewer, pos[i]);
         double base[3] = {200, 200, 200};
         if (o.color == ColorMode::Normals) {
             for (int k = 0; k < 3; ++k) base[k] = 255 * 0.5 * (1 + (&nrm[i].x)[k]);
@@ -276,11 +282,8 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
         std::vector<GLVertex> lines(2 * o.wire.size());
         for (std::size_t s = 0; s < o.wire.size(); ++s)
             for (int k = 0; k < 2; ++k) {
-                const Vec3 d = o.wire[s][std::size_t(k)] - cam.center;
                 GLVertex& g = lines[2 * s + std::size_t(k)];
-                g.x = float(cam.cx + cam.scale * dot(d, cam.right));
-                g.y = float(cam.cy - cam.scale * dot(d, cam.up));
-                g.z = float(dot(d, to_viewer));
+                place(g, cam, to_viewer, o.wire[s][std::size_t(k)]);
                 g.rgba[0] = o.wire_color[0], g.rgba[1] = o.wire_color[1], g.rgba[2] = o.wire_color[2], g.rgba[3] = 255;
             }
         glLineWidth(1.0f);
@@ -336,13 +339,17 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
 
 std::vector<std::array<Vec3, 2>> wire_segments(const TriangleMesh& base, int pn_factor, double crease_angle_deg) {
     const int N = std::max(1, pn_factor);
-    const TriangleMesh curved = N > 1 ? tessellate(base, N, 0, crease_angle_deg) : TriangleMesh{};
-    const std::vector<Vec3>& P = N > 1 ? curved.positions : base.positions;
-    const std::vector<std::uint32_t> paths = tessellation_edge_paths(base, N);
+    return wire_segments(base, N, N > 1 ? tessellate(base, N, 0, crease_angle_deg) : base);
+}
+
+std::vector<std::array<Vec3, 2>> wire_segments(const TriangleMesh& base, int pn_factor, const TriangleMesh& tessellation) {
+    const std::size_t N = std::size_t(std::max(1, pn_factor));
+    const std::vector<Vec3>& P = tessellation.positions;
+    const std::vector<std::uint32_t> paths = tessellation_edge_paths(base, int(N));
     std::vector<std::array<Vec3, 2>> seg;
     seg.reserve(paths.size());
-    for (std::size_t e = 0; e + std::size_t(N) < paths.size(); e += std::size_t(N) + 1)
-        for (std::size_t k = 0; k < std::size_t(N); ++k) seg.push_back({P[paths[e + k]], P[paths[e + k + 1]]});
+    for (std::size_t e = 0; e + N < paths.size(); e += N + 1)
+        for (std::size_t k = 0; k < N; ++k) seg.push_back({P[paths[e + k]], P[paths[e + k + 1]]});
     return seg;
 }
 

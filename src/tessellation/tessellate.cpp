@@ -15,8 +15,6 @@
 namespace pnsimp {
 namespace {
 
-bool degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
-
 template <class F>
 void run_parallel(std::size_t n, int threads, F&& f) {
     if (threads == 1 || n < 256) {
@@ -37,7 +35,7 @@ void enumerate_edges(const TriangleMesh& base, std::vector<std::uint32_t>& faces
     faces.clear();
     faces.reserve(base.triangles.size());
     for (std::size_t f = 0; f < base.triangles.size(); ++f)
-        if (!degenerate(base.triangles[f])) faces.push_back(std::uint32_t(f));
+        if (!is_degenerate(base.triangles[f])) faces.push_back(std::uint32_t(f));
     const std::size_t nf = faces.size();
     std::vector<std::uint64_t> keys(3 * nf);
     for (std::size_t i = 0; i < nf; ++i) {
