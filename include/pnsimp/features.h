@@ -12,7 +12,7 @@ namespace pnsimp {
 /// mixed Voronoi-area weights. Sign: positive where the surface bends away from `normals`
 /// (a sphere with outward normals has H = +1/r). `normals`: #V unit normals oriented like the
 /// faces. Vertices with no non-degenerate face get 0. Units: 1/length.
-std::vector<double> mean_curvature(const TriangleMesh& mesh, const std::vector<Vec3>& normals);
+std::vector<double> mean_curvature(const TriangleMesh& mesh, const std::vector<Vec3>& normals, int threads = 0);
 
 /// How a feature value F becomes a weight (SPEC §4, §7).
 enum class WeightRule {
@@ -24,6 +24,7 @@ struct FeatureOptions {
     double scale = 7.0;          ///< l
     double percentile = 70.0;    ///< α is the value F exceeds at only (100 − percentile) % of vertices
     WeightRule rule = WeightRule::Step;
+    int threads = 0;             ///< for the curvature: 0 = all cores; the result does not depend on it
 };
 
 struct FeatureField {

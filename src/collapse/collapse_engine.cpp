@@ -2,9 +2,6 @@
 // on the vertex indices, so the same input always gives the same output.
 #include "collapse/collapse_engine.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +10,7 @@
 #include "mesh/topology.h"
 #include "pnsimp/errors.h"
 #include "quadric/pn_quadrics.h"
+#include "util/parallel_ranges.h"
 
 namespace pnsimp {
 namespace {
@@ -123,30 +121,48 @@ std::uint32_t CollapseEngine::edge_id(std::uint32_t a, std::uint32_t b) const {
 void CollapseEngine::build_quadrics() {
     vertex_quadric_.assign(pos_.size(), Quadric{});
     const bool pn = opt_.metric == Metric::PN;
-    for (std::size_t f = 0; f < faces_; ++f) {
-        const Triangle& t = tri_[f];
-        const Vec3 &p0 = pos_[t[0]], &p1 = pos_[t[1]], &p2 = pos_[t[2]];
-        if (pn) {
+    // The per-face quadrics are independent (computed on all threads); they are summed in face
+    // order, so the result is the serial one bit for bit.
+    struct FaceQuadrics {
+        std::array<Quadric, 4> K;
+        bool used = false;
+    };
+    parallel_compute_serial_consume<FaceQuadrics>(
+        faces_, opt_.threads,
+        [&](std::size_t f) {
+            FaceQuadrics q;
+            const Triangle& t = tri_[f];
+            const Vec3 &p0 = pos_[t[0]], &p1 = pos_[t[1]], &p2 = pos_[t[2]];
+            if (pn) {
+                q.K = pn_subtriangle_quadrics(p0, p1, p2, normal_[t[0]], normal_[t[1]], normal_[t[2]]);
+                q.used = true;
+            } else {
+                // Garland & Heckbert: plane of the face, weighted by its area.
+                const double area = 0.5 * norm(cross(p1 - p0, p2 - p0));
+                if (area > 0) {
+                    q.K[0] = Quadric::triangle(p0, p1, p2, area);
+                    q.used = true;
+                }
+            }
+            return q;
+        },
+        [&](std::size_t f, const FaceQuadrics& q) {
+            if (!q.used) return;
+            const Triangle& t = tri_[f];
+            if (!pn) {
+                for (auto v : t) vertex_quadric_[v] += q.K[0];
+                return;
+            }
             // SPEC §3: Q_v(i) += K(corner sub-triangle at i); Q_m(i,j) += K(A_i) + K(A_j) + K(C).
-            const auto K = pn_subtriangle_quadrics(p0, p1, p2, normal_[t[0]], normal_[t[1]], normal_[t[2]]);
             for (int k = 0; k < 3; ++k) {
                 const std::uint32_t i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
-                vertex_quadric_[i] += K[std::size_t(k)];
+                vertex_quadric_[i] += q.K[std::size_t(k)];
                 Quadric& e = edge_quadric_[edge_id(i, j)];
-                e += K[std::size_t(k)];
-                e += K[std::size_t((k + 1) % 3)];
-                e += K[3];
+                e += q.K[std::size_t(k)];
+                e += q.K[std::size_t((k + 1) % 3)];
+                e += q.K[3];
             }
-        } else {
-            // Garland & Heckbert: plane of the face, weighted by its area.
-            const Vec3 c = cross(p1 - p0, p2 - p0);
-            const double area = 0.5 * norm(c);
-            if (area > 0) {
-                const Quadric q = Quadric::triangle(p0, p1, p2, area);
-                for (auto v : t) vertex_quadric_[v] += q;
-            }
-        }
-    }
+        });
     // Boundary-preserving planes (Garland & Heckbert 1997 §6.1): through each open edge,
     // perpendicular to its face. Weighted like a face plane of the edge's squared length (QEM)
     // or like one sub-triangle plane (PN, whose planes are unweighted), times boundary_weight.
@@ -395,14 +411,11 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         for (const Neighbor& n : neighbors_[a])
             if (a < n.v) edges.emplace_back(a, n.v);
     heap_.resize(edges.size());
-    tbb::task_arena arena(opt_.threads <= 0 ? tbb::task_arena::automatic : opt_.threads);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                const auto [a, b] = edges[i];
-                heap_[i] = {evaluate(a, b).cost, a, b, 0, 0};
-            }
-        });
+    parallel_ranges(edges.size(), opt_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+            const auto [a, b] = edges[i];
+            heap_[i] = {evaluate(a, b).cost, a, b, 0, 0};
+        }
     });
     const auto cmp = [](const Entry& x, const Entry& y) { return heap_after(x, y); };
     std::make_heap(heap_.begin(), heap_.end(), cmp);

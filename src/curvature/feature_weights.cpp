@@ -12,7 +12,7 @@ FeatureField compute_features(const TriangleMesh& mesh, const std::vector<Vec3>&
         throw Error(ErrorKind::InvalidArgument, "feature percentile must be in [0, 100]");
     if (!(o.scale >= 1)) throw Error(ErrorKind::InvalidArgument, "feature scale l must be ≥ 1");
     FeatureField f;
-    f.mean_curvature = mean_curvature(mesh, normals);
+    f.mean_curvature = mean_curvature(mesh, normals, o.threads);
     const std::size_t nv = mesh.positions.size();
     // SPEC §4: F(i) = (1/|N(i)|) Σ_j ‖H_i n_i − H_j n_j‖² over the edge neighbours j.
     std::vector<double> sum(nv, 0.0);

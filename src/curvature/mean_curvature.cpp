@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pnsimp/features.h"
+#include "util/parallel_ranges.h"
 
 namespace pnsimp {
 namespace {
@@ -49,54 +50,72 @@ std::array<double, 3> corner_areas(const Vec3& p0, const Vec3& p1, const Vec3& p
 
 }  // namespace
 
-std::vector<double> mean_curvature(const TriangleMesh& mesh, const std::vector<Vec3>& normals) {
+std::vector<double> mean_curvature(const TriangleMesh& mesh, const std::vector<Vec3>& normals, int threads) {
     const std::size_t nv = mesh.positions.size();
     std::vector<Frame> vf(nv);
     for (std::size_t i = 0; i < nv; ++i) vf[i] = frame_of(normals[i]);
-    // Accumulated tensor (ku, kuv, kv) in each vertex's frame, and its weight.
+    // Accumulated tensor (ku, kuv, kv) in each vertex's frame, and its weight. Each face's
+    // contribution to its three corners is computed on all threads, then summed in face order.
     std::vector<std::array<double, 3>> acc(nv, {0, 0, 0});
     std::vector<double> wsum(nv, 0);
-    for (const Triangle& t : mesh.triangles) {
-        if (is_degenerate(t)) continue;
-        const Vec3 p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
-        const Vec3 n[3] = {normals[t[0]], normals[t[1]], normals[t[2]]};
-        const Vec3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};
-        const Vec3 fn = normalized(cross(e[0], e[1]));
-        if (squared_norm(fn) == 0) continue;
-        const Vec3 fu = normalized(e[0]), fv = cross(fn, fu);
-        // Least squares for S = [a b; b c]: for each edge, S (e·u, e·v) = (dn·u, dn·v).
-        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d r = Eigen::Vector3d::Zero();
-        for (int k = 0; k < 3; ++k) {
-            const Vec3 dn = n[(k + 2) % 3] - n[(k + 1) % 3];  // along e[k] = p[k+2] − p[k+1]
-            const double eu = dot(e[k], fu), ev = dot(e[k], fv);
-            const double nu = dot(dn, fu), nv_ = dot(dn, fv);
-            // rows: (eu, ev, 0)·(a, b, c) = nu ; (0, eu, ev)·(a, b, c) = nv
-            M(0, 0) += eu * eu; M(0, 1) += eu * ev;
-            M(1, 1) += ev * ev + eu * eu; M(1, 2) += ev * eu;
-            M(2, 2) += ev * ev;
-            r(0) += eu * nu; r(1) += ev * nu + eu * nv_; r(2) += ev * nv_;
-        }
-        M(1, 0) = M(0, 1);
-        M(2, 1) = M(1, 2);
-        const Eigen::Vector3d s = M.ldlt().solve(r);
-        if (!s.allFinite()) continue;
-        const auto areas = corner_areas(p[0], p[1], p[2]);
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t v = t[std::size_t(k)];
-            // Express the face tensor in the vertex frame rotated into the face plane.
-            const Frame r2 = rotate_onto(vf[v], fn);
-            const double u1 = dot(r2.u, fu), v1 = dot(r2.u, fv), u2 = dot(r2.v, fu), v2 = dot(r2.v, fv);
-            const double ku = s(0) * u1 * u1 + 2 * s(1) * u1 * v1 + s(2) * v1 * v1;
-            const double kuv = s(0) * u1 * u2 + s(1) * (u1 * v2 + u2 * v1) + s(2) * v1 * v2;
-            const double kv = s(0) * u2 * u2 + 2 * s(1) * u2 * v2 + s(2) * v2 * v2;
-            const double w = areas[std::size_t(k)];
-            acc[v][0] += w * ku;
-            acc[v][1] += w * kuv;
-            acc[v][2] += w * kv;
-            wsum[v] += w;
-        }
-    }
+    struct Corners {
+        std::array<std::array<double, 4>, 3> c;  // (w ku, w kuv, w kv, w) per corner
+        bool used = false;
+    };
+    parallel_compute_serial_consume<Corners>(
+        mesh.triangles.size(), threads,
+        [&](std::size_t f) {
+            Corners out;
+            const Triangle& t = mesh.triangles[f];
+            if (is_degenerate(t)) return out;
+            const Vec3 p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
+            const Vec3 n[3] = {normals[t[0]], normals[t[1]], normals[t[2]]};
+            const Vec3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};
+            const Vec3 fn = normalized(cross(e[0], e[1]));
+            if (squared_norm(fn) == 0) return out;
+            const Vec3 fu = normalized(e[0]), fv = cross(fn, fu);
+            // Least squares for S = [a b; b c]: for each edge, S (e·u, e·v) = (dn·u, dn·v).
+            Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+            Eigen::Vector3d r = Eigen::Vector3d::Zero();
+            for (int k = 0; k < 3; ++k) {
+                const Vec3 dn = n[(k + 2) % 3] - n[(k + 1) % 3];  // along e[k] = p[k+2] − p[k+1]
+                const double eu = dot(e[k], fu), ev = dot(e[k], fv);
+                const double nu = dot(dn, fu), nv_ = dot(dn, fv);
+                // rows: (eu, ev, 0)·(a, b, c) = nu ; (0, eu, ev)·(a, b, c) = nv
+                M(0, 0) += eu * eu; M(0, 1) += eu * ev;
+                M(1, 1) += ev * ev + eu * eu; M(1, 2) += ev * eu;
+                M(2, 2) += ev * ev;
+                r(0) += eu * nu; r(1) += ev * nu + eu * nv_; r(2) += ev * nv_;
+            }
+            M(1, 0) = M(0, 1);
+            M(2, 1) = M(1, 2);
+            const Eigen::Vector3d s = M.ldlt().solve(r);
+            if (!s.allFinite()) return out;
+            const auto areas = corner_areas(p[0], p[1], p[2]);
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t v = t[std::size_t(k)];
+                // Express the face tensor in the vertex frame rotated into the face plane.
+                const Frame r2 = rotate_onto(vf[v], fn);
+                const double u1 = dot(r2.u, fu), v1 = dot(r2.u, fv), u2 = dot(r2.v, fu), v2 = dot(r2.v, fv);
+                const double ku = s(0) * u1 * u1 + 2 * s(1) * u1 * v1 + s(2) * v1 * v1;
+                const double kuv = s(0) * u1 * u2 + s(1) * (u1 * v2 + u2 * v1) + s(2) * v1 * v2;
+                const double kv = s(0) * u2 * u2 + 2 * s(1) * u2 * v2 + s(2) * v2 * v2;
+                const double w = areas[std::size_t(k)];
+                out.c[std::size_t(k)] = {w * ku, w * kuv, w * kv, w};
+            }
+            out.used = true;
+            return out;
+        },
+        [&](std::size_t f, const Corners& c) {
+            if (!c.used) return;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::uint32_t v = mesh.triangles[f][k];
+                acc[v][0] += c.c[k][0];
+                acc[v][1] += c.c[k][1];
+                acc[v][2] += c.c[k][2];
+                wsum[v] += c.c[k][3];
+            }
+        });
     std::vector<double> H(nv, 0.0);
     for (std::size_t i = 0; i < nv; ++i)
         if (wsum[i] > 0) H[i] = 0.5 * (acc[i][0] + acc[i][2]) / wsum[i];

@@ -1,0 +1,47 @@
+// Runs f(begin, end) over [0, n) on `threads` threads (≤ 0: all cores) in blocks of `grain`;
+// serially when one thread is asked for or n is small. Callers write disjoint, index-determined
+// outputs, so results do not depend on the thread count.
+#pragma once
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace pnsimp {
+
+template <class F>
+void parallel_ranges(std::size_t n, int threads, std::size_t grain, F&& f) {
+    if (threads == 1 || n < 2 * grain) {
+        f(std::size_t(0), n);
+        return;
+    }
+    tbb::task_arena arena(threads <= 0 ? tbb::task_arena::automatic : threads);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                          [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    });
+}
+
+}  // namespace pnsimp
+
+namespace pnsimp {
+
+/// For i in [0, n): T value = compute(i) in parallel, then consume(i, value) serially in index
+/// order, in chunks (bounded scratch memory). Accumulations done in consume are bit-identical to
+/// the serial loop for any thread count.
+template <class T, class Compute, class Consume>
+void parallel_compute_serial_consume(std::size_t n, int threads, Compute&& compute, Consume&& consume,
+                                     std::size_t chunk = std::size_t(1) << 15) {
+    std::vector<T> buffer(std::min(chunk, n));
+    for (std::size_t b = 0; b < n; b += chunk) {
+        const std::size_t m = std::min(chunk, n - b);
+        parallel_ranges(m, threads, 512, [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t i = lo; i < hi; ++i) buffer[i] = compute(b + i);
+        });
+        for (std::size_t i = 0; i < m; ++i) consume(b + i, buffer[i]);
+    }
+}
+
+}  // namespace pnsimp
