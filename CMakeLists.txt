@@ -56,6 +56,8 @@ add_library(pnsimp
   src/io/gltf.cpp
   src/pn/pn_triangle.cpp
   src/tessellation/tessellate.cpp
+  src/tessellation/pn_layout.cpp
+  src/fit/fit_pn_surface.cpp
   src/shapes/shapes.cpp
   src/math/quadric.cpp
   src/quadric/pn_quadrics.cpp

@@ -1,12 +1,14 @@
 // The hot parts of simplification and measurement, one Google Benchmark each: quadric
 // construction (plane and PN sub-triangle quadrics), PN cost evaluation, one collapse step
-// (whole runs divided by their collapses), PN patch evaluation and closest-point queries.
+// (whole runs divided by their collapses), PN patch evaluation, closest-point queries and the
+// least-squares fit of a 5000-face PN base to a 100k-face original (issue target: < 2 s).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "collapse/collapse_engine.h"
 #include "math/quadric.h"
+#include "pnsimp/fit.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/pn_triangle.h"
 #include "pnsimp/shapes.h"
@@ -159,3 +161,28 @@ void BM_MeasureSamples(benchmark::State& state) {
 BENCHMARK(BM_MeasureSamples)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
+
+// The fit (SPEC §7) of a 5000-face base (surface placement of the PN simplifier's output) to the
+// 100k-face original, on all cores, with the original's index built (simplify has it already).
+// Arg: 0 = normals only (--normals fit), 1 = normals and positions (the default).
+void BM_Fit5000FaceBaseTo100kOriginal(benchmark::State& state) {
+    const TriangleMesh& m = torus100k();
+    static const TriangleMesh base = [&] {
+        SimplifyOptions o;
+        o.target_faces = 5000;
+        o.base_normals = BaseNormals::Surface;
+        return simplify(m, o).mesh;
+    }();
+    static const SurfaceIndex index(m);
+    FitOptions fo;
+    fo.positions = state.range(0) == 1;
+    FitReport last;
+    for (auto _ : state) {
+        TriangleMesh b = base;
+        last = fit_pn_surface(b, m, index, fo);
+        benchmark::DoNotOptimize(b.normals.data());
+    }
+    state.counters["rms_gain"] = last.rms_before > 0 ? 1 - last.rms_after / last.rms_before : 0;
+    state.counters["steps"] = last.steps_accepted;
+}
+BENCHMARK(BM_Fit5000FaceBaseTo100kOriginal)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -3,7 +3,9 @@
 //   (a) qem flat            (b) qem base + PN tessellation N = 2, 4, 8
 //   (c) pn base + PN N      (d) --preset paper flat     (e) --preset paper + PN N
 //   (f) meshoptimizer 0.18 flat   (g) CGAL Lindstrom–Turk flat   (h) CGAL Garland–Heckbert flat
-//   and, for the equal-storage view, qem flat at 2K and 1.33K faces,
+//   and, for the equal-storage view, qem flat at 2K and 1.33K faces; beyond the paper, pn with
+//   surface normals, with fitted normals, with fitted normals and positions (the default), and
+//   on CAD parts the crease rule at 40°;
 // and measure each against the input with pnsimp's Metro-style measure. One JSON object per
 // line is appended to the output file as each cell finishes; cells already there are skipped,
 // so an interrupted run continues where it stopped.
@@ -90,6 +92,7 @@ std::size_t referenced_vertices(const TriangleMesh& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stderr, nullptr, _IOLBF, 0);
     std::string data = "../shared/data", out_path = "bench/results/experiment.jsonl", targets_arg = "1000,2000,3000,5000,1%";
     std::size_t samples = 300000;
     std::set<std::string> only;
@@ -192,10 +195,21 @@ int main(int argc, char** argv) {
             pns.base_normals = BaseNormals::Surface;
             const TriangleMesh cs = simplify_timed(pns, s);
             for (int n : {2, 4, 8}) record("s_pn_surface_pn" + std::to_string(n), tessellate(cs, n, 0), s, true, false);
-            SimplifyOptions qs = qem;
-            qs.base_normals = BaseNormals::Surface;
-            const TriangleMesh as = simplify_timed(qs, s);
-            for (int n : {2, 4, 8}) record("t_qem_surface_pn" + std::to_string(n), tessellate(as, n, 0), s, true, false);
+            // Beyond the paper (issue 5): the least-squares fit of the normals, and of normals and
+            // positions (the default for --metric pn); the crease rule at 40° on CAD parts.
+            SimplifyOptions pnf;
+            pnf.base_normals = BaseNormals::Fit;
+            const TriangleMesh cf = simplify_timed(pnf, s);
+            record("u_pn_fit_pn4", tessellate(cf, 4, 0), s, true, false);
+            SimplifyOptions pnd;  // BaseNormals::Auto: fit with positions
+            const TriangleMesh cd = simplify_timed(pnd, s);
+            for (int n : {2, 4, 8}) record("v_pn_fitpos_pn" + std::to_string(n), tessellate(cd, n, 0), s, true, n == 4);
+            if (row["cat"] == "cad") {
+                SimplifyOptions pnc;
+                pnc.crease_angle_deg = 40;
+                const TriangleMesh cc = simplify_timed(pnc, s);
+                record("w_pn_fitpos_crease40_pn4", tessellate(cc, 4, 0, 40.0), s, true, false);
+            }
             SimplifyOptions paper;  // --preset paper: λ = (0.5, 0.25, 0.25), features on, max inheritance
             paper.features = true;
             paper.base_normals = BaseNormals::Carried;

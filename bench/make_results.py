@@ -21,8 +21,10 @@ NAMES = {
     "e_paper_pn8": "(e) paper + PN8", "f_meshopt": "(f) meshoptimizer", "g_cgal_lt": "(g) CGAL Lindstrom-Turk",
     "h_cgal_gh": "(h) CGAL Garland-Heckbert", "qem_flat_2x": "qem flat, 2x faces", "qem_flat_1.33x": "qem flat, 1.33x faces",
     "s_pn_surface_pn2": "pn, surface normals + PN2", "s_pn_surface_pn4": "pn, surface normals + PN4",
-    "s_pn_surface_pn8": "pn, surface normals + PN8", "t_qem_surface_pn2": "qem, surface normals + PN2",
-    "t_qem_surface_pn4": "qem, surface normals + PN4", "t_qem_surface_pn8": "qem, surface normals + PN8",
+    "s_pn_surface_pn8": "pn, surface normals + PN8", "u_pn_fit_pn4": "pn, fitted normals + PN4",
+    "v_pn_fitpos_pn2": "pn default (fitted normals and positions) + PN2", "v_pn_fitpos_pn4": "pn default (fitted normals and positions) + PN4",
+    "v_pn_fitpos_pn8": "pn default (fitted normals and positions) + PN8",
+    "w_pn_fitpos_crease40_pn4": "pn default + crease rule 40° + PN4",
 }
 
 # CSV of every cell
@@ -43,14 +45,25 @@ def val(c, k, f="mean_rel"):
     return v.get(f)
 
 
+def pairs_of(x, y, f, subset):
+    pairs = [(val(c, x, f), val(c, y, f)) for c in (cells if subset is None else subset)]
+    return [(p, q) for p, q in pairs if p is not None and q is not None and q > 0]
+
+
 def compare(x, y, f="mean_rel", subset=None):
     """In how many cells x < y, and the median ratio x / y."""
-    pairs = [(val(c, x, f), val(c, y, f)) for c in (cells if subset is None else subset)]
-    pairs = [(p, q) for p, q in pairs if p is not None and q is not None and q > 0]
+    pairs = pairs_of(x, y, f, subset)
     if not pairs:
         return "n/a"
     wins = sum(1 for p, q in pairs if p < q)
     return f"{wins} of {len(pairs)} cells, median ratio {statistics.median(p / q for p, q in pairs):.3f}"
+
+
+def share(x, y, f="mean_rel", subset=None, no_worse=False):
+    """(wins, cells, share) of cells where x < y (or x <= y)."""
+    pairs = pairs_of(x, y, f, subset)
+    wins = sum(1 for p, q in pairs if (p <= q if no_worse else p < q))
+    return wins, len(pairs), (wins / len(pairs) if pairs else 0.0)
 
 
 out = []
@@ -76,24 +89,79 @@ out.append(f"- Feature region (samples nearest the top 30 % of F): (d) paper fla
            f"{compare('d_paper_flat', 'a_qem_flat', 'region_mean_rel')}; (e) paper + PN2 vs (c) pn + PN2 (what the feature "
            f"weights buy): {compare('e_paper_pn2', 'c_pn_pn2', 'region_mean_rel')}.\n")
 out.append("A ratio below 1 means the first variant has the lower error.\n")
-out.append("## Beyond the paper: base vertices on the input surface with its normals (SPEC §7)\n")
-for n in (2, 4, 8):
-    out.append(f"- N = {n}: pn with surface normals + PN{n} vs (a) qem flat, same faces: {compare(f's_pn_surface_pn{n}', 'a_qem_flat')}; "
-               f"vs (g) CGAL Lindstrom-Turk: {compare(f's_pn_surface_pn{n}', 'g_cgal_lt')}; "
-               f"vs qem flat at 2x the faces: {compare(f's_pn_surface_pn{n}', 'qem_flat_2x')}; "
-               f"vs the paper's carried normals (c): {compare(f's_pn_surface_pn{n}', f'c_pn_pn{n}')}.")
-    out.append(f"  Hausdorff no worse than (a): {compare(f's_pn_surface_pn{n}', 'a_qem_flat', 'max_rel')} (cells where it is lower).")
-for n in (2, 4, 8):
-    out.append(f"- N = {n}: qem with surface normals + PN{n} vs (a): {compare(f't_qem_surface_pn{n}', 'a_qem_flat')}; "
-               f"vs (g): {compare(f't_qem_surface_pn{n}', 'g_cgal_lt')}.")
+ISSUE_TARGETS = (1000, 2000, 3000, 5000)
+fixed = [c for c in cells if c["target"] in ISSUE_TARGETS]
+out.append("## Beyond the paper: the fitted PN surface (SPEC §7)\n")
+out.append("Cells at 1000, 2000, 3000 and 5000 base faces (the 1 % cells left out), PN surface tessellated at N = 4, "
+           "mean error unless said. Variants: *surface*, base vertices moved to the input with its smoothed normals; "
+           "*fit normals*, then a least-squares fit of the normals to the input (`--normals fit`); *default*, the "
+           "fit of normals and positions (`--normals auto` for `--metric pn`, i.e. `--normals fit --fit-positions`). "
+           "Compared with (a) pnsimp flat QEM at the same faces, (g) CGAL Lindstrom-Turk flat at the same faces, and "
+           "pnsimp flat QEM at twice the faces (the same vertex storage as a PN base: a normal per vertex).\n")
+out.append("| variant | beats (a) qem, same faces | beats (g) CGAL LT, same faces | beats qem at 2x faces | Hausdorff no worse than (a) | RMS beats (a) |")
+out.append("|---|---|---|---|---|---|")
+def cellfmt(x, y, f="mean_rel", subset=None, no_worse=False):
+    w, n, sh = share(x, y, f, subset, no_worse)
+    pairs = pairs_of(x, y, f, subset)
+    med = statistics.median(p / q for p, q in pairs) if pairs else float("nan")
+    return f"{w}/{n} ({100 * sh:.0f} %), median ratio {med:.3f}"
+for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"), ("v_pn_fitpos_pn4", "default + PN4"),
+                 ("v_pn_fitpos_pn2", "default + PN2"), ("v_pn_fitpos_pn8", "default + PN8")):
+    out.append(f"| {label} | {cellfmt(k, 'a_qem_flat', subset=fixed)} | {cellfmt(k, 'g_cgal_lt', subset=fixed)} | "
+               f"{cellfmt(k, 'qem_flat_2x', subset=fixed)} | {cellfmt(k, 'a_qem_flat', 'max_rel', fixed, True)} | "
+               f"{cellfmt(k, 'a_qem_flat', 'rms_rel', fixed)} |")
 out.append("")
-
+best = "v_pn_fitpos_pn4"
+checks = [("beats (a) qem flat, same faces", share(best, "a_qem_flat", subset=fixed), 0.9),
+          ("beats (g) CGAL Lindstrom-Turk, same faces", share(best, "g_cgal_lt", subset=fixed), 0.9),
+          ("beats qem flat at 2x the faces", share(best, "qem_flat_2x", subset=fixed), 0.5),
+          ("Hausdorff no worse than (a)", share(best, "a_qem_flat", "max_rel", fixed, True), 0.9)]
+out.append("Targets of the issue, for the default + PN4 (mean error):\n")
+for label, (w, n, sh), goal in checks:
+    out.append(f"- {label}: {w} of {n} cells = {100 * sh:.1f} % (target {100 * goal:.0f} %): "
+               f"**{'holds' if sh >= goal else 'missed'}**.")
+out.append("")
+out.append("By kind of mesh, default + PN4 (wins / cells):\n")
+out.append("| comparison | " + " | ".join(name for _, name in [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs")]) + " |")
+out.append("|---|---|---|---|---|")
+for y, f, label, nw in (("a_qem_flat", "mean_rel", "beats (a)", False), ("g_cgal_lt", "mean_rel", "beats (g) LT", False),
+                        ("qem_flat_2x", "mean_rel", "beats qem 2x", False), ("a_qem_flat", "max_rel", "Hausdorff no worse than (a)", True)):
+    row = []
+    for cat in ("scan", "open", "cad", "dirty"):
+        w, n, sh = share(best, y, f, [c for c in fixed if c["cat"] == cat], nw)
+        row.append(f"{w}/{n}")
+    out.append(f"| {label} | " + " | ".join(row) + " |")
+out.append("")
+out.append("By base size, default + PN4 (wins / cells against (a), (g), qem 2x):\n")
+out.append("| base faces | vs (a) | vs (g) LT | vs qem 2x |")
+out.append("|---:|---|---|---|")
+for t in ISSUE_TARGETS:
+    sub = [c for c in fixed if c["target"] == t]
+    row = [share(best, y, subset=sub) for y in ("a_qem_flat", "g_cgal_lt", "qem_flat_2x")]
+    out.append(f"| {t} | " + " | ".join(f"{w}/{n}" for w, n, _ in row) + " |")
+out.append("")
+cad = [c for c in fixed if c["cat"] == "cad"]
+if cad:
+    out.append("CAD parts, RMS error in % of the diagonal (the crease rule's target: PN no worse than flat QEM):\n")
+    out.append("| mesh | base faces | (a) qem flat | default + PN4 | default + crease 40° + PN4 |")
+    out.append("|---|---:|---:|---:|---:|")
+    for c in cad:
+        g = lambda k: (f"{100 * val(c, k, 'rms_rel'):.4f}" if val(c, k, 'rms_rel') is not None else "–")
+        out.append(f"| {c['mesh']} | {c['target']} | {g('a_qem_flat')} | {g('v_pn_fitpos_pn4')} | {g('w_pn_fitpos_crease40_pn4')} |")
+    w, n, sh = share("v_pn_fitpos_pn4", "a_qem_flat", "rms_rel", cad, True)
+    w2, n2, sh2 = share("w_pn_fitpos_crease40_pn4", "a_qem_flat", "rms_rel", cad, True)
+    out.append(f"\nRMS no worse than (a): default {w} of {n} CAD cells, with the crease rule {w2} of {n2}.\n")
+for n in (2, 4, 8):
+    out.append(f"- N = {n}: pn with surface normals + PN{n} vs the paper's carried normals (c): {compare(f's_pn_surface_pn{n}', f'c_pn_pn{n}')}; "
+               f"default vs (c): {compare(f'v_pn_fitpos_pn{n}', f'c_pn_pn{n}')}.")
+out.append("")
 # Per category: where the method wins and where it does not.
 CATS = [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD, sharp features"), ("dirty", "dirty inputs")]
 out.append("## By kind of mesh (mean error; wins / cells, median ratio)\n")
 pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn_pn2", "a_qem_flat", "(c) pn + PN2 vs (a)"),
-                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), ("s_pn_surface_pn4", "g_cgal_lt", "pn surface + PN4 vs (g) LT"),
-                 ("s_pn_surface_pn4", "qem_flat_2x", "pn surface + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
+                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), ("v_pn_fitpos_pn4", "a_qem_flat", "pn default + PN4 vs (a)"),
+                 ("v_pn_fitpos_pn4", "g_cgal_lt", "pn default + PN4 vs (g) LT"),
+                 ("v_pn_fitpos_pn4", "qem_flat_2x", "pn default + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
                  ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
 out.append("|---|" + "---|" * len(CATS))
@@ -111,7 +179,8 @@ out.append("## Every cell\n")
 out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simplification only); bytes of the base mesh "
            "(float32 positions, float32 normals for a PN base, int32 indices).\n")
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
-        "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "t_qem_surface_pn4",
+        "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
+        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4",
         "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
@@ -140,7 +209,7 @@ try:
         if len(mc) < 2:
             continue
         fig, ax = plt.subplots(figsize=(6, 4))
-        for k in ("a_qem_flat", "b_qem_pn4", "c_pn_pn4", "e_paper_pn2", "e_paper_pn4", "s_pn_surface_pn4", "f_meshopt", "g_cgal_lt"):
+        for k in ("a_qem_flat", "c_pn_pn4", "e_paper_pn4", "s_pn_surface_pn4", "v_pn_fitpos_pn4", "f_meshopt", "g_cgal_lt", "qem_flat_2x"):
             pts = [(c["target"], 100 * val(c, k)) for c in mc if val(c, k) is not None]
             if pts:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=NAMES[k])

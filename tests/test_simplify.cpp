@@ -7,6 +7,7 @@
 
 #include "collapse/collapse_engine.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/features.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/pn_triangle.h"
@@ -184,6 +185,26 @@ TEST(Simplify, StopsWhenNothingLegalIsLeft) {
         EXPECT_EQ(r.stats.stop, StopReason::NoLegalCollapse);
         EXPECT_EQ(r.mesh.num_faces(), 4u);
     }
+}
+
+// Quadrics, curvature, feature weights, initial costs and the fit run on all threads: the
+// result must be the one-thread result bit for bit (chunked parallel work, serial sums).
+TEST(Simplify, FeaturesAndFitBitIdenticalOnOneAndTwoThreads) {
+    TriangleMesh base = shapes::torus(90, 40, 1.0, 0.4);  // 7200 faces: several parallel blocks
+    std::mt19937 g(3);
+    std::uniform_real_distribution<double> bump(-0.005, 0.005);
+    for (Vec3& p : base.positions) p += Vec3{bump(g), bump(g), bump(g)};
+    const auto normals = angle_weighted_normals(base);
+    EXPECT_EQ(mean_curvature(base, normals, 1), mean_curvature(base, normals, 2));
+    SimplifyOptions o = options(Metric::PN, 500);
+    o.features = true;
+    const SimplifyResult one = simplify(base, o);
+    o.threads = 2;
+    const SimplifyResult two = simplify(base, o);
+    EXPECT_EQ(one.stats.base_normals, "fit");
+    EXPECT_EQ(one.mesh.triangles, two.mesh.triangles);
+    EXPECT_EQ(one.mesh.positions, two.mesh.positions);
+    EXPECT_EQ(one.mesh.normals, two.mesh.normals);
 }
 
 TEST(Simplify, DeterministicAndScaleInvariant) {

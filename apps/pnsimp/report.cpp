@@ -1,5 +1,7 @@
 #include "report.h"
 
+#include "pnsimp/fit.h"
+
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -32,6 +34,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"normals", s.normals_source},
         {"base_normals", s.base_normals},
         {"surface_moves_refused", s.surface_moves_refused},
+        {"fit", {{"positions", s.fit_positions}, {"rms_before", s.fit_rms_before}, {"rms_after", s.fit_rms_after},
+                 {"kept", s.fit_kept}, {"skipped", s.fit_skipped}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -44,8 +48,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
                       {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
         {"max_cost", s.max_cost},
         {"seconds", {{"setup", s.time_setup}, {"curvature", s.time_curvature}, {"queue", s.time_queue},
-                     {"collapses", s.time_collapse}, {"output", s.time_output},
-                     {"total", s.time_setup + s.time_curvature + s.time_queue + s.time_collapse + s.time_output}}},
+                     {"collapses", s.time_collapse}, {"output", s.time_output}, {"fit", s.time_fit},
+                     {"total", s.time_setup + s.time_curvature + s.time_queue + s.time_collapse + s.time_output + s.time_fit}}},
     };
 }
 
@@ -66,12 +70,19 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     if (j["degenerate_input_faces_dropped"].get<std::size_t>() || j["locked_vertices"].get<std::size_t>())
         fmt::print(out, "  input         {} degenerate faces dropped, {} non-manifold vertices locked\n",
                    j["degenerate_input_faces_dropped"].get<std::size_t>(), j["locked_vertices"].get<std::size_t>());
+    if (j["fit"]["skipped"].get<bool>())
+        fmt::print(out, "  fit           skipped: base over {} faces (surface placement only)\n", FitOptions{}.max_faces);
+    else if (j["base_normals"].get<std::string>() == "fit") {
+        const auto& f = j["fit"];
+        fmt::print(out, "  fit           RMS of the PN surface (N = 4) {:.6g} -> {:.6g}{}\n", f["rms_before"].get<double>(),
+                   f["rms_after"].get<double>(), f["kept"].get<bool>() ? "" : " (no gain: fit undone)");
+    }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}°\n", j["crease_edges"].get<std::size_t>(), j["crease_angle"].get<double>());
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
-    fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f})\n",
+    fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f}, fit {:.3f})\n",
                t["total"].get<double>(), t["setup"].get<double>(), t["curvature"].get<double>(), t["queue"].get<double>(),
-               t["collapses"].get<double>(), t["output"].get<double>());
+               t["collapses"].get<double>(), t["output"].get<double>(), t["fit"].get<double>());
     if (j.contains("tessellation"))
         fmt::print(out, "  tessellation  N = {}: {} faces -> {}\n", j["tessellation"]["factor"].get<int>(),
                    j["tessellation"]["faces"].get<std::size_t>(), j["tessellation"]["file"].get<std::string>());

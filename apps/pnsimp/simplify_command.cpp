@@ -22,7 +22,8 @@ Command add_simplify(CLI::App& app) {
         std::size_t faces = 0, vertices = 0;
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
-        bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false;
+        bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
+             fit_positions = false;
         bool no_repair = false;
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
@@ -60,9 +61,13 @@ Command add_simplify(CLI::App& app) {
     cmd->add_option("--normals", o->normals,
                     "Base vertices and normals: carried (the paper: normalize(n1 + n2) through the collapses), surface "
                     "(each vertex moved to its closest point on the input, with the input's smoothed normal there), or "
-                    "auto (surface for --metric pn, carried for qem; measured in docs/results.md)")
-        ->check(CLI::IsMember({"auto", "carried", "surface"}))
+                    "fit (surface, then a least-squares fit of the normals so that the PN surface tessellated at N = 4 "
+                    "is closest to the input; kept only if its measured RMS distance falls), or auto (fit with "
+                    "--fit-positions for --metric pn, carried for qem; measured in docs/results.md)")
+        ->check(CLI::IsMember({"auto", "carried", "surface", "fit"}))
         ->capture_default_str();
+    cmd->add_flag("--fit-positions", o->fit_positions,
+                  "With --normals fit: also fit the positions (boundary and crease vertices stay)");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight, "Weight of the boundary-preserving planes")->capture_default_str();
@@ -110,9 +115,13 @@ Command add_simplify(CLI::App& app) {
                                                : WeightInheritance::Max;
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
-        s.base_normals = o->normals == "surface" ? BaseNormals::Surface
+        s.base_normals = o->normals == "fit"       ? BaseNormals::Fit
+                         : o->normals == "surface" ? BaseNormals::Surface
                          : o->normals == "carried" ? BaseNormals::Carried
                                                    : BaseNormals::Auto;
+        if (o->fit_positions && s.base_normals != BaseNormals::Fit)
+            throw Error(ErrorKind::InvalidArgument, "--fit-positions needs --normals fit");
+        s.fit_positions = o->fit_positions;
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
         s.boundary_weight = o->boundary_weight;

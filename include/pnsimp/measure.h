@@ -81,4 +81,8 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
 /// triangle with positive area.
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& options = {});
 
+/// The same with A's index already built (measuring many meshes against one reference).
+DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& a_index, const TriangleMesh& b,
+                                const MeasureOptions& options = {});
+
 }  // namespace pnsimp

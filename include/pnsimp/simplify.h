@@ -27,12 +27,15 @@ enum class Metric {
 
 /// Where the base mesh's vertices and normals come from at the end (SPEC §7, beyond the paper).
 enum class BaseNormals {
-    Auto,     ///< Surface for the PN metric (measured best, docs/results.md), Carried for QEM
+    Auto,     ///< Fit with positions for the PN metric (measured best, docs/results.md), Carried for QEM
     Carried,  ///< the paper: the engine's positions, normals normalize(n1 + n2) carried through collapses
               ///< (QEM: angle-weighted normals of the output)
     Surface,  ///< each vertex moves to its closest point on the input and takes the input's smoothed
               ///< normal there (barycentric blend of the input's vertex normals); a move that would
               ///< flip a face around the vertex is not made
+    Fit,      ///< Surface, then a least-squares fit of the normals (and, with fit_positions, the
+              ///< positions) of the PN surface to the input (fit.h); undone if it does not lower
+              ///< the measured RMS distance
 };
 
 /// What a merged vertex's feature weight becomes (SPEC §4; the paper does not say).
@@ -51,6 +54,8 @@ struct SimplifyOptions {
     WeightInheritance inheritance = WeightInheritance::Max;
     bool use_file_normals = false;   ///< PN: the mesh's own normals instead of angle-weighted ones
     BaseNormals base_normals = BaseNormals::Auto;
+    bool fit_positions = false;      ///< BaseNormals::Fit: also fit positions (not of boundary or crease
+                                     ///< vertices); BaseNormals::Auto with the PN metric always does
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -88,8 +93,15 @@ struct SimplifyStats {
     double time_setup = 0, time_curvature = 0, time_queue = 0, time_collapse = 0, time_output = 0;  ///< s
     StopReason stop = StopReason::Target;
     std::string normals_source;  ///< "angle-weighted" or "file"
-    std::string base_normals;  ///< "surface" or "carried": what the base mesh got
+    std::string base_normals;  ///< "fit", "surface" or "carried": what the base mesh got
     std::size_t surface_moves_refused = 0;  ///< BaseNormals::Surface: vertices left in place (a face would flip)
+    /// BaseNormals::Fit: symmetric RMS distance (model units) of the PN surface tessellated at
+    /// N = 4 before and after the fit, and whether the fit was kept.
+    double fit_rms_before = 0, fit_rms_after = 0;
+    bool fit_kept = false;
+    bool fit_skipped = false;    ///< the base was over FitOptions::max_faces faces
+    bool fit_positions = false;  ///< the fit moved positions too
+    double time_fit = 0;  ///< s
 };
 
 struct SimplifyResult {

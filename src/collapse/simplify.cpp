@@ -5,6 +5,7 @@
 
 #include "collapse/collapse_engine.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/fit.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
 
@@ -36,8 +37,8 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
 // smoothed normal there. A move that would turn a face around the vertex by 90° or more, or
 // leave it without area, is not made (the vertex keeps its place and gets the normal of its
 // closest point). Returns how many moves were refused.
-std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const std::vector<Vec3>& input_normals) {
-    const SurfaceIndex index(input);
+std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const SurfaceIndex& index,
+                            const std::vector<Vec3>& input_normals) {
     const std::size_t nv = base.num_vertices();
     std::vector<Vec3> target(nv), normal(nv);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -116,8 +117,11 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
 
     t0 = Clock::now();
     std::vector<double> weights;
-    if (options.features && options.metric == Metric::PN)
-        weights = compute_features(work, normals, options.feature).weight;
+    if (options.features && options.metric == Metric::PN) {
+        FeatureOptions fo = options.feature;
+        fo.threads = options.threads;
+        weights = compute_features(work, normals, fo).weight;
+    }
     st.time_curvature = since(t0);
 
     t0 = Clock::now();
@@ -133,19 +137,33 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
 
     t0 = Clock::now();
     result.mesh = engine.extract();
-    const bool surface = options.base_normals == BaseNormals::Surface ||
-                         (options.base_normals == BaseNormals::Auto && options.metric == Metric::PN);
+    const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
+    const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
+    const bool surface = fit || options.base_normals == BaseNormals::Surface;
     if (surface) {
-        st.surface_moves_refused = move_to_surface(result.mesh, work, input_normals);
+        const SurfaceIndex index(work);
+        st.surface_moves_refused = move_to_surface(result.mesh, work, index, input_normals);
+        if (fit) {
+            FitOptions fo;
+            fo.positions = st.fit_positions = options.fit_positions || pn_auto;
+            fo.crease_angle_deg = options.crease_angle_deg;
+            fo.threads = options.threads;
+            const FitReport fr = fit_pn_surface(result.mesh, work, index, fo);
+            st.fit_rms_before = fr.rms_before * scale;
+            st.fit_rms_after = fr.rms_after * scale;
+            st.fit_kept = fr.kept;
+            st.fit_skipped = fr.skipped;
+            st.time_fit = fr.seconds;
+        }
     } else if (options.metric == Metric::QEM) {
         result.mesh.normals = angle_weighted_normals(result.mesh);
     }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
-    st.base_normals = surface ? "surface" : "carried";
+    st.base_normals = fit && !st.fit_skipped ? "fit" : surface ? "surface" : "carried";
     st.output_vertices = result.mesh.num_vertices();
     st.output_faces = result.mesh.num_faces();
     st.max_cost *= scale * scale;
-    st.time_output = since(t0);
+    st.time_output = since(t0) - st.time_fit;
     return result;
 }
 

@@ -1,12 +1,10 @@
 // Metro-style sampled distance (Cignoni, Rocchini, Scopigno, "Metro: measuring error on
 // simplified surfaces", CGF 1998; SPEC §6).
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "pnsimp/errors.h"
+#include "util/parallel_ranges.h"
 #include "pnsimp/measure.h"
 
 namespace pnsimp {
@@ -23,15 +21,6 @@ struct SplitMix {
     }
     double uniform() { return double(next() >> 11) * 0x1.0p-53; }
 };
-
-template <class F>
-void parallel(std::size_t n, int threads, F&& f) {
-    tbb::task_arena arena(threads <= 0 ? tbb::task_arena::automatic : threads);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
-                          [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
-    });
-}
 
 }  // namespace
 
@@ -88,14 +77,14 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
     std::vector<Vec3> pts = std::move(samples.area);
     pts.insert(pts.end(), samples.edge.begin(), samples.edge.end());
     std::vector<double> d(pts.size());
-    parallel(pts.size(), o.threads, [&](std::size_t b, std::size_t en) {
+    parallel_ranges(pts.size(), o.threads, 4096, [&](std::size_t b, std::size_t en) {
         for (std::size_t i = b; i < en; ++i) d[i] = to.closest(pts[i]).distance;
     });
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
     std::vector<double> vd(from.num_vertices(), 0.0);
-    parallel(from.num_vertices(), o.threads, [&](std::size_t b, std::size_t en) {
+    parallel_ranges(from.num_vertices(), o.threads, 4096, [&](std::size_t b, std::size_t en) {
         for (std::size_t i = b; i < en; ++i)
             if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
     });
@@ -159,7 +148,7 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
     {  // A → B: the nearest corner of the sample's own face decides.
         const SurfaceSamples s = sample_surface(a, n, 0, o.seed);
         std::vector<double> d(n);
-        parallel(n, o.threads, [&](std::size_t lo, std::size_t hi) {
+        parallel_ranges(n, o.threads, 4096, [&](std::size_t lo, std::size_t hi) {
             for (std::size_t i = lo; i < hi; ++i) d[i] = ib.closest(s.area[i]).distance;
         });
         Accumulator acc;
@@ -171,7 +160,7 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
         const SurfaceSamples s = sample_surface(b, n, 0, o.seed + 0x9E37);
         std::vector<double> d(n);
         std::vector<char> in(n);
-        parallel(n, o.threads, [&](std::size_t lo, std::size_t hi) {
+        parallel_ranges(n, o.threads, 4096, [&](std::size_t lo, std::size_t hi) {
             for (std::size_t i = lo; i < hi; ++i) {
                 const SurfaceIndex::Hit h = ia.closest(s.area[i]);
                 d[i] = h.distance;
@@ -188,7 +177,11 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
-    const SurfaceIndex ia(a), ib(b);
+    return measure_distance(a, SurfaceIndex(a), b, o);
+}
+
+DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
+    const SurfaceIndex ib(b);
     MeasureOptions oo = o;
     if (!oo.samples) oo.samples = std::max<std::size_t>(1000000, 10 * std::max(a.num_faces(), b.num_faces()));
     DistanceReport r;

@@ -1,0 +1,58 @@
+// pnsimp — least-squares fit of a base mesh's PN surface to the original (SPEC §7, beyond the paper).
+//
+// The PN surface of a base mesh is fixed by its positions and normals. fit_pn_surface moves the
+// normals (and, optionally, the positions) so that the tessellated PN surface lies as close as
+// possible to the original: Levenberg–Marquardt on point-to-plane distances of points of the PN
+// patches (the barycentric grid at `sample_factor`) to their closest points on the original,
+// alternating footpoint projection and a sparse solve (Eigen's SimplicialLDLT). A step is kept
+// only if the sum of squared true distances falls. At the end the symmetric RMS distance of
+// the tessellated surface to the original is measured before and after, and the fit is undone
+// if it did not fall: the fit never makes that figure worse.
+#pragma once
+#include "pnsimp/measure.h"
+#include "pnsimp/triangle_mesh.h"
+
+namespace pnsimp {
+
+struct FitOptions {
+    bool positions = false;       ///< also move positions (never of boundary or crease vertices)
+    int iterations = 6;           ///< Levenberg–Marquardt steps tried at most
+    int sample_factor = 4;        ///< points per patch: the barycentric grid at this factor
+    double crease_angle_deg = 0;  ///< the crease rule of the tessellation the surface is for (0 = off)
+    int check_factor = 4;         ///< the final check measures the tessellation at this factor
+    MeasureOptions check{100000}; ///< samples of the final check (per direction)
+    /// β of a prior β·A_v·ℓ_v²·|n_v − n0_v|² that holds each normal near its starting one (A_v:
+    /// a third of the area around v, ℓ_v²: its faces' mean squared side; a tilt θ moves the patch
+    /// by about θℓ/6). 0 = pure distance fit. Measured (docs/results.md): on an icosphere the
+    /// distance-optimal normals tilt up to 1.1–1.6° from the exact ones, β = 0.02 keeps them within
+    /// 1°, at the price of 10–25 % more RMS distance on scans.
+    double normal_prior = 0;
+    /// Bases with more faces are left as they are (FitReport::skipped): memory and time grow with
+    /// the base (about 2 KB per face with positions), and patches that small gain little.
+    std::size_t max_faces = 60000;
+    int threads = 0;              ///< 0 = all cores; the result does not depend on it
+};
+
+struct FitReport {
+    double rms_before = 0, rms_after = 0;  ///< the final check's symmetric RMS, model units
+    int steps = 0, steps_accepted = 0;
+    std::size_t free_normals = 0, free_positions = 0;
+    std::size_t reverted = 0;  ///< vertex updates undone: a normal against a face, or a face flipped
+    bool kept = false;         ///< false: the check found no gain and the input base was restored
+    bool skipped = false;      ///< the base has more than max_faces faces: not fitted
+    double seconds = 0;
+};
+
+/// Fits `base` (with unit normals, modified in place) to `original`, whose closest-point index
+/// is `original_index`. Normals of vertices on a crease are not used by the PN surface (their
+/// corners take sector normals) and are left alone; a normal update that would point against
+/// one of the vertex's faces, or a position update that would turn a face by more than 45° from
+/// where the fit found it, is undone.
+/// Throws Error(InvalidArgument) if base has no normals or the options are out of range.
+FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
+                         const FitOptions& options = {});
+
+/// The same, building the original's index.
+FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const FitOptions& options = {});
+
+}  // namespace pnsimp

@@ -1,0 +1,372 @@
+// Least-squares fit of the PN surface of a base mesh to the original (SPEC §7, beyond the paper):
+// Levenberg–Marquardt on point-to-plane residuals n_q·(b(a) − q) of grid points b(a) of the
+// patches to their closest points q on the original (n_q: the original's face normal there),
+// footpoints re-projected after every accepted step. Unknowns: two tangent-plane angles per free
+// normal, three coordinates per free position; the normal equations are block-sparse (a face
+// couples its three corners) and solved with Eigen's SimplicialLDLT.
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "fit/pn_jacobian.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/fit.h"
+#include "pnsimp/pn_triangle.h"
+#include "pnsimp/tessellate.h"
+#include "tessellation/pn_layout.h"
+#include "util/parallel_ranges.h"
+
+namespace pnsimp {
+namespace {
+
+constexpr int kMaxLocal = 15;  // 3 corners × (2 normal + 3 position) unknowns
+const double kCosMaxTurn = std::cos(45.0 * 3.14159265358979323846 / 180.0);
+
+void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
+    const Vec3 a = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    t1 = normalized(cross(n, a));
+    t2 = cross(n, t1);
+}
+
+Vec3 face_normal(const TriangleMesh& m, const Triangle& t) {
+    const auto& P = m.positions;
+    return cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]);
+}
+
+// Symmetric RMS of the tessellated surface against the original (SPEC §6).
+double check_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
+                 const FitOptions& o) {
+    return measure_distance(original, original_index, tessellate(base, o.check_factor, o.threads, o.crease_angle_deg), o.check)
+        .rms;
+}
+
+class Fitter {
+public:
+    Fitter(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& index, const FitOptions& o)
+        : base_(base), original_(original), index_(index), o_(o) {
+        const std::size_t M = std::size_t(o.sample_factor);
+        for (std::size_t j = 0; j <= M; ++j)
+            for (std::size_t i = 0; i + j <= M; ++i) {
+                const bool corner = (i == 0 && j == 0) || i == M || j == M;
+                if (corner && !o.positions) continue;  // a corner does not depend on the normals
+                const double u = double(i) / double(M), v = double(j) / double(M);
+                grid_.push_back({1 - u - v, u, v});
+            }
+        const std::size_t nv = base.num_vertices();
+        face_start_.assign(nv + 1, 0);
+        for (const Triangle& t : base.triangles)
+            if (!is_degenerate(t))
+                for (auto v : t) ++face_start_[v + 1];
+        for (std::size_t v = 0; v < nv; ++v) face_start_[v + 1] += face_start_[v];
+        vertex_faces_.resize(face_start_[nv]);
+        std::vector<std::size_t> fill(face_start_.begin(), face_start_.end() - 1);
+        for (std::size_t f = 0; f < base.num_faces(); ++f)
+            if (!is_degenerate(base.triangles[f]))
+                for (auto v : base.triangles[f]) vertex_faces_[fill[v]++] = std::uint32_t(f);
+        // Boundary vertices: an edge used once.
+        boundary_.assign(nv, 0);
+        PNLayout edges_only;
+        enumerate_edges(base, edges_only);
+        std::vector<int> uses(edges_only.edges.size(), 0);
+        for (auto e : edges_only.edge_of) ++uses[e];
+        for (std::size_t e = 0; e < uses.size(); ++e)
+            if (uses[e] != 2) boundary_[edges_only.edges[e] >> 32] = boundary_[std::uint32_t(edges_only.edges[e])] = 1;
+        // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a
+        // third of the area around v, ℓ_v² the mean squared length of its faces' sides).
+        anchor_ = base.normals;
+        start_normal_.resize(base.num_faces());
+        for (std::size_t f = 0; f < base.num_faces(); ++f) start_normal_[f] = normalized(face_normal(base, base.triangles[f]));
+        prior_.assign(nv, 0.0);
+        std::vector<double> len2(nv, 0.0);
+        std::vector<int> count(nv, 0);
+        for (const Triangle& t : base.triangles) {
+            if (is_degenerate(t)) continue;
+            const double third = norm(face_normal(base, t)) / 6;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const double l2 = squared_norm(base.positions[t[(k + 1) % 3]] - base.positions[t[k]]);
+                for (std::size_t c : {k, (k + 1) % 3}) len2[t[c]] += l2, ++count[t[c]];
+                prior_[t[k]] += third;
+            }
+        }
+        for (std::size_t v = 0; v < nv; ++v)
+            if (count[v]) prior_[v] *= o.normal_prior * len2[v] / count[v];
+    }
+
+    FitReport run() {
+        FitReport rep;
+        relayout();
+        assign_unknowns(rep);
+        if (unknowns_ == 0) return rep;
+        double energy = evaluate();
+        double mu = 1e-3;
+        for (int it = 0; it < o_.iterations; ++it) {
+            ++rep.steps;
+            const TriangleMesh saved = base_;
+            if (!step(mu, rep)) break;
+            relayout();  // corner normals (and, with positions, creases) follow the update
+            const double trial = evaluate();
+            if (trial < energy) {
+                ++rep.steps_accepted;
+                const bool converged = energy - trial < 1e-4 * energy;
+                energy = trial;
+                mu = std::max(mu / 4, 1e-7);
+                if (converged) break;
+            } else {
+                base_ = saved;
+                relayout();
+                evaluate();  // footpoints of the restored state
+                mu *= 10;
+            }
+        }
+        return rep;
+    }
+
+private:
+    void relayout() { layout_ = pn_layout(base_, o_.crease_angle_deg); }
+
+    void assign_unknowns(FitReport& rep) {
+        const std::size_t nv = base_.num_vertices();
+        normal_col_.assign(nv, -1);
+        position_col_.assign(nv, -1);
+        std::vector<char> used(nv, 0);
+        for (auto f : layout_.faces)
+            for (auto v : base_.triangles[f]) used[v] = 1;
+        int col = 0;
+        for (std::size_t v = 0; v < nv; ++v) {
+            if (!used[v] || layout_.on_crease[v]) continue;
+            normal_col_[v] = col;
+            col += 2;
+            ++rep.free_normals;
+            if (o_.positions && !boundary_[v]) {
+                position_col_[v] = col;
+                col += 3;
+                ++rep.free_positions;
+            }
+        }
+        unknowns_ = col;
+    }
+
+    PNTriangle patch(std::size_t i) const {
+        const Triangle& t = base_.triangles[layout_.faces[i]];
+        const Vec3* cn = &layout_.corner_normal[3 * i];
+        const auto& P = base_.positions;
+        return PNTriangle::build(P[t[0]], P[t[1]], P[t[2]], cn[0], cn[1], cn[2], layout_.straight(i));
+    }
+
+    double face_area(std::size_t i) const { return 0.5 * norm(face_normal(base_, base_.triangles[layout_.faces[i]])); }
+
+    // Footpoints of every grid point and the area-weighted sum of squared distances.
+    double evaluate() {
+        const std::size_t nf = layout_.faces.size(), S = grid_.size();
+        foot_.resize(nf * S);
+        foot_normal_.resize(nf * S);
+        std::vector<double> face_energy(nf, 0.0);
+        parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const PNTriangle pn = patch(i);
+                const double w = face_area(i) / double(S);
+                double sum = 0;
+                for (std::size_t s = 0; s < S; ++s) {
+                    const Vec3 p = pn.position(grid_[s][1], grid_[s][2]);
+                    const SurfaceIndex::Hit h = index_.closest(p);
+                    foot_[i * S + s] = h.point;
+                    foot_normal_[i * S + s] = normalized(face_normal(original_, original_.triangles[h.face]));
+                    sum += w * h.distance * h.distance;
+                }
+                face_energy[i] = sum;
+            }
+        });
+        double total = 0;
+        for (double x : face_energy) total += x;  // in face order: independent of the thread count
+        for (std::size_t v = 0; v < base_.num_vertices(); ++v)
+            if (normal_col_[v] >= 0) total += prior_[v] * squared_norm(base_.normals[v] - anchor_[v]);
+        return total;
+    }
+
+    // One damped Gauss–Newton step from the current footpoints. Returns false if the system
+    // could not be solved.
+    bool step(double mu, FitReport& rep) {
+        const std::size_t nf = layout_.faces.size(), S = grid_.size(), nv = base_.num_vertices();
+        std::vector<Vec3> t1(nv), t2(nv);
+        for (std::size_t v = 0; v < nv; ++v)
+            if (normal_col_[v] >= 0) tangent_basis(base_.normals[v], t1[v], t2[v]);
+        // Per face: its local unknowns' global columns and the dense block JᵀJ, Jᵀr.
+        struct Block {
+            int n = 0;
+            std::array<int, kMaxLocal> col{};
+            std::array<double, kMaxLocal * kMaxLocal> H{};
+            std::array<double, kMaxLocal> g{};
+        };
+        // Blocks are computed on all threads a chunk at a time and summed in face order (the
+        // result does not depend on the thread count); only the upper triangle is kept.
+        std::vector<Eigen::Triplet<double>> trip;
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(unknowns_);
+        parallel_compute_serial_consume<Block>(
+            nf, o_.threads,
+            [&](std::size_t i) {
+                Block B;
+                const Triangle& t = base_.triangles[layout_.faces[i]];
+                std::array<int, 3> nofs{-1, -1, -1}, pofs{-1, -1, -1};
+                for (std::size_t k = 0; k < 3; ++k) {
+                    if (normal_col_[t[k]] >= 0) {
+                        nofs[k] = B.n;
+                        B.col[std::size_t(B.n++)] = normal_col_[t[k]];
+                        B.col[std::size_t(B.n++)] = normal_col_[t[k]] + 1;
+                    }
+                    if (position_col_[t[k]] >= 0) {
+                        pofs[k] = B.n;
+                        for (int c = 0; c < 3; ++c) B.col[std::size_t(B.n++)] = position_col_[t[k]] + c;
+                    }
+                }
+                if (B.n == 0) return B;
+                const PNTriangle pn = patch(i);
+                const std::array<Vec3, 3> P = {base_.positions[t[0]], base_.positions[t[1]], base_.positions[t[2]]};
+                const std::array<Vec3, 3> N = {layout_.corner_normal[3 * i], layout_.corner_normal[3 * i + 1],
+                                               layout_.corner_normal[3 * i + 2]};
+                const std::array<bool, 3> straight = layout_.straight(i);
+                const double w = face_area(i) / double(S);
+                std::array<double, kMaxLocal> J{};
+                for (std::size_t s = 0; s < S; ++s) {
+                    const Vec3& nq = foot_normal_[i * S + s];
+                    const double r = dot(nq, pn.position(grid_[s][1], grid_[s][2]) - foot_[i * S + s]);
+                    const PNPointGradient gr = pn_point_gradient(P, N, straight, grid_[s], nq);
+                    for (std::size_t k = 0; k < 3; ++k) {
+                        if (nofs[k] >= 0) {
+                            J[std::size_t(nofs[k])] = dot(gr.d_normal[k], t1[t[k]]);
+                            J[std::size_t(nofs[k]) + 1] = dot(gr.d_normal[k], t2[t[k]]);
+                        }
+                        if (pofs[k] >= 0)
+                            for (int c = 0; c < 3; ++c) J[std::size_t(pofs[k] + c)] = gr.d_position[k][c];
+                    }
+                    for (int x = 0; x < B.n; ++x) {
+                        B.g[std::size_t(x)] += w * r * J[std::size_t(x)];
+                        for (int y = 0; y < B.n; ++y) B.H[std::size_t(x * kMaxLocal + y)] += w * J[std::size_t(x)] * J[std::size_t(y)];
+                    }
+                }
+                return B;
+            },
+            [&](std::size_t, const Block& B) {
+                for (int x = 0; x < B.n; ++x) {
+                    g[B.col[std::size_t(x)]] += B.g[std::size_t(x)];
+                    for (int y = 0; y < B.n; ++y)
+                        if (B.col[std::size_t(x)] <= B.col[std::size_t(y)])
+                            trip.emplace_back(B.col[std::size_t(x)], B.col[std::size_t(y)], B.H[std::size_t(x * kMaxLocal + y)]);
+                }
+            },
+            4096);
+        for (std::size_t v = 0; v < nv; ++v) {  // the normal prior
+            const int c = normal_col_[v];
+            if (c < 0) continue;
+            const Vec3 d = base_.normals[v] - anchor_[v];
+            g[c] += prior_[v] * dot(t1[v], d);
+            g[c + 1] += prior_[v] * dot(t2[v], d);
+            trip.emplace_back(c, c, prior_[v]);
+            trip.emplace_back(c + 1, c + 1, prior_[v]);
+        }
+        Eigen::SparseMatrix<double> H(unknowns_, unknowns_);
+        H.setFromTriplets(trip.begin(), trip.end());
+        // Levenberg–Marquardt damping: relative to the diagonal, with a floor for unknowns that
+        // no sample sees.
+        double max_diag = 0;
+        for (int c = 0; c < unknowns_; ++c) max_diag = std::max(max_diag, H.coeff(c, c));
+        if (!(max_diag > 0)) return false;
+        for (int c = 0; c < unknowns_; ++c) H.coeffRef(c, c) += mu * H.coeff(c, c) + 1e-9 * max_diag;
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver(H);
+        if (solver.info() != Eigen::Success) return false;
+        const Eigen::VectorXd delta = solver.solve(-g);
+        if (solver.info() != Eigen::Success || !delta.allFinite()) return false;
+        apply(delta, t1, t2, rep);
+        return true;
+    }
+
+    void apply(const Eigen::VectorXd& delta, const std::vector<Vec3>& t1, const std::vector<Vec3>& t2, FitReport& rep) {
+        const std::size_t nv = base_.num_vertices();
+        const std::vector<Vec3> old_p = base_.positions, old_n = base_.normals;
+        for (std::size_t v = 0; v < nv; ++v) {
+            if (normal_col_[v] >= 0) {
+                double a = delta[normal_col_[v]], b = delta[normal_col_[v] + 1];
+                const double len = std::hypot(a, b), cap = 0.35;  // at most ~20° per step
+                if (len > cap) a *= cap / len, b *= cap / len;
+                base_.normals[v] = normalized(old_n[v] + a * t1[v] + b * t2[v]);
+            }
+            if (position_col_[v] >= 0)
+                base_.positions[v] = old_p[v] + Vec3{delta[position_col_[v]], delta[position_col_[v] + 1], delta[position_col_[v] + 2]};
+        }
+        // Undo updates that fold the base: a face turned by more than 45° from where the fit
+        // found it (positions), or a vertex normal pointing against one of its faces. Repeat until none is left (undoing a position
+        // turns its faces back, so this ends at the old state at worst).
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (std::size_t v = 0; v < nv; ++v) {
+                bool bad = false;
+                for (std::size_t k = face_start_[v]; k < face_start_[v + 1] && !bad; ++k) {
+                    const Triangle& t = base_.triangles[vertex_faces_[k]];
+                    const Vec3 now = face_normal(base_, t);
+                    if (!(dot(normalized(now), start_normal_[vertex_faces_[k]]) >= kCosMaxTurn)) bad = true;
+                    else if (normal_col_[v] >= 0 && !(dot(base_.normals[v], now) > 0)) bad = true;
+                }
+                if (bad && (base_.positions[v] != old_p[v] || base_.normals[v] != old_n[v])) {
+                    base_.positions[v] = old_p[v];
+                    base_.normals[v] = old_n[v];
+                    ++rep.reverted;
+                    changed = true;
+                }
+            }
+        }
+    }
+
+    TriangleMesh& base_;
+    const TriangleMesh& original_;
+    const SurfaceIndex& index_;
+    const FitOptions& o_;
+    std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
+    std::vector<std::size_t> face_start_;
+    std::vector<std::uint32_t> vertex_faces_;
+    std::vector<char> boundary_;
+    std::vector<Vec3> anchor_;        // starting vertex normals
+    std::vector<Vec3> start_normal_;  // starting unit face normals
+    std::vector<double> prior_;   // k_v of the normal prior
+    PNLayout layout_;
+    std::vector<int> normal_col_, position_col_;
+    int unknowns_ = 0;
+    std::vector<Vec3> foot_, foot_normal_;
+};
+
+}  // namespace
+
+FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
+                         const FitOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!base.has_normals()) throw Error(ErrorKind::InvalidArgument, "fit: the base mesh has no normals");
+    if (o.iterations < 0 || o.sample_factor < 1 || o.sample_factor > 64 || o.check_factor < 1 || o.check_factor > 1024)
+        throw Error(ErrorKind::InvalidArgument, "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024]");
+    FitReport rep;
+    if (base.num_faces() > o.max_faces) {
+        rep.skipped = true;
+        return rep;
+    }
+    const TriangleMesh before = base;
+    rep.rms_before = check_rms(base, original, original_index, o);
+    {
+        const double rms_before = rep.rms_before;
+        rep = Fitter(base, original, original_index, o).run();
+        rep.rms_before = rms_before;
+    }
+    rep.rms_after = rep.steps_accepted ? check_rms(base, original, original_index, o) : rep.rms_before;
+    rep.kept = rep.rms_after < rep.rms_before;
+    if (!rep.kept) {
+        base = before;
+        rep.rms_after = rep.rms_before;
+    }
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return rep;
+}
+
+FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const FitOptions& o) {
+    return fit_pn_surface(base, original, SurfaceIndex(original), o);
+}
+
+}  // namespace pnsimp

@@ -1,0 +1,105 @@
+// PN surface layout: unique edges, creases and corner normals (SPEC §1 tessellation, §7 creases).
+#include "tessellation/pn_layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace pnsimp {
+namespace {
+
+// SPEC §7 crease rule. Corners at a vertex are grouped into sectors joined across non-crease
+// edges, and a vertex on a crease gives each corner its sector's angle-weighted normal.
+void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
+    const std::size_t nf = L.faces.size(), ne = L.edges.size();
+    const auto& P = base.positions;
+    std::vector<Vec3> fn(nf);
+    for (std::size_t i = 0; i < nf; ++i) {
+        const Triangle& t = base.triangles[L.faces[i]];
+        fn[i] = normalized(cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]));
+    }
+    std::vector<std::uint32_t> slot_a(ne, UINT32_MAX), slot_b(ne, UINT32_MAX), uses(ne, 0);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t e = L.edge_of[s];
+        (uses[e]++ == 0 ? slot_a[e] : slot_b[e]) = std::uint32_t(s);
+    }
+    const double cos_max = std::cos(angle_deg * 3.14159265358979323846 / 180.0);
+    for (std::size_t e = 0; e < ne; ++e)
+        if (uses[e] == 2 && dot(fn[slot_a[e] / 3], fn[slot_b[e] / 3]) < cos_max) {
+            L.crease[e] = 1;
+            const Triangle& t = base.triangles[L.faces[slot_a[e] / 3]];
+            L.on_crease[t[slot_a[e] % 3]] = L.on_crease[t[(slot_a[e] % 3 + 1) % 3]] = 1;
+        }
+    // Sectors: union of corners across non-crease interior edges, at each of the edge's ends.
+    std::vector<std::uint32_t> parent(3 * nf);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    auto corner_of = [&](std::uint32_t face, std::uint32_t v) {
+        const Triangle& t = base.triangles[L.faces[face]];
+        return 3 * face + (t[0] == v ? 0u : t[1] == v ? 1u : 2u);
+    };
+    for (std::size_t e = 0; e < ne; ++e) {
+        if (uses[e] != 2 || L.crease[e]) continue;
+        const std::uint32_t fa = slot_a[e] / 3, fb = slot_b[e] / 3;
+        const Triangle& t = base.triangles[L.faces[fa]];
+        for (std::uint32_t v : {t[slot_a[e] % 3], t[(slot_a[e] % 3 + 1) % 3]}) {
+            const std::uint32_t x = find(corner_of(fa, v)), y = find(corner_of(fb, v));
+            if (x != y) parent[x] = y;
+        }
+    }
+    std::vector<Vec3> sector(3 * nf, Vec3{});
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const Triangle& t = base.triangles[L.faces[s / 3]];
+        const std::size_t k = s % 3;
+        const Vec3 e1 = normalized(P[t[(k + 1) % 3]] - P[t[k]]), e2 = normalized(P[t[(k + 2) % 3]] - P[t[k]]);
+        sector[find(std::uint32_t(s))] += std::acos(std::clamp(dot(e1, e2), -1.0, 1.0)) * fn[s / 3];
+    }
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t v = base.triangles[L.faces[s / 3]][s % 3];
+        if (!L.on_crease[v]) continue;
+        const Vec3 n = normalized(sector[find(std::uint32_t(s))]);
+        if (squared_norm(n) > 0) L.corner_normal[s] = n;
+    }
+}
+
+}  // namespace
+
+void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
+    L.faces.clear();
+    L.faces.reserve(base.triangles.size());
+    for (std::size_t f = 0; f < base.triangles.size(); ++f)
+        if (!is_degenerate(base.triangles[f])) L.faces.push_back(std::uint32_t(f));
+    const std::size_t nf = L.faces.size();
+    std::vector<std::uint64_t> keys(3 * nf);
+    for (std::size_t i = 0; i < nf; ++i) {
+        const Triangle& t = base.triangles[L.faces[i]];
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
+            keys[3 * i + std::size_t(k)] = (std::min(a, b) << 32 | std::max(a, b));
+        }
+    }
+    L.edges = keys;
+    std::sort(L.edges.begin(), L.edges.end());
+    L.edges.erase(std::unique(L.edges.begin(), L.edges.end()), L.edges.end());
+    L.edge_of.resize(3 * nf);
+    for (std::size_t i = 0; i < keys.size(); ++i)
+        L.edge_of[i] = std::uint32_t(std::lower_bound(L.edges.begin(), L.edges.end(), keys[i]) - L.edges.begin());
+}
+
+PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg) {
+    PNLayout L;
+    enumerate_edges(base, L);
+    const std::size_t nf = L.faces.size();
+    L.corner_normal.resize(3 * nf);
+    for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t k = 0; k < 3; ++k) L.corner_normal[3 * i + k] = base.normals[base.triangles[L.faces[i]][k]];
+    L.crease.assign(L.edges.size(), 0);
+    L.on_crease.assign(base.positions.size(), 0);
+    if (crease_angle_deg > 0) mark_creases(base, crease_angle_deg, L);
+    return L;
+}
+
+}  // namespace pnsimp

@@ -1,0 +1,232 @@
+// The base mesh's normals and positions beyond the paper (SPEC §7): surface placement and the
+// least-squares fit of the PN surface, on shapes whose answer is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fit/pn_jacobian.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/fit.h"
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/pn_triangle.h"
+#include "pnsimp/shapes.h"
+#include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
+#include "test_util.h"
+
+using namespace pnsimp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+SimplifyResult simplify_with(const TriangleMesh& in, std::size_t faces, BaseNormals normals, double crease = 0,
+                             bool positions = false) {
+    SimplifyOptions o;
+    o.target_faces = faces;
+    o.base_normals = normals;
+    o.fit_positions = positions;
+    o.crease_angle_deg = crease;
+    o.threads = 1;
+    return simplify(in, o);
+}
+
+double max_angle_to_radial_deg(const TriangleMesh& m) {
+    double worst = 0;
+    for (std::size_t i = 0; i < m.num_vertices(); ++i) {
+        const double c = std::clamp(dot(m.normals[i], normalized(m.positions[i])), -1.0, 1.0);
+        worst = std::max(worst, std::acos(c) * 180 / kPi);
+    }
+    return worst;
+}
+
+double max_radial_error(const TriangleMesh& tess) {
+    double worst = 0;
+    for (const Vec3& p : tess.positions) worst = std::max(worst, std::abs(norm(p) - 1.0));
+    return worst;
+}
+
+double symmetric_rms(const TriangleMesh& original, const TriangleMesh& base, const MeasureOptions& mo) {
+    return measure_distance(original, tessellate(base, 4, 1), mo).rms;
+}
+
+}  // namespace
+
+// The analytic gradients the fit's Gauss–Newton uses against central differences of the patch.
+TEST(Fit, PatchGradientMatchesFiniteDifferences) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::array<Vec3, 3> P{Vec3{0, 0, 0}, Vec3{1, 0.1, 0.2}, Vec3{0.2, 1, -0.1}}, N;
+        for (auto& p : P) p += 0.2 * Vec3{U(rng), U(rng), U(rng)};
+        for (auto& n : N) n = normalized(Vec3{0.3 * U(rng), 0.3 * U(rng), 1.0});
+        const std::array<bool, 3> straight{trial % 2 == 1, false, trial % 3 == 0};
+        const double u = 0.1 + 0.3 * (U(rng) + 1) / 2, v = 0.1 + 0.3 * (U(rng) + 1) / 2;
+        const std::array<double, 3> a{1 - u - v, u, v};
+        const Vec3 dir = normalized(Vec3{U(rng), U(rng), U(rng)});
+        auto value = [&](const std::array<Vec3, 3>& p, const std::array<Vec3, 3>& n) {
+            return dot(dir, PNTriangle::build(p[0], p[1], p[2], n[0], n[1], n[2], straight).position(u, v));
+        };
+        const PNPointGradient g = pn_point_gradient(P, N, straight, a, dir);
+        const double h = 1e-6;
+        for (std::size_t i = 0; i < 3; ++i)
+            for (int c = 0; c < 3; ++c) {
+                auto P1 = P, P2 = P, N1 = N, N2 = N;
+                P1[i][c] += h;
+                P2[i][c] -= h;
+                N1[i][c] += h;
+                N2[i][c] -= h;
+                EXPECT_NEAR(g.d_position[i][c], (value(P1, N) - value(P2, N)) / (2 * h), 1e-7) << trial << " P" << i << c;
+                EXPECT_NEAR(g.d_normal[i][c], (value(P, N1) - value(P, N2)) / (2 * h), 1e-7) << trial << " N" << i << c;
+            }
+    }
+}
+
+// Issue test: on an icosphere simplified to 200 faces, the surface normals are within 1° of the
+// exact sphere normals, and the PN tessellation is closer to the sphere than with the paper's
+// carried normals. The pure distance fit tilts normals a little further where that brings the
+// cubic patches closer to the sphere (measured: up to 1.1–1.6°, median 0.3–0.5°): it is held to
+// 1.75° and must beat the surface placement; with the normal prior it stays within 1°.
+TEST(Fit, IcosphereNormalsWithinOneDegreeAndCloserThanCarried) {
+    const TriangleMesh sphere = shapes::icosphere(4);  // 5120 faces
+    const SimplifyResult carried = simplify_with(sphere, 200, BaseNormals::Carried);
+    const SimplifyResult surface = simplify_with(sphere, 200, BaseNormals::Surface);
+    const SimplifyResult fit = simplify_with(sphere, 200, BaseNormals::Fit);
+    ASSERT_EQ(surface.mesh.num_faces(), 200u);
+    ASSERT_EQ(fit.mesh.num_faces(), 200u);
+    EXPECT_EQ(fit.stats.base_normals, "fit");
+    EXPECT_LT(max_angle_to_radial_deg(surface.mesh), 1.0);
+    EXPECT_LT(max_angle_to_radial_deg(fit.mesh), 1.75);
+    const double e_carried = max_radial_error(tessellate(carried.mesh, 8, 1));
+    const double e_surface = max_radial_error(tessellate(surface.mesh, 8, 1));
+    const double e_fit = max_radial_error(tessellate(fit.mesh, 8, 1));
+    EXPECT_LT(e_surface, e_carried);
+    EXPECT_LT(e_fit, e_surface);
+
+    TriangleMesh held = surface.mesh;
+    FitOptions fo;
+    fo.normal_prior = 0.02;
+    fo.threads = 1;
+    EXPECT_TRUE(fit_pn_surface(held, sphere, fo).kept);
+    EXPECT_LT(max_angle_to_radial_deg(held), 1.0);
+    EXPECT_LT(max_radial_error(tessellate(held, 8, 1)), e_carried);
+}
+
+// Issue test: the fit never increases the sampled RMS distance of the PN surface, on three
+// meshes, from two starting points each (QEM's positions with their own normals, a poor start;
+// the surface placement, a good one). It must also gain on the poor start, or it does nothing.
+TEST(Fit, NeverIncreasesTheMeasuredRms) {
+    std::vector<std::pair<std::string, TriangleMesh>> meshes = {
+        {"torus", shapes::torus(120, 60)}, {"dome_cylinder", shapes::dome_cylinder(64)}, {"icosphere", shapes::icosphere(4)}};
+    for (auto& [name, in] : meshes) {
+        for (bool positions : {false, true}) {
+            SimplifyOptions q;
+            q.metric = Metric::QEM;
+            q.target_faces = 400;
+            q.threads = 1;
+            TriangleMesh qem = simplify(in, q).mesh;
+            TriangleMesh surf = simplify_with(in, 400, BaseNormals::Surface).mesh;
+            for (TriangleMesh* base : {&qem, &surf}) {
+                FitOptions fo;
+                fo.positions = positions;
+                fo.threads = 1;
+                const TriangleMesh before = *base;
+                const FitReport r = fit_pn_surface(*base, in, fo);
+                SCOPED_TRACE(name + (positions ? " positions" : " normals") + (base == &qem ? " qem start" : " surface start"));
+                EXPECT_LE(r.rms_after, r.rms_before);
+                // An independent measurement with the check's own samples gives the same figures.
+                MeasureOptions mo = fo.check;
+                mo.threads = 1;
+                EXPECT_NEAR(symmetric_rms(in, before, mo), r.rms_before, 1e-12);
+                EXPECT_NEAR(symmetric_rms(in, *base, mo), r.rms_after, 1e-12);
+                // With other samples the figure does not go up either (beyond sampling noise).
+                MeasureOptions other;
+                other.samples = 100000;
+                other.seed = 99;
+                EXPECT_LE(symmetric_rms(in, *base, other), symmetric_rms(in, before, other) * 1.01);
+                if (base == &qem) {
+                    EXPECT_LT(r.rms_after, 0.9 * r.rms_before);
+                }
+                if (!r.kept) {
+                    EXPECT_EQ(base->normals, before.normals);
+                }
+            }
+        }
+    }
+}
+
+// Issue test: a cube-like CAD part keeps its flat faces flat (within 1e-6 of the diagonal) away
+// from the creases, through simplification, the default fit and the crease-rule tessellation.
+TEST(Fit, CubeFacesStayFlatAwayFromCreases) {
+    const TriangleMesh cube = shapes::cube_grid(12, 2.0);  // [-1, 1]^3
+    SimplifyOptions o;
+    o.target_faces = 200;
+    o.crease_angle_deg = 40;
+    o.threads = 1;
+    const SimplifyResult r = simplify(cube, o);  // BaseNormals::Auto: fit with positions
+    EXPECT_EQ(r.stats.base_normals, "fit");
+    EXPECT_LE(r.mesh.num_faces(), 200u);
+    const TriangleMesh tess = tessellate(r.mesh, 4, 1, 40);
+    const double diag = std::sqrt(12.0);
+    std::size_t checked = 0;
+    double worst = 0;
+    for (const Vec3& p : tess.positions) {
+        // Away from the creases: one coordinate is the face's, the other two well inside.
+        int near_face = 0;
+        double off = 0;
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(p[c]) > 0.75) {
+                ++near_face;
+                off = std::abs(std::abs(p[c]) - 1.0);
+            }
+        if (near_face != 1) continue;
+        ++checked;
+        worst = std::max(worst, off);
+    }
+    EXPECT_GT(checked, tess.num_vertices() / 4);
+    EXPECT_LT(worst, 1e-6 * diag);
+}
+
+TEST(Fit, ResultDoesNotDependOnThreads) {
+    const TriangleMesh in = shapes::torus(80, 40);
+    SimplifyOptions q;
+    q.metric = Metric::QEM;
+    q.target_faces = 300;
+    TriangleMesh a = simplify(in, q).mesh, b = a;
+    FitOptions fo;
+    fo.positions = true;
+    fo.threads = 1;
+    fit_pn_surface(a, in, fo);
+    fo.threads = 2;
+    fit_pn_surface(b, in, fo);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.normals, b.normals);
+}
+
+TEST(Fit, RefusesBadArguments) {
+    const TriangleMesh in = shapes::icosphere(2);
+    TriangleMesh no_normals = in;
+    no_normals.normals.clear();
+    EXPECT_THROW(fit_pn_surface(no_normals, in), Error);
+    TriangleMesh base = in;
+    FitOptions fo;
+    fo.sample_factor = 0;
+    EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+}
+
+#ifdef PNSIMP_SHARED_DATA
+// On a real scan the default (fit with positions) is closer than the surface placement.
+TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh in = read_mesh(std::string(PNSIMP_SHARED_DATA) + "/scan/bunny_closed_pmp.off").mesh;
+    SimplifyOptions o;
+    o.target_faces = 1000;
+    const SimplifyResult def = simplify(in, o);
+    const SimplifyResult surf = simplify_with(in, 1000, BaseNormals::Surface);
+    MeasureOptions mo;
+    mo.samples = 200000;
+    EXPECT_LT(symmetric_rms(in, def.mesh, mo), 0.9 * symmetric_rms(in, surf.mesh, mo));
+}
+#endif
