@@ -401,3 +401,80 @@ TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
     const MeshInfo i = compute_info(r.mesh);
     EXPECT_TRUE(i.closed() && i.manifold());
 }
+
+// The collapse log replays to exactly the engine's mesh (the error-bounded search relies on it).
+TEST(Simplify, CollapseLogReplaysToTheEnginesMesh) {
+    TriangleMesh base = shapes::torus(40, 20);
+    for (Vec3& p : base.positions) p = p / 3.0;  // within the unit-diagonal frame, like simplify's
+    SimplifyOptions o = options(Metric::PN, 300);
+    SimplifyStats st;
+    CollapseEngine engine(base, angle_weighted_normals(base), {}, o, st);
+    engine.run(300, 0);
+    TriangleMesh start = base;
+    start.normals = angle_weighted_normals(base);
+    const TriangleMesh replayed = CollapseEngine::replay(start, engine.log(), engine.log().size());
+    const TriangleMesh extracted = engine.extract();
+    EXPECT_EQ(engine.log().size(), st.collapses);
+    EXPECT_EQ(replayed.triangles, extracted.triangles);
+    EXPECT_EQ(replayed.positions, extracted.positions);
+    EXPECT_EQ(replayed.normals, extracted.normals);
+    EXPECT_EQ(CollapseEngine::replay(start, engine.log(), 0).triangles, base.triangles);
+}
+
+// --max-error: the measured symmetric Hausdorff of the output as used is within the bound, the
+// reported figures are the measurement's, and one more collapse (two faces fewer on a closed
+// mesh: the same engine run one step further) measures above the bound.
+TEST(Simplify, MaxErrorBoundIsMeasuredAndTight) {
+    const TriangleMesh shape = shapes::dome_cylinder(32);
+    const double diag = bounding_box(shape.positions).diagonal();
+    MeasureOptions mo;
+    mo.samples = 100000;
+    for (Metric m : {Metric::QEM, Metric::PN}) {
+        for (double rel : {0.004, 0.01}) {
+            SCOPED_TRACE(std::string(m == Metric::QEM ? "qem " : "pn ") + std::to_string(rel));
+            SimplifyOptions o;
+            o.metric = m;
+            o.max_error = rel * diag;
+            o.error_samples = mo.samples;
+            const SimplifyResult r = simplify(shape, o);
+            ASSERT_TRUE(r.stats.measured);
+            EXPECT_TRUE(r.stats.max_error_met);
+            EXPECT_LE(r.stats.measured_max, o.max_error);
+            EXPECT_LT(r.mesh.num_faces(), shape.num_faces());
+            EXPECT_EQ(r.stats.stop, StopReason::ErrorBound);
+            auto as_used = [&](const TriangleMesh& base) { return m == Metric::QEM ? base : tessellate(base, 4, 1); };
+            const DistanceReport d = measure_distance(shape, as_used(r.mesh), mo);
+            EXPECT_NEAR(d.max, r.stats.measured_max, 1e-9 * diag);
+            EXPECT_NEAR(d.rms, r.stats.measured_rms, 1e-9 * diag);
+            SimplifyOptions one_more;
+            one_more.metric = m;
+            one_more.target_faces = r.mesh.num_faces() - 2;
+            const SimplifyResult n = simplify(shape, one_more);
+            const double next = measure_distance(shape, as_used(n.mesh), mo).max;
+            EXPECT_GT(next, o.max_error);
+            EXPECT_NEAR(next, r.stats.next_collapse_error, 1e-9 * diag);
+        }
+    }
+    SimplifyOptions none;
+    none.max_error = -1;
+    EXPECT_THROW(simplify(shape, none), Error);
+}
+
+TEST(Simplify, CliMaxErrorReportsTheMeasuredErrorAndRefusesAnImpossibleBound) {
+    pnsimp::test::TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::dome_cylinder(24));
+    const std::string in = "simplify '" + tmp.file("in.ply") + "' --error-samples 50000 ";
+    const auto ok = pnsimp::test::run_cli(in + "--metric qem --max-error 0.01 --json -o '" + tmp.file("a.ply") + "'");
+    ASSERT_EQ(ok.exit_code, 0) << ok.err;
+    const auto j = nlohmann::json::parse(ok.out);
+    EXPECT_EQ(j["stop_reason"], "error bound reached");
+    EXPECT_LE(j["measured"]["max_rel"].get<double>(), 0.01);
+    EXPECT_GT(j["measured"]["bound"]["next_collapse_error"].get<double>(), j["measured"]["bound"]["max_error"].get<double>());
+    EXPECT_EQ(read_mesh(tmp.file("a.ply")).mesh.num_faces(), j["output_faces"].get<std::size_t>());
+    // The input's own PN surface is further than 1e-9 of the diagonal from it: no output at all.
+    const auto bad = pnsimp::test::run_cli(in + "--max-error 1e-9 -o '" + tmp.file("b.ply") + "'");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("no simplification is within --max-error"), std::string::npos) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("b.ply")));
+    EXPECT_EQ(pnsimp::test::run_cli(in + "--max-error 0.01 --no-measure -o '" + tmp.file("c.ply") + "'").exit_code, 2);
+}

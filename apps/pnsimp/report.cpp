@@ -23,6 +23,24 @@ void ProgressLine::finish() {
     if (shown_) fmt::print(stderr, "\r{}: done  \n", what_);
 }
 
+namespace {
+
+nlohmann::json measured_json(const SimplifyStats& s, const SimplifyOptions& o) {
+    if (!s.measured) return nullptr;
+    const double d = s.measured_diagonal > 0 ? s.measured_diagonal : 1;
+    nlohmann::json j = {{"as_used", o.metric == Metric::PN ? "PN surface, N = " + std::to_string(o.error_factor) : "flat"},
+                        {"max", s.measured_max}, {"mean", s.measured_mean}, {"rms", s.measured_rms},
+                        {"max_rel", s.measured_max / d}, {"mean_rel", s.measured_mean / d}, {"rms_rel", s.measured_rms / d},
+                        {"diagonal", s.measured_diagonal}};
+    if (o.max_error > 0)
+        j["bound"] = {{"max_error", o.max_error}, {"max_error_rel", o.max_error / d}, {"met", s.max_error_met},
+                      {"probes", s.error_probes}, {"stopped", s.error_bound_stop},
+                      {"next_collapse_error", s.next_collapse_error}};
+    return j;
+}
+
+}  // namespace
+
 nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
     const char* inherit = o.inheritance == WeightInheritance::Max ? "max" : o.inheritance == WeightInheritance::Sum ? "sum" : "mean";
     return {
@@ -39,7 +57,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
-        {"stop_reason", s.stop == StopReason::Target ? "target reached" : "no legal collapse left"},
+        {"stop_reason", s.stop == StopReason::Target ? "target reached"
+                        : s.stop == StopReason::ErrorBound ? "error bound reached" : "no legal collapse left"},
         {"degenerate_input_faces_dropped", s.degenerate_input_faces},
         {"locked_vertices", s.locked_vertices},
         {"crease_angle", o.crease_angle_deg},
@@ -47,6 +66,7 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
                       {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
         {"max_cost", s.max_cost},
+        {"measured", measured_json(s, o)},
         {"seconds", {{"setup", s.time_setup}, {"curvature", s.time_curvature}, {"queue", s.time_queue},
                      {"collapses", s.time_collapse}, {"output", s.time_output}, {"fit", s.time_fit},
                      {"total", s.time_setup + s.time_curvature + s.time_queue + s.time_collapse + s.time_output + s.time_fit}}},
@@ -79,6 +99,18 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}°\n", j["crease_edges"].get<std::size_t>(), j["crease_angle"].get<double>());
+    if (!j["measured"].is_null()) {
+        const auto& m = j["measured"];
+        fmt::print(out, "  error         Hausdorff {:.6g} ({:.4f} %), mean {:.6g} ({:.4f} %), RMS {:.6g} ({:.4f} %) of the {}\n",
+                   m["max"].get<double>(), 100 * m["max_rel"].get<double>(), m["mean"].get<double>(),
+                   100 * m["mean_rel"].get<double>(), m["rms"].get<double>(), 100 * m["rms_rel"].get<double>(),
+                   m["as_used"].get<std::string>());
+        if (m.contains("bound"))
+            fmt::print(out, "  bound         {:.6g} ({:.4f} %): {} after {} measured trials; one collapse more measures {:.6g}\n",
+                       m["bound"]["max_error"].get<double>(), 100 * m["bound"]["max_error_rel"].get<double>(),
+                       m["bound"]["stopped"].get<std::string>(), m["bound"]["probes"].get<std::size_t>(),
+                       m["bound"]["next_collapse_error"].get<double>());
+    }
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
     fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f}, fit {:.3f})\n",
                t["total"].get<double>(), t["setup"].get<double>(), t["curvature"].get<double>(), t["queue"].get<double>(),

@@ -27,7 +27,10 @@ Command add_simplify(CLI::App& app) {
         bool no_repair = false;
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
-        double crease = 0;
+        double crease = 0, max_error = 0;
+        bool absolute_error = false, no_measure = false;
+        int error_factor = 0;
+        std::size_t error_samples = 0;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("IN", o->in, "Input mesh")->required();
@@ -37,6 +40,19 @@ Command add_simplify(CLI::App& app) {
     auto* gv = cmd->add_option("--vertices", o->vertices, "Target vertex count");
     gf->excludes(gr)->excludes(gv);
     gr->excludes(gv);
+    cmd->add_option("--max-error", o->max_error,
+                    "Error bound, a fraction of the bounding-box diagonal (see --absolute-error): the measured symmetric "
+                    "Hausdorff distance of the output as it will be used (flat for qem, the PN surface at --error-factor "
+                    "for pn) stays within it; alone or with a target, whichever stops first")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_flag("--absolute-error", o->absolute_error, "--max-error is in model units, not a fraction of the diagonal");
+    cmd->add_option("--error-factor", o->error_factor,
+                    "Tessellation factor at which a pn output's error is measured (default: --tessellate N, else 4)")
+        ->check(CLI::Range(1, 64));
+    cmd->add_option("--error-samples", o->error_samples,
+                    "Area samples per direction of the error measurement (default: as pnsimp measure, "
+                    "max(1e6, 10 x the larger face count))");
+    cmd->add_flag("--no-measure", o->no_measure, "Do not measure the output's error (saves the time of a measurement)");
     cmd->add_option("--metric", o->metric, "pn: the paper's PN metric (SPEC §3); qem: Garland–Heckbert planes")
         ->check(CLI::IsMember({"pn", "qem"}))
         ->capture_default_str();
@@ -99,13 +115,18 @@ Command add_simplify(CLI::App& app) {
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
     cmd->add_flag("-q,--quiet", o->quiet, "No report and no progress line");
     return [=] {
-        if (!o->faces && !o->vertices && o->ratio == 0)
-            throw Error(ErrorKind::InvalidArgument, "simplify: give --faces N, --ratio R or --vertices N");
+        if (!o->faces && !o->vertices && o->ratio == 0 && o->max_error == 0)
+            throw Error(ErrorKind::InvalidArgument, "simplify: give --faces N, --ratio R, --vertices N or --max-error E");
+        if (o->max_error > 0 && o->no_measure)
+            throw Error(ErrorKind::InvalidArgument, "simplify: --max-error measures the output; drop --no-measure");
         SimplifyOptions s;
         s.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
         s.target_faces = o->faces;
         s.target_vertices = o->vertices;
         s.target_ratio = o->ratio;
+        s.error_factor = o->error_factor ? o->error_factor : o->tessellate ? std::min(o->tessellate, 64) : 4;
+        s.measure_output = !o->no_measure;
+        s.error_samples = o->error_samples;
         s.features = o->features;
         s.feature.scale = o->feature_scale;
         s.feature.percentile = o->feature_percentile;
@@ -158,10 +179,20 @@ Command add_simplify(CLI::App& app) {
         } else {
             repaired = repair(r.mesh, ro);
         }
+        if (o->max_error > 0) {
+            const double diagonal = bounding_box(r.mesh.positions).diagonal();
+            s.max_error = o->absolute_error ? o->max_error : o->max_error * diagonal;
+        }
         ProgressLine progress(!o->quiet && !o->json, "simplifying");
         s.progress = [&](double f) { return progress.update(f); };
         SimplifyResult res = simplify(r.mesh, s);
         progress.finish();
+        if (o->max_error > 0 && !res.stats.max_error_met)
+            throw Error(ErrorKind::InvalidArgument,
+                        fmt::format("{}: no simplification is within --max-error: even the input itself, {}, measures {:.6g} "
+                                    "(bound {:.6g}); nothing written",
+                                    o->in, s.metric == Metric::PN ? fmt::format("as a PN surface at N = {}", s.error_factor) : "flat",
+                                    res.stats.measured_max, s.max_error));
         TriangleMesh tess;
         if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads, o->crease);
         WriteOptions w;

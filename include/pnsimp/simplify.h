@@ -47,6 +47,16 @@ struct SimplifyOptions {
     std::size_t target_faces = 0;     ///< stop when #F ≤ this
     std::size_t target_vertices = 0;  ///< stop when #V ≤ this
     double target_ratio = 0;          ///< (0, 1]: stop when #F ≤ ratio · input #F
+    /// Error bound (model units; 0 = none), alone or with a target (whichever stops first): the
+    /// symmetric Hausdorff distance between the input and the output as it will be used (flat
+    /// for QEM, the PN surface tessellated at error_factor for PN), measured as
+    /// measure_distance does with default options, is at most this. The engine runs to the
+    /// target, then a binary search over its collapses measures real outputs and keeps the
+    /// longest prefix within the bound (stats: error_probes, next_collapse_error).
+    double max_error = 0;
+    int error_factor = 4;             ///< PN: the tessellation factor at which the error is measured
+    bool measure_output = false;      ///< measure the output's error (stats.measured_*) without a bound
+    std::size_t error_samples = 0;    ///< area samples per direction of those measurements (0 = measure's default)
 
     std::array<double, 3> lambda = {0.5, 0.25, 0.25};  ///< PN mix (Q_v, Q_w, Q_e); must sum to 1
     bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
@@ -76,7 +86,7 @@ struct SimplifyOptions {
     std::function<bool(double)> progress;
 };
 
-enum class StopReason { Target, NoLegalCollapse };
+enum class StopReason { Target, NoLegalCollapse, ErrorBound };
 
 struct SimplifyStats {
     std::size_t input_vertices = 0, input_faces = 0, output_vertices = 0, output_faces = 0;
@@ -102,6 +112,15 @@ struct SimplifyStats {
     bool fit_skipped = false;    ///< the base was over FitOptions::max_faces faces
     bool fit_positions = false;  ///< the fit moved positions too
     double time_fit = 0;  ///< s
+    /// The output's measured error against the input (model units), as it will be used (see
+    /// max_error): set with max_error or measure_output.
+    bool measured = false;
+    double measured_max = 0, measured_mean = 0, measured_rms = 0;
+    double measured_diagonal = 0;           ///< the input's bounding-box diagonal: relative = value / it
+    bool max_error_met = false;             ///< with max_error: measured_max ≤ max_error
+    std::size_t error_probes = 0;           ///< outputs measured by the error-bounded search
+    double next_collapse_error = 0;         ///< measured error one collapse further (0: not measured)
+    std::string error_bound_stop;           ///< why the error-bounded search stopped where it did
 };
 
 struct SimplifyResult {

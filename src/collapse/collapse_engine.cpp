@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "mesh/topology.h"
 #include "pnsimp/errors.h"
@@ -448,6 +449,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         std::uint32_t keep = e.a, gone = e.b;
         if (!c.keep_a) std::swap(keep, gone);
         collapse(keep, gone, c);
+        log_.push_back({keep, gone, c.position, c.normal});
         ++stats_.collapses;
         stats_.max_cost = std::max(stats_.max_cost, c.cost);
         // Costs that changed: QEM, the edges at the new vertex; PN, also every edge of its
@@ -470,6 +472,41 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         }
     }
     stats_.time_collapse = std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k) {
+    const std::size_t nv = start.num_vertices();
+    std::vector<Vec3> pos = start.positions, nrm = start.normals;
+    std::vector<std::uint32_t> into(nv);
+    for (std::uint32_t v = 0; v < nv; ++v) into[v] = v;
+    for (std::size_t i = 0; i < k && i < log.size(); ++i) {
+        const Record& r = log[i];
+        into[r.gone] = r.keep;
+        pos[r.keep] = r.position;
+        nrm[r.keep] = r.normal;
+    }
+    auto root = [&](std::uint32_t v) {
+        std::uint32_t r = v;
+        while (into[r] != r) r = into[r];
+        while (into[v] != r) v = std::exchange(into[v], r);
+        return r;
+    };
+    std::vector<char> used(nv, 0);
+    for (const Triangle& t : start.triangles)
+        for (auto v : t) used[v] = 1;
+    TriangleMesh out;
+    std::vector<std::uint32_t> remap(nv, UINT32_MAX);
+    for (std::uint32_t v = 0; v < nv; ++v)
+        if (used[v] && root(v) == v) {
+            remap[v] = std::uint32_t(out.positions.size());
+            out.positions.push_back(pos[v]);
+            out.normals.push_back(nrm[v]);
+        }
+    for (const Triangle& t : start.triangles) {
+        const Triangle m = {root(t[0]), root(t[1]), root(t[2])};
+        if (m[0] != m[1] && m[1] != m[2] && m[0] != m[2]) out.triangles.push_back({remap[m[0]], remap[m[1]], remap[m[2]]});
+    }
+    return out;
 }
 
 TriangleMesh CollapseEngine::extract() const {

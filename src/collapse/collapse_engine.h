@@ -28,6 +28,17 @@ public:
     /// engine's normals.
     TriangleMesh extract() const;
 
+    /// One collapse as run: `gone` merged into `keep`, which moved to position with normal.
+    struct Record {
+        std::uint32_t keep, gone;
+        Vec3 position, normal;
+    };
+    /// Every collapse run so far, in order.
+    const std::vector<Record>& log() const { return log_; }
+    /// The mesh after the first k collapses of `log` applied to `start` (the engine's input,
+    /// with its normals): the same mesh extract() gave at that point, without re-running costs.
+    static TriangleMesh replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k);
+
 private:
     struct Neighbor {
         std::uint32_t v;     // the other end
@@ -74,6 +85,7 @@ private:
     std::vector<std::uint32_t> dying_;  // scratch of collapse(): the faces on the collapsed edge
     std::uint32_t mark_round_ = 0;
     std::vector<Entry> heap_;
+    std::vector<Record> log_;
     std::size_t faces_ = 0, vertices_ = 0;
     double cos_max_change_;
 };

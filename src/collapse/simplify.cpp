@@ -2,12 +2,14 @@
 // engine, and the output in the input's coordinates (SPEC §5).
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "collapse/collapse_engine.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
+#include "pnsimp/tessellate.h"
 
 namespace pnsimp {
 namespace {
@@ -17,8 +19,10 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vertices) {
     auto bad = [](const std::string& m) { throw Error(ErrorKind::InvalidArgument, m); };
-    if (o.target_faces == 0 && o.target_vertices == 0 && o.target_ratio == 0)
-        bad("no target: give a face count, a vertex count or a ratio");
+    if (o.target_faces == 0 && o.target_vertices == 0 && o.target_ratio == 0 && o.max_error == 0)
+        bad("no target: give a face count, a vertex count, a ratio or a maximum error");
+    if (!(o.max_error >= 0) || !std::isfinite(o.max_error)) bad("maximum error must be a finite number ≥ 0");
+    if (o.error_factor < 1 || o.error_factor > 64) bad("error tessellation factor must be in [1, 64]");
     if (o.target_faces > faces)
         bad("target of " + std::to_string(o.target_faces) + " faces is above the input's " + std::to_string(faces));
     if (o.target_faces == 0 && o.target_vertices > vertices)
@@ -132,32 +136,119 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     std::size_t face_target = 0, vertex_target = 0;
     if (options.target_faces) face_target = options.target_faces;
     else if (options.target_ratio > 0) face_target = std::size_t(std::llround(options.target_ratio * double(input.num_faces())));
-    else vertex_target = options.target_vertices;
+    else vertex_target = options.target_vertices;  // 0 with only max_error: as far as legal
     engine.run(face_target, vertex_target);
 
     t0 = Clock::now();
-    result.mesh = engine.extract();
     const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
     const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
     const bool surface = fit || options.base_normals == BaseNormals::Surface;
-    if (surface) {
-        const SurfaceIndex index(work);
-        st.surface_moves_refused = move_to_surface(result.mesh, work, index, input_normals);
-        if (fit) {
-            FitOptions fo;
-            fo.positions = st.fit_positions = options.fit_positions || pn_auto;
-            fo.crease_angle_deg = options.crease_angle_deg;
-            fo.threads = options.threads;
-            const FitReport fr = fit_pn_surface(result.mesh, work, index, fo);
-            st.fit_rms_before = fr.rms_before * scale;
-            st.fit_rms_after = fr.rms_after * scale;
-            st.fit_kept = fr.kept;
-            st.fit_skipped = fr.skipped;
-            st.time_fit = fr.seconds;
+    std::optional<SurfaceIndex> index;
+    if (surface || options.max_error > 0 || options.measure_output) index.emplace(work);
+    // The base as it is output (in the work frame): the engine's mesh, then the placement.
+    auto place = [&](TriangleMesh m, SimplifyStats& s) {
+        if (surface) {
+            s.surface_moves_refused = move_to_surface(m, work, *index, input_normals);
+            if (fit) {
+                FitOptions fo;
+                fo.positions = s.fit_positions = options.fit_positions || pn_auto;
+                fo.crease_angle_deg = options.crease_angle_deg;
+                fo.threads = options.threads;
+                const FitReport fr = fit_pn_surface(m, work, *index, fo);
+                s.fit_rms_before = fr.rms_before * scale;
+                s.fit_rms_after = fr.rms_after * scale;
+                s.fit_kept = fr.kept;
+                s.fit_skipped = fr.skipped;
+                s.time_fit += fr.seconds;
+            }
+        } else if (options.metric == Metric::QEM) {
+            m.normals = angle_weighted_normals(m);
         }
-    } else if (options.metric == Metric::QEM) {
-        result.mesh.normals = angle_weighted_normals(result.mesh);
+        return m;
+    };
+    // The error of a placed base as it will be used (SPEC §6): flat for QEM, the PN surface at
+    // the error factor for PN; measured as `pnsimp measure` does by default.
+    auto measured = [&](const TriangleMesh& placed) {
+        MeasureOptions mo;
+        mo.samples = options.error_samples;
+        mo.threads = options.threads;
+        if (options.metric == Metric::QEM) return measure_distance(work, *index, placed, mo);
+        return measure_distance(work, *index, tessellate(placed, options.error_factor, options.threads, options.crease_angle_deg), mo);
+    };
+    if (options.max_error > 0) {
+        // Error-bounded: the largest number of the engine's collapses whose output, measured,
+        // is within the bound. Binary search over the collapse log, keeping ok(lo) and
+        // !ok(hi): the result is one collapse short of breaking the bound, unless the target
+        // stopped the engine first.
+        const double bound = options.max_error / scale;
+        const auto& log = engine.log();
+        TriangleMesh start = work;
+        start.normals = input_normals;
+        auto probe = [&](std::size_t k, TriangleMesh& placed, SimplifyStats& s) {
+            placed = place(CollapseEngine::replay(start, log, k), s);
+            const DistanceReport d = measured(placed);
+            ++st.error_probes;
+            return d;
+        };
+        std::size_t lo = 0, hi = log.size();
+        TriangleMesh best;
+        SimplifyStats best_stats = st;
+        DistanceReport best_error;
+        TriangleMesh placed;
+        SimplifyStats s = st;
+        DistanceReport d = probe(hi, placed, s);
+        if (d.max <= bound) {
+            lo = hi;
+            best = std::move(placed), best_stats = s, best_error = d;
+            st.error_bound_stop = "the face target or the last legal collapse came first";
+        } else {
+            while (hi - lo > 1) {
+                const std::size_t mid = lo + (hi - lo) / 2;
+                s = st;
+                d = probe(mid, placed, s);
+                if (d.max <= bound) {
+                    lo = mid;
+                    best = std::move(placed), best_stats = s, best_error = d;
+                } else {
+                    hi = mid;
+                    st.next_collapse_error = d.max * scale;
+                }
+            }
+            if (lo == 0) {
+                s = st;
+                best_error = probe(0, best, s);
+                best_stats = s;
+            }
+            st.error_bound_stop = "one more collapse breaks the bound";
+            st.stop = StopReason::ErrorBound;
+        }
+        const std::size_t probes = st.error_probes;
+        const double next = st.next_collapse_error;
+        const std::string stop = st.error_bound_stop;
+        const StopReason reason = st.stop;
+        st = best_stats;
+        st.stop = reason;
+        st.error_probes = probes;
+        st.next_collapse_error = next;
+        st.error_bound_stop = stop;
+        st.collapses = lo;
+        st.max_error_met = best_error.max <= bound;
+        result.mesh = std::move(best);
+        st.measured = true;
+        st.measured_max = best_error.max * scale;
+        st.measured_mean = best_error.mean * scale;
+        st.measured_rms = best_error.rms * scale;
+    } else {
+        result.mesh = place(engine.extract(), st);
+        if (options.measure_output) {
+            const DistanceReport d = measured(result.mesh);
+            st.measured = true;
+            st.measured_max = d.max * scale;
+            st.measured_mean = d.mean * scale;
+            st.measured_rms = d.rms * scale;
+        }
     }
+    st.measured_diagonal = scale;
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
     st.base_normals = fit && !st.fit_skipped ? "fit" : surface ? "surface" : "carried";
     st.output_vertices = result.mesh.num_vertices();
