@@ -84,6 +84,23 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
     return refused;
 }
 
+void copy_placement_stats(const SimplifyStats& from, SimplifyStats& to) {
+    to.surface_moves_refused = from.surface_moves_refused;
+    to.fit_rms_before = from.fit_rms_before;
+    to.fit_rms_after = from.fit_rms_after;
+    to.fit_kept = from.fit_kept;
+    to.fit_skipped = from.fit_skipped;
+    to.fit_positions = from.fit_positions;
+    to.time_fit = from.time_fit;
+}
+
+void record_measurement(const DistanceReport& d, double scale, SimplifyStats& st) {
+    st.measured = true;
+    st.measured_max = d.max * scale;
+    st.measured_mean = d.mean * scale;
+    st.measured_rms = d.rms * scale;
+}
+
 }  // namespace
 
 SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options) {
@@ -184,69 +201,48 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
         const auto& log = engine.log();
         TriangleMesh start = work;
         start.normals = input_normals;
-        auto probe = [&](std::size_t k, TriangleMesh& placed, SimplifyStats& s) {
-            placed = place(CollapseEngine::replay(start, log, k), s);
-            const DistanceReport d = measured(placed);
+        struct Probe {
+            TriangleMesh mesh;
+            SimplifyStats placement;  // what place() reports
+            DistanceReport error;
+        };
+        auto probe = [&](std::size_t k) {
+            Probe p{{}, st, {}};
+            p.mesh = place(CollapseEngine::replay(start, log, k), p.placement);
+            p.error = measured(p.mesh);
             ++st.error_probes;
-            return d;
+            return p;
         };
         std::size_t lo = 0, hi = log.size();
-        TriangleMesh best;
-        SimplifyStats best_stats = st;
-        DistanceReport best_error;
-        TriangleMesh placed;
-        SimplifyStats s = st;
-        DistanceReport d = probe(hi, placed, s);
-        if (d.max <= bound) {
+        Probe best = probe(hi);
+        if (best.error.max <= bound) {
             lo = hi;
-            best = std::move(placed), best_stats = s, best_error = d;
             st.error_bound_stop = "the face target or the last legal collapse came first";
         } else {
+            std::optional<Probe> within;
             while (hi - lo > 1) {
                 const std::size_t mid = lo + (hi - lo) / 2;
-                s = st;
-                d = probe(mid, placed, s);
-                if (d.max <= bound) {
+                Probe p = probe(mid);
+                if (p.error.max <= bound) {
                     lo = mid;
-                    best = std::move(placed), best_stats = s, best_error = d;
+                    within = std::move(p);
                 } else {
                     hi = mid;
-                    st.next_collapse_error = d.max * scale;
+                    st.next_collapse_error = p.error.max * scale;
                 }
             }
-            if (lo == 0) {
-                s = st;
-                best_error = probe(0, best, s);
-                best_stats = s;
-            }
-            st.error_bound_stop = "one more collapse breaks the bound";
+            best = within ? std::move(*within) : probe(0);
             st.stop = StopReason::ErrorBound;
+            st.error_bound_stop = "one more collapse breaks the bound";
         }
-        const std::size_t probes = st.error_probes;
-        const double next = st.next_collapse_error;
-        const std::string stop = st.error_bound_stop;
-        const StopReason reason = st.stop;
-        st = best_stats;
-        st.stop = reason;
-        st.error_probes = probes;
-        st.next_collapse_error = next;
-        st.error_bound_stop = stop;
+        copy_placement_stats(best.placement, st);
         st.collapses = lo;
-        st.max_error_met = best_error.max <= bound;
-        result.mesh = std::move(best);
-        st.measured = true;
-        st.measured_max = best_error.max * scale;
-        st.measured_mean = best_error.mean * scale;
-        st.measured_rms = best_error.rms * scale;
+        st.max_error_met = best.error.max <= bound;
+        result.mesh = std::move(best.mesh);
+        record_measurement(best.error, scale, st);
     } else {
         result.mesh = place(engine.extract(), st);
-        if (options.measure_output) {
-            const DistanceReport d = measured(result.mesh);
-            st.measured = true;
-            st.measured_max = d.max * scale;
-            st.measured_mean = d.mean * scale;
-            st.measured_rms = d.rms * scale;
-        }
+        if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
     st.measured_diagonal = scale;
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
