@@ -87,7 +87,7 @@ endif()
 
 add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
   apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/render_command.cpp
-  apps/pnsimp/interrupt.cpp)
+  apps/pnsimp/interrupt.cpp apps/pnsimp/lod_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 

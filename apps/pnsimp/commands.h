@@ -16,5 +16,6 @@ Command add_features(CLI::App& app);
 Command add_measure(CLI::App& app);
 Command add_render(CLI::App& app);
 Command add_figure(CLI::App& app);
+Command add_lod(CLI::App& app);
 
 }  // namespace pnsimp::cli

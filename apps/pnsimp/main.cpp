@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     reg(pnsimp::cli::add_simplify);
     reg(pnsimp::cli::add_features);
     reg(pnsimp::cli::add_measure);
+    reg(pnsimp::cli::add_lod);
     reg(pnsimp::cli::add_tessellate);
     reg(pnsimp::cli::add_render);
     reg(pnsimp::cli::add_figure);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "pnsimp/triangle_mesh.h"
@@ -56,6 +57,12 @@ struct WriteOptions {
 /// complete, so a failure never leaves a partial file nor touches an existing one.
 /// Throws Error: Io, Unsupported.
 void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
+
+/// Writes several meshes into one glTF (.gltf) or GLB (.glb) file, each its own named mesh and
+/// node of the scene (e.g. levels of detail side by side); written like write_mesh.
+/// Throws Error(Unsupported) for another extension.
+void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
+                       const WriteOptions& options = {});
 
 /// Writes bytes to `path` through a temporary file and rename (used by every writer).
 void write_file_atomically(const std::string& path, const std::string& bytes);

@@ -57,6 +57,10 @@ struct SimplifyOptions {
     int error_factor = 4;             ///< PN: the tessellation factor at which the error is measured
     bool measure_output = false;      ///< measure the output's error (stats.measured_*) without a bound
     std::size_t error_samples = 0;    ///< area samples per direction of those measurements (0 = measure's default)
+    /// The surface the output approximates when it is not the input itself (a level of detail
+    /// simplified from a finer level): the placement, the fit and every error measurement use
+    /// it instead of the input. Not owned; must outlive the call.
+    const TriangleMesh* reference = nullptr;
 
     std::array<double, 3> lambda = {0.5, 0.25, 0.25};  ///< PN mix (Q_v, Q_w, Q_e); must sum to 1
     bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
@@ -116,7 +120,7 @@ struct SimplifyStats {
     /// max_error): set with max_error or measure_output.
     bool measured = false;
     double measured_max = 0, measured_mean = 0, measured_rms = 0;
-    double measured_diagonal = 0;           ///< the input's bounding-box diagonal: relative = value / it
+    double measured_diagonal = 0;           ///< diagonal of the input (or reference): relative = value / it
     bool max_error_met = false;             ///< with max_error: measured_max ≤ max_error
     std::size_t error_probes = 0;           ///< outputs measured by the error-bounded search
     double next_collapse_error = 0;         ///< measured error one collapse further (0: not measured)

@@ -99,6 +99,7 @@ void record_measurement(const DistanceReport& d, double scale, SimplifyStats& st
     st.measured_max = d.max * scale;
     st.measured_mean = d.mean * scale;
     st.measured_rms = d.rms * scale;
+    st.measured_diagonal = d.diagonal * scale;
 }
 
 }  // namespace
@@ -145,6 +146,19 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     }
     st.time_curvature = since(t0);
 
+    // The surface to approximate: the input, or a reference given with it (a level of detail
+    // simplified from a finer level), in the same frame.
+    TriangleMesh reference_work;
+    if (options.reference) {
+        validate(*options.reference, "simplify reference");
+        for (const Vec3& p : options.reference->positions) reference_work.positions.push_back((p - centre) / scale);
+        for (const Triangle& t : options.reference->triangles)
+            if (!is_degenerate(t)) reference_work.triangles.push_back(t);
+        if (reference_work.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "simplify: the reference has no non-degenerate face");
+    }
+    const TriangleMesh& target = options.reference ? reference_work : work;
+    const std::vector<Vec3> target_normals = options.reference ? angle_weighted_normals(reference_work) : normals;
+
     t0 = Clock::now();
     const std::vector<Vec3> input_normals = normals;
     CollapseEngine engine(work, std::move(normals), std::move(weights), options, st);
@@ -161,17 +175,17 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
     const bool surface = fit || options.base_normals == BaseNormals::Surface;
     std::optional<SurfaceIndex> index;
-    if (surface || options.max_error > 0 || options.measure_output) index.emplace(work);
+    if (surface || options.max_error > 0 || options.measure_output) index.emplace(target);
     // The base as it is output (in the work frame): the engine's mesh, then the placement.
     auto place = [&](TriangleMesh m, SimplifyStats& s) {
         if (surface) {
-            s.surface_moves_refused = move_to_surface(m, work, *index, input_normals);
+            s.surface_moves_refused = move_to_surface(m, target, *index, target_normals);
             if (fit) {
                 FitOptions fo;
                 fo.positions = s.fit_positions = options.fit_positions || pn_auto;
                 fo.crease_angle_deg = options.crease_angle_deg;
                 fo.threads = options.threads;
-                const FitReport fr = fit_pn_surface(m, work, *index, fo);
+                const FitReport fr = fit_pn_surface(m, target, *index, fo);
                 s.fit_rms_before = fr.rms_before * scale;
                 s.fit_rms_after = fr.rms_after * scale;
                 s.fit_kept = fr.kept;
@@ -189,8 +203,8 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
         MeasureOptions mo;
         mo.samples = options.error_samples;
         mo.threads = options.threads;
-        if (options.metric == Metric::QEM) return measure_distance(work, *index, placed, mo);
-        return measure_distance(work, *index, tessellate(placed, options.error_factor, options.threads, options.crease_angle_deg), mo);
+        if (options.metric == Metric::QEM) return measure_distance(target, *index, placed, mo);
+        return measure_distance(target, *index, tessellate(placed, options.error_factor, options.threads, options.crease_angle_deg), mo);
     };
     if (options.max_error > 0) {
         // Error-bounded: the largest number of the engine's collapses whose output, measured,
@@ -244,7 +258,6 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
         result.mesh = place(engine.extract(), st);
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
-    st.measured_diagonal = scale;
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
     st.base_normals = fit && !st.fit_skipped ? "fit" : surface ? "surface" : "carried";
     st.output_vertices = result.mesh.num_vertices();

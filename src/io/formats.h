@@ -1,6 +1,8 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
 // Readers take the whole (decompressed) file in memory; writers return the file's bytes.
 #pragma once
+#include <utility>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -20,6 +22,8 @@ std::string write_off(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_ply(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bool binary);
+std::string write_gltf_meshes(const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
+                              const WriteOptions& options, bool binary);
 
 /// Shortest decimal text that reads back to exactly `v` (std::to_chars).
 void append_number(std::string& out, double v);

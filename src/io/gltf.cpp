@@ -231,7 +231,11 @@ ReadResult read_gltf(std::string_view data, const std::string& source, const std
 }
 
 std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool binary) {
-    const bool normals = o.write_normals && mesh.has_normals();
+    return write_gltf_meshes({{"pnsimp", &mesh}}, o, binary);
+}
+
+std::string write_gltf_meshes(const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes, const WriteOptions& o,
+                              bool binary) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "pnsimp";
@@ -240,24 +244,6 @@ std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool bin
         const auto* b = static_cast<const unsigned char*>(p);
         buffer.data.insert(buffer.data.end(), b, b + n);
     };
-    const std::size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
-    std::vector<double> lo(3, 0), hi(3, 0);
-    if (nv) lo = {1e300, 1e300, 1e300}, hi = {-1e300, -1e300, -1e300};
-    for (const Vec3& p : mesh.positions) {
-        const float f[3] = {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f};  // +0.0f: no −0
-        for (int k = 0; k < 3; ++k) lo[std::size_t(k)] = std::min(lo[std::size_t(k)], double(f[k])), hi[std::size_t(k)] = std::max(hi[std::size_t(k)], double(f[k]));
-        append(f, 12);
-    }
-    const std::size_t normal_offset = buffer.data.size();
-    if (normals)
-        for (const Vec3& n : mesh.normals) {
-            const float f[3] = {float(n.x) + 0.0f, float(n.y) + 0.0f, float(n.z) + 0.0f};
-            append(f, 12);
-        }
-    const std::size_t index_offset = buffer.data.size();
-    for (const Triangle& t : mesh.triangles) append(t.data(), 12);
-    model.buffers.push_back(std::move(buffer));
-
     auto view = [&](std::size_t offset, std::size_t length, int target) {
         tinygltf::BufferView v;
         v.buffer = 0;
@@ -276,26 +262,51 @@ std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool bin
         model.accessors.push_back(a);
         return int(model.accessors.size() - 1);
     };
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    const int pa = accessor(view(0, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
-    model.accessors[std::size_t(pa)].minValues = lo;
-    model.accessors[std::size_t(pa)].maxValues = hi;
-    prim.attributes["POSITION"] = pa;
-    if (normals)
-        prim.attributes["NORMAL"] = accessor(view(normal_offset, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                             TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
-    prim.indices = accessor(view(index_offset, 12 * nf, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 3 * nf);
-    tinygltf::Mesh m;
-    m.name = "pnsimp";
-    m.primitives.push_back(prim);
-    model.meshes.push_back(m);
-    tinygltf::Node node;
-    node.mesh = 0;
-    model.nodes.push_back(node);
     tinygltf::Scene scene;
-    scene.nodes.push_back(0);
+    for (const auto& [name, mesh_ptr] : meshes) {
+        const TriangleMesh& mesh = *mesh_ptr;
+        const bool normals = o.write_normals && mesh.has_normals();
+        const std::size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
+        std::vector<double> lo(3, 0), hi(3, 0);
+        if (nv) lo = {1e300, 1e300, 1e300}, hi = {-1e300, -1e300, -1e300};
+        const std::size_t position_offset = buffer.data.size();
+        for (const Vec3& p : mesh.positions) {
+            const float f[3] = {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f};  // +0.0f: no −0
+            for (int k = 0; k < 3; ++k) lo[std::size_t(k)] = std::min(lo[std::size_t(k)], double(f[k])), hi[std::size_t(k)] = std::max(hi[std::size_t(k)], double(f[k]));
+            append(f, 12);
+        }
+        const std::size_t normal_offset = buffer.data.size();
+        if (normals)
+            for (const Vec3& n : mesh.normals) {
+                const float f[3] = {float(n.x) + 0.0f, float(n.y) + 0.0f, float(n.z) + 0.0f};
+                append(f, 12);
+            }
+        const std::size_t index_offset = buffer.data.size();
+        for (const Triangle& t : mesh.triangles) append(t.data(), 12);
+
+        tinygltf::Primitive prim;
+        prim.mode = TINYGLTF_MODE_TRIANGLES;
+        const int pa = accessor(view(position_offset, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                TINYGLTF_TYPE_VEC3, nv);
+        model.accessors[std::size_t(pa)].minValues = lo;
+        model.accessors[std::size_t(pa)].maxValues = hi;
+        prim.attributes["POSITION"] = pa;
+        if (normals)
+            prim.attributes["NORMAL"] = accessor(view(normal_offset, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
+        prim.indices = accessor(view(index_offset, 12 * nf, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 3 * nf);
+        tinygltf::Mesh m;
+        m.name = name;
+        m.primitives.push_back(prim);
+        model.meshes.push_back(m);
+        tinygltf::Node node;
+        node.mesh = int(model.meshes.size() - 1);
+        node.name = name;
+        model.nodes.push_back(node);
+        scene.nodes.push_back(int(model.nodes.size() - 1));
+    }
+    model.buffers.push_back(std::move(buffer));
     model.scenes.push_back(scene);
     model.defaultScene = 0;
 

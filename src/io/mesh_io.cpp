@@ -217,6 +217,18 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
     write_file_atomically(path, bytes);
 }
 
+void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
+                       const WriteOptions& options) {
+    bool compressed = false;
+    const std::string ext = inner_extension(path, compressed);
+    if (ext != ".gltf" && ext != ".glb")
+        throw Error(ErrorKind::Unsupported, path + ": several meshes in one file need .gltf or .glb, not '" + ext + "'");
+    for (const auto& m : meshes) validate(*m.second, path + " (" + m.first + ")");
+    std::string bytes = io::write_gltf_meshes(meshes, options, ext == ".glb");
+    if (compressed) bytes = gzip(bytes);
+    write_file_atomically(path, bytes);
+}
+
 namespace io {
 
 std::string number_text(double v) {

@@ -1,0 +1,152 @@
+// pnsimp lod: a chain of levels of detail, each simplified from the previous one (so vertices
+// nest), each measured against the input, written as one file per level, one glTF/GLB with the
+// levels as separate meshes, and a JSON manifest an engine can pick a level from.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "interrupt.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/mesh_io.h"
+#include "pnsimp/repair.h"
+#include "pnsimp/simplify.h"
+#include "report.h"
+
+namespace pnsimp::cli {
+namespace {
+
+// "1%,5%,20%" or "0.01,0.05": fractions; "1e-2,3e-3": plain numbers.
+std::vector<double> parse_list(const std::string& text, const std::string& what, bool percent_allowed) {
+    std::vector<double> out;
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, ',');) {
+        const bool pct = !item.empty() && item.back() == '%';
+        if (pct && !percent_allowed) throw Error(ErrorKind::InvalidArgument, what + ": '" + item + "': no % here");
+        try {
+            std::size_t used = 0;
+            const std::string num = pct ? item.substr(0, item.size() - 1) : item;
+            double v = std::stod(num, &used);
+            if (used != num.size()) throw std::invalid_argument(item);
+            if (pct) v /= 100;
+            out.push_back(v);
+        } catch (const std::logic_error&) {
+            throw Error(ErrorKind::InvalidArgument, what + ": '" + item + "' is not a number");
+        }
+    }
+    if (out.empty()) throw Error(ErrorKind::InvalidArgument, what + ": empty list");
+    return out;
+}
+
+}  // namespace
+
+Command add_lod(CLI::App& app) {
+    auto* cmd = app.add_subcommand(
+        "lod", "Levels of detail: a chain of simplifications, each from the previous level, each measured against the input");
+    struct Opts {
+        std::string in, prefix, levels, errors, metric = "pn", format = "ply";
+        int error_factor = 4, threads = 0;
+        std::size_t error_samples = 0;
+        double crease = 0;
+        bool json = false, quiet = false;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("IN", o->in, "Input mesh")->required();
+    cmd->add_option("-o,--output-prefix", o->prefix,
+                    "Writes PREFIX_lod0.EXT (finest) ..., PREFIX.glb with every level as its own mesh, and PREFIX.json")
+        ->required();
+    auto* lv = cmd->add_option("--levels", o->levels, "Face counts as fractions of the input, e.g. 20%,5%,1% (any order)");
+    auto* le = cmd->add_option("--errors", o->errors,
+                               "Error bounds as fractions of the input's diagonal, e.g. 1e-3,3e-3,1e-2 (symmetric Hausdorff of "
+                               "each level as used, against the input)");
+    lv->excludes(le);
+    cmd->add_option("--metric", o->metric, "pn (PN base meshes) or qem (flat)")->check(CLI::IsMember({"pn", "qem"}))->capture_default_str();
+    cmd->add_option("--format", o->format, "Format of the per-level files")
+        ->check(CLI::IsMember({"ply", "obj", "off", "stl", "glb", "gltf"}))
+        ->capture_default_str();
+    cmd->add_option("--error-factor", o->error_factor, "pn: tessellation factor at which each level's error is measured")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_option("--error-samples", o->error_samples, "Area samples per direction of each measurement (0 = measure's default)");
+    cmd->add_option("--crease-angle", o->crease, "Creases (SPEC §7), degrees; 0 = off")->check(CLI::Range(0.0, 180.0))->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print the manifest on stdout");
+    cmd->add_flag("-q,--quiet", o->quiet, "No report");
+    return [=] {
+        if (o->levels.empty() == o->errors.empty())
+            throw Error(ErrorKind::InvalidArgument, "lod: give --levels F1,F2,... or --errors E1,E2,...");
+        const bool by_error = !o->errors.empty();
+        std::vector<double> steps = parse_list(by_error ? o->errors : o->levels, by_error ? "--errors" : "--levels", !by_error);
+        for (double v : steps)
+            if (!(v > 0) || (!by_error && v > 1))
+                throw Error(ErrorKind::InvalidArgument, fmt::format("lod: {} must be in (0, 1], got {}", by_error ? "an error" : "a level", v));
+        // Finest first: the largest face fraction, or the smallest error.
+        if (by_error) std::sort(steps.begin(), steps.end());
+        else std::sort(steps.begin(), steps.end(), std::greater<>());
+        steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+
+        ReadResult r = read_mesh(o->in);
+        const RepairReport repaired = repair(r.mesh, RepairOptions{});
+        const TriangleMesh& input = r.mesh;
+        const double diagonal = bounding_box(input.positions).diagonal();
+        const std::string ext = "." + o->format;
+        std::vector<TriangleMesh> levels;
+        nlohmann::json manifest = {{"input", o->in}, {"input_faces", input.num_faces()}, {"metric", o->metric},
+                                   {"diagonal", diagonal}, {"repair", repaired.summary()},
+                                   {"error_as_used", o->metric == "pn" ? fmt::format("PN surface, N = {}", o->error_factor) : "flat"},
+                                   {"glb", o->prefix + ".glb"}, {"levels", nlohmann::json::array()}};
+        for (std::size_t i = 0; i < steps.size(); ++i) {
+            const TriangleMesh& from = levels.empty() ? input : levels.back();
+            SimplifyOptions s;
+            s.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
+            s.crease_angle_deg = o->crease;
+            s.threads = o->threads;
+            s.error_factor = o->error_factor;
+            s.error_samples = o->error_samples;
+            s.measure_output = true;
+            s.reference = levels.empty() ? nullptr : &input;  // every level is measured against the input
+            if (by_error) {
+                s.max_error = steps[i] * diagonal;
+            } else {
+                s.target_faces = std::max<std::size_t>(4, std::size_t(std::llround(steps[i] * double(input.num_faces()))));
+                if (s.target_faces >= from.num_faces()) s.target_faces = from.num_faces();
+            }
+            SimplifyResult res = simplify(from, s);
+            if (by_error && !res.stats.max_error_met)
+                throw Error(ErrorKind::InvalidArgument,
+                            fmt::format("{}: no level is within --errors {}: the finest possible measures {:.6g} of the diagonal; nothing written",
+                                        o->in, steps[i], res.stats.measured_max / diagonal));
+            const SimplifyStats& st = res.stats;
+            manifest["levels"].push_back({{"level", i}, {"faces", res.mesh.num_faces()}, {"vertices", res.mesh.num_vertices()},
+                                          {"file", fmt::format("{}_lod{}{}", o->prefix, i, ext)}, {"glb_mesh", i},
+                                          {by_error ? "max_error_rel" : "target_fraction", steps[i]},
+                                          {"error", {{"max", st.measured_max}, {"mean", st.measured_mean}, {"rms", st.measured_rms},
+                                                     {"max_rel", st.measured_max / diagonal}, {"mean_rel", st.measured_mean / diagonal},
+                                                     {"rms_rel", st.measured_rms / diagonal}}}});
+            if (!o->quiet && !o->json)
+                fmt::print(stderr, "  level {}  {:>8} faces  Hausdorff {:.4f} %  mean {:.4f} %  RMS {:.4f} %\n", i, res.mesh.num_faces(),
+                           100 * st.measured_max / diagonal, 100 * st.measured_mean / diagonal, 100 * st.measured_rms / diagonal);
+            levels.push_back(std::move(res.mesh));
+        }
+        // Everything computed: now write (each file atomically; nothing is written on failure above).
+        std::vector<std::pair<std::string, const TriangleMesh*>> named;
+        for (std::size_t i = 0; i < levels.size(); ++i) {
+            const std::string file = manifest["levels"][i]["file"];
+            register_output(file);
+            write_mesh(file, levels[i]);
+            named.emplace_back(fmt::format("lod{}", i), &levels[i]);
+        }
+        register_output(o->prefix + ".glb");
+        write_gltf_meshes(o->prefix + ".glb", named);
+        register_output(o->prefix + ".json");
+        write_file_atomically(o->prefix + ".json", manifest.dump(2) + "\n");
+        if (o->json) fmt::print("{}\n", manifest.dump(2));
+        else if (!o->quiet) fmt::print(stderr, "{} -> {}_lod*{}, {}.glb, {}.json\n", o->in, o->prefix, ext, o->prefix, o->prefix);
+        return 0;
+    };
+}
+
+}  // namespace pnsimp::cli
