@@ -14,3 +14,6 @@ find_package(CGAL REQUIRED)
 add_executable(pnsimp_experiment experiment.cpp)
 target_link_libraries(pnsimp_experiment PRIVATE pnsimp pnsimp_meshopt_reference pnsimp_warnings CGAL::CGAL Eigen3::Eigen
   nlohmann_json::nlohmann_json)
+# Error-bounded simplification: pnsimp --max-error against meshoptimizer's target_error.
+add_executable(pnsimp_error_bound error_bound.cpp)
+target_link_libraries(pnsimp_error_bound PRIVATE pnsimp pnsimp_meshopt_reference pnsimp_warnings nlohmann_json::nlohmann_json)

@@ -8,4 +8,8 @@ namespace pnsimp::bench {
 /// the output keeps only the vertices it references. It may stop above the target.
 TriangleMesh meshopt_simplify_to(const TriangleMesh& in, std::size_t target_faces);
 
+/// meshopt_simplify with no face target (0) and target_error = `error` as meshoptimizer defines
+/// it (relative to the mesh's largest bounding-box extent); options 0.
+TriangleMesh meshopt_simplify_error(const TriangleMesh& in, float error);
+
 }  // namespace pnsimp::bench

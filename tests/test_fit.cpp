@@ -137,7 +137,8 @@ TEST(Fit, NeverIncreasesTheMeasuredRms) {
                 SCOPED_TRACE(name + (positions ? " positions" : " normals") + (base == &qem ? " qem start" : " surface start"));
                 EXPECT_LE(r.rms_after, r.rms_before);
                 // An independent measurement with the check's own samples gives the same figures.
-                MeasureOptions mo = fo.check;
+                MeasureOptions mo = fo.check;  // what the check uses on these meshes: 20 per face, capped
+                mo.samples = std::clamp<std::size_t>(20 * std::max(in.num_faces(), 16 * base->num_faces()), 20000, 100000);
                 mo.threads = 1;
                 EXPECT_NEAR(symmetric_rms(in, before, mo), r.rms_before, 1e-12);
                 EXPECT_NEAR(symmetric_rms(in, *base, mo), r.rms_after, 1e-12);

@@ -39,8 +39,10 @@ Vec3 face_normal(const TriangleMesh& m, const Triangle& t) {
 // Symmetric RMS of the tessellated surface against the original (SPEC §6).
 double check_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
                  const FitOptions& o) {
-    return measure_distance(original, original_index, tessellate(base, o.check_factor, o.threads, o.crease_angle_deg), o.check)
-        .rms;
+    const TriangleMesh tess = tessellate(base, o.check_factor, o.threads, o.crease_angle_deg);
+    MeasureOptions mo = o.check;
+    if (mo.samples == 0) mo.samples = std::clamp<std::size_t>(20 * std::max(original.num_faces(), tess.num_faces()), 20000, 100000);
+    return measure_distance(original, original_index, tess, mo).rms;
 }
 
 class Fitter {
