@@ -198,8 +198,8 @@ Command add_demo(CLI::App& app) {
                        100 * r.flat.rms / d, 100 * r.pn.max / d, 100 * r.pn.mean / d, 100 * r.pn.rms / d);
         }
         fmt::print("\nqem: Garland-Heckbert QEM. pn-paper: the paper's PN metric with its carried normals, plain PN triangles.\n"
-                   "pn-best: the PN metric, base vertices moved onto the input with its normals there, and the crease\n"
-                   "rule at 40 degrees (SPEC section 7). A PN base is meant to be used through its PN surface (PN4 columns).\n");
+                   "pn-best: the PN metric, base normals and positions fitted to the input (the default), and the\n"
+                   "crease rule at 40 degrees (SPEC section 7). A PN base is meant to be used through its PN surface (PN4 columns).\n");
         return 0;
     };
 }
