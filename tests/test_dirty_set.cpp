@@ -16,15 +16,12 @@
 #include "pnsimp/repair.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
+#include "test_util.h"
 
 namespace pnsimp {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr std::size_t kMaxFaces = 60000;
-#else
-constexpr std::size_t kMaxFaces = SIZE_MAX;
-#endif
+constexpr std::size_t kMaxFaces = test::kSanitizerMaxFaces;
 
 struct Entry {
     std::string path;

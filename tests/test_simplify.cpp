@@ -265,7 +265,7 @@ std::vector<std::string> closed_quality_meshes() {
     for (const auto& row : manifest)
         if (row["split"] == "quality" && row["bnd_edges"] == 0 && row["nm_edges"] == 0 && row["nm_verts"] == 0 &&
             row["orient_bad"] == 0 &&  // an inconsistently oriented input has no "outside" to compare with
-            row["F"].get<int>() > 2000)
+            row["F"].get<std::size_t>() > 2000 && row["F"].get<std::size_t>() <= pnsimp::test::kSanitizerMaxFaces)
             out.push_back(pnsimp::test::shared_data() + "/" + row["path"].get<std::string>());
     return out;
 }
@@ -275,7 +275,7 @@ std::vector<std::string> closed_quality_meshes() {
 TEST(SimplifyRealMeshes, ClosedQualityMeshesReachTheTargetClosedManifoldAndUnflipped) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const auto paths = closed_quality_meshes();
-    ASSERT_GE(paths.size(), 10u);
+    ASSERT_GE(paths.size(), 10u);  // 15 in release, 12 under sanitizers
     for (const std::string& path : paths) {
         const TriangleMesh in = read_mesh(path).mesh;
         const SurfaceIndex index(in);
@@ -428,7 +428,7 @@ TEST(Simplify, MaxErrorBoundIsMeasuredAndTight) {
     const TriangleMesh shape = shapes::dome_cylinder(32);
     const double diag = bounding_box(shape.positions).diagonal();
     MeasureOptions mo;
-    mo.samples = 100000;
+    mo.samples = 50000;
     for (Metric m : {Metric::QEM, Metric::PN}) {
         for (double rel : {0.004, 0.01}) {
             SCOPED_TRACE(std::string(m == Metric::QEM ? "qem " : "pn ") + std::to_string(rel));

@@ -2,6 +2,7 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,14 @@
 namespace pnsimp::test {
 
 namespace fs = std::filesystem;
+
+/// Real-mesh tests skip inputs above this many faces in sanitizer builds (they run 10–20× slower
+/// there); the release suite runs them all.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr std::size_t kSanitizerMaxFaces = 60000;
+#else
+constexpr std::size_t kSanitizerMaxFaces = SIZE_MAX;
+#endif
 
 /// The same triangles as a polygon soup: every triangle with three vertices of its own.
 inline TriangleMesh soup_of(const TriangleMesh& mesh) {

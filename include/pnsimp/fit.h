@@ -20,8 +20,8 @@ struct FitOptions {
     int sample_factor = 4;        ///< points per patch: the barycentric grid at this factor
     double crease_angle_deg = 0;  ///< the crease rule of the tessellation the surface is for (0 = off)
     int check_factor = 4;         ///< the final check measures the tessellation at this factor
-    /// The final check's measurement; samples 0 = 20 per face of the larger of the original and
-    /// the tessellation, at least 20,000 and at most 100,000 per direction.
+    /// The final check's measurement (run on `threads` threads); samples 0 = 20 per face of the
+    /// larger of the original and the tessellation, at least 20,000 and at most 100,000 per direction.
     MeasureOptions check{0};
     /// β of a prior β·A_v·ℓ_v²·|n_v − n0_v|² that holds each normal near its starting one (A_v:
     /// a third of the area around v, ℓ_v²: its faces' mean squared side; a tilt θ moves the patch

@@ -41,6 +41,7 @@ double check_rms(const TriangleMesh& base, const TriangleMesh& original, const S
                  const FitOptions& o) {
     const TriangleMesh tess = tessellate(base, o.check_factor, o.threads, o.crease_angle_deg);
     MeasureOptions mo = o.check;
+    mo.threads = o.threads;  // the caller's thread budget covers the check too
     if (mo.samples == 0) mo.samples = std::clamp<std::size_t>(20 * std::max(original.num_faces(), tess.num_faces()), 20000, 100000);
     return measure_distance(original, original_index, tess, mo).rms;
 }
