@@ -160,7 +160,11 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     const std::vector<Vec3> target_normals = options.reference ? angle_weighted_normals(reference_work) : normals;
 
     t0 = Clock::now();
-    const std::vector<Vec3> input_normals = normals;
+    // The input's normals outlive the move into the engine only where they are needed again: as
+    // the target's normals (placement) and as the start of the error-bounded replay.
+    std::vector<Vec3> kept_input_normals;
+    if (options.reference && options.max_error > 0) kept_input_normals = normals;
+    const std::vector<Vec3>& input_normals = options.reference ? kept_input_normals : target_normals;
     CollapseEngine engine(work, std::move(normals), std::move(weights), options, st);
     st.time_setup += since(t0);
 

@@ -71,12 +71,11 @@ public:
                 for (auto v : base.triangles[f]) vertex_faces_[fill[v]++] = std::uint32_t(f);
         // Boundary vertices: an edge used once.
         boundary_.assign(nv, 0);
-        PNLayout edges_only;
-        enumerate_edges(base, edges_only);
-        std::vector<int> uses(edges_only.edges.size(), 0);
-        for (auto e : edges_only.edge_of) ++uses[e];
+        enumerate_edges(base, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
+        std::vector<int> uses(layout_.edges.size(), 0);
+        for (auto e : layout_.edge_of) ++uses[e];
         for (std::size_t e = 0; e < uses.size(); ++e)
-            if (uses[e] != 2) boundary_[edges_only.edges[e] >> 32] = boundary_[std::uint32_t(edges_only.edges[e])] = 1;
+            if (uses[e] != 2) boundary_[layout_.edges[e] >> 32] = boundary_[std::uint32_t(layout_.edges[e])] = 1;
         // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a
         // third of the area around v, ℓ_v² the mean squared length of its faces' sides).
         anchor_ = base.normals;
@@ -128,7 +127,7 @@ public:
     }
 
 private:
-    void relayout() { layout_ = pn_layout(base_, o_.crease_angle_deg); }
+    void relayout() { refresh_layout(base_, o_.crease_angle_deg, layout_); }
 
     void assign_unknowns(FitReport& rep) {
         const std::size_t nv = base_.num_vertices();

@@ -92,6 +92,11 @@ void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
 PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg) {
     PNLayout L;
     enumerate_edges(base, L);
+    refresh_layout(base, crease_angle_deg, L);
+    return L;
+}
+
+void refresh_layout(const TriangleMesh& base, double crease_angle_deg, PNLayout& L) {
     const std::size_t nf = L.faces.size();
     L.corner_normal.resize(3 * nf);
     for (std::size_t i = 0; i < nf; ++i)
@@ -99,7 +104,6 @@ PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg) {
     L.crease.assign(L.edges.size(), 0);
     L.on_crease.assign(base.positions.size(), 0);
     if (crease_angle_deg > 0) mark_creases(base, crease_angle_deg, L);
-    return L;
 }
 
 }  // namespace pnsimp

@@ -31,4 +31,9 @@ void enumerate_edges(const TriangleMesh& base, PNLayout& layout);
 /// weighted normal of its sector (the faces between two creases).
 PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg);
 
+/// The part of pn_layout that depends on positions and normals (creases, corner normals), on a
+/// layout whose faces and edges `enumerate_edges` made for the same connectivity: what changes
+/// when vertices move but the triangles stay (the fit's iterations).
+void refresh_layout(const TriangleMesh& base, double crease_angle_deg, PNLayout& layout);
+
 }  // namespace pnsimp
