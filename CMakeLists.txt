@@ -54,6 +54,7 @@ add_library(pnsimp
   src/io/ply.cpp
   src/io/stl.cpp
   src/io/gltf.cpp
+  src/io/pn_export.cpp
   src/pn/pn_triangle.cpp
   src/tessellation/tessellate.cpp
   src/tessellation/pn_layout.cpp

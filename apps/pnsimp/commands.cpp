@@ -20,6 +20,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+}  // namespace
+
+void require_output_folder(const std::string& path) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::absolute(fs::path(path)).parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        throw Error(ErrorKind::Io, path + ": cannot write there: folder " + dir.string() + " does not exist");
+}
+
+namespace {
+
 nlohmann::json info_json(const MeshInfo& i, const ReadReport* r) {
     nlohmann::json j = {
         {"vertices", i.vertices}, {"triangles", i.faces}, {"edges", i.edges},
@@ -120,6 +132,7 @@ Command add_tessellate(CLI::App& app) {
     return [=] {
         if (o->factor == 0 && o->levels < 0) throw Error(ErrorKind::InvalidArgument, "tessellate: give --factor N or --levels K");
         const int n = o->factor ? o->factor : (1 << o->levels);
+        require_output_folder(o->out);
         ReadResult r = read_mesh(o->in);
         const bool used_file = o->file_normals && r.mesh.has_normals();
         if (o->file_normals && !r.mesh.has_normals())

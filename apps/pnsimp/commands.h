@@ -3,10 +3,15 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace pnsimp::cli {
 
 using Command = std::function<int()>;
+
+/// Refuses, before any work, an output path whose folder does not exist (Error::Io naming it),
+/// so a long run does not end in a write failure after some of its files were written.
+void require_output_folder(const std::string& path);
 
 Command add_info(CLI::App& app);
 Command add_tessellate(CLI::App& app);

@@ -88,6 +88,7 @@ Command add_lod(CLI::App& app) {
         else std::sort(steps.begin(), steps.end(), std::greater<>());
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
 
+        require_output_folder(o->prefix);
         ReadResult r = read_mesh(o->in);
         const RepairReport repaired = repair(r.mesh, RepairOptions{});
         const TriangleMesh& input = r.mesh;

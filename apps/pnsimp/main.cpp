@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
     }
     for (const CLI::App* sub : app.get_subcommands())
         for (const CLI::Option* opt : sub->get_options())
-            if (opt->check_lname("output") || opt->check_lname("tessellated-output") || opt->check_lname("per-vertex"))
+            if (opt->check_lname("output") || opt->check_lname("tessellated-output") || opt->check_lname("per-vertex") ||
+                opt->check_lname("pn-export"))
                 for (const std::string& path : opt->results()) pnsimp::cli::register_output(path);
     try {
         for (const CLI::App* sub : app.get_subcommands())

@@ -118,6 +118,10 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     if (j.contains("tessellation"))
         fmt::print(out, "  tessellation  N = {}: {} faces -> {}\n", j["tessellation"]["factor"].get<int>(),
                    j["tessellation"]["faces"].get<std::size_t>(), j["tessellation"]["file"].get<std::string>());
+    if (j.contains("pn_export"))
+        fmt::print(out, "  PN export     {} patches, {}, {} bytes -> {}\n", j["pn_export"]["patches"].get<std::size_t>(),
+                   j["pn_export"]["scalar"].get<std::string>(), j["pn_export"]["bytes"].get<std::size_t>(),
+                   j["pn_export"]["file"].get<std::string>());
 }
 
 }  // namespace pnsimp::cli

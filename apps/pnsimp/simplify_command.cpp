@@ -8,6 +8,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/mesh_io.h"
+#include "pnsimp/pn_export.h"
 #include "pnsimp/repair.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
@@ -28,7 +29,8 @@ Command add_simplify(CLI::App& app) {
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
         double crease = 0, max_error = 0;
-        bool absolute_error = false, no_measure = false;
+        bool absolute_error = false, no_measure = false, pn_float64 = false;
+        std::string pn_export;
         int error_factor = 0;
         std::size_t error_samples = 0;
     };
@@ -97,6 +99,12 @@ Command add_simplify(CLI::App& app) {
                     "straight PN curves")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
+    cmd->add_option("--pn-export", o->pn_export,
+                    "Also write the base mesh's PN patches (10 control points, 6 normal coefficients and crease flags "
+                    "per face, with --crease-angle's rule) for a GPU to evaluate: binary with a JSON header, "
+                    "docs/pn-export.md");
+    cmd->add_flag("--pn-export-float64", o->pn_float64,
+                  "--pn-export as float64 (default float32); float64 data reproduces pnsimp tessellate bit for bit");
     cmd->add_option("--weld", o->weld,
                     "Repair: merge vertices closer than this fraction of the bounding-box diagonal (0 = only "
                     "bit-identical positions)")
@@ -157,6 +165,9 @@ Command add_simplify(CLI::App& app) {
             s.base_normals = BaseNormals::Carried;
             s.crease_angle_deg = 0;
         }
+        require_output_folder(o->out);
+        if (o->tessellate) require_output_folder(o->tess_out);
+        if (!o->pn_export.empty()) require_output_folder(o->pn_export);
         ReadResult r = read_mesh(o->in);
         if (o->max_memory > 0) {
             // Peak resident memory measured on the 871,414-face dragon (README, Robustness): 420 bytes
@@ -195,10 +206,18 @@ Command add_simplify(CLI::App& app) {
                                     res.stats.measured_max, s.max_error));
         TriangleMesh tess;
         if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads, o->crease);
+        std::string pn_bytes;  // built before anything is written: a refusal leaves no file behind
+        if (!o->pn_export.empty()) {
+            PNExportOptions pe;
+            pe.crease_angle_deg = o->crease;
+            pe.float64 = o->pn_float64;
+            pn_bytes = pn_export_bytes(res.mesh, pe);
+        }
         WriteOptions w;
         w.ascii = o->ascii;
         write_mesh(o->out, res.mesh, w);
         if (o->tessellate) write_mesh(o->tess_out, tess, w);
+        if (!o->pn_export.empty()) write_file_atomically(o->pn_export, pn_bytes);
         nlohmann::json j = report_json(res.stats, s);
         j["input"] = o->in;
         j["output"] = o->out;
@@ -209,6 +228,11 @@ Command add_simplify(CLI::App& app) {
                        {"unreferenced_vertices_removed", repaired.unreferenced_vertices}};
         if (o->tessellate) j["tessellation"] = {{"factor", o->tessellate}, {"file", o->tess_out},
                                                 {"vertices", tess.num_vertices()}, {"faces", tess.num_faces()}};
+        if (!o->pn_export.empty())
+            j["pn_export"] = {{"file", o->pn_export},
+                              {"patches", res.mesh.num_faces()},
+                              {"bytes", pn_bytes.size()},
+                              {"scalar", o->pn_float64 ? "float64" : "float32"}};
         if (o->json) fmt::print("{}\n", j.dump(2));
         else if (!o->quiet) print_report(stderr, j);
         return 0;

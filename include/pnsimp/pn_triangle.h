@@ -33,6 +33,20 @@ struct PNTriangle {
     Vec3 normal(double u, double v) const;
 };
 
+/// One boundary curve of a PN surface on its own: the cubic (p0, b0, b1, p1) and the quadratic
+/// normal (n0, nm, n1) of edge (Pi, Pj), exactly the control points and mid-edge normal that
+/// PNTriangle::build gives that edge in either face (so both faces' boundaries agree).
+struct PNEdge {
+    Vec3 p0, b0, b1, p1;
+    Vec3 n0, nm, n1;
+    /// `straight`: the crease rule (inner control points at 1/3 and 2/3 of the edge).
+    static PNEdge build(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, bool straight);
+    /// s = 1 − t; (s³) p0 + (3s²t) b0 + (3st²) b1 + (t³) p1, in this order (docs/pn-export.md).
+    Vec3 position(double t) const;
+    /// normalize((s²) n0 + (st) nm + (t²) n1); zero only if that sum vanishes.
+    Vec3 normal(double t) const;
+};
+
 /// Inner control point of a boundary cubic next to Pi on edge (Pi, Pj): (2 Pi + Pj − w_ij Ni)/3.
 Vec3 pn_edge_control(const Vec3& pi, const Vec3& pj, const Vec3& ni);
 

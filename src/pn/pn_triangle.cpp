@@ -27,9 +27,29 @@ Vec3 pn_edge_midpoint(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3
 }
 
 Vec3 pn_edge_point(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, double t) {
-    const Vec3 bi = pn_edge_control(pi, pj, ni), bj = pn_edge_control(pj, pi, nj);
+    return PNEdge::build(pi, pj, ni, nj, false).position(t);
+}
+
+PNEdge PNEdge::build(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, bool straight) {
+    PNEdge e;
+    e.p0 = pi;
+    e.p1 = pj;
+    e.b0 = straight ? (2.0 * pi + pj) / 3.0 : pn_edge_control(pi, pj, ni);
+    e.b1 = straight ? (2.0 * pj + pi) / 3.0 : pn_edge_control(pj, pi, nj);
+    e.n0 = ni;
+    e.n1 = nj;
+    e.nm = mid_normal(pi, pj, ni, nj);
+    return e;
+}
+
+Vec3 PNEdge::position(double t) const {
     const double s = 1.0 - t;
-    return (s * s * s) * pi + (3.0 * s * s * t) * bi + (3.0 * s * t * t) * bj + (t * t * t) * pj;
+    return (s * s * s) * p0 + (3.0 * s * s * t) * b0 + (3.0 * s * t * t) * b1 + (t * t * t) * p1;
+}
+
+Vec3 PNEdge::normal(double t) const {
+    const double s = 1.0 - t;
+    return normalized((s * s) * n0 + (s * t) * nm + (t * t) * n1);
 }
 
 PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1, const Vec3& n2,

@@ -72,7 +72,8 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     const auto& P = base.positions;
 
     // Edge points: the boundary cubic and quadratic normal of edge (lo, hi) depend only on it
-    // (and on the corner normals at its ends, which both of its faces share).
+    // (and on the corner normals at its ends, which both of its faces share), evaluated from lo,
+    // with the corner normals of the first face that lists it (docs/pn-export.md).
     parallel_ranges(ne, threads, 128, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const auto lo = std::uint32_t(edges[i] >> 32), hi = std::uint32_t(edges[i]);
@@ -80,13 +81,12 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             const bool lo_first = base.triangles[faces[s0 / 3]][s0 % 3] == lo;
             const Vec3& nlo = corner_normal[lo_first ? s0 : s1];
             const Vec3& nhi = corner_normal[lo_first ? s1 : s0];
-            const bool flat = crease[i];
-            const PNTriangle pn = PNTriangle::build(P[lo], P[hi], P[lo], nlo, nhi, nlo, {flat, false, flat});
+            const PNEdge pn = PNEdge::build(P[lo], P[hi], nlo, nhi, bool(crease[i]));
             for (std::size_t k = 1; k < N; ++k) {
-                const double u = double(k) / double(N);
+                const double t = double(k) / double(N);
                 const std::size_t o = nv + i * per_edge + (k - 1);
-                out.positions[o] = pn.position(u, 0);
-                out.normals[o] = pn.normal(u, 0);
+                out.positions[o] = pn.position(t);
+                out.normals[o] = pn.normal(t);
             }
         }
     });
