@@ -51,8 +51,9 @@ struct SimplifyOptions {
     /// symmetric Hausdorff distance between the input and the output as it will be used (flat
     /// for QEM, the PN surface tessellated at error_factor for PN), measured as
     /// measure_distance does with default options, is at most this. The engine runs to the
-    /// target, then a binary search over its collapses measures real outputs and keeps the
-    /// longest prefix within the bound (stats: error_probes, next_collapse_error).
+    /// target, then a search over its collapses (the input itself first, then galloping down
+    /// from the simplest output, then bisection) measures real outputs and keeps the longest
+    /// prefix within the bound (stats: error_probes, next_collapse_error, error_bound_stop).
     double max_error = 0;
     int error_factor = 4;             ///< PN: the tessellation factor at which the error is measured
     bool measure_output = false;      ///< measure the output's error (stats.measured_*) without a bound

@@ -212,7 +212,7 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     };
     if (options.max_error > 0) {
         // Error-bounded: the largest number of the engine's collapses whose output, measured,
-        // is within the bound. Binary search over the collapse log, keeping ok(lo) and
+        // is within the bound. A search over the collapse log, keeping ok(lo) and
         // !ok(hi): the result is one collapse short of breaking the bound, unless the target
         // stopped the engine first.
         const double bound = options.max_error / scale;
@@ -237,21 +237,45 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
             lo = hi;
             st.error_bound_stop = "the face target or the last legal collapse came first";
         } else {
+            // Gallop down from the fully simplified end by 1, 2, 4, ... collapses (small bases
+            // are cheap to place and measure, and a loose bound ends there), then bisect.
             std::optional<Probe> within;
-            while (hi - lo > 1) {
-                const std::size_t mid = lo + (hi - lo) / 2;
-                Probe p = probe(mid);
+            st.next_collapse_error = best.error.max * scale;
+            for (std::size_t step = 1;; step *= 2) {
+                const std::size_t k = hi > step ? hi - step : 0;
+                if (k == 0) break;
+                Probe p = probe(k);
                 if (p.error.max <= bound) {
-                    lo = mid;
+                    lo = k;
                     within = std::move(p);
-                } else {
-                    hi = mid;
-                    st.next_collapse_error = p.error.max * scale;
+                    break;
                 }
+                hi = k;
+                st.next_collapse_error = p.error.max * scale;
             }
-            best = within ? std::move(*within) : probe(0);
+            if (!within) {
+                Probe unsimplified = probe(0);
+                if (unsimplified.error.max <= bound) within = std::move(unsimplified);
+                else best = std::move(unsimplified);
+            }
+            if (within) {
+                while (hi - lo > 1) {
+                    const std::size_t mid = lo + (hi - lo) / 2;
+                    Probe p = probe(mid);
+                    if (p.error.max <= bound) {
+                        lo = mid;
+                        within = std::move(p);
+                    } else {
+                        hi = mid;
+                        st.next_collapse_error = p.error.max * scale;
+                    }
+                }
+                best = std::move(*within);
+                st.error_bound_stop = "one more collapse breaks the bound";
+            } else {
+                st.error_bound_stop = "the input itself, as used, is not within the bound";
+            }
             st.stop = StopReason::ErrorBound;
-            st.error_bound_stop = "one more collapse breaks the bound";
         }
         copy_placement_stats(best.placement, st);
         st.collapses = lo;
