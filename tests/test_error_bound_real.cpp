@@ -85,12 +85,7 @@ TEST_P(QualitySplit, MaxErrorHoldsIsMeasuredAndIsTight) {
     }
 }
 
-std::string name_of(const ::testing::TestParamInfo<Entry>& info) {
-    std::string s = info.param.path;
-    for (char& c : s)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    return s;
-}
+std::string name_of(const ::testing::TestParamInfo<Entry>& info) { return test::name_of_path(info.param.path); }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, QualitySplit, ::testing::ValuesIn(quality_split()), name_of);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(QualitySplit);

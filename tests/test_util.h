@@ -2,6 +2,7 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -25,6 +26,14 @@ constexpr std::size_t kSanitizerMaxFaces = 60000;
 #else
 constexpr std::size_t kSanitizerMaxFaces = SIZE_MAX;
 #endif
+
+/// A gtest parameter name made of a data path: every character that is not a letter or digit
+/// becomes '_' ("scan/bunny.off" -> "scan_bunny_off").
+inline std::string name_of_path(std::string s) {
+    for (char& c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return s;
+}
 
 /// The same triangles as a polygon soup: every triangle with three vertices of its own.
 inline TriangleMesh soup_of(const TriangleMesh& mesh) {
