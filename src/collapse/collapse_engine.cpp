@@ -427,6 +427,10 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     const std::size_t total = start_faces > face_target ? start_faces - face_target : 1;
     std::size_t next_report = 0;
     std::vector<std::uint32_t> touched;
+    const auto stale = [&](const Entry& x) {
+        return !vertex_alive_[x.a] || !vertex_alive_[x.b] || stamp_[x.a] != x.stamp_a || stamp_[x.b] != x.stamp_b;
+    };
+    std::size_t compacted_size = std::max<std::size_t>(heap_.size(), 1024);
     stats_.stop = StopReason::NoLegalCollapse;
     while (true) {
         if (faces_ <= face_target || vertices_ <= vertex_target) {
@@ -437,7 +441,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         std::pop_heap(heap_.begin(), heap_.end(), cmp);
         const Entry e = heap_.back();
         heap_.pop_back();
-        if (!vertex_alive_[e.a] || !vertex_alive_[e.b] || stamp_[e.a] != e.stamp_a || stamp_[e.b] != e.stamp_b) continue;
+        if (stale(e)) continue;
         const Candidate c = evaluate(e.a, e.b);
         switch (check(e.a, e.b, c)) {
             case Veto::None: break;
@@ -462,6 +466,14 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
             }
         }
         push_edges_of(touched);
+        // Lazy deletion leaves stale entries behind (each costs a pop); once they could make up
+        // half the heap, drop them. Live entries are unique per edge and the order is total, so
+        // the pops that matter come out in the same order.
+        if (heap_.size() > 2 * compacted_size) {
+            heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Entry& x) { return stale(x); }), heap_.end());
+            std::make_heap(heap_.begin(), heap_.end(), cmp);
+            compacted_size = std::max<std::size_t>(heap_.size(), 1024);
+        }
         if (opt_.progress) {
             const std::size_t done = start_faces - faces_;
             if (done >= next_report) {
