@@ -96,7 +96,8 @@ if len(tori) >= 2:
                    f"the median | {'yes' if dev <= 30 else 'no'} |")
 for m in memory:
     bpf = 1024 * m["peak_kb"] / m["faces"]
-    out.append(f"| peak memory ≤ 300 bytes per input face (`simplify --metric {m['metric']}`, {m['input']}) | "
+    how = "" if m.get("measure", True) else " --no-measure"
+    out.append(f"| peak memory ≤ 300 bytes per input face (`simplify --metric {m['metric']}{how}`, {m['input']}) | "
                f"{m['peak_kb'] / 1024:.0f} MiB = {bpf:.0f} bytes/face | {'yes' if bpf <= 300 else 'no'} |")
 t = kernel("BM_Tessellate100kN8Reused/1/")
 if t:

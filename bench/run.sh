@@ -33,15 +33,19 @@ mem_in="$DATA/large/dragon_vrip.ply.gz"
 [ -f "$mem_in" ] || mem_in="$DATA/scan/armadillo_igl.obj"
 echo "[" > bench/results/memory.json
 sep=""
+faces=$(./build/pnsimp info "$mem_in" --json | "$PY" -c "import json,sys; print(json.load(sys.stdin)['triangles'])")
+# As a user runs it (the output's error measured, the default) and with --no-measure.
 for m in qem pn; do
-  out=$(mktemp --suffix=.ply)
-  kb=$( { /usr/bin/time -v ./build/pnsimp simplify "$mem_in" -o "$out" --ratio 0.01 --metric "$m" -q; } 2>&1 |
-        awk '/Maximum resident set size/ {print $6}')
-  faces=$(./build/pnsimp info "$mem_in" --json | "$PY" -c "import json,sys; print(json.load(sys.stdin)['triangles'])")
-  rm -f "$out"
-  echo "  $m: $kb KB for $faces faces"
-  echo "$sep {\"input\": \"$(basename "$mem_in")\", \"metric\": \"$m\", \"faces\": $faces, \"peak_kb\": $kb}" >> bench/results/memory.json
-  sep=","
+  for measure in true false; do
+    out=$(mktemp --suffix=.ply)
+    flag=""; [ "$measure" = false ] && flag="--no-measure"
+    kb=$( { /usr/bin/time -v ./build/pnsimp simplify "$mem_in" -o "$out" --ratio 0.01 --metric "$m" -q $flag; } 2>&1 |
+          awk '/Maximum resident set size/ {print $6}')
+    rm -f "$out"
+    echo "  $m (measured: $measure): $kb KB for $faces faces"
+    echo "$sep {\"input\": \"$(basename "$mem_in")\", \"metric\": \"$m\", \"measure\": $measure, \"faces\": $faces, \"peak_kb\": $kb}" >> bench/results/memory.json
+    sep=","
+  done
 done
 echo "]" >> bench/results/memory.json
 "$PY" bench/make_performance.py bench/results docs
