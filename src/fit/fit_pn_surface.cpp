@@ -24,6 +24,9 @@ namespace {
 
 constexpr int kMaxLocal = 15;  // 3 corners × (2 normal + 3 position) unknowns
 const double kCosMaxTurn = std::cos(45.0 * 3.14159265358979323846 / 180.0);
+// A face must stay within 75° of the input surface its samples project onto (or no further from
+// it than where the fit found it), the engine's rule for collapses.
+const double kCosMaxFromInput = std::cos(75.0 * 3.14159265358979323846 / 180.0);
 
 void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
     const Vec3 a = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
@@ -103,6 +106,7 @@ public:
         assign_unknowns(rep);
         if (unknowns_ == 0) return rep;
         double energy = evaluate();
+        set_input_normals();
         double mu = 1e-3;
         for (int it = 0; it < o_.iterations; ++it) {
             ++rep.steps;
@@ -128,6 +132,22 @@ public:
 
 private:
     void relayout() { refresh_layout(base_, o_.crease_angle_deg, layout_); }
+
+    // Per base face, the mean of the input's face normals at its samples' footpoints, and how far
+    // the face may lean from it (see kCosMaxFromInput).
+    void set_input_normals() {
+        const std::size_t S = grid_.size();
+        input_normal_.assign(base_.num_faces(), Vec3{});
+        min_cos_input_.assign(base_.num_faces(), -2.0);
+        for (std::size_t i = 0; i < layout_.faces.size(); ++i) {
+            Vec3 acc{};
+            for (std::size_t s = 0; s < S; ++s) acc += foot_normal_[i * S + s];
+            const std::uint32_t f = layout_.faces[i];
+            input_normal_[f] = normalized(acc);
+            if (squared_norm(input_normal_[f]) > 0)
+                min_cos_input_[f] = std::min(kCosMaxFromInput, dot(start_normal_[f], input_normal_[f]));
+        }
+    }
 
     void assign_unknowns(FitReport& rep) {
         const std::size_t nv = base_.num_vertices();
@@ -298,7 +318,8 @@ private:
                 base_.positions[v] = old_p[v] + Vec3{delta[position_col_[v]], delta[position_col_[v] + 1], delta[position_col_[v] + 2]};
         }
         // Undo updates that fold the base: a face turned by more than 45° from where the fit
-        // found it (positions), or a vertex normal pointing against one of its faces. Repeat until none is left (undoing a position
+        // found it or leaning more than 75° from the input under it (positions), or a vertex
+        // normal pointing against one of its faces. Repeat until none is left (undoing a position
         // turns its faces back, so this ends at the old state at worst).
         for (bool changed = true; changed;) {
             changed = false;
@@ -307,7 +328,10 @@ private:
                 for (std::size_t k = face_start_[v]; k < face_start_[v + 1] && !bad; ++k) {
                     const Triangle& t = base_.triangles[vertex_faces_[k]];
                     const Vec3 now = face_normal(base_, t);
-                    if (!(dot(normalized(now), start_normal_[vertex_faces_[k]]) >= kCosMaxTurn)) bad = true;
+                    const std::uint32_t f = vertex_faces_[k];
+                    const Vec3 unit = normalized(now);
+                    if (!(dot(unit, start_normal_[f]) >= kCosMaxTurn)) bad = true;
+                    else if (!input_normal_.empty() && !(dot(unit, input_normal_[f]) >= min_cos_input_[f])) bad = true;
                     else if (normal_col_[v] >= 0 && !(dot(base_.normals[v], now) > 0)) bad = true;
                 }
                 if (bad && (base_.positions[v] != old_p[v] || base_.normals[v] != old_n[v])) {
@@ -330,6 +354,8 @@ private:
     std::vector<char> boundary_;
     std::vector<Vec3> anchor_;        // starting vertex normals
     std::vector<Vec3> start_normal_;  // starting unit face normals
+    std::vector<Vec3> input_normal_;  // per face: the input's mean normal under it (set_input_normals)
+    std::vector<double> min_cos_input_;
     std::vector<double> prior_;   // k_v of the normal prior
     PNLayout layout_;
     std::vector<int> normal_col_, position_col_;
