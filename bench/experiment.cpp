@@ -4,11 +4,13 @@
 //   (c) pn base + PN N      (d) --preset paper flat     (e) --preset paper + PN N
 //   (f) meshoptimizer 0.18 flat   (g) CGAL Lindstrom–Turk flat   (h) CGAL Garland–Heckbert flat
 //   and, for the equal-storage view, qem flat at 2K and 1.33K faces; beyond the paper, pn with
-//   surface normals, with fitted normals, with fitted normals and positions (the default), and
-//   on CAD parts the crease rule at 40°;
+//   surface normals, with fitted normals, with fitted normals and positions (all with the paper's
+//   raw λ mix), the default (fitted normals and positions, normalized λ mix), and on CAD parts
+//   the crease rule at 40°;
 // and measure each against the input with pnsimp's Metro-style measure. One JSON object per
-// line is appended to the output file as each cell finishes; cells already there are skipped,
-// so an interrupted run continues where it stopped.
+// line per cell, rewritten as each cell finishes; variants already there are kept and only the
+// missing ones run, so an interrupted run continues where it stopped and a new variant fills in
+// the old cells without re-running the rest.
 //
 //   pnsimp_experiment --data ../shared/data --out bench/results/experiment.jsonl
 //                     [--samples 300000] [--targets 1000,2000,3000,5000,1%] [--only NAME,...]
@@ -26,10 +28,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 
@@ -116,16 +121,28 @@ int main(int argc, char** argv) {
         return 1;
     }
     const auto manifest = nlohmann::json::parse(mf);
-    std::set<std::string> done;
+    // Cells already measured, in file order; each is rewritten with any variant it lacks.
+    std::vector<nlohmann::json> cells;
+    std::map<std::string, std::size_t> cell_index;
+    const auto cell_key = [](const std::string& mesh, std::size_t target) { return mesh + "/" + std::to_string(target); };
     {
         std::ifstream prev(out_path);
         for (std::string line; std::getline(prev, line);)
             if (!line.empty()) {
-                const auto j = nlohmann::json::parse(line);
-                done.insert(j["mesh"].get<std::string>() + "/" + std::to_string(j["target"].get<std::size_t>()));
+                auto j = nlohmann::json::parse(line);
+                cell_index[cell_key(j["mesh"].get<std::string>(), j["target"].get<std::size_t>())] = cells.size();
+                cells.push_back(std::move(j));
             }
     }
-    std::ofstream out(out_path, std::ios::app);
+    const auto save = [&] {  // whole file, replaced at once: an interruption never leaves half a line
+        const std::string tmp = out_path + ".tmp";
+        {
+            std::ofstream out(tmp, std::ios::trunc);
+            for (const auto& c : cells) out << c.dump() << "\n";
+            if (!out) throw std::runtime_error("cannot write " + tmp);
+        }
+        std::filesystem::rename(tmp, out_path);
+    };
     MeasureOptions mo;
     mo.samples = samples;
     for (const auto& row : manifest) {
@@ -149,10 +166,25 @@ int main(int argc, char** argv) {
             targets.push_back(t.back() == '%' ? std::size_t(std::llround(std::stod(t) / 100 * double(in.num_faces()))) : std::stoul(t));
         for (std::size_t target : targets) {
             if (target < 50 || 2 * target > in.num_faces()) continue;  // too small, or not a simplification
-            if (done.count(name + "/" + std::to_string(target))) continue;
+            const auto found = cell_index.find(cell_key(name, target));
+            const bool existing = found != cell_index.end();
             const auto cell_start = Clock::now();
-            nlohmann::json cell = {{"mesh", name}, {"cat", row["cat"]}, {"input_faces", in.num_faces()}, {"target", target},
-                                   {"samples", samples}, {"variants", nlohmann::json::object()}};
+            nlohmann::json cell = existing ? cells[found->second]
+                                           : nlohmann::json{{"mesh", name}, {"cat", row["cat"]}, {"input_faces", in.num_faces()},
+                                                            {"target", target}, {"samples", samples},
+                                                            {"variants", nlohmann::json::object()}};
+            if (existing && cell["samples"] != samples) {
+                std::fprintf(stderr, "%s %zu: the file's cell used %s samples, not %zu; skipped (use another --out)\n",
+                             name.c_str(), target, cell["samples"].dump().c_str(), samples);
+                continue;
+            }
+            // Does any of these variants still need running?
+            const auto want = [&](std::initializer_list<const char*> keys) {
+                for (const char* k : keys)
+                    if (!cell["variants"].contains(k)) return true;
+                return false;
+            };
+            const std::size_t variants_before = cell["variants"].size();
             auto record = [&](const std::string& key, const TriangleMesh& m, double secs, bool pn_base, bool with_region) {
                 nlohmann::json v = {{"faces", m.num_faces()}, {"vertices", referenced_vertices(m)}, {"seconds", secs}};
                 try {
@@ -180,46 +212,73 @@ int main(int argc, char** argv) {
                 return r.mesh;
             };
             double s = 0;
+            // The variants measured before the λ mix became normalized keep the paper's raw mix,
+            // stated here, so that their stored cells stay valid; (x) is today's default.
+            SimplifyOptions raw;
+            raw.lambda = {0.5, 0.25, 0.25};
+            raw.lambda_normalized = false;
             SimplifyOptions qem;
             qem.metric = Metric::QEM;
-            const TriangleMesh a = simplify_timed(qem, s);
-            record("a_qem_flat", a, s, false, true);
-            for (int n : {2, 4, 8}) record("b_qem_pn" + std::to_string(n), tessellate(a, n, 0), s, true, false);
-            SimplifyOptions pn;
-            pn.base_normals = BaseNormals::Carried;  // (c): the paper's metric and normals, default λ, no features
-            const TriangleMesh c = simplify_timed(pn, s);
-            record("c_pn_flat", c, s, true, false);
-            for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
+            if (want({"a_qem_flat", "b_qem_pn2", "b_qem_pn4", "b_qem_pn8"})) {
+                const TriangleMesh a = simplify_timed(qem, s);
+                record("a_qem_flat", a, s, false, true);
+                for (int n : {2, 4, 8}) record("b_qem_pn" + std::to_string(n), tessellate(a, n, 0), s, true, false);
+            }
+            if (want({"c_pn_flat", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8"})) {
+                SimplifyOptions pn = raw;
+                pn.base_normals = BaseNormals::Carried;  // (c): the paper's metric, λ and normals, no features
+                const TriangleMesh c = simplify_timed(pn, s);
+                record("c_pn_flat", c, s, true, false);
+                for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
+            }
             // Beyond the paper (SPEC §7): base vertices on the input surface with its normals.
-            SimplifyOptions pns;
-            pns.base_normals = BaseNormals::Surface;
-            const TriangleMesh cs = simplify_timed(pns, s);
-            for (int n : {2, 4, 8}) record("s_pn_surface_pn" + std::to_string(n), tessellate(cs, n, 0), s, true, false);
+            if (want({"s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8"})) {
+                SimplifyOptions pns = raw;
+                pns.base_normals = BaseNormals::Surface;
+                const TriangleMesh cs = simplify_timed(pns, s);
+                for (int n : {2, 4, 8}) record("s_pn_surface_pn" + std::to_string(n), tessellate(cs, n, 0), s, true, false);
+            }
             // Beyond the paper (issue 5): the least-squares fit of the normals, and of normals and
             // positions (the default for --metric pn); the crease rule at 40° on CAD parts.
-            SimplifyOptions pnf;
-            pnf.base_normals = BaseNormals::Fit;
-            const TriangleMesh cf = simplify_timed(pnf, s);
-            record("u_pn_fit_pn4", tessellate(cf, 4, 0), s, true, false);
-            SimplifyOptions pnd;  // BaseNormals::Auto: fit with positions
-            const TriangleMesh cd = simplify_timed(pnd, s);
-            for (int n : {2, 4, 8}) record("v_pn_fitpos_pn" + std::to_string(n), tessellate(cd, n, 0), s, true, n == 4);
-            if (row["cat"] == "cad") {
-                SimplifyOptions pnc;
+            if (want({"u_pn_fit_pn4"})) {
+                SimplifyOptions pnf = raw;
+                pnf.base_normals = BaseNormals::Fit;
+                const TriangleMesh cf = simplify_timed(pnf, s);
+                record("u_pn_fit_pn4", tessellate(cf, 4, 0), s, true, false);
+            }
+            if (want({"v_pn_fitpos_pn2", "v_pn_fitpos_pn4", "v_pn_fitpos_pn8"})) {
+                SimplifyOptions pnd = raw;  // BaseNormals::Auto: fit with positions
+                const TriangleMesh cd = simplify_timed(pnd, s);
+                for (int n : {2, 4, 8}) record("v_pn_fitpos_pn" + std::to_string(n), tessellate(cd, n, 0), s, true, n == 4);
+            }
+            // Issue 5 item 2: the default — the λ mix over plane counts (lambda_normalized) at the
+            // λ a trial on 11 cells chose, with the fit of normals and positions.
+            if (want({"x_pn_fitpos_lnorm_pn4"})) {
+                SimplifyOptions pnl;
+                const TriangleMesh cl = simplify_timed(pnl, s);
+                record("x_pn_fitpos_lnorm_pn4", tessellate(cl, 4, 0), s, true, false);
+            }
+            if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
+                SimplifyOptions pnc = raw;
                 pnc.crease_angle_deg = 40;
                 const TriangleMesh cc = simplify_timed(pnc, s);
                 record("w_pn_fitpos_crease40_pn4", tessellate(cc, 4, 0, 40.0), s, true, false);
             }
-            SimplifyOptions paper;  // --preset paper: λ = (0.5, 0.25, 0.25), features on, max inheritance
-            paper.features = true;
-            paper.base_normals = BaseNormals::Carried;
-            const TriangleMesh d = simplify_timed(paper, s);
-            record("d_paper_flat", d, s, true, true);
-            for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);
+            if (want({"d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8"})) {
+                SimplifyOptions paper = raw;  // --preset paper: λ = (0.5, 0.25, 0.25) raw, features on, max inheritance
+                paper.features = true;
+                paper.base_normals = BaseNormals::Carried;
+                const TriangleMesh d = simplify_timed(paper, s);
+                record("d_paper_flat", d, s, true, true);
+                for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);
+            }
             auto t0 = Clock::now();
-            const TriangleMesh f = bench::meshopt_simplify_to(in, target);
-            record("f_meshopt", f, seconds(t0), false, false);
+            if (want({"f_meshopt"})) {
+                const TriangleMesh f = bench::meshopt_simplify_to(in, target);
+                record("f_meshopt", f, seconds(t0), false, false);
+            }
             for (bool lt : {true, false}) {
+                if (!want({lt ? "g_cgal_lt" : "h_cgal_gh"})) continue;
                 t0 = Clock::now();
                 const auto g = run_cgal(in, target, lt);
                 const double secs = seconds(t0);
@@ -229,15 +288,23 @@ int main(int argc, char** argv) {
             for (double k : {2.0, 4.0 / 3.0}) {
                 SimplifyOptions q2 = qem;
                 q2.target_faces = std::size_t(std::llround(k * double(target)));
-                if (q2.target_faces >= in.num_faces()) continue;
+                if (q2.target_faces >= in.num_faces() || !want({k == 2.0 ? "qem_flat_2x" : "qem_flat_1.33x"})) continue;
                 t0 = Clock::now();
                 const TriangleMesh m = simplify(in, q2).mesh;
                 record(k == 2.0 ? "qem_flat_2x" : "qem_flat_1.33x", m, seconds(t0), false, false);
             }
-            cell["cell_seconds"] = seconds(cell_start);
-            out << cell.dump() << "\n";
-            out.flush();
-            std::fprintf(stderr, "%-18s %6zu faces: %.1f s\n", name.c_str(), target, seconds(cell_start));
+            if (existing && cell["variants"].size() == variants_before) continue;  // nothing was missing
+            if (existing) {
+                cell["added_seconds"] = cell.value("added_seconds", 0.0) + seconds(cell_start);
+                cells[found->second] = cell;
+            } else {
+                cell["cell_seconds"] = seconds(cell_start);
+                cell_index[cell_key(name, target)] = cells.size();
+                cells.push_back(cell);
+            }
+            save();
+            std::fprintf(stderr, "%-18s %6zu faces: %.1f s%s\n", name.c_str(), target, seconds(cell_start),
+                         existing ? " (variants added)" : "");
         }
     }
     return 0;

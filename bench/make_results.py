@@ -22,9 +22,10 @@ NAMES = {
     "h_cgal_gh": "(h) CGAL Garland-Heckbert", "qem_flat_2x": "qem flat, 2x faces", "qem_flat_1.33x": "qem flat, 1.33x faces",
     "s_pn_surface_pn2": "pn, surface normals + PN2", "s_pn_surface_pn4": "pn, surface normals + PN4",
     "s_pn_surface_pn8": "pn, surface normals + PN8", "u_pn_fit_pn4": "pn, fitted normals + PN4",
-    "v_pn_fitpos_pn2": "pn default (fitted normals and positions) + PN2", "v_pn_fitpos_pn4": "pn default (fitted normals and positions) + PN4",
-    "v_pn_fitpos_pn8": "pn default (fitted normals and positions) + PN8",
-    "w_pn_fitpos_crease40_pn4": "pn default + crease rule 40° + PN4",
+    "v_pn_fitpos_pn2": "pn, fitted normals and positions, raw λ + PN2", "v_pn_fitpos_pn4": "pn, fitted normals and positions, raw λ + PN4",
+    "v_pn_fitpos_pn8": "pn, fitted normals and positions, raw λ + PN8",
+    "w_pn_fitpos_crease40_pn4": "pn, fitted normals and positions, raw λ, crease rule 40° + PN4",
+    "x_pn_fitpos_lnorm_pn4": "pn default (fitted normals and positions, normalized λ) + PN4",
 }
 
 # CSV of every cell
@@ -78,7 +79,7 @@ for n in (2, 4, 8):
                f"beats (b) qem + PN{n} in {compare(f'e_paper_pn{n}', f'b_qem_pn{n}')}; "
                f"beats (g) CGAL Lindstrom-Turk in {compare(f'e_paper_pn{n}', 'g_cgal_lt')}.")
 for n in (2, 4, 8):
-    out.append(f"- N = {n}: (c) pn (default options) + PN{n} beats (a) in {compare(f'c_pn_pn{n}', 'a_qem_flat')}; "
+    out.append(f"- N = {n}: (c) pn (the paper's raw λ mix, carried normals) + PN{n} beats (a) in {compare(f'c_pn_pn{n}', 'a_qem_flat')}; "
                f"beats (g) in {compare(f'c_pn_pn{n}', 'g_cgal_lt')}.")
 out.append(f"- Flat peers: (a) pnsimp qem vs (f) meshoptimizer: {compare('a_qem_flat', 'f_meshopt')}; "
            f"(a) vs (g) CGAL Lindstrom-Turk: {compare('a_qem_flat', 'g_cgal_lt')}; "
@@ -94,8 +95,10 @@ fixed = [c for c in cells if c["target"] in ISSUE_TARGETS]
 out.append("## Beyond the paper: the fitted PN surface (SPEC §7)\n")
 out.append("Cells at 1000, 2000, 3000 and 5000 base faces (the 1 % cells left out), PN surface tessellated at N = 4, "
            "mean error unless said. Variants: *surface*, base vertices moved to the input with its smoothed normals; "
-           "*fit normals*, then a least-squares fit of the normals to the input (`--normals fit`); *default*, the "
-           "fit of normals and positions (`--normals auto` for `--metric pn`, i.e. `--normals fit --fit-positions`). "
+           "*fit normals*, then a least-squares fit of the normals to the input (`--normals fit`); *fit normals and "
+           "positions* (`--normals fit --fit-positions`, what `--normals auto` does for `--metric pn`), these three with "
+           "the paper's raw λ mix (`--lambda-mix raw`); *default*, the fit of normals and positions with the normalized "
+           "λ mix (`--lambda-mix normalized --lambda 0.6,0.39,0.01`, the defaults). "
            "Compared with (a) pnsimp flat QEM at the same faces, (g) CGAL Lindstrom-Turk flat at the same faces, and "
            "pnsimp flat QEM at twice the faces (the same vertex storage as a PN base: a normal per vertex).\n")
 out.append("| variant | beats (a) qem, same faces | beats (g) CGAL LT, same faces | beats qem at 2x faces | Hausdorff no worse than (a) | RMS beats (a) |")
@@ -105,13 +108,17 @@ def cellfmt(x, y, f="mean_rel", subset=None, no_worse=False):
     pairs = pairs_of(x, y, f, subset)
     med = statistics.median(p / q for p, q in pairs) if pairs else float("nan")
     return f"{w}/{n} ({100 * sh:.0f} %), median ratio {med:.3f}"
-for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"), ("v_pn_fitpos_pn4", "default + PN4"),
-                 ("v_pn_fitpos_pn2", "default + PN2"), ("v_pn_fitpos_pn8", "default + PN8")):
+for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"),
+                 ("v_pn_fitpos_pn4", "fit normals and positions + PN4"), ("v_pn_fitpos_pn2", "fit normals and positions + PN2"),
+                 ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**")):
+    if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
+        continue
     out.append(f"| {label} | {cellfmt(k, 'a_qem_flat', subset=fixed)} | {cellfmt(k, 'g_cgal_lt', subset=fixed)} | "
                f"{cellfmt(k, 'qem_flat_2x', subset=fixed)} | {cellfmt(k, 'a_qem_flat', 'max_rel', fixed, True)} | "
                f"{cellfmt(k, 'a_qem_flat', 'rms_rel', fixed)} |")
 out.append("")
-best = "v_pn_fitpos_pn4"
+best = "x_pn_fitpos_lnorm_pn4"
+raw = "v_pn_fitpos_pn4"
 checks = [("beats (a) qem flat, same faces", share(best, "a_qem_flat", subset=fixed), 0.9),
           ("beats (g) CGAL Lindstrom-Turk, same faces", share(best, "g_cgal_lt", subset=fixed), 0.9),
           ("beats qem flat at 2x the faces", share(best, "qem_flat_2x", subset=fixed), 0.5),
@@ -121,6 +128,10 @@ for label, (w, n, sh), goal in checks:
     out.append(f"- {label}: {w} of {n} cells = {100 * sh:.1f} % (target {100 * goal:.0f} %): "
                f"**{'holds' if sh >= goal else 'missed'}**.")
 out.append("")
+out.append("What the normalized λ mix buys (issue 5 item 2): the default against the same fit of normals and "
+           "positions with the paper's raw mix, both + PN4: mean lower in "
+           f"{compare(best, raw, subset=fixed)}; RMS lower in {compare(best, raw, 'rms_rel', fixed)}; Hausdorff lower in "
+           f"{compare(best, raw, 'max_rel', fixed)}.\n")
 out.append("By kind of mesh, default + PN4 (wins / cells):\n")
 out.append("| comparison | " + " | ".join(name for _, name in [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs")]) + " |")
 out.append("|---|---|---|---|---|")
@@ -143,25 +154,25 @@ out.append("")
 cad = [c for c in fixed if c["cat"] == "cad"]
 if cad:
     out.append("CAD parts, RMS error in % of the diagonal (the crease rule's target: PN no worse than flat QEM):\n")
-    out.append("| mesh | base faces | (a) qem flat | default + PN4 | default + crease 40° + PN4 |")
-    out.append("|---|---:|---:|---:|---:|")
+    out.append("| mesh | base faces | (a) qem flat | default + PN4 | fit, raw λ + PN4 | fit, raw λ, crease 40° + PN4 |")
+    out.append("|---|---:|---:|---:|---:|---:|")
     for c in cad:
         g = lambda k: (f"{100 * val(c, k, 'rms_rel'):.4f}" if val(c, k, 'rms_rel') is not None else "–")
-        out.append(f"| {c['mesh']} | {c['target']} | {g('a_qem_flat')} | {g('v_pn_fitpos_pn4')} | {g('w_pn_fitpos_crease40_pn4')} |")
-    w, n, sh = share("v_pn_fitpos_pn4", "a_qem_flat", "rms_rel", cad, True)
+        out.append(f"| {c['mesh']} | {c['target']} | {g('a_qem_flat')} | {g(best)} | {g(raw)} | {g('w_pn_fitpos_crease40_pn4')} |")
+    w, n, sh = share(best, "a_qem_flat", "rms_rel", cad, True)
     w2, n2, sh2 = share("w_pn_fitpos_crease40_pn4", "a_qem_flat", "rms_rel", cad, True)
-    out.append(f"\nRMS no worse than (a): default {w} of {n} CAD cells, with the crease rule {w2} of {n2}.\n")
+    out.append(f"\nRMS no worse than (a): default {w} of {n} CAD cells; the raw λ fit with the crease rule {w2} of {n2}.\n")
 for n in (2, 4, 8):
     out.append(f"- N = {n}: pn with surface normals + PN{n} vs the paper's carried normals (c): {compare(f's_pn_surface_pn{n}', f'c_pn_pn{n}')}; "
-               f"default vs (c): {compare(f'v_pn_fitpos_pn{n}', f'c_pn_pn{n}')}.")
+               f"fit normals and positions (raw λ) vs (c): {compare(f'v_pn_fitpos_pn{n}', f'c_pn_pn{n}')}.")
 out.append("")
 # Per category: where the method wins and where it does not.
 CATS = [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD, sharp features"), ("dirty", "dirty inputs")]
 out.append("## By kind of mesh (mean error; wins / cells, median ratio)\n")
 pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn_pn2", "a_qem_flat", "(c) pn + PN2 vs (a)"),
-                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), ("v_pn_fitpos_pn4", "a_qem_flat", "pn default + PN4 vs (a)"),
-                 ("v_pn_fitpos_pn4", "g_cgal_lt", "pn default + PN4 vs (g) LT"),
-                 ("v_pn_fitpos_pn4", "qem_flat_2x", "pn default + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
+                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), (best, "a_qem_flat", "pn default + PN4 vs (a)"),
+                 (best, "g_cgal_lt", "pn default + PN4 vs (g) LT"),
+                 (best, "qem_flat_2x", "pn default + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
                  ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
 out.append("|---|" + "---|" * len(CATS))
@@ -180,7 +191,7 @@ out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simpli
            "(float32 positions, float32 normals for a PN base, int32 indices).\n")
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
         "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
-        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4",
+        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4",
         "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
@@ -209,7 +220,7 @@ try:
         if len(mc) < 2:
             continue
         fig, ax = plt.subplots(figsize=(6, 4))
-        for k in ("a_qem_flat", "c_pn_pn4", "e_paper_pn4", "s_pn_surface_pn4", "v_pn_fitpos_pn4", "f_meshopt", "g_cgal_lt", "qem_flat_2x"):
+        for k in ("a_qem_flat", "c_pn_pn4", "e_paper_pn4", "s_pn_surface_pn4", "x_pn_fitpos_lnorm_pn4", "f_meshopt", "g_cgal_lt", "qem_flat_2x"):
             pts = [(c["target"], 100 * val(c, k)) for c in mc if val(c, k) is not None]
             if pts:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=NAMES[k])

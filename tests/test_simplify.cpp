@@ -90,6 +90,7 @@ TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
     const std::vector<Vec3> n = angle_weighted_normals(m);
     SimplifyOptions o = options(Metric::PN, 2);
     o.lambda = {0.3, 0.5, 0.2};
+    o.lambda_normalized = false;  // the paper's raw mix first
     SimplifyStats stats;
     CollapseEngine engine(m, n, {}, o, stats);
 
@@ -111,7 +112,10 @@ TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
                                    midpoint(P[t[2]], P[t[0]], n[t[2]], n[t[0]])};
     };
     const Vec3 nv = normalized(n[0] + n[1]);
-    auto direct = [&](const Vec3& v) {
+    struct Terms {
+        double qv, qw, qe;
+    };
+    auto terms = [&](const Vec3& v) {
         double qv = 0, qw = 0;
         for (const Triangle& t : m.triangles)
             for (int k = 0; k < 3; ++k)
@@ -130,11 +134,38 @@ TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
                     }
             }
         const double qe = squared_norm(v - m.positions[0]) + squared_norm(v - m.positions[1]);
-        return o.lambda[0] * qv + o.lambda[1] * qw + o.lambda[2] * qe;
+        return Terms{qv, qw, qe};
+    };
+    auto direct = [&](const Vec3& v) {
+        const Terms t = terms(v);
+        return o.lambda[0] * t.qv + o.lambda[1] * t.qw + o.lambda[2] * t.qe;
     };
     for (const Vec3& v : {Vec3{0.2, 0.05, 0.0}, Vec3{0.3, -0.1, 0.1}, Vec3{-0.4, 0.3, -0.2}}) {
         const double expected = direct(v);
         EXPECT_NEAR(engine.cost_at(0, 1, v), expected, 1e-12 * std::max(1.0, expected));
+    }
+
+    // lambda_normalized: each term over the trace of its quadratic part, which for a quadratic f
+    // is ½ Σ_i ∂²f/∂x_i², exact from central second differences (step 1).
+    SimplifyOptions on = o;
+    on.lambda_normalized = true;
+    SimplifyStats stats_n;
+    CollapseEngine normalized_engine(m, n, {}, on, stats_n);
+    const Vec3 o0{0, 0, 0};
+    Terms trace{0, 0, 0};
+    for (const Vec3& e : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
+        const Terms p = terms(o0 + e), z = terms(o0), q = terms(o0 - e);
+        trace.qv += 0.5 * (p.qv - 2 * z.qv + q.qv);
+        trace.qw += 0.5 * (p.qw - 2 * z.qw + q.qw);
+        trace.qe += 0.5 * (p.qe - 2 * z.qe + q.qe);
+    }
+    EXPECT_NEAR(trace.qe, 6.0, 1e-12);
+    EXPECT_GT(trace.qv, 1.0);  // several planes of weight 1
+    for (const Vec3& v : {Vec3{0.2, 0.05, 0.0}, Vec3{0.3, -0.1, 0.1}, Vec3{-0.4, 0.3, -0.2}}) {
+        const Terms t = terms(v);
+        const double expected = o.lambda[0] * t.qv / trace.qv + o.lambda[1] * t.qw / trace.qw + o.lambda[2] * t.qe / 6.0;
+        EXPECT_NEAR(normalized_engine.cost_at(0, 1, v), expected, 1e-11 * std::max(1.0, expected));
+        EXPECT_GT(std::abs(normalized_engine.cost_at(0, 1, v) - engine.cost_at(0, 1, v)), 1e-6);  // it does change the cost
     }
 }
 
@@ -356,6 +387,33 @@ TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
     EXPECT_NE(header.find("property float w"), std::string::npos);
     EXPECT_NE(header.find("property uchar red"), std::string::npos);
     EXPECT_EQ(pnsimp::test::run_cli("features '" + tmp.file("a.ply") + "' -o '" + tmp.file("f.obj") + "'").exit_code, 2);
+}
+
+// The λ mix on the command line: normalized (0.6, 0.39, 0.01) by default, the paper's raw
+// (0.5, 0.25, 0.25) with --lambda-mix raw or --preset paper, which refuses a --lambda of its own.
+TEST(Simplify, CliLambdaMixDefaultsAndPreset) {
+    pnsimp::test::TempDir tmp;
+    write_mesh(tmp.file("a.ply"), shapes::torus(24, 16));
+    const std::string base = "simplify '" + tmp.file("a.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 200 --no-measure --json";
+    struct Case {
+        std::string args;
+        bool normalized;
+        std::vector<double> lambda;
+    };
+    for (const Case& c : {Case{"", true, {0.6, 0.39, 0.01}}, Case{" --lambda-mix raw", false, {0.5, 0.25, 0.25}},
+                          Case{" --lambda-mix raw --lambda 0.4,0.4,0.2", false, {0.4, 0.4, 0.2}},
+                          Case{" --lambda 0.4,0.4,0.2", true, {0.4, 0.4, 0.2}}, Case{" --preset paper", false, {0.5, 0.25, 0.25}}}) {
+        SCOPED_TRACE(c.args);
+        const auto r = pnsimp::test::run_cli(base + c.args);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_EQ(j["lambda_normalized"].get<bool>(), c.normalized);
+        EXPECT_EQ(j["lambda"].get<std::vector<double>>(), c.lambda);
+    }
+    const auto bad = pnsimp::test::run_cli(base + " --preset paper --lambda 0.4,0.4,0.2");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("drop --lambda"), std::string::npos) << bad.err;
+    EXPECT_EQ(pnsimp::test::run_cli(base + " --lambda-mix sometimes").exit_code, 2);
 }
 
 TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {

@@ -189,6 +189,10 @@ Command add_demo(CLI::App& app) {
             o.base_normals = v.normals;
             o.target_faces = *faces;
             o.crease_angle_deg = v.crease;
+            if (v.normals == BaseNormals::Carried) {  // the paper's method: its raw λ mix too
+                o.lambda = {0.5, 0.25, 0.25};
+                o.lambda_normalized = false;
+            }
             const SimplifyResult r = simplify(shape, o);
             const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
             const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();
@@ -211,8 +215,9 @@ Command add_demo(CLI::App& app) {
                        100 * r.flat.rms / d, 100 * r.pn.max / d, 100 * r.pn.mean / d, 100 * r.pn.rms / d);
         }
         fmt::print("\nqem: Garland-Heckbert QEM. pn-paper: the paper's PN metric with its carried normals, plain PN triangles.\n"
-                   "pn-best: the PN metric, base normals and positions fitted to the input (the default), and the\n"
-                   "crease rule at 40 degrees (SPEC section 7). A PN base is meant to be used through its PN surface (PN4 columns).\n");
+                   "pn-best: the PN metric with its normalized lambda mix, base normals and positions fitted to the\n"
+                   "input (the defaults), and the crease rule at 40 degrees (SPEC section 7). A PN base is meant to\n"
+                   "be used through its PN surface (PN4 columns).\n");
         return 0;
     };
 }

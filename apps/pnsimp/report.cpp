@@ -46,6 +46,7 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
     return {
         {"metric", o.metric == Metric::PN ? "pn" : "qem"},
         {"lambda", o.lambda},
+        {"lambda_normalized", o.lambda_normalized && o.metric == Metric::PN},
         {"features", o.features && o.metric == Metric::PN},
         {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
         {"feature_inheritance", inherit},
@@ -79,7 +80,12 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     fmt::print(out, "{} -> {}\n", j.value("input", ""), j.value("output", ""));
     if (j.contains("repair") && j["repair"]["summary"].get<std::string>() != "nothing to repair")
         fmt::print(out, "  repaired      {}\n", j["repair"]["summary"].get<std::string>());
-    fmt::print(out, "  metric        {}{} (input normals: {}; base: {})\n", j["metric"].get<std::string>(),
+    std::string mix;
+    if (j["metric"] == "pn") {
+        const auto L = j["lambda"].get<std::vector<double>>();
+        mix = fmt::format(", {} lambda {:g},{:g},{:g}", j["lambda_normalized"].get<bool>() ? "normalized" : "raw", L[0], L[1], L[2]);
+    }
+    fmt::print(out, "  metric        {}{}{} (input normals: {}; base: {})\n", j["metric"].get<std::string>(), mix,
                j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>(),
                j["base_normals"].get<std::string>());
     fmt::print(out, "  vertices      {} -> {}\n  faces         {} -> {}\n", j["input_vertices"].get<std::size_t>(),

@@ -23,6 +23,7 @@ Command add_simplify(CLI::App& app) {
         std::size_t faces = 0, vertices = 0;
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
+        std::string lambda_mix = "normalized";
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
              fit_positions = false;
         bool no_repair = false;
@@ -59,14 +60,22 @@ Command add_simplify(CLI::App& app) {
         ->check(CLI::IsMember({"pn", "qem"}))
         ->capture_default_str();
     cmd->add_option("--preset", o->preset,
-                    "paper: the paper's method exactly (pn, lambda 0.5,0.25,0.25, features on, max inheritance, step rule)")
+                    "paper: the paper's method exactly (pn, raw lambda mix 0.5,0.25,0.25, features on, max inheritance, step rule)")
         ->check(CLI::IsMember({"paper"}));
     auto* ff = cmd->add_flag("--features", o->features, "Weight PN costs by the mean-curvature feature metric (SPEC §4)");
     auto* nf = cmd->add_flag("--no-features", o->no_features, "No feature weights (the default)");
     ff->excludes(nf);
-    cmd->add_option("--lambda", o->lambda, "PN mix L1,L2,L3 of Q_v, Q_w, Q_e, summing to 1 (default 0.5,0.25,0.25)")
+    cmd->add_option("--lambda", o->lambda,
+                    "PN mix L1,L2,L3 of Q_v, Q_w, Q_e, summing to 1 (default 0.6,0.39,0.01 with --lambda-mix normalized, "
+                    "the paper's 0.5,0.25,0.25 with raw)")
         ->delimiter(',')
         ->expected(3);
+    cmd->add_option("--lambda-mix", o->lambda_mix,
+                    "normalized: Q_v, Q_w, Q_e each divided by the trace of its 3x3 part (Q_v: its plane count) before the --lambda "
+                    "mix, so the mix does not drift as collapses merge planes (measured better: docs/results.md); raw: the "
+                    "paper's sum of unnormalized terms")
+        ->check(CLI::IsMember({"normalized", "raw"}))
+        ->capture_default_str();
     cmd->add_option("--feature-scale", o->feature_scale, "l: weight of feature vertices")->capture_default_str();
     cmd->add_option("--feature-percentile", o->feature_percentile, "α is this percentile of F")->capture_default_str();
     cmd->add_option("--feature-rule", o->rule, "step: the paper's l·F/α above α; ramp: 1 + (l − 1)·clamp(F/α − 1, 0, 1)")
@@ -142,6 +151,8 @@ Command add_simplify(CLI::App& app) {
         s.inheritance = o->inherit == "sum" ? WeightInheritance::Sum
                         : o->inherit == "mean" ? WeightInheritance::Mean
                                                : WeightInheritance::Max;
+        s.lambda_normalized = o->lambda_mix == "normalized";
+        if (!s.lambda_normalized) s.lambda = {0.5, 0.25, 0.25};
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
         s.base_normals = o->normals == "fit"       ? BaseNormals::Fit
@@ -158,7 +169,10 @@ Command add_simplify(CLI::App& app) {
         if (o->preset == "paper") {
             if (o->metric == "qem") throw Error(ErrorKind::InvalidArgument, "--preset paper uses the PN metric; drop --metric qem");
             s.metric = Metric::PN;
+            if (!o->lambda.empty())
+                throw Error(ErrorKind::InvalidArgument, "--preset paper sets the paper's lambda (0.5,0.25,0.25, raw mix); drop --lambda");
             s.lambda = {0.5, 0.25, 0.25};
+            s.lambda_normalized = false;
             s.features = !o->no_features;
             s.inheritance = WeightInheritance::Max;
             s.feature = FeatureOptions{};

@@ -63,7 +63,13 @@ struct SimplifyOptions {
     /// it instead of the input. Not owned; must outlive the call.
     const TriangleMesh* reference = nullptr;
 
-    std::array<double, 3> lambda = {0.5, 0.25, 0.25};  ///< PN mix (Q_v, Q_w, Q_e); must sum to 1
+    /// PN mix (Q_v, Q_w, Q_e); must sum to 1. The paper's is (0.5, 0.25, 0.25) with raw terms
+    /// (lambda_normalized = false, `--preset paper`); the default mixes normalized terms.
+    std::array<double, 3> lambda = {0.6, 0.39, 0.01};
+    /// PN: divide each of Q_v, Q_w, Q_e by the trace of its 3×3 part (for Q_v its weighted plane
+    /// count; 6 for Q_e's two points) before the λ mix, so that the mix does not drift with the number of
+    /// planes merged (SPEC §7). Measured in docs/results.md against the paper's raw mix.
+    bool lambda_normalized = true;
     bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
     FeatureOptions feature;          ///< l, percentile, rule
     WeightInheritance inheritance = WeightInheritance::Max;

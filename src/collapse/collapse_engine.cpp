@@ -237,6 +237,19 @@ Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const
         for (const Neighbor& n : neighbors_[v])
             if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], normal);
     }
+    if (opt_.lambda_normalized) {
+        // Each term over the trace of its 3×3 part — for Q_v the weighted number of its planes,
+        // for Q_w that of the planes as transferred by M_p, 6 for Q_e's two end points — so each
+        // is a mean squared distance per constrained direction and the mix no longer drifts with
+        // how many planes a term holds (SPEC §7: Q_e dominates early, the plane terms later, at a
+        // pace set by the input's density).
+        const Quadric qv = vertex_quadric_[a] + vertex_quadric_[b];
+        const double tv = qv.a00 + qv.a11 + qv.a22, tw = qw.a00 + qw.a11 + qw.a22;
+        Quadric q = (L[2] / 6.0) * pn_edge_end_quadric(pos_[a], pos_[b]);
+        if (tv > 0) q += (L[0] / tv) * qv;
+        if (tw > 0) q += (L[1] / tw) * qw;
+        return q;
+    }
     Quadric q = L[0] * (vertex_quadric_[a] + vertex_quadric_[b]);
     q += L[1] * qw;
     q += L[2] * pn_edge_end_quadric(pos_[a], pos_[b]);
