@@ -390,7 +390,8 @@ TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
 }
 
 // The λ mix on the command line: normalized (0.6, 0.39, 0.01) by default, the paper's raw
-// (0.5, 0.25, 0.25) with --lambda-mix raw or --preset paper, which refuses a --lambda of its own.
+// (0.5, 0.25, 0.25) with --lambda-mix raw, --features or --preset paper (which refuses a --lambda of
+// its own).
 TEST(Simplify, CliLambdaMixDefaultsAndPreset) {
     pnsimp::test::TempDir tmp;
     write_mesh(tmp.file("a.ply"), shapes::torus(24, 16));
@@ -402,7 +403,9 @@ TEST(Simplify, CliLambdaMixDefaultsAndPreset) {
     };
     for (const Case& c : {Case{"", true, {0.6, 0.39, 0.01}}, Case{" --lambda-mix raw", false, {0.5, 0.25, 0.25}},
                           Case{" --lambda-mix raw --lambda 0.4,0.4,0.2", false, {0.4, 0.4, 0.2}},
-                          Case{" --lambda 0.4,0.4,0.2", true, {0.4, 0.4, 0.2}}, Case{" --preset paper", false, {0.5, 0.25, 0.25}}}) {
+                          Case{" --lambda 0.4,0.4,0.2", true, {0.4, 0.4, 0.2}}, Case{" --preset paper", false, {0.5, 0.25, 0.25}},
+                          Case{" --features", false, {0.5, 0.25, 0.25}},
+                          Case{" --features --lambda-mix normalized", true, {0.6, 0.39, 0.01}}}) {
         SCOPED_TRACE(c.args);
         const auto r = pnsimp::test::run_cli(base + c.args);
         ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -23,7 +23,7 @@ Command add_simplify(CLI::App& app) {
         std::size_t faces = 0, vertices = 0;
         double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
         std::vector<double> lambda;
-        std::string lambda_mix = "normalized";
+        std::string lambda_mix;  // empty: normalized, raw with --features
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
              fit_positions = false;
         bool no_repair = false;
@@ -66,16 +66,16 @@ Command add_simplify(CLI::App& app) {
     auto* nf = cmd->add_flag("--no-features", o->no_features, "No feature weights (the default)");
     ff->excludes(nf);
     cmd->add_option("--lambda", o->lambda,
-                    "PN mix L1,L2,L3 of Q_v, Q_w, Q_e, summing to 1 (default 0.6,0.39,0.01 with --lambda-mix normalized, "
-                    "the paper's 0.5,0.25,0.25 with raw)")
+                    "PN mix L1,L2,L3 of Q_v, Q_w, Q_e, summing to 1 (default 0.6,0.39,0.01 for the normalized mix, "
+                    "the paper's 0.5,0.25,0.25 for the raw one)")
         ->delimiter(',')
         ->expected(3);
     cmd->add_option("--lambda-mix", o->lambda_mix,
                     "normalized: Q_v, Q_w, Q_e each divided by the trace of its 3x3 part (Q_v: its plane count) before the --lambda "
                     "mix, so the mix does not drift as collapses merge planes (measured better: docs/results.md); raw: the "
-                    "paper's sum of unnormalized terms")
-        ->check(CLI::IsMember({"normalized", "raw"}))
-        ->capture_default_str();
+                    "paper's sum of unnormalized terms. Default: normalized, but raw with --features (the feature weights "
+                    "scale costs that the normalized mix no longer scales by area: measured worse together)")
+        ->check(CLI::IsMember({"normalized", "raw"}));
     cmd->add_option("--feature-scale", o->feature_scale, "l: weight of feature vertices")->capture_default_str();
     cmd->add_option("--feature-percentile", o->feature_percentile, "α is this percentile of F")->capture_default_str();
     cmd->add_option("--feature-rule", o->rule, "step: the paper's l·F/α above α; ramp: 1 + (l − 1)·clamp(F/α − 1, 0, 1)")
@@ -151,7 +151,7 @@ Command add_simplify(CLI::App& app) {
         s.inheritance = o->inherit == "sum" ? WeightInheritance::Sum
                         : o->inherit == "mean" ? WeightInheritance::Mean
                                                : WeightInheritance::Max;
-        s.lambda_normalized = o->lambda_mix == "normalized";
+        s.lambda_normalized = o->lambda_mix.empty() ? !o->features : o->lambda_mix == "normalized";
         if (!s.lambda_normalized) s.lambda = {0.5, 0.25, 0.25};
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;

@@ -68,7 +68,10 @@ struct SimplifyOptions {
     std::array<double, 3> lambda = {0.6, 0.39, 0.01};
     /// PN: divide each of Q_v, Q_w, Q_e by the trace of its 3×3 part (for Q_v its weighted plane
     /// count; 6 for Q_e's two points) before the λ mix, so that the mix does not drift with the number of
-    /// planes merged (SPEC §7). Measured in docs/results.md against the paper's raw mix.
+    /// planes merged (SPEC §7). Measured in docs/results.md against the paper's raw mix, without
+    /// feature weights: with `features`, use the raw mix (λ 0.5, 0.25, 0.25), as the CLI does —
+    /// normalized terms lose the area scale the weights multiply (bunny 1 %, PN4 RMS 0.20 % against
+    /// 0.12 % raw).
     bool lambda_normalized = true;
     bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
     FeatureOptions feature;          ///< l, percentile, rule
