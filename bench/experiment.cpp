@@ -215,8 +215,7 @@ int main(int argc, char** argv) {
             // The variants measured before the λ mix became normalized keep the paper's raw mix,
             // stated here, so that their stored cells stay valid; (x) is today's default.
             SimplifyOptions raw;
-            raw.lambda = {0.5, 0.25, 0.25};
-            raw.lambda_normalized = false;
+            use_paper_lambda_mix(raw);
             SimplifyOptions qem;
             qem.metric = Metric::QEM;
             if (want({"a_qem_flat", "b_qem_pn2", "b_qem_pn4", "b_qem_pn8"})) {

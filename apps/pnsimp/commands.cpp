@@ -189,10 +189,7 @@ Command add_demo(CLI::App& app) {
             o.base_normals = v.normals;
             o.target_faces = *faces;
             o.crease_angle_deg = v.crease;
-            if (v.normals == BaseNormals::Carried) {  // the paper's method: its raw λ mix too
-                o.lambda = {0.5, 0.25, 0.25};
-                o.lambda_normalized = false;
-            }
+            if (v.normals == BaseNormals::Carried) use_paper_lambda_mix(o);  // the paper's method: its λ mix too
             const SimplifyResult r = simplify(shape, o);
             const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
             const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();

@@ -152,7 +152,7 @@ Command add_simplify(CLI::App& app) {
                         : o->inherit == "mean" ? WeightInheritance::Mean
                                                : WeightInheritance::Max;
         s.lambda_normalized = o->lambda_mix.empty() ? !o->features : o->lambda_mix == "normalized";
-        if (!s.lambda_normalized) s.lambda = {0.5, 0.25, 0.25};
+        if (!s.lambda_normalized) use_paper_lambda_mix(s);
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
         s.base_normals = o->normals == "fit"       ? BaseNormals::Fit
@@ -171,8 +171,7 @@ Command add_simplify(CLI::App& app) {
             s.metric = Metric::PN;
             if (!o->lambda.empty())
                 throw Error(ErrorKind::InvalidArgument, "--preset paper sets the paper's lambda (0.5,0.25,0.25, raw mix); drop --lambda");
-            s.lambda = {0.5, 0.25, 0.25};
-            s.lambda_normalized = false;
+            use_paper_lambda_mix(s);
             s.features = !o->no_features;
             s.inheritance = WeightInheritance::Max;
             s.feature = FeatureOptions{};

@@ -100,6 +100,12 @@ struct SimplifyOptions {
     std::function<bool(double)> progress;
 };
 
+/// The paper's λ mix (SPEC §3, eq. 5): λ = (0.5, 0.25, 0.25) over raw terms.
+inline void use_paper_lambda_mix(SimplifyOptions& o) {
+    o.lambda = {0.5, 0.25, 0.25};
+    o.lambda_normalized = false;
+}
+
 enum class StopReason { Target, NoLegalCollapse, ErrorBound };
 
 struct SimplifyStats {

@@ -483,7 +483,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         // half the heap, drop them. Live entries are unique per edge and the order is total, so
         // the pops that matter come out in the same order.
         if (heap_.size() > 2 * compacted_size) {
-            heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Entry& x) { return stale(x); }), heap_.end());
+            heap_.erase(std::remove_if(heap_.begin(), heap_.end(), stale), heap_.end());
             std::make_heap(heap_.begin(), heap_.end(), cmp);
             compacted_size = std::max<std::size_t>(heap_.size(), 1024);
         }

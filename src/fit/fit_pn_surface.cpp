@@ -331,7 +331,7 @@ private:
                     const std::uint32_t f = vertex_faces_[k];
                     const Vec3 unit = normalized(now);
                     if (!(dot(unit, start_normal_[f]) >= kCosMaxTurn)) bad = true;
-                    else if (!input_normal_.empty() && !(dot(unit, input_normal_[f]) >= min_cos_input_[f])) bad = true;
+                    else if (!(dot(unit, input_normal_[f]) >= min_cos_input_[f])) bad = true;
                     else if (normal_col_[v] >= 0 && !(dot(base_.normals[v], now) > 0)) bad = true;
                 }
                 if (bad && (base_.positions[v] != old_p[v] || base_.normals[v] != old_n[v])) {
