@@ -122,7 +122,7 @@ struct SimplifyStats {
     double max_cost = 0;                ///< largest (weighted) cost accepted, in model units²
     double time_setup = 0, time_curvature = 0, time_queue = 0, time_collapse = 0, time_output = 0;  ///< s
     StopReason stop = StopReason::Target;
-    std::string normals_source;  ///< "angle-weighted" or "file"
+    std::string normals_source;  ///< "angle-weighted", "file" or "unused" (carried QEM reads no normals)
     std::string base_normals;  ///< "fit", "surface" or "carried": what the base mesh got
     std::size_t surface_moves_refused = 0;  ///< BaseNormals::Surface: vertices left in place (a face would flip)
     /// BaseNormals::Fit: symmetric RMS distance (model units) of the PN surface tessellated at

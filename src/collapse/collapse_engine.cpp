@@ -16,15 +16,15 @@
 namespace pnsimp {
 namespace {
 
+template <class T>
+void erase_value(std::vector<T>& v, const T& x) {
+    v.erase(std::remove(v.begin(), v.end(), x), v.end());
+}
+
 bool heap_after(const auto& x, const auto& y) {  // min-heap on cost, then indices
     if (x.cost != y.cost) return x.cost > y.cost;
     if (x.a != y.a) return x.a > y.a;
     return x.b > y.b;
-}
-
-template <class T>
-void erase_value(std::vector<T>& v, const T& x) {
-    v.erase(std::remove(v.begin(), v.end(), x), v.end());
 }
 
 }  // namespace
@@ -33,9 +33,9 @@ CollapseEngine::CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> norma
                                const SimplifyOptions& options, SimplifyStats& stats)
     : opt_(options),
       stats_(stats),
-      pos_(mesh.positions),
-      normal_(std::move(normals)),
-      weight_(std::move(weights)),
+      pos_(mesh.positions.begin(), mesh.positions.end()),
+      normal_(normals.begin(), normals.end()),
+      weight_(weights.begin(), weights.end()),
       cos_max_change_(std::cos(options.max_normal_change_deg * std::numbers::pi / 180.0)) {
     build_adjacency(mesh);
     build_quadrics();
@@ -43,7 +43,7 @@ CollapseEngine::CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> norma
 
 void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     const std::size_t nv = mesh.positions.size();
-    tri_ = mesh.triangles;
+    tri_.assign(mesh.triangles.begin(), mesh.triangles.end());
     faces_ = tri_.size();
     face_alive_.assign(faces_, 1);
     vertex_faces_.assign(nv, {});
@@ -54,7 +54,7 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     vertices_ = std::size_t(std::count(vertex_alive_.begin(), vertex_alive_.end(), 1));
 
     // Undirected edges with their face counts.
-    std::vector<std::uint64_t> keys;
+    BigVector<std::uint64_t> keys;
     keys.reserve(3 * faces_);
     for (const Triangle& t : tri_)
         for (int k = 0; k < 3; ++k) {
@@ -63,7 +63,10 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
         }
     std::sort(keys.begin(), keys.end());
     neighbors_.assign(nv, {});
-    locked_ = non_manifold_vertex_flags(mesh);
+    {
+        const std::vector<char> nm = non_manifold_vertex_flags(mesh);
+        locked_.assign(nm.begin(), nm.end());
+    }
     boundary_.assign(nv, 0);
     std::uint32_t edges = 0;
     for (std::size_t i = 0; i < keys.size();) {
@@ -420,7 +423,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();
     // Initial costs, in parallel (each edge independent), then one heap.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    BigVector<std::pair<std::uint32_t, std::uint32_t>> edges;
     for (std::uint32_t a = 0; a < neighbors_.size(); ++a)
         for (const Neighbor& n : neighbors_[a])
             if (a < n.v) edges.emplace_back(a, n.v);

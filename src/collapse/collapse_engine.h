@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "math/quadric.h"
+#include "util/huge_page_allocator.h"
 #include "pnsimp/simplify.h"
 
 namespace pnsimp {
@@ -71,20 +72,20 @@ private:
 
     const SimplifyOptions& opt_;
     SimplifyStats& stats_;
-    std::vector<Vec3> pos_, normal_;
-    std::vector<Vec3> region_normal_;  // Σ area·n of the input faces merged into each vertex
-    std::vector<double> weight_;
-    std::vector<Quadric> vertex_quadric_, edge_quadric_;
-    std::vector<Triangle> tri_;
-    std::vector<char> face_alive_, vertex_alive_, locked_, boundary_;
-    std::vector<char> crease_edge_;             // per edge id
-    std::vector<std::uint8_t> crease_degree_;   // crease edges at each vertex (capped at 255)
+    BigVector<Vec3> pos_, normal_;
+    BigVector<Vec3> region_normal_;  // Σ area·n of the input faces merged into each vertex
+    BigVector<double> weight_;
+    BigVector<Quadric> vertex_quadric_, edge_quadric_;
+    BigVector<Triangle> tri_;
+    BigVector<char> face_alive_, vertex_alive_, locked_, boundary_;
+    BigVector<char> crease_edge_;             // per edge id
+    BigVector<std::uint8_t> crease_degree_;   // crease edges at each vertex (capped at 255)
     std::vector<std::vector<std::uint32_t>> vertex_faces_;
     std::vector<std::vector<Neighbor>> neighbors_;
-    std::vector<std::uint32_t> stamp_, mark_;
+    BigVector<std::uint32_t> stamp_, mark_;
     std::vector<std::uint32_t> dying_;  // scratch of collapse(): the faces on the collapsed edge
     std::uint32_t mark_round_ = 0;
-    std::vector<Entry> heap_;
+    std::vector<Entry> heap_;  // grows and shrinks: plain pages (huge-page faults can stall on compaction)
     std::vector<Record> log_;
     std::size_t faces_ = 0, vertices_ = 0;
     double cos_max_change_;

@@ -128,7 +128,14 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     if (work.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "simplify: the mesh has no non-degenerate face");
 
     std::vector<Vec3> normals;
-    if (options.use_file_normals && input.has_normals()) {
+    // Flat QEM with carried normals never reads the input's vertex normals (its output's are
+    // recomputed from the base mesh), so they are not computed.
+    const bool normals_unused = options.metric == Metric::QEM && !options.reference &&
+                                (options.base_normals == BaseNormals::Auto || options.base_normals == BaseNormals::Carried);
+    if (normals_unused) {
+        normals.assign(work.positions.size(), Vec3{});
+        st.normals_source = "unused";
+    } else if (options.use_file_normals && input.has_normals()) {
         normals = input.normals;
         st.normals_source = "file";
     } else {

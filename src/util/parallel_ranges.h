@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "util/huge_page_allocator.h"
+
 namespace pnsimp {
 
 template <class F>
@@ -34,7 +36,7 @@ namespace pnsimp {
 template <class T, class Compute, class Consume>
 void parallel_compute_serial_consume(std::size_t n, int threads, Compute&& compute, Consume&& consume,
                                      std::size_t chunk = std::size_t(1) << 15) {
-    std::vector<T> buffer(std::min(chunk, n));
+    BigVector<T> buffer(std::min(chunk, n));  // large: on huge pages
     for (std::size_t b = 0; b < n; b += chunk) {
         const std::size_t m = std::min(chunk, n - b);
         parallel_ranges(m, threads, 512, [&](std::size_t lo, std::size_t hi) {

@@ -1,0 +1,56 @@
+// An allocator for the simplifier's large per-vertex, per-face and per-edge arrays (internal):
+// blocks of 1 MiB and more are 2 MiB-aligned (rounded up to whole huge pages) and marked for transparent huge pages
+// (madvise(MADV_HUGEPAGE)), so the kernel maps them 2 MiB at a time instead of faulting in every
+// 4 KiB page on first touch. Measured on this project's VM (THP in "madvise" mode): first-touch
+// page faults were about a fifth of the time of setting up the collapse engine. Smaller blocks
+// and other systems get plain malloc. Memory is released with free() either way.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace pnsimp {
+
+template <class T>
+struct HugePageAllocator {
+    using value_type = T;
+    static constexpr std::size_t huge_page = std::size_t(2) << 20;
+    static constexpr std::size_t threshold = std::size_t(1) << 20;
+
+    HugePageAllocator() = default;
+    template <class U>
+    HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+
+    T* allocate(std::size_t n) {
+        if (n > (std::size_t(PTRDIFF_MAX) - huge_page) / sizeof(T)) throw std::bad_alloc();
+        const std::size_t bytes = n * sizeof(T);
+        void* p = nullptr;
+        if (bytes >= threshold) {
+            const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+            p = std::aligned_alloc(huge_page, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+            if (p) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure changes nothing
+#endif
+        } else {
+            p = std::malloc(bytes ? bytes : 1);
+        }
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+
+    template <class U>
+    bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+
+/// std::vector on huge pages when large.
+template <class T>
+using BigVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace pnsimp
