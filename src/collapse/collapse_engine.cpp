@@ -1,5 +1,5 @@
-// The edge-collapse engine (SPEC §5). Lazy deletion by per-vertex version stamps; ties broken
-// on the vertex indices, so the same input always gives the same output.
+// The edge-collapse engine (SPEC §5). One queue entry per edge, updated in place when its cost
+// changes; ties broken on the vertex indices, so the same input always gives the same output.
 #include "collapse/collapse_engine.h"
 
 #include <algorithm>
@@ -19,12 +19,6 @@ namespace {
 template <class T>
 void erase_value(std::vector<T>& v, const T& x) {
     v.erase(std::remove(v.begin(), v.end(), x), v.end());
-}
-
-bool heap_after(const auto& x, const auto& y) {  // min-heap on cost, then indices
-    if (x.cost != y.cost) return x.cost > y.cost;
-    if (x.a != y.a) return x.a > y.a;
-    return x.b > y.b;
 }
 
 }  // namespace
@@ -107,8 +101,9 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
         for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
     }
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
-    stamp_.assign(nv, 0);
     mark_.assign(nv, 0);
+    heap_ = IndexedHeap<Entry, EntryAfter>(edges);
+    edge_count_ = edges;
     region_normal_.assign(nv, Vec3{});
     for (const Triangle& t : tri_) {
         const Vec3 c = cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]);  // 2·area·n
@@ -367,6 +362,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
     vertex_faces_[gone].clear();
     // Edges: (gone, p) becomes (keep, p); where (keep, p) exists, its quadric absorbs it.
     auto& nk = neighbors_[keep];
+    heap_.erase(edge_id(keep, gone));
     nk.erase(std::remove_if(nk.begin(), nk.end(), [&](const Neighbor& n) { return n.v == gone; }), nk.end());
     for (const Neighbor& ng : neighbors_[gone]) {
         if (ng.v == keep) continue;
@@ -374,6 +370,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
         np.erase(std::remove_if(np.begin(), np.end(), [&](const Neighbor& n) { return n.v == gone; }), np.end());
         const std::uint32_t existing = edge_id(keep, ng.v);
         if (existing != UINT32_MAX) {
+            heap_.erase(ng.edge);  // merged into `existing`
             if (!edge_quadric_.empty()) edge_quadric_[existing] += edge_quadric_[ng.edge];  // SPEC §3, after the collapse
             crease_edge_[existing] = crease_edge_[existing] || crease_edge_[ng.edge];
         } else {
@@ -402,8 +399,6 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
         update_crease_degree(keep);
         for (const Neighbor& n : neighbors_[keep]) update_crease_degree(n.v);
     }
-    ++stamp_[keep];
-    ++stamp_[gone];
 }
 
 void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
@@ -413,9 +408,7 @@ void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
         for (const Neighbor& n : neighbors_[v]) {
             if (mark_[n.v] == mark_round_ && n.v < v) continue;  // pushed from the other end
             const std::uint32_t a = std::min(v, n.v), b = std::max(v, n.v);
-            const Candidate c = evaluate(a, b);
-            heap_.push_back({c.cost, a, b, stamp_[a], stamp_[b]});
-            std::push_heap(heap_.begin(), heap_.end(), [](const Entry& x, const Entry& y) { return heap_after(x, y); });
+            heap_.set(n.edge, {evaluate(a, b).cost, a, b});
         }
 }
 
@@ -423,19 +416,15 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();
     // Initial costs, in parallel (each edge independent), then one heap.
-    BigVector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    std::vector<IndexedHeap<Entry, EntryAfter>::Node> items;
+    items.reserve(edge_count_);
     for (std::uint32_t a = 0; a < neighbors_.size(); ++a)
         for (const Neighbor& n : neighbors_[a])
-            if (a < n.v) edges.emplace_back(a, n.v);
-    heap_.resize(edges.size());
-    parallel_ranges(edges.size(), opt_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) {
-            const auto [a, b] = edges[i];
-            heap_[i] = {evaluate(a, b).cost, a, b, 0, 0};
-        }
+            if (a < n.v) items.push_back({{0.0, a, n.v}, n.edge});
+    parallel_ranges(items.size(), opt_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b).cost;
     });
-    const auto cmp = [](const Entry& x, const Entry& y) { return heap_after(x, y); };
-    std::make_heap(heap_.begin(), heap_.end(), cmp);
+    heap_.assign(std::move(items));
     stats_.time_queue = std::chrono::duration<double>(Clock::now() - t0).count();
 
     t0 = Clock::now();
@@ -443,10 +432,6 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     const std::size_t total = start_faces > face_target ? start_faces - face_target : 1;
     std::size_t next_report = 0;
     std::vector<std::uint32_t> touched;
-    const auto stale = [&](const Entry& x) {
-        return !vertex_alive_[x.a] || !vertex_alive_[x.b] || stamp_[x.a] != x.stamp_a || stamp_[x.b] != x.stamp_b;
-    };
-    std::size_t compacted_size = std::max<std::size_t>(heap_.size(), 1024);
     stats_.stop = StopReason::NoLegalCollapse;
     while (true) {
         if (faces_ <= face_target || vertices_ <= vertex_target) {
@@ -454,10 +439,9 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
             break;
         }
         if (heap_.empty()) break;
-        std::pop_heap(heap_.begin(), heap_.end(), cmp);
-        const Entry e = heap_.back();
-        heap_.pop_back();
-        if (stale(e)) continue;
+        // The cheapest edge leaves the queue; if vetoed, it returns only when a collapse next
+        // to it changes its cost.
+        const Entry e = heap_.pop().second;
         const Candidate c = evaluate(e.a, e.b);
         switch (check(e.a, e.b, c)) {
             case Veto::None: break;
@@ -475,21 +459,9 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         // Costs that changed: QEM, the edges at the new vertex; PN, also every edge of its
         // neighbours (their midpoint terms and normals involve the new vertex).
         touched.assign(1, keep);
-        if (opt_.metric == Metric::PN) {
-            for (const Neighbor& n : neighbors_[keep]) {
-                touched.push_back(n.v);
-                ++stamp_[n.v];
-            }
-        }
+        if (opt_.metric == Metric::PN)
+            for (const Neighbor& n : neighbors_[keep]) touched.push_back(n.v);
         push_edges_of(touched);
-        // Lazy deletion leaves stale entries behind (each costs a pop); once they could make up
-        // half the heap, drop them. Live entries are unique per edge and the order is total, so
-        // the pops that matter come out in the same order.
-        if (heap_.size() > 2 * compacted_size) {
-            heap_.erase(std::remove_if(heap_.begin(), heap_.end(), stale), heap_.end());
-            std::make_heap(heap_.begin(), heap_.end(), cmp);
-            compacted_size = std::max<std::size_t>(heap_.size(), 1024);
-        }
         if (opt_.progress) {
             const std::size_t done = start_faces - faces_;
             if (done >= next_report) {

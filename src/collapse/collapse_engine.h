@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "collapse/indexed_heap.h"
 #include "math/quadric.h"
 #include "util/huge_page_allocator.h"
 #include "pnsimp/simplify.h"
@@ -47,7 +48,14 @@ private:
     };
     struct Entry {
         double cost;
-        std::uint32_t a, b, stamp_a, stamp_b;
+        std::uint32_t a, b;  // a < b
+    };
+    struct EntryAfter {  // min-heap on cost, then the vertex indices: a total order
+        bool operator()(const Entry& x, const Entry& y) const {
+            if (x.cost != y.cost) return x.cost > y.cost;
+            if (x.a != y.a) return x.a > y.a;
+            return x.b > y.b;
+        }
     };
     struct Candidate {
         double cost = 0;
@@ -82,12 +90,12 @@ private:
     BigVector<std::uint8_t> crease_degree_;   // crease edges at each vertex (capped at 255)
     std::vector<std::vector<std::uint32_t>> vertex_faces_;
     std::vector<std::vector<Neighbor>> neighbors_;
-    BigVector<std::uint32_t> stamp_, mark_;
+    BigVector<std::uint32_t> mark_;
     std::vector<std::uint32_t> dying_;  // scratch of collapse(): the faces on the collapsed edge
     std::uint32_t mark_round_ = 0;
-    std::vector<Entry> heap_;  // grows and shrinks: plain pages (huge-page faults can stall on compaction)
+    IndexedHeap<Entry, EntryAfter> heap_;  // one entry per edge id that may collapse
     std::vector<Record> log_;
-    std::size_t faces_ = 0, vertices_ = 0;
+    std::size_t faces_ = 0, vertices_ = 0, edge_count_ = 0;
     double cos_max_change_;
 };
 
