@@ -91,7 +91,6 @@ int main(int argc, char** argv) {
                 tq.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                 o.metric = Metric::PN;
                 o.features = pn_features;
-                if (pn_features) use_paper_lambda_mix(o);  // as the CLI: feature weights with the paper's λ mix
                 t0 = Clock::now();
                 op = simplify(in, o).mesh;
                 tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());

@@ -90,7 +90,7 @@ TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
     const std::vector<Vec3> n = angle_weighted_normals(m);
     SimplifyOptions o = options(Metric::PN, 2);
     o.lambda = {0.3, 0.5, 0.2};
-    o.lambda_normalized = false;  // the paper's raw mix first
+    o.lambda_mix = LambdaMix::Raw;  // the paper's raw mix first
     SimplifyStats stats;
     CollapseEngine engine(m, n, {}, o, stats);
 
@@ -148,7 +148,7 @@ TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
     // lambda_normalized: each term over the trace of its quadratic part, which for a quadratic f
     // is ½ Σ_i ∂²f/∂x_i², exact from central second differences (step 1).
     SimplifyOptions on = o;
-    on.lambda_normalized = true;
+    on.lambda_mix = LambdaMix::Normalized;
     SimplifyStats stats_n;
     CollapseEngine normalized_engine(m, n, {}, on, stats_n);
     const Vec3 o0{0, 0, 0};
@@ -387,6 +387,37 @@ TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
     EXPECT_NE(header.find("property float w"), std::string::npos);
     EXPECT_NE(header.find("property uchar red"), std::string::npos);
     EXPECT_EQ(pnsimp::test::run_cli("features '" + tmp.file("a.ply") + "' -o '" + tmp.file("f.obj") + "'").exit_code, 2);
+}
+
+// The λ mix in the library: Auto is the normalized mix without feature weights and the paper's
+// raw one with them, bit for bit the same output as asking for that mix; a λ of zeros is the
+// mix's own.
+TEST(Simplify, AutoLambdaMixFollowsFeatureWeights) {
+    SimplifyOptions o;
+    EXPECT_TRUE(resolved_lambda(o).normalized);
+    EXPECT_EQ(resolved_lambda(o).lambda, (std::array<double, 3>{0.6, 0.39, 0.01}));
+    o.features = true;
+    EXPECT_FALSE(resolved_lambda(o).normalized);
+    EXPECT_EQ(resolved_lambda(o).lambda, (std::array<double, 3>{0.5, 0.25, 0.25}));
+    o.lambda = {0.4, 0.4, 0.2};
+    EXPECT_EQ(resolved_lambda(o).lambda, o.lambda);  // a λ of one's own is kept
+    o.lambda_mix = LambdaMix::Normalized;
+    EXPECT_TRUE(resolved_lambda(o).normalized);
+
+    const TriangleMesh m = shapes::torus(40, 24);
+    auto run = [&](bool features, LambdaMix mix) {
+        SimplifyOptions s = options(Metric::PN, 300);
+        s.base_normals = BaseNormals::Carried;  // the engine's output alone
+        s.features = features;
+        s.lambda_mix = mix;
+        return simplify(m, s).mesh;
+    };
+    const TriangleMesh auto_features = run(true, LambdaMix::Auto);
+    EXPECT_EQ(auto_features.positions, run(true, LambdaMix::Raw).positions);
+    EXPECT_NE(auto_features.positions, run(true, LambdaMix::Normalized).positions);
+    const TriangleMesh auto_plain = run(false, LambdaMix::Auto);
+    EXPECT_EQ(auto_plain.positions, run(false, LambdaMix::Normalized).positions);
+    EXPECT_NE(auto_plain.positions, run(false, LambdaMix::Raw).positions);
 }
 
 // The λ mix on the command line: normalized (0.6, 0.39, 0.01) by default, the paper's raw

@@ -151,8 +151,9 @@ Command add_simplify(CLI::App& app) {
         s.inheritance = o->inherit == "sum" ? WeightInheritance::Sum
                         : o->inherit == "mean" ? WeightInheritance::Mean
                                                : WeightInheritance::Max;
-        s.lambda_normalized = o->lambda_mix.empty() ? !o->features : o->lambda_mix == "normalized";
-        if (!s.lambda_normalized) use_paper_lambda_mix(s);
+        s.lambda_mix = o->lambda_mix.empty()            ? LambdaMix::Auto
+                       : o->lambda_mix == "normalized" ? LambdaMix::Normalized
+                                                       : LambdaMix::Raw;
         if (o->lambda.size() == 3) s.lambda = {o->lambda[0], o->lambda[1], o->lambda[2]};
         s.use_file_normals = o->file_normals;
         s.base_normals = o->normals == "fit"       ? BaseNormals::Fit

@@ -41,6 +41,15 @@ enum class BaseNormals {
 /// What a merged vertex's feature weight becomes (SPEC §4; the paper does not say).
 enum class WeightInheritance { Max, Sum, Mean };
 
+/// How the PN metric mixes its three terms Q_v, Q_w, Q_e (SPEC §3, §7).
+enum class LambdaMix {
+    Auto,        ///< Raw with feature weights, Normalized without (each measured the better there)
+    Normalized,  ///< each term divided by the trace of its 3×3 part (for Q_v its weighted plane count;
+                 ///< 6 for Q_e's two points) before the λ mix, so that the mix does not drift with the
+                 ///< number of planes merged (SPEC §7); docs/results.md measures it against Raw
+    Raw,         ///< the paper's sum of unnormalized terms (eq. 5)
+};
+
 struct SimplifyOptions {
     Metric metric = Metric::PN;
     // Target: the first of these that is set (> 0) is used; faces take precedence.
@@ -63,16 +72,12 @@ struct SimplifyOptions {
     /// it instead of the input. Not owned; must outlive the call.
     const TriangleMesh* reference = nullptr;
 
-    /// PN mix (Q_v, Q_w, Q_e); must sum to 1. The paper's is (0.5, 0.25, 0.25) with raw terms
-    /// (lambda_normalized = false, `--preset paper`); the default mixes normalized terms.
-    std::array<double, 3> lambda = {0.6, 0.39, 0.01};
-    /// PN: divide each of Q_v, Q_w, Q_e by the trace of its 3×3 part (for Q_v its weighted plane
-    /// count; 6 for Q_e's two points) before the λ mix, so that the mix does not drift with the number of
-    /// planes merged (SPEC §7). Measured in docs/results.md against the paper's raw mix, without
-    /// feature weights: with `features`, use the raw mix (λ 0.5, 0.25, 0.25), as the CLI does —
-    /// normalized terms lose the area scale the weights multiply (bunny 1 %, PN4 RMS 0.20 % against
-    /// 0.12 % raw).
-    bool lambda_normalized = true;
+    /// PN: how the terms are mixed. Auto uses Raw with `features`: normalized terms lose the area
+    /// scale the feature weights multiply (bunny 1 %, PN4 RMS 0.20 % normalized against 0.12 % raw).
+    LambdaMix lambda_mix = LambdaMix::Auto;
+    /// PN mix (Q_v, Q_w, Q_e): three non-negative numbers summing to 1, or all zero for the mix's
+    /// own: (0.6, 0.39, 0.01) normalized, the paper's (0.5, 0.25, 0.25) raw (resolved_lambda()).
+    std::array<double, 3> lambda = {0, 0, 0};
     bool features = false;           ///< multiply PN costs by w_v1 + w_v2 (SPEC §4)
     FeatureOptions feature;          ///< l, percentile, rule
     WeightInheritance inheritance = WeightInheritance::Max;
@@ -103,7 +108,19 @@ struct SimplifyOptions {
 /// The paper's λ mix (SPEC §3, eq. 5): λ = (0.5, 0.25, 0.25) over raw terms.
 inline void use_paper_lambda_mix(SimplifyOptions& o) {
     o.lambda = {0.5, 0.25, 0.25};
-    o.lambda_normalized = false;
+    o.lambda_mix = LambdaMix::Raw;
+}
+
+/// The λ mix a simplify() call with these options uses: Auto and an all-zero λ resolved.
+struct ResolvedLambda {
+    std::array<double, 3> lambda;
+    bool normalized;
+};
+inline ResolvedLambda resolved_lambda(const SimplifyOptions& o) {
+    const bool normalized = o.lambda_mix == LambdaMix::Normalized || (o.lambda_mix == LambdaMix::Auto && !o.features);
+    const bool unset = o.lambda[0] == 0 && o.lambda[1] == 0 && o.lambda[2] == 0;
+    if (!unset) return {o.lambda, normalized};
+    return {normalized ? std::array<double, 3>{0.6, 0.39, 0.01} : std::array<double, 3>{0.5, 0.25, 0.25}, normalized};
 }
 
 enum class StopReason { Target, NoLegalCollapse, ErrorBound };

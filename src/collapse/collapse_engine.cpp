@@ -26,11 +26,14 @@ void erase_value(std::vector<T>& v, const T& x) {
 CollapseEngine::CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
                                const SimplifyOptions& options, SimplifyStats& stats)
     : opt_(options),
+      mix_(resolved_lambda(options)),
       stats_(stats),
       pos_(mesh.positions.begin(), mesh.positions.end()),
       normal_(normals.begin(), normals.end()),
       weight_(weights.begin(), weights.end()),
       cos_max_change_(std::cos(options.max_normal_change_deg * std::numbers::pi / 180.0)) {
+    if (options.metric == Metric::PN && normal_.size() != pos_.size())
+        throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
     build_adjacency(mesh);
     build_quadrics();
 }
@@ -228,14 +231,14 @@ Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const
     if (opt_.metric == Metric::QEM) return vertex_quadric_[a] + vertex_quadric_[b];
     // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
     // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
-    const auto& L = opt_.lambda;
+    const auto& L = mix_.lambda;
     Quadric qw;
     for (auto v : {a, b}) {
         const std::uint32_t other = v == a ? b : a;
         for (const Neighbor& n : neighbors_[v])
             if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], normal);
     }
-    if (opt_.lambda_normalized) {
+    if (mix_.normalized) {
         // Each term over the trace of its 3×3 part — for Q_v the weighted number of its planes,
         // for Q_w that of the planes as transferred by M_p, 6 for Q_e's two end points — so each
         // is a mean squared distance per constrained direction and the mix no longer drifts with
@@ -255,13 +258,13 @@ Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const
 }
 
 double CollapseEngine::cost_at(std::uint32_t a, std::uint32_t b, const Vec3& position) const {
-    const Vec3 n = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
+    const Vec3 n = opt_.metric == Metric::PN ? merged_normal(a, b) : Vec3{};
     return collapse_quadric(a, b, n).evaluate(position);
 }
 
 CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_t b) const {
     Candidate c;
-    c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_[a];
+    c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_.empty() ? Vec3{} : normal_[a];
     const Quadric q = collapse_quadric(a, b, c.normal);
     const bool crease = is_crease(a, b);
     const bool ra = removable(a, crease), rb = removable(b, crease);
@@ -384,7 +387,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
     vertex_quadric_[keep] += vertex_quadric_[gone];
     region_normal_[keep] += region_normal_[gone];
     pos_[keep] = c.position;
-    normal_[keep] = c.normal;
+    if (!normal_.empty()) normal_[keep] = c.normal;
     if (!weight_.empty()) {
         double& w = weight_[keep];
         const double g = weight_[gone];
@@ -483,7 +486,7 @@ TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector
         const Record& r = log[i];
         into[r.gone] = r.keep;
         pos[r.keep] = r.position;
-        nrm[r.keep] = r.normal;
+        if (!nrm.empty()) nrm[r.keep] = r.normal;
     }
     auto root = [&](std::uint32_t v) {
         std::uint32_t r = v;
@@ -500,7 +503,7 @@ TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector
         if (used[v] && root(v) == v) {
             remap[v] = std::uint32_t(out.positions.size());
             out.positions.push_back(pos[v]);
-            out.normals.push_back(nrm[v]);
+            if (!nrm.empty()) out.normals.push_back(nrm[v]);
         }
     for (const Triangle& t : start.triangles) {
         const Triangle m = {root(t[0]), root(t[1]), root(t[2])};
@@ -516,7 +519,7 @@ TriangleMesh CollapseEngine::extract() const {
         if (vertex_alive_[v]) {
             remap[v] = std::uint32_t(out.positions.size());
             out.positions.push_back(pos_[v]);
-            out.normals.push_back(normal_[v]);
+            if (!normal_.empty()) out.normals.push_back(normal_[v]);
         }
     for (std::size_t f = 0; f < tri_.size(); ++f)
         if (face_alive_[f]) out.triangles.push_back({remap[tri_[f][0]], remap[tri_[f][1]], remap[tri_[f][2]]});

@@ -15,7 +15,8 @@ namespace pnsimp {
 class CollapseEngine {
 public:
     /// `mesh` in normalised coordinates (centred, unit bounding-box diagonal), no degenerate
-    /// faces; `normals` #V unit normals (PN metric); `weights` #V feature weights or empty.
+    /// faces; `normals` #V unit normals (PN metric; QEM: carried to the output if given, or
+    /// empty); `weights` #V feature weights or empty.
     CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
                    const SimplifyOptions& options, SimplifyStats& stats);
 
@@ -27,7 +28,7 @@ public:
     double cost_at(std::uint32_t a, std::uint32_t b, const Vec3& position) const;
 
     /// The current mesh, compacted (vertices and faces in their original order), with the
-    /// engine's normals.
+    /// engine's normals (none if it was given none).
     TriangleMesh extract() const;
 
     /// One collapse as run: `gone` merged into `keep`, which moved to position with normal.
@@ -79,6 +80,7 @@ private:
     void update_crease_degree(std::uint32_t v);
 
     const SimplifyOptions& opt_;
+    const ResolvedLambda mix_;  // PN: λ and whether its terms are normalized
     SimplifyStats& stats_;
     BigVector<Vec3> pos_, normal_;
     BigVector<Vec3> region_normal_;  // Σ area·n of the input faces merged into each vertex

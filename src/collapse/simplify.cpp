@@ -30,8 +30,9 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
     if (o.target_ratio != 0 && !(o.target_ratio > 0 && o.target_ratio <= 1))
         bad("ratio must be in (0, 1], got " + std::to_string(o.target_ratio));
     const auto& L = o.lambda;
-    if (!(L[0] >= 0 && L[1] >= 0 && L[2] >= 0) || std::abs(L[0] + L[1] + L[2] - 1.0) > 1e-9)
-        bad("lambda must be three non-negative numbers summing to 1");
+    const bool unset = L[0] == 0 && L[1] == 0 && L[2] == 0;  // the mix's own λ
+    if (!unset && (!(L[0] >= 0 && L[1] >= 0 && L[2] >= 0) || std::abs(L[0] + L[1] + L[2] - 1.0) > 1e-9))
+        bad("lambda must be three non-negative numbers summing to 1 (or all zero for the mix's own)");
     if (!(o.max_normal_change_deg > 0 && o.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
     if (!(o.boundary_weight >= 0)) bad("boundary weight must be ≥ 0");
@@ -129,11 +130,10 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
 
     std::vector<Vec3> normals;
     // Flat QEM with carried normals never reads the input's vertex normals (its output's are
-    // recomputed from the base mesh), so they are not computed.
+    // recomputed from the base mesh), so they are neither computed nor stored.
     const bool normals_unused = options.metric == Metric::QEM && !options.reference &&
                                 (options.base_normals == BaseNormals::Auto || options.base_normals == BaseNormals::Carried);
     if (normals_unused) {
-        normals.assign(work.positions.size(), Vec3{});
         st.normals_source = "unused";
     } else if (options.use_file_normals && input.has_normals()) {
         normals = input.normals;
