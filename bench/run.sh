@@ -3,7 +3,7 @@
 # weights) against meshoptimizer 0.18 on the same in-memory inputs, alternating, excluding file
 # I/O, with each output's error; the Google Benchmark kernels; peak memory of `pnsimp simplify`.
 # Writes bench/results/perf_*.json, kernels.json, memory.json, docs/performance.md and
-# docs/img/time_per_face.png. About 25 minutes on this 2-core machine.
+# docs/img/time_per_face.png. About 20 minutes on this 2-core machine.
 #   bash bench/run.sh [DATA_DIR]   (default ../shared/data; the generated shapes need none)
 set -euo pipefail
 cd "$(dirname "$0")/.."
