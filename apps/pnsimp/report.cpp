@@ -42,11 +42,12 @@ nlohmann::json measured_json(const SimplifyStats& s, const SimplifyOptions& o) {
 }  // namespace
 
 nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
+    const ResolvedLambda mix = resolved_lambda(o);
     const char* inherit = o.inheritance == WeightInheritance::Max ? "max" : o.inheritance == WeightInheritance::Sum ? "sum" : "mean";
     return {
         {"metric", o.metric == Metric::PN ? "pn" : "qem"},
-        {"lambda", resolved_lambda(o).lambda},
-        {"lambda_normalized", resolved_lambda(o).normalized && o.metric == Metric::PN},
+        {"lambda", mix.lambda},
+        {"lambda_normalized", mix.normalized && o.metric == Metric::PN},
         {"features", o.features && o.metric == Metric::PN},
         {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
         {"feature_inheritance", inherit},

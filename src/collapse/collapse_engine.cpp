@@ -106,7 +106,6 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
     mark_.assign(nv, 0);
     heap_ = IndexedHeap<Entry, EntryAfter>(edges);
-    edge_count_ = edges;
     region_normal_.assign(nv, Vec3{});
     for (const Triangle& t : tri_) {
         const Vec3 c = cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]);  // 2·area·n
@@ -364,8 +363,8 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
     }
     vertex_faces_[gone].clear();
     // Edges: (gone, p) becomes (keep, p); where (keep, p) exists, its quadric absorbs it.
+    // The edge (keep, gone) itself left the queue when run() popped it.
     auto& nk = neighbors_[keep];
-    heap_.erase(edge_id(keep, gone));
     nk.erase(std::remove_if(nk.begin(), nk.end(), [&](const Neighbor& n) { return n.v == gone; }), nk.end());
     for (const Neighbor& ng : neighbors_[gone]) {
         if (ng.v == keep) continue;
@@ -420,7 +419,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     auto t0 = Clock::now();
     // Initial costs, in parallel (each edge independent), then one heap.
     std::vector<IndexedHeap<Entry, EntryAfter>::Node> items;
-    items.reserve(edge_count_);
+    items.reserve(heap_.keys());
     for (std::uint32_t a = 0; a < neighbors_.size(); ++a)
         for (const Neighbor& n : neighbors_[a])
             if (a < n.v) items.push_back({{0.0, a, n.v}, n.edge});

@@ -97,7 +97,7 @@ private:
     std::uint32_t mark_round_ = 0;
     IndexedHeap<Entry, EntryAfter> heap_;  // one entry per edge id that may collapse
     std::vector<Record> log_;
-    std::size_t faces_ = 0, vertices_ = 0, edge_count_ = 0;
+    std::size_t faces_ = 0, vertices_ = 0;
     double cos_max_change_;
 };
 

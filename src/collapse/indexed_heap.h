@@ -24,6 +24,7 @@ public:
 
     bool empty() const { return nodes_.empty(); }
     std::size_t size() const { return nodes_.size(); }
+    std::size_t keys() const { return where_.size(); }
     bool contains(std::uint32_t key) const { return where_[key] != npos; }
 
     /// All entries at once (keys distinct, none present yet), heapified in O(n).

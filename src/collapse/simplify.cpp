@@ -29,9 +29,8 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
         bad("target of " + std::to_string(o.target_vertices) + " vertices is above the input's " + std::to_string(vertices));
     if (o.target_ratio != 0 && !(o.target_ratio > 0 && o.target_ratio <= 1))
         bad("ratio must be in (0, 1], got " + std::to_string(o.target_ratio));
-    const auto& L = o.lambda;
-    const bool unset = L[0] == 0 && L[1] == 0 && L[2] == 0;  // the mix's own λ
-    if (!unset && (!(L[0] >= 0 && L[1] >= 0 && L[2] >= 0) || std::abs(L[0] + L[1] + L[2] - 1.0) > 1e-9))
+    const auto L = resolved_lambda(o).lambda;  // an all-zero λ resolves to the mix's own
+    if (!(L[0] >= 0 && L[1] >= 0 && L[2] >= 0) || std::abs(L[0] + L[1] + L[2] - 1.0) > 1e-9)
         bad("lambda must be three non-negative numbers summing to 1 (or all zero for the mix's own)");
     if (!(o.max_normal_change_deg > 0 && o.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
