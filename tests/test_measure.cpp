@@ -1,5 +1,8 @@
 // Metro-style measurement (SPEC §6): closed-form answers and an independent brute force.
+#include <CGAL/Simple_cartesian.h>
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "pnsimp/measure.h"
 #include "pnsimp/shapes.h"
@@ -9,33 +12,16 @@ using namespace pnsimp;
 
 namespace {
 
-// Closest point on triangle (a, b, c) by the Voronoi regions of its vertices, edges and face
-// (Ericson, Real-Time Collision Detection, 5.1.5), written independently of CGAL.
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const Vec3 bp = p - b;
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-    const Vec3 cp = p - c;
-    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double denom = 1.0 / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
+// Brute force over every triangle with CGAL's kernel distance (the index projects by its own
+// code, so this is an independent answer).
 double brute_distance(const TriangleMesh& m, const Vec3& p) {
+    using K = CGAL::Simple_cartesian<double>;
+    const auto pt = [](const Vec3& v) { return K::Point_3(v.x, v.y, v.z); };
     double best = 1e300;
     for (const Triangle& t : m.triangles)
-        best = std::min(best, norm(p - closest_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]])));
-    return best;
+        best = std::min(best, CGAL::squared_distance(pt(p), K::Triangle_3(pt(m.positions[t[0]]), pt(m.positions[t[1]]),
+                                                                           pt(m.positions[t[2]]))));
+    return std::sqrt(best);
 }
 
 TriangleMesh square(double z) {
@@ -117,6 +103,65 @@ TEST(Measure, AgreesWithBruteForceOnTheSameSamples) {
         EXPECT_NEAR(d.max, mx, 1e-12);
         EXPECT_NEAR(d.mean, sum / 3000.0, 1e-12);
         EXPECT_NEAR(d.rms, std::sqrt(sum2 / 3000.0), 1e-12);
+    }
+}
+
+TEST(Measure, ClosestPointWithOrWithoutHintAgreesWithBruteForce) {
+    // Queries near the surface, far from it and inside; searched near the previous query's point
+    // (the way measurement does it) and near a point on the far side (a poor start): the same
+    // answer each time, equal to the brute force.
+    const TriangleMesh m = shapes::torus(24, 12);
+    const SurfaceIndex index(m);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-2.5, 2.5);
+    const Vec3 far = index.closest({-3, -3, 0}).point;
+    Vec3 prev = far;
+    for (int i = 0; i < 400; ++i) {
+        const Vec3 q{u(rng), u(rng), 0.5 * u(rng)};
+        const double expected = brute_distance(m, q);
+        const SurfaceIndex::Hit a = index.closest(q), b = index.closest(q, prev), c = index.closest(q, far);
+        EXPECT_NEAR(a.distance, expected, 1e-12);
+        ASSERT_LT(a.face, m.num_faces());
+        const Triangle& t = m.triangles[a.face];  // the point lies on the face it names
+        EXPECT_NEAR(norm(a.point - q), a.distance, 1e-12);
+        EXPECT_NEAR(brute_distance(TriangleMesh{{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]}, {{0, 1, 2}}, {}}, a.point),
+                    0.0, 1e-12);
+        for (const SurfaceIndex::Hit& h : {b, c}) {
+            EXPECT_EQ(h.face, a.face);
+            EXPECT_EQ(h.point, a.point);
+            EXPECT_EQ(h.distance, a.distance);
+        }
+        prev = b.point;
+    }
+}
+
+TEST(Measure, ClosestPointTiesGoToTheFirstFaceWhateverTheStart) {
+    // A 4 × 4 grid of integer points: above an interior vertex, every face around it is exactly
+    // as close (integer arithmetic), and the first of them in the mesh is the answer, from any
+    // start.
+    TriangleMesh m;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) m.positions.push_back({double(x), double(y), 0});
+    for (std::uint32_t y = 0; y < 3; ++y)
+        for (std::uint32_t x = 0; x < 3; ++x) {
+            const std::uint32_t v = 4 * y + x;
+            m.triangles.push_back({v, v + 1, v + 5});
+            m.triangles.push_back({v, v + 5, v + 4});
+        }
+    const SurfaceIndex index(m);
+    for (std::uint32_t v : {5u, 6u, 9u, 10u}) {
+        std::uint32_t first = ~0u;
+        for (std::uint32_t f = 0; f < m.num_faces(); ++f)
+            for (auto c : m.triangles[f])
+                if (c == v) first = std::min(first, f);
+        const Vec3 q = m.positions[v] + Vec3{0, 0, 1};
+        EXPECT_EQ(index.closest(q).face, first);
+        for (const Vec3& near : m.positions) {
+            const SurfaceIndex::Hit h = index.closest(q, near);
+            EXPECT_EQ(h.face, first);
+            EXPECT_EQ(h.point, m.positions[v]);
+            EXPECT_EQ(h.distance, 1.0);
+        }
     }
 }
 

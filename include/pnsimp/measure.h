@@ -9,7 +9,8 @@
 namespace pnsimp {
 
 /// Exact closest-point queries on a mesh's triangles through CGAL's AABB tree. Zero-area
-/// triangles are left out (they add no surface). Safe to query from several threads at once.
+/// triangles are left out (they add no surface). Of several equally close triangles the one
+/// first in the mesh is returned. Safe to query from several threads at once.
 /// Throws Error(InvalidMesh) if the mesh has no triangle with area.
 class SurfaceIndex {
 public:
@@ -24,6 +25,10 @@ public:
         double distance;
     };
     Hit closest(const Vec3& query) const;
+    /// The same answer as closest(query), searched only within (a hair more than) the distance
+    /// to `near`, a point on the surface close to the query, e.g. the previous query's closest
+    /// point when queries come in surface order. Faster then; never a different result.
+    Hit closest(const Vec3& query, const Vec3& near) const;
 
 private:
     struct Impl;

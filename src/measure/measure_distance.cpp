@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pnsimp/errors.h"
+#include "util/huge_page_allocator.h"
 #include "util/parallel_ranges.h"
 #include "pnsimp/measure.h"
 
@@ -21,6 +22,26 @@ struct SplitMix {
     }
     double uniform() { return double(next() >> 11) * 0x1.0p-53; }
 };
+
+// Closest points of pts[0..n) on `to`, handed to use(i, hit). Samples come in surface order (face
+// by face), so each query is searched near the previous one's closest point, in blocks of fixed
+// size that start afresh (the results are the same as without the hint).
+template <class Use>
+void closest_in_order(const SurfaceIndex& to, const Vec3* pts, std::size_t n, int threads, Use&& use) {
+    constexpr std::size_t kBlock = 1024;
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    parallel_ranges(blocks, threads, 4, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+            const std::size_t lo = k * kBlock, hi = std::min(n, lo + kBlock);
+            SurfaceIndex::Hit h = to.closest(pts[lo]);
+            use(lo, h);
+            for (std::size_t i = lo + 1; i < hi; ++i) {
+                h = to.closest(pts[i], h.point);
+                use(i, h);
+            }
+        }
+    });
+}
 
 }  // namespace
 
@@ -74,12 +95,9 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
     const std::size_t n_area = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * from.num_faces());
     const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
     SurfaceSamples samples = sample_surface(from, n_area, n_edge, o.seed);
-    std::vector<Vec3> pts = std::move(samples.area);
-    pts.insert(pts.end(), samples.edge.begin(), samples.edge.end());
-    std::vector<double> d(pts.size());
-    parallel_ranges(pts.size(), o.threads, 4096, [&](std::size_t b, std::size_t en) {
-        for (std::size_t i = b; i < en; ++i) d[i] = to.closest(pts[i]).distance;
-    });
+    BigVector<double> d(n_area), de(n_edge);
+    closest_in_order(to, samples.area.data(), n_area, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
+    closest_in_order(to, samples.edge.data(), n_edge, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { de[i] = h.distance; });
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
@@ -98,7 +116,7 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
         sum2 += d[i] * d[i];
         r.max = std::max(r.max, d[i]);
     }
-    for (std::size_t i = n_area; i < d.size(); ++i) r.max = std::max(r.max, d[i]);
+    for (double x : de) r.max = std::max(r.max, x);
     for (double x : vd) r.max = std::max(r.max, x);
     r.mean = sum / double(n_area);
     r.rms = std::sqrt(sum2 / double(n_area));
@@ -148,9 +166,7 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
     {  // A → B: the nearest corner of the sample's own face decides.
         const SurfaceSamples s = sample_surface(a, n, 0, o.seed);
         std::vector<double> d(n);
-        parallel_ranges(n, o.threads, 4096, [&](std::size_t lo, std::size_t hi) {
-            for (std::size_t i = lo; i < hi; ++i) d[i] = ib.closest(s.area[i]).distance;
-        });
+        closest_in_order(ib, s.area.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
         Accumulator acc;
         for (std::size_t i = 0; i < n; ++i)
             if (region[nearest_corner(a, s.area_face[i], s.area[i])]) acc.add_area(d[i]);
@@ -160,12 +176,9 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
         const SurfaceSamples s = sample_surface(b, n, 0, o.seed + 0x9E37);
         std::vector<double> d(n);
         std::vector<char> in(n);
-        parallel_ranges(n, o.threads, 4096, [&](std::size_t lo, std::size_t hi) {
-            for (std::size_t i = lo; i < hi; ++i) {
-                const SurfaceIndex::Hit h = ia.closest(s.area[i]);
-                d[i] = h.distance;
-                in[i] = region[nearest_corner(a, h.face, h.point)];
-            }
+        closest_in_order(ia, s.area.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) {
+            d[i] = h.distance;
+            in[i] = region[nearest_corner(a, h.face, h.point)];
         });
         Accumulator acc;
         for (std::size_t i = 0; i < n; ++i)
