@@ -52,7 +52,7 @@ double check_rms(const TriangleMesh& base, const TriangleMesh& original, const S
 class Fitter {
 public:
     Fitter(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& index, const FitOptions& o)
-        : base_(base), original_(original), index_(index), o_(o) {
+        : base_(base), original_(original), index_(index), o_(o), diagonal_(bounding_box(original.positions).diagonal()) {
         const std::size_t M = std::size_t(o.sample_factor);
         for (std::size_t j = 0; j <= M; ++j)
             for (std::size_t i = 0; i + j <= M; ++i) {
@@ -180,9 +180,24 @@ private:
 
     double face_area(std::size_t i) const { return 0.5 * norm(face_normal(base_, base_.triangles[layout_.faces[i]])); }
 
+    // The direction in which the distance to the original grows at p: along p − foot, turned to
+    // the side of the footpoint's face (its normal when the footpoint is inside the face; on an
+    // edge or corner of the original, where faces tie, it does not depend on which face the
+    // search named). The face's normal when p is on the surface.
+    Vec3 foot_normal(const Vec3& p, const SurfaceIndex::Hit& h) const {
+        const Vec3 n = normalized(face_normal(original_, original_.triangles[h.face]));
+        const Vec3 d = p - h.point;
+        if (!(h.distance > 1e-9 * diagonal_)) return n;
+        const Vec3 u = d / h.distance;
+        return dot(u, n) < 0 ? -u : u;
+    }
+
     // Footpoints of every grid point and the area-weighted sum of squared distances.
     double evaluate() {
         const std::size_t nf = layout_.faces.size(), S = grid_.size();
+        // Each grid point is searched near its footpoint of the last evaluation (the surface moved
+        // little since), the first time near the footpoint of the grid point before it.
+        const bool warm = foot_.size() == nf * S;
         foot_.resize(nf * S);
         foot_normal_.resize(nf * S);
         std::vector<double> face_energy(nf, 0.0);
@@ -193,9 +208,12 @@ private:
                 double sum = 0;
                 for (std::size_t s = 0; s < S; ++s) {
                     const Vec3 p = pn.position(grid_[s][1], grid_[s][2]);
-                    const SurfaceIndex::Hit h = index_.closest(p);
-                    foot_[i * S + s] = h.point;
-                    foot_normal_[i * S + s] = normalized(face_normal(original_, original_.triangles[h.face]));
+                    const std::size_t k = i * S + s;
+                    const SurfaceIndex::Hit h = warm    ? index_.closest(p, foot_[k])
+                                                : s > 0 ? index_.closest(p, foot_[k - 1])
+                                                        : index_.closest(p);
+                    foot_[k] = h.point;
+                    foot_normal_[k] = foot_normal(p, h);
                     sum += w * h.distance * h.distance;
                 }
                 face_energy[i] = sum;
@@ -296,10 +314,16 @@ private:
         for (int c = 0; c < unknowns_; ++c) max_diag = std::max(max_diag, H.coeff(c, c));
         if (!(max_diag > 0)) return false;
         for (int c = 0; c < unknowns_; ++c) H.coeffRef(c, c) += mu * H.coeff(c, c) + 1e-9 * max_diag;
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver(H);
-        if (solver.info() != Eigen::Success) return false;
-        const Eigen::VectorXd delta = solver.solve(-g);
-        if (solver.info() != Eigen::Success || !delta.allFinite()) return false;
+        // The pattern of H is the same at every step (the connectivity is fixed): its ordering
+        // and symbolic factorization are computed once.
+        if (H.nonZeros() != analyzed_nonzeros_) {
+            solver_.analyzePattern(H);
+            analyzed_nonzeros_ = H.nonZeros();
+        }
+        solver_.factorize(H);
+        if (solver_.info() != Eigen::Success) return false;
+        const Eigen::VectorXd delta = solver_.solve(-g);
+        if (solver_.info() != Eigen::Success || !delta.allFinite()) return false;
         apply(delta, t1, t2, rep);
         return true;
     }
@@ -348,6 +372,9 @@ private:
     const TriangleMesh& original_;
     const SurfaceIndex& index_;
     const FitOptions& o_;
+    double diagonal_;  // of the original
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver_;
+    Eigen::Index analyzed_nonzeros_ = -1;
     std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
     std::vector<std::size_t> face_start_;
     std::vector<std::uint32_t> vertex_faces_;
