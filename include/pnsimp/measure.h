@@ -27,7 +27,8 @@ public:
     Hit closest(const Vec3& query) const;
     /// The same answer as closest(query), searched only within (a hair more than) the distance
     /// to `near`, a point on the surface close to the query, e.g. the previous query's closest
-    /// point when queries come in surface order. Faster then; never a different result.
+    /// point when queries come in surface order: faster then. (Two candidates whose computed
+    /// distances differ only by rounding may come out the other way round.)
     Hit closest(const Vec3& query, const Vec3& near) const;
 
 private:

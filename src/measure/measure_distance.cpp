@@ -25,7 +25,7 @@ struct SplitMix {
 
 // Closest points of pts[0..n) on `to`, handed to use(i, hit). Samples come in surface order (face
 // by face), so each query is searched near the previous one's closest point, in blocks of fixed
-// size that start afresh (the results are the same as without the hint).
+// size that start afresh (so the result does not depend on the thread count).
 template <class Use>
 void closest_in_order(const SurfaceIndex& to, const Vec3* pts, std::size_t n, int threads, Use&& use) {
     constexpr std::size_t kBlock = 1024;

@@ -49,8 +49,9 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 // Traversal traits for AABB_tree::traversal_with_priority: the closest triangle so far and its
 // squared distance; a box is entered only if it can hold a triangle as close. The answer is the
 // least (squared distance, triangle index) over all triangles, so it does not depend on the start
-// or on the order of the walk: the start only bounds the search (slightly widened, so that the
-// triangle of a start point on the surface is never cut off by rounding).
+// or on the order of the walk (but for a box whose distance rounds above a triangle's inside it):
+// the start only bounds the search, slightly widened so that the triangle of a start point on the
+// surface is not cut off by rounding.
 class Nearest {
 public:
     using Priority = double;
