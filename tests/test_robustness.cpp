@@ -164,14 +164,18 @@ namespace {
 
 TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     TempDir tmp;
-    write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));  // 40,000 faces: about 42 MiB for pn, 19 for qem
+    // 40,000 faces, with the measurement's 1 M samples: about 125 MiB for pn, 116 for qem; 95
+    // for pn with --no-measure.
+    write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";
-    const auto refused = run_cli(base + " --max-memory 30");
+    const auto refused = run_cli(base + " --max-memory 120");
     EXPECT_EQ(refused.exit_code, 2);
-    EXPECT_NE(refused.err.find("above --max-memory 30"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("above --max-memory 120"), std::string::npos) << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
-    EXPECT_EQ(run_cli(base + " --max-memory 30 --metric qem").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 60").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 120 --metric qem").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 130").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 100 --no-measure").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 90 --no-measure").exit_code, 2);
 }
 
 }  // namespace

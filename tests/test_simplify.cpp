@@ -501,6 +501,7 @@ TEST(Simplify, CollapseLogReplaysToTheEnginesMesh) {
     SimplifyOptions o = options(Metric::PN, 300);
     SimplifyStats st;
     CollapseEngine engine(base, angle_weighted_normals(base), {}, o, st);
+    engine.record_log(true);
     engine.run(300, 0);
     TriangleMesh start = base;
     start.normals = angle_weighted_normals(base);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <malloc.h>
 #include <map>
 
 #include "commands.h"
@@ -11,6 +12,10 @@
 #include "pnsimp/errors.h"
 
 int main(int argc, char** argv) {
+    // A fixed mmap threshold: glibc otherwise raises it to the size of each large block freed
+    // (up to 32 MiB), so the buffers of reading end up inside the heap and stay resident through
+    // the simplification (dragon, 871k faces, qem --no-measure: peak 269 -> 227 MB resident).
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
     pnsimp::cli::install_interrupt_handler();  // before any thread starts, so all inherit the mask
     CLI::App app{"pnsimp — simplify dense triangle meshes into curved PN triangles, and tessellate them back.\n"
                  "Method: Wu, Zheng, Yang, Cai, 'Simplification of Meshes into Curved PN Triangles', APSIPA 2010."};

@@ -1,6 +1,7 @@
 // pnsimp simplify and pnsimp features.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,24 @@
 #include "report.h"
 
 namespace pnsimp::cli {
+
+namespace {
+
+// Peak resident memory of `simplify`, from `/usr/bin/time -v` on the 871,414-face dragon and on
+// 19k- and 86k-face scans (README, Robustness), rounded up: the program and its reading, the
+// simplifier's arrays per input face, and for the measurement of the output (the default) the
+// samples and, for qem, an index of the input (pn has built one already).
+double memory_need_mib(std::size_t faces, const SimplifyOptions& s) {
+    const bool qem = s.metric == Metric::QEM;
+    double bytes = 64.0 * (1 << 20) + double(faces) * (qem ? 300 : 800);
+    if (s.measure_output || s.max_error > 0) {
+        const double samples = s.error_samples ? double(s.error_samples) : std::max(1e6, 10.0 * double(faces));
+        bytes += 32 * samples + (qem ? 250.0 * double(faces) : 0.0);
+    }
+    return bytes / (1 << 20);
+}
+
+}  // namespace
 
 Command add_simplify(CLI::App& app) {
     auto* cmd = app.add_subcommand("simplify", "Simplify a mesh into a base mesh of curved PN triangles (or flat QEM)");
@@ -124,8 +143,9 @@ Command add_simplify(CLI::App& app) {
                   "degenerate and duplicate faces removed, non-manifold vertices split, components oriented "
                   "consistently and unreferenced vertices removed, each counted in the report)");
     cmd->add_option("--max-memory", o->max_memory,
-                    "Refuse, before simplifying, an input whose measured memory need exceeds this many MiB (about "
-                    "500 bytes per input face for qem, 1100 for pn; 0 = no limit)")
+                    "Refuse, before simplifying, an input whose memory need exceeds this many MiB (about 64 MiB, plus "
+                    "300 bytes per input face for qem, 800 for pn, plus for the measurement of the output 32 bytes "
+                    "per sample and, for qem, 250 per face; 0 = no limit)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
@@ -184,13 +204,12 @@ Command add_simplify(CLI::App& app) {
         if (!o->pn_export.empty()) require_output_folder(o->pn_export);
         ReadResult r = read_mesh(o->in);
         if (o->max_memory > 0) {
-            // Peak resident memory measured on the 871,414-face dragon (README, Robustness): 420 bytes
-            // per face for qem, 984 for pn, reading included; rounded up.
-            const double need = double(r.mesh.num_faces()) * (s.metric == Metric::QEM ? 500.0 : 1100.0) / (1 << 20);
+            const double need = memory_need_mib(r.mesh.num_faces(), s);
             if (need > o->max_memory)
                 throw Error(ErrorKind::InvalidArgument,
-                            fmt::format("{}: simplifying {} faces with --metric {} needs about {:.0f} MiB, above --max-memory {:.0f}",
-                                        o->in, r.mesh.num_faces(), o->metric, need, o->max_memory));
+                            fmt::format("{}: simplifying {} faces with --metric {}{} needs about {:.0f} MiB, above --max-memory {:.0f}",
+                                        o->in, r.mesh.num_faces(), o->metric, s.measure_output ? "" : " --no-measure", need,
+                                        o->max_memory));
         }
         RepairOptions ro;
         ro.weld = o->weld;
@@ -210,7 +229,7 @@ Command add_simplify(CLI::App& app) {
         }
         ProgressLine progress(!o->quiet && !o->json, "simplifying");
         s.progress = [&](double f) { return progress.update(f); };
-        SimplifyResult res = simplify(r.mesh, s);
+        SimplifyResult res = simplify(std::move(r.mesh), s);  // r.mesh is not read again
         progress.finish();
         if (o->max_error > 0 && !res.stats.max_error_met)
             throw Error(ErrorKind::InvalidArgument,

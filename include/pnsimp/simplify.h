@@ -173,5 +173,7 @@ struct SimplifyResult {
 /// Throws Error(InvalidArgument) for no target, a target above the input size, λ not summing
 /// to 1 or negative, and Error(Cancelled) if `progress` returns false.
 SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options);
+/// The same, working in the input's own memory (it is left empty): one copy of the mesh less.
+SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options);
 
 }  // namespace pnsimp

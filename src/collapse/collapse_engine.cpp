@@ -43,7 +43,14 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     tri_.assign(mesh.triangles.begin(), mesh.triangles.end());
     faces_ = tri_.size();
     face_alive_.assign(faces_, 1);
+    // Lists sized exactly (not grown by doubling): the adjacency is the engine's largest part.
     vertex_faces_.assign(nv, {});
+    {
+        std::vector<std::uint32_t> count(nv, 0);
+        for (const Triangle& t : tri_)
+            for (auto v : t) ++count[v];
+        for (std::size_t v = 0; v < nv; ++v) vertex_faces_[v].reserve(count[v]);
+    }
     for (std::size_t f = 0; f < faces_; ++f)
         for (auto v : tri_[f]) vertex_faces_[v].push_back(std::uint32_t(f));
     vertex_alive_.assign(nv, 0);
@@ -60,6 +67,12 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
         }
     std::sort(keys.begin(), keys.end());
     neighbors_.assign(nv, {});
+    {
+        std::vector<std::uint32_t> count(nv, 0);
+        for (std::size_t i = 0; i < keys.size(); ++i)
+            if (i == 0 || keys[i] != keys[i - 1]) ++count[keys[i] >> 32], ++count[std::uint32_t(keys[i])];
+        for (std::size_t v = 0; v < nv; ++v) neighbors_[v].reserve(count[v]);
+    }
     {
         const std::vector<char> nm = non_manifold_vertex_flags(mesh);
         locked_.assign(nm.begin(), nm.end());
@@ -361,7 +374,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
             if (v == gone) v = keep;
         vertex_faces_[keep].push_back(f);
     }
-    vertex_faces_[gone].clear();
+    std::vector<std::uint32_t>().swap(vertex_faces_[gone]);  // freed: the lists that grow reuse it
     // Edges: (gone, p) becomes (keep, p); where (keep, p) exists, its quadric absorbs it.
     // The edge (keep, gone) itself left the queue when run() popped it.
     auto& nk = neighbors_[keep];
@@ -380,7 +393,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
             np.push_back({keep, ng.edge});
         }
     }
-    neighbors_[gone].clear();
+    std::vector<Neighbor>().swap(neighbors_[gone]);
     vertex_alive_[gone] = 0;
     --vertices_;
     vertex_quadric_[keep] += vertex_quadric_[gone];
@@ -455,7 +468,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         std::uint32_t keep = e.a, gone = e.b;
         if (!c.keep_a) std::swap(keep, gone);
         collapse(keep, gone, c);
-        log_.push_back({keep, gone, c.position, c.normal});
+        if (record_log_) log_.push_back({keep, gone, c.position, c.normal});
         ++stats_.collapses;
         stats_.max_cost = std::max(stats_.max_cost, c.cost);
         // Costs that changed: QEM, the edges at the new vertex; PN, also every edge of its

@@ -36,7 +36,10 @@ public:
         std::uint32_t keep, gone;
         Vec3 position, normal;
     };
-    /// Every collapse run so far, in order.
+    /// Record every collapse of run() in log() (off by default: a record per collapse is ~56
+    /// bytes, a fifth of the engine's memory on a large mesh, and only replays need it).
+    void record_log(bool on) { record_log_ = on; }
+    /// Every collapse run so far, in order, if record_log(true) was set before run().
     const std::vector<Record>& log() const { return log_; }
     /// The mesh after the first k collapses of `log` applied to `start` (the engine's input,
     /// with its normals): the same mesh extract() gave at that point, without re-running costs.
@@ -97,6 +100,7 @@ private:
     std::uint32_t mark_round_ = 0;
     IndexedHeap<Entry, EntryAfter> heap_;  // one entry per edge id that may collapse
     std::vector<Record> log_;
+    bool record_log_ = false;
     std::size_t faces_ = 0, vertices_ = 0;
     double cos_max_change_;
 };

@@ -1,5 +1,6 @@
 // simplify(): options, normalisation to a unit-diagonal frame, normals, feature weights, the
 // engine, and the output in the input's coordinates (SPEC §5).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -105,6 +106,10 @@ void record_measurement(const DistanceReport& d, double scale, SimplifyStats& st
 }  // namespace
 
 SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options) {
+    return simplify(TriangleMesh(input), options);
+}
+
+SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     validate(input, "simplify input");
     auto t0 = Clock::now();
     SimplifyResult result;
@@ -118,13 +123,15 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     const BoundingBox box = bounding_box(input.positions);
     const Vec3 centre = 0.5 * (box.min + box.max);
     const double scale = box.diagonal() > 0 ? box.diagonal() : 1.0;
-    TriangleMesh work;
-    work.positions.reserve(input.num_vertices());
-    for (const Vec3& p : input.positions) work.positions.push_back((p - centre) / scale);
-    for (const Triangle& t : input.triangles) {
-        if (is_degenerate(t)) ++st.degenerate_input_faces;
-        else work.triangles.push_back(t);
-    }
+    // The input becomes the working copy, in place.
+    const bool file_normals = input.has_normals();
+    TriangleMesh work = std::move(input);
+    std::vector<Vec3> input_file_normals = std::move(work.normals);
+    work.normals.clear();
+    for (Vec3& p : work.positions) p = (p - centre) / scale;
+    const auto kept = std::remove_if(work.triangles.begin(), work.triangles.end(), [](const Triangle& t) { return is_degenerate(t); });
+    st.degenerate_input_faces = std::size_t(work.triangles.end() - kept);
+    work.triangles.erase(kept, work.triangles.end());
     if (work.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "simplify: the mesh has no non-degenerate face");
 
     std::vector<Vec3> normals;
@@ -134,8 +141,8 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
                                 (options.base_normals == BaseNormals::Auto || options.base_normals == BaseNormals::Carried);
     if (normals_unused) {
         st.normals_source = "unused";
-    } else if (options.use_file_normals && input.has_normals()) {
-        normals = input.normals;
+    } else if (options.use_file_normals && file_normals) {
+        normals = std::move(input_file_normals);
         st.normals_source = "file";
     } else {
         normals = angle_weighted_normals(work);
@@ -172,18 +179,22 @@ SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& option
     if (options.reference && options.max_error > 0) kept_input_normals = normals;
     const std::vector<Vec3>& input_normals = options.reference ? kept_input_normals : target_normals;
     CollapseEngine engine(work, std::move(normals), std::move(weights), options, st);
+    engine.record_log(options.max_error > 0);  // the error-bounded search replays it
+    const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
+    const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
+    const bool surface = fit || options.base_normals == BaseNormals::Surface;
+    // Nothing reads the input's copy again without placement on the surface, a measurement or a
+    // replay: it goes before the engine runs (a third of the peak memory of flat QEM is copies).
+    if (!options.reference && !surface && !(options.max_error > 0) && !options.measure_output) work = TriangleMesh{};
     st.time_setup += since(t0);
 
     std::size_t face_target = 0, vertex_target = 0;
     if (options.target_faces) face_target = options.target_faces;
-    else if (options.target_ratio > 0) face_target = std::size_t(std::llround(options.target_ratio * double(input.num_faces())));
+    else if (options.target_ratio > 0) face_target = std::size_t(std::llround(options.target_ratio * double(st.input_faces)));
     else vertex_target = options.target_vertices;  // 0 with only max_error: as far as legal
     engine.run(face_target, vertex_target);
 
     t0 = Clock::now();
-    const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
-    const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
-    const bool surface = fit || options.base_normals == BaseNormals::Surface;
     std::optional<SurfaceIndex> index;
     if (surface || options.max_error > 0 || options.measure_output) index.emplace(target);
     // The base as it is output (in the work frame): the engine's mesh, then the placement.
