@@ -106,7 +106,9 @@ void record_measurement(const DistanceReport& d, double scale, SimplifyStats& st
 }  // namespace
 
 SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options) {
-    return simplify(TriangleMesh(input), options);
+    // The copy takes the file's normals only where they can be read.
+    return simplify(TriangleMesh{input.positions, input.triangles, options.use_file_normals ? input.normals : std::vector<Vec3>{}},
+                    options);
 }
 
 SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
