@@ -7,7 +7,10 @@
 //   surface normals, with fitted normals, with fitted normals and positions (all with the paper's
 //   raw λ mix), the default (fitted normals and positions, normalized λ mix), and on CAD parts
 //   the crease rule at 40°;
-// and measure each against the input with pnsimp's Metro-style measure. One JSON object per
+// and measure each against the input with pnsimp's Metro-style measure. Every input is first
+// repaired as `pnsimp simplify` does by default (weld bit-identical duplicates, drop degenerate
+// and duplicate faces, split non-manifold vertices, orient components), so that every variant,
+// pnsimp's and its peers', works on what a user's run works on. One JSON object per
 // line per cell, rewritten as each cell finishes; variants already there are kept and only the
 // missing ones run, so an interrupted run continues where it stopped and a new variant fills in
 // the old cells without re-running the rest.
@@ -43,6 +46,7 @@
 #include "pnsimp/features.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
 
@@ -101,8 +105,18 @@ int main(int argc, char** argv) {
     std::string data = "../shared/data", out_path = "bench/results/experiment.jsonl", targets_arg = "1000,2000,3000,5000,1%";
     std::size_t samples = 300000;
     std::set<std::string> only;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const std::string a = argv[i], v = argv[i + 1];
+    for (int i = 1; i < argc; i += 2) {
+        const std::string a = argv[i];
+        const bool help = a == "-h" || a == "--help";
+        if (help || i + 1 == argc) {
+            if (!help) std::fprintf(stderr, "pnsimp_experiment: %s needs a value\n", a.c_str());
+            std::fprintf(help ? stdout : stderr,
+                         "usage: pnsimp_experiment [--data DIR] [--out FILE.jsonl] [--samples N] [--targets 1000,2000,1%%]"
+                         " [--only NAME,...]\n(defaults: ../shared/data, bench/results/experiment.jsonl, 300000, "
+                         "1000,2000,3000,5000,1%%; bench/README.md)\n");
+            return help ? 0 : 2;
+        }
+        const std::string v = argv[i + 1];
         if (a == "--data") data = v;
         else if (a == "--out") out_path = v;
         else if (a == "--samples") samples = std::stoul(v);
@@ -156,6 +170,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
             continue;
         }
+        const RepairReport repaired = repair(rr.mesh);  // the CLI's default
+        const std::string repair_summary = repaired.summary();
         const TriangleMesh& in = rr.mesh;
         const FeatureField feat = compute_features(in, angle_weighted_normals(in));
         std::vector<char> region(in.num_vertices());
@@ -168,10 +184,20 @@ int main(int argc, char** argv) {
             if (target < 50 || 2 * target > in.num_faces()) continue;  // too small, or not a simplification
             const auto found = cell_index.find(cell_key(name, target));
             const bool existing = found != cell_index.end();
+            // Cells from before the experiment repaired its inputs carry no "repair"; they stand
+            // for the repaired input only where there was nothing to repair.
+            const bool rerun = existing && cells[found->second].value("repair", std::string("nothing to repair")) != repair_summary;
+            if (rerun) {
+                std::fprintf(stderr, "%s %zu: the file's cell was measured without the repair (%s); re-running it\n",
+                             name.c_str(), target, repair_summary.c_str());
+                cells[found->second]["variants"] = nlohmann::json::object();
+                cells[found->second]["repair"] = repair_summary;
+                cells[found->second].erase("added_seconds");
+            }
             const auto cell_start = Clock::now();
             nlohmann::json cell = existing ? cells[found->second]
                                            : nlohmann::json{{"mesh", name}, {"cat", row["cat"]}, {"input_faces", in.num_faces()},
-                                                            {"target", target}, {"samples", samples},
+                                                            {"target", target}, {"samples", samples}, {"repair", repair_summary},
                                                             {"variants", nlohmann::json::object()}};
             if (existing && cell["samples"] != samples) {
                 std::fprintf(stderr, "%s %zu: the file's cell used %s samples, not %zu; skipped (use another --out)\n",
@@ -293,7 +319,10 @@ int main(int argc, char** argv) {
                 record(k == 2.0 ? "qem_flat_2x" : "qem_flat_1.33x", m, seconds(t0), false, false);
             }
             if (existing && cell["variants"].size() == variants_before) continue;  // nothing was missing
-            if (existing) {
+            if (rerun) {
+                cell["cell_seconds"] = seconds(cell_start);
+                cells[found->second] = cell;
+            } else if (existing) {
                 cell["added_seconds"] = cell.value("added_seconds", 0.0) + seconds(cell_start);
                 cells[found->second] = cell;
             } else {
@@ -303,7 +332,7 @@ int main(int argc, char** argv) {
             }
             save();
             std::fprintf(stderr, "%-18s %6zu faces: %.1f s%s\n", name.c_str(), target, seconds(cell_start),
-                         existing ? " (variants added)" : "");
+                         rerun ? " (re-run)" : existing ? " (variants added)" : "");
         }
     }
     return 0;
