@@ -48,6 +48,7 @@ add_library(pnsimp
   src/mesh/triangle_mesh.cpp
   src/mesh/mesh_info.cpp
   src/mesh/repair.cpp
+  src/mesh/split_creases.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/off.cpp

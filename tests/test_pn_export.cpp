@@ -123,12 +123,20 @@ struct Eval {
         r = axpy(r, u * v, vec(p.c[14]));
         return normalize(axpy(r, w * v, vec(p.c[15])));
     }
-    // Edge k of patch p (corner k → k+1) at t from its lower vertex index.
+    // Does edge k of patch p (corner k → k+1) run from its `lo` end: the lower vertex index, or
+    // on a straight edge the lesser position (x, then y, then z)?
+    static bool from_corner_k(const Patch& p, int k) {
+        const int a = k, b = (k + 1) % 3;
+        if (!(p.flags >> k & 1u)) return p.v[std::size_t(a)] < p.v[std::size_t(b)];
+        const auto &pa = p.c[std::size_t(a)], &pb = p.c[std::size_t(b)];
+        return pa[0] != pb[0] ? pa[0] < pb[0] : pa[1] != pb[1] ? pa[1] < pb[1] : pa[2] < pb[2];
+    }
+    // Edge k of patch p at t from its `lo` end.
     static std::pair<V, V> edge(const Patch& p, int k, S t) {
         static constexpr int inner[3][2] = {{3, 4}, {5, 6}, {7, 8}};  // control next to corner k, next to k+1
         static constexpr int mid[3] = {13, 14, 15};
         const int a = k, b = (k + 1) % 3;
-        const bool from_a = p.v[std::size_t(a)] < p.v[std::size_t(b)];
+        const bool from_a = from_corner_k(p, k);
         const V p0 = vec(p.c[std::size_t(from_a ? a : b)]), p1 = vec(p.c[std::size_t(from_a ? b : a)]);
         const V b0 = vec(p.c[std::size_t(inner[k][from_a ? 0 : 1])]), b1 = vec(p.c[std::size_t(inner[k][from_a ? 1 : 0])]);
         const V n0 = vec(p.c[std::size_t(10 + (from_a ? a : b))]), n1 = vec(p.c[std::size_t(10 + (from_a ? b : a))]);
@@ -180,7 +188,9 @@ std::vector<std::vector<std::array<S, 6>>> evaluate(const PNData& d, int factor)
                 } else if (k >= 0) {
                     const auto a = p.v[std::size_t(k)], b = p.v[std::size_t((k + 1) % 3)];
                     const auto [g, gk] = first.at(std::minmax(a, b));
-                    const std::size_t from_lo = a < b ? step : N - step;
+                    // The first patch's direction: the same edge, maybe listed the other way.
+                    const bool same_way = d.patches[g].v[std::size_t(gk)] == a;
+                    const std::size_t from_lo = E::from_corner_k(d.patches[g], gk) == same_way ? step : N - step;
                     const auto [q, n] = E::edge(d.patches[g], gk, S(from_lo) / S(N));
                     out[f].push_back(pack(q, n));
                 } else {

@@ -1,6 +1,8 @@
 // Robustness of the tool as a whole: interruption, the repair front end on the command line,
 // and the library called from several threads at once.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -12,6 +14,7 @@
 
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
@@ -115,6 +118,34 @@ TEST(RepairCli, RepairsByDefaultAndRefusesWithNoRepair) {
     EXPECT_NE(refused.err.find("needs repair"), std::string::npos) << refused.err;
     EXPECT_NE(refused.err.find("soup.obj"), std::string::npos);
     EXPECT_FALSE(fs::exists(tmp.file("b.ply")));
+}
+
+// simplify -> tessellate on the command line gives the PN surface simplify measured: the base's
+// own normals by default, its split creases watertight through the float32 file.
+TEST(TessellateCli, UsesTheBasesNormalsAndItsSplitCreases) {
+    TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::dome_cylinder(48));
+    const auto s = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("base.ply") + "' --faces 300 --crease-angle 40 --json");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const auto report = nlohmann::json::parse(s.out);
+    EXPECT_GT(report["crease_copies"].get<std::size_t>(), 0u) << "the rim is stored as split vertices";
+    const TriangleMesh base = read_mesh(tmp.file("base.ply")).mesh;
+    ASSERT_TRUE(base.has_normals());
+    const TriangleMesh expected = tessellate(base, 4, 1, 0.0);
+    for (const std::string& flags : {std::string(), std::string(" --angle-weighted-normals")}) {
+        const auto t = run_cli("tessellate '" + tmp.file("base.ply") + "' -o '" + tmp.file("t.ply") + "' --factor 4" + flags);
+        ASSERT_EQ(t.exit_code, 0) << t.err;
+        TriangleMesh got = read_mesh(tmp.file("t.ply")).mesh;
+        ASSERT_EQ(got.num_vertices(), expected.num_vertices());
+        double worst = 0;
+        for (std::size_t v = 0; v < got.num_vertices(); ++v) worst = std::max(worst, norm(got.positions[v] - expected.positions[v]));
+        if (flags.empty()) EXPECT_LT(worst, 1e-6) << "the file's normals define the surface";
+        else EXPECT_GT(worst, 1e-5) << "recomputed normals give another surface";
+        RepairOptions weld;
+        weld.orient = false;
+        repair(got, weld);
+        EXPECT_TRUE(compute_info(got).closed()) << flags << ": both sides of each crease meet";
+    }
 }
 
 TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {

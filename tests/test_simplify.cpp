@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <map>
 #include <random>
 
 #include "collapse/collapse_engine.h"
@@ -11,6 +12,7 @@
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/pn_triangle.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
@@ -472,6 +474,14 @@ TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {
     EXPECT_LT(surface_err, carried_err);
 }
 
+// Welds bit-identical positions (the copies of split crease vertices) and reports on the result.
+MeshInfo welded_info(TriangleMesh m) {
+    RepairOptions ro;
+    ro.orient = false;
+    repair(m, ro);
+    return compute_info(m);
+}
+
 TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
     const TriangleMesh cube = shapes::cube_grid(8, 2.0);  // 768 faces
     SimplifyOptions o = options(Metric::PN, 60);
@@ -486,12 +496,59 @@ TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
     };
     const double diag = 2.0 * std::sqrt(3.0);
     EXPECT_LT(off_cube(r.mesh), 1e-9 * diag) << "every base vertex still on the cube";
+    // The creases are stored as split vertices: a copy per side, at the same position.
+    std::map<std::array<double, 3>, std::vector<std::size_t>> at;
+    for (std::size_t v = 0; v < r.mesh.num_vertices(); ++v) at[{r.mesh.positions[v].x, r.mesh.positions[v].y, r.mesh.positions[v].z}].push_back(v);
     int corners = 0;
-    for (const Vec3& p : r.mesh.positions) corners += std::abs(p.x) == 1.0 && std::abs(p.y) == 1.0 && std::abs(p.z) == 1.0;
+    std::size_t copies = 0;
+    for (const auto& [p, vs] : at) {
+        const int on_faces = (std::abs(p[0]) == 1.0) + (std::abs(p[1]) == 1.0) + (std::abs(p[2]) == 1.0);
+        corners += on_faces == 3;
+        copies += vs.size() - 1;
+        EXPECT_EQ(vs.size(), std::size_t(on_faces)) << "a vertex on k cube faces has k copies (one per side)";
+        if (vs.size() < 2) continue;
+        for (std::size_t v : vs) {  // each copy carries its side's (a cube face's) normal
+            const Vec3 n = r.mesh.normals[v];
+            EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1.0, 1e-9) << "copy " << v;
+        }
+    }
     EXPECT_EQ(corners, 8) << "corners where three creases meet stay";
-    EXPECT_LT(off_cube(tessellate(r.mesh, 4, 1, 40.0)), 1e-6 * diag) << "flat faces stay flat through the PN surface";
-    const MeshInfo i = compute_info(r.mesh);
-    EXPECT_TRUE(i.closed() && i.manifold());
+    EXPECT_EQ(r.stats.crease_copies, copies);
+    EXPECT_GT(r.stats.base_crease_edges, 0u);
+    EXPECT_EQ(compute_info(r.mesh).split_crease_edges, r.stats.base_crease_edges) << "every crease edge is a split pair";
+    // With no angle given, the split is read as creases: flat faces stay flat.
+    const TriangleMesh tess = tessellate(r.mesh, 4, 1, 0.0);
+    EXPECT_LT(off_cube(tess), 1e-6 * diag) << "flat faces stay flat through the PN surface";
+    // Both sides of a split crease get the same points bit for bit: welded, closed.
+    const MeshInfo b = welded_info(r.mesh), t = welded_info(tess);
+    EXPECT_TRUE(b.closed() && b.manifold());
+    EXPECT_TRUE(t.closed() && t.manifold()) << t.boundary_edges << " boundary edges in the welded tessellation";
+}
+
+// The input's creases mapped through the collapse log are the engine's creases at the end.
+TEST(Simplify, CollapseLogReplaysToTheEnginesCreases) {
+    TriangleMesh base = shapes::cube_grid(6, 2.0);
+    for (Vec3& p : base.positions) p = p / std::sqrt(12.0);  // unit diagonal, like simplify's frame
+    SimplifyOptions o = options(Metric::PN, 80);
+    o.crease_angle_deg = 40;
+    SimplifyStats st;
+    CollapseEngine engine(base, angle_weighted_normals(base), {}, o, st);
+    engine.record_log(true);
+    engine.run(80, 0);
+    EXPECT_EQ(engine.input_creases().size(), 12u * 6u);
+    TriangleMesh start = base;
+    start.normals = angle_weighted_normals(base);
+    std::vector<CollapseEngine::EdgePair> replayed;
+    CollapseEngine::replay(start, engine.log(), engine.log().size(), &engine.input_creases(), &replayed);
+    auto sorted = [](std::vector<CollapseEngine::EdgePair> e) {
+        for (auto& x : e) x = {std::min(x[0], x[1]), std::max(x[0], x[1])};
+        std::sort(e.begin(), e.end());
+        return e;
+    };
+    const auto engines = sorted(engine.extract_creases());
+    EXPECT_EQ(sorted(replayed), engines);
+    EXPECT_GE(engines.size(), 12u) << "every cube edge keeps at least one crease edge";
+    EXPECT_LT(engines.size(), 12u * 6u) << "crease vertices slid along their creases";
 }
 
 // The collapse log replays to exactly the engine's mesh (the error-bounded search relies on it).

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "pnsimp/errors.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/tessellate.h"
 
@@ -131,4 +132,86 @@ TEST(Tessellate, EdgePathsRunAlongTheBaseEdgesOfTheOutput) {
         }
         EXPECT_EQ(seen.size(), base_edges.size());
     }
+}
+
+namespace {
+
+// A tetrahedron at skew coordinates with every vertex split per face (a face's own three
+// vertices), each copy carrying its face's normal: every edge a split crease.
+TriangleMesh split_tetrahedron() {
+    const std::array<Vec3, 4> p = {Vec3{0.1234, -0.3071, 0.2213}, Vec3{1.0377, 0.1419, -0.2903},
+                                   Vec3{0.2969, 0.9811, 0.1777}, Vec3{0.4441, 0.3137, 1.1093}};
+    const std::array<Triangle, 4> faces = {Triangle{0, 2, 1}, Triangle{0, 1, 3}, Triangle{1, 2, 3}, Triangle{0, 3, 2}};
+    TriangleMesh m;
+    for (const Triangle& t : faces) {
+        const Vec3 n = normalized(cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]));
+        const auto first = std::uint32_t(m.positions.size());
+        for (auto v : t) {
+            m.positions.push_back(p[v]);
+            m.normals.push_back(n);
+        }
+        m.triangles.push_back({first, first + 1, first + 2});
+    }
+    return m;
+}
+
+std::size_t welded_boundary_edges(TriangleMesh m) {
+    RepairOptions ro;
+    ro.orient = false;
+    repair(m, ro);
+    return compute_info(m).boundary_edges;
+}
+
+}  // namespace
+
+// Split vertices with different normals are read as creases with no angle given: straight
+// edges, flat faces here, and both sides' edge points equal bit for bit (welded: closed).
+TEST(Tessellate, SplitVerticesAreCreasesAndStayWatertight) {
+    const TriangleMesh m = split_tetrahedron();
+    for (int N : {2, 5, 7, 16}) {
+        const TriangleMesh t = tessellate(m, N, 1, 0.0);
+        EXPECT_EQ(welded_boundary_edges(t), 0u) << "N = " << N;
+        double worst = 0;  // distance of each face's points from its base plane
+        for (std::size_t f = 0; f < m.num_faces(); ++f) {
+            const Triangle& b = m.triangles[f];
+            const Vec3 n = m.normals[b[0]];
+            for (std::size_t k = f * std::size_t(N * N); k < (f + 1) * std::size_t(N * N); ++k)
+                for (auto v : t.triangles[k]) worst = std::max(worst, std::abs(dot(t.positions[v] - m.positions[b[0]], n)));
+        }
+        EXPECT_LT(worst, 1e-12) << "N = " << N << ": a split crease is straight, so flat normals give flat faces";
+    }
+}
+
+// A split whose copies carry the same normal (a texture seam) is no crease: the surface is the
+// one of the welded mesh.
+TEST(Tessellate, SplitWithEqualNormalsIsNoCrease) {
+    TriangleMesh welded = shapes::icosphere(1);
+    welded.normals = angle_weighted_normals(welded);
+    TriangleMesh seam = welded;  // faces using vertex 0 after the first get a copy of it
+    bool first = true;
+    for (Triangle& t : seam.triangles)
+        for (auto& v : t)
+            if (v == 0) {
+                if (first) {
+                    first = false;
+                    continue;
+                }
+                v = std::uint32_t(seam.positions.size());
+                seam.positions.push_back(welded.positions[0]);
+                seam.normals.push_back(welded.normals[0]);
+            }
+    const int N = 6;
+    const TriangleMesh a = tessellate(welded, N, 1, 0.0), b = tessellate(seam, N, 1, 0.0);
+    std::set<std::array<double, 3>> pa, pb;
+    for (const Triangle& t : a.triangles)
+        for (auto v : t) pa.insert({a.positions[v].x, a.positions[v].y, a.positions[v].z});
+    for (const Triangle& t : b.triangles)
+        for (auto v : t) pb.insert({b.positions[v].x, b.positions[v].y, b.positions[v].z});
+    double worst = 0;  // every point of the seamed surface is one of the welded surface's
+    for (const auto& q : pb) {
+        double best = 1e9;
+        for (const auto& r : pa) best = std::min(best, std::hypot(q[0] - r[0], q[1] - r[1], q[2] - r[2]));
+        worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, 1e-12);
 }

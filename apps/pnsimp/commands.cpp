@@ -40,6 +40,7 @@ nlohmann::json info_json(const MeshInfo& i, const ReadReport* r) {
         {"components", i.components}, {"euler_characteristic", i.euler_characteristic},
         {"genus", i.genus >= 0 ? nlohmann::json(i.genus) : nlohmann::json(nullptr)},
         {"duplicate_positions", i.duplicate_positions}, {"unreferenced_vertices", i.unreferenced_vertices},
+        {"split_crease_edges", i.split_crease_edges},
         {"degenerate_faces", i.degenerate_faces}, {"zero_area_faces", i.zero_area_faces},
         {"misoriented_edges", i.misoriented_edges}, {"manifold", i.manifold()}, {"closed", i.closed()},
         {"bbox_min", {i.bbox.min.x, i.bbox.min.y, i.bbox.min.z}},
@@ -66,6 +67,10 @@ void print_info(const std::string& name, const MeshInfo& i, const ReadReport* r)
                i.bbox.min.z, i.bbox.max.x, i.bbox.max.y, i.bbox.max.z);
     fmt::print("  diagonal             {:.6g}\n", i.bbox.diagonal());
     fmt::print("  boundary             {} edges in {} loops{}\n", i.boundary_edges, i.boundary_loops, i.closed() ? " (closed)" : "");
+    if (i.split_crease_edges)
+        fmt::print("  split creases        {} edge pairs (vertex copies at one position with different normals: a crease "
+                   "for pnsimp tessellate; {} of the boundary edges)\n",
+                   i.split_crease_edges, 2 * i.split_crease_edges);
     fmt::print("  non-manifold         {} edges, {} vertices{}\n", i.non_manifold_edges, i.non_manifold_vertices,
                i.manifold() ? " (manifold)" : "");
     fmt::print("  components           {}\n", i.components);
@@ -110,21 +115,29 @@ Command add_tessellate(CLI::App& app) {
         std::string in, out;
         int factor = 0, levels = -1, threads = 0;
         double crease = 0;
-        bool file_normals = false, ascii = false, quiet = false;
+        bool file_normals = false, angle_weighted = false, ascii = false, quiet = false;
     };
     auto o = std::make_shared<Opts>();
-    cmd->add_option("IN", o->in, "Base mesh")->required();
+    cmd->add_option("IN", o->in, "Base mesh (its normals, which define its PN surface, are used if it has them)")->required();
     cmd->add_option("-o,--output", o->out, "Output mesh (format by extension)")->required();
     auto* f = cmd->add_option("--factor", o->factor, "N segments per edge, 1..1024 (F·N² triangles)")->check(CLI::Range(1, 1024));
     auto* l = cmd->add_option("--levels", o->levels, "K recursive 1-to-4 splits, i.e. N = 2^K, 0..10")->check(CLI::Range(0, 10));
     f->excludes(l);
     l->excludes(f);
-    cmd->add_flag("--file-normals", o->file_normals,
-                  "Use the normals stored in the file (default: angle-weighted normals of the faces)");
+    auto* fn = cmd->add_flag("--file-normals", o->file_normals,
+                             "Require the file's normals (the default uses them when the file has them, else angle-weighted "
+                             "normals of the faces)");
+    auto* aw = cmd->add_flag("--angle-weighted-normals", o->angle_weighted,
+                             "Ignore the file's normals: angle-weighted normals of the faces (a base's own PN surface is "
+                             "the one with its normals)");
+    fn->excludes(aw);
+    aw->excludes(fn);
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII (default: binary little-endian)");
     cmd->add_option("--crease-angle", o->crease,
                     "Crease rule (SPEC §7): edges whose faces' normals differ by more than this many degrees get straight "
-                    "boundary curves and per-sector normals; 0 = off (the paper's plain PN triangles)")
+                    "boundary curves and per-sector normals; 0 = off (the paper's plain PN triangles). Creases stored as "
+                    "split vertices (copies at one position with different normals, as pnsimp simplify --crease-angle "
+                    "writes a pn base) are read as creases at any setting")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
@@ -134,7 +147,8 @@ Command add_tessellate(CLI::App& app) {
         const int n = o->factor ? o->factor : (1 << o->levels);
         require_output_folder(o->out);
         ReadResult r = read_mesh(o->in);
-        const bool used_file = o->file_normals && r.mesh.has_normals();
+        // A pnsimp base is its positions and normals together: by default they are used as read.
+        const bool used_file = !o->angle_weighted && r.mesh.has_normals();
         if (o->file_normals && !r.mesh.has_normals())
             throw Error(ErrorKind::InvalidArgument, o->in + ": --file-normals given but the file has no per-vertex normals");
         if (!used_file) r.mesh.normals = angle_weighted_normals(r.mesh);
@@ -193,7 +207,7 @@ Command add_demo(CLI::App& app) {
             const SimplifyResult r = simplify(shape, o);
             const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
             const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();
-            const TriangleMesh t = tessellate(r.mesh, 4, 0, v.crease);
+            const TriangleMesh t = tessellate(r.mesh, 4, 0, 0.0);  // a pn base's creases are its split vertices
             write_mesh(base, r.mesh);
             write_mesh(tess, t);
             rows.push_back({v.name, r.stats, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
@@ -213,8 +227,9 @@ Command add_demo(CLI::App& app) {
         }
         fmt::print("\nqem: Garland-Heckbert QEM. pn-paper: the paper's PN metric with its carried normals, plain PN triangles.\n"
                    "pn-best: the PN metric with its normalized lambda mix, base normals and positions fitted to the\n"
-                   "input (the defaults), and the crease rule at 40 degrees (SPEC section 7). A PN base is meant to\n"
-                   "be used through its PN surface (PN4 columns).\n");
+                   "input (the defaults), and creases at 40 degrees kept, made straight and stored as split\n"
+                   "vertices (SPEC section 7; verts counts the copies). A PN base is meant to be used through\n"
+                   "its PN surface (PN4 columns).\n");
         return 0;
     };
 }

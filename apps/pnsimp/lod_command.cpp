@@ -100,7 +100,17 @@ Command add_lod(CLI::App& app) {
                                    {"error_as_used", o->metric == "pn" ? fmt::format("PN surface, N = {}", o->error_factor) : "flat"},
                                    {"glb", o->prefix + ".glb"}, {"levels", nlohmann::json::array()}};
         for (std::size_t i = 0; i < steps.size(); ++i) {
-            const TriangleMesh& from = levels.empty() ? input : levels.back();
+            // A pn level stores its creases as split vertices; the next level is simplified from
+            // it welded (its creases found again by angle), not from a mesh open along them.
+            TriangleMesh welded;
+            if (!levels.empty() && o->metric == "pn" && o->crease > 0) {
+                welded = levels.back();
+                RepairOptions weld_only;
+                weld_only.remove_degenerate_faces = weld_only.remove_duplicate_faces = false;
+                weld_only.split_non_manifold_vertices = weld_only.orient = false;
+                repair(welded, weld_only);
+            }
+            const TriangleMesh& from = levels.empty() ? input : welded.triangles.empty() ? levels.back() : welded;
             SimplifyOptions s;
             s.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
             s.crease_angle_deg = o->crease;

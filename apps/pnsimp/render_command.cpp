@@ -243,7 +243,7 @@ Command add_figure(CLI::App& app) {
         so.base_normals = o->normals == "surface" ? BaseNormals::Surface : o->normals == "carried" ? BaseNormals::Carried : BaseNormals::Auto;
         say("simplifying with pn");
         const TriangleMesh pn = simplify(original, so).mesh;
-        const TriangleMesh pn_tess = tessellate(pn, o->pn_factor, o->threads, o->crease);
+        const TriangleMesh pn_tess = tessellate(pn, o->pn_factor, o->threads, 0.0);  // its creases are its split vertices
 
         say("measuring");
         MeasureOptions mo;

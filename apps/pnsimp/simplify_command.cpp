@@ -49,6 +49,7 @@ Command add_simplify(CLI::App& app) {
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
         double crease = 0, max_error = 0;
+        std::size_t crease_min_edges = SimplifyOptions{}.crease_min_edges;
         bool absolute_error = false, no_measure = false, pn_float64 = false;
         std::string pn_export;
         int error_factor = 0;
@@ -122,14 +123,20 @@ Command add_simplify(CLI::App& app) {
     tn->needs(to);
     to->needs(tn);
     cmd->add_option("--crease-angle", o->crease,
-                    "Creases (SPEC §7), degrees; 0 = off: edges whose faces turn more than this are kept through the "
-                    "simplification (crease vertices slide along them, corners stay) and, with --tessellate, get "
-                    "straight PN curves")
+                    "Creases (SPEC §7), degrees; 0 = off: input edges whose faces turn more than this are kept through the "
+                    "simplification (crease vertices slide along them, corners stay) and get straight PN curves; a pn "
+                    "base stores them as split vertices (a copy per side, each with its side's normal), which "
+                    "pnsimp tessellate, render and --pn-export read as creases with no angle given")
         ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
+    cmd->add_option("--crease-min-edges", o->crease_min_edges,
+                    "With --crease-angle: crease lines (chains of crease edges between loose ends and corners) of fewer "
+                    "input edges are noise, not features, and are dropped (repeatedly, as dropping one can join others); "
+                    "0 keeps every crease edge")
         ->capture_default_str();
     cmd->add_option("--pn-export", o->pn_export,
                     "Also write the base mesh's PN patches (10 control points, 6 normal coefficients and crease flags "
-                    "per face, with --crease-angle's rule) for a GPU to evaluate: binary with a JSON header, "
+                    "per face, the creases of --crease-angle) for a GPU to evaluate: binary with a JSON header, "
                     "docs/pn-export.md");
     cmd->add_flag("--pn-export-float64", o->pn_float64,
                   "--pn-export as float64 (default float32); float64 data reproduces pnsimp tessellate bit for bit");
@@ -185,6 +192,7 @@ Command add_simplify(CLI::App& app) {
         s.fit_positions = o->fit_positions;
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
+        s.crease_min_edges = o->crease_min_edges;
         s.boundary_weight = o->boundary_weight;
         s.threads = o->threads;
         if (o->preset == "paper") {
@@ -237,12 +245,14 @@ Command add_simplify(CLI::App& app) {
                                     "(bound {:.6g}); nothing written",
                                     o->in, s.metric == Metric::PN ? fmt::format("as a PN surface at N = {}", s.error_factor) : "flat",
                                     res.stats.measured_max, s.max_error));
+        // A pn base carries its creases as split vertices; qem's flat base gets the angle rule.
+        const double layout_angle = s.metric == Metric::PN ? 0.0 : s.crease_angle_deg;
         TriangleMesh tess;
-        if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads, o->crease);
+        if (o->tessellate) tess = tessellate(res.mesh, o->tessellate, o->threads, layout_angle);
         std::string pn_bytes;  // built before anything is written: a refusal leaves no file behind
         if (!o->pn_export.empty()) {
             PNExportOptions pe;
-            pe.crease_angle_deg = o->crease;
+            pe.crease_angle_deg = layout_angle;
             pe.float64 = o->pn_float64;
             pn_bytes = pn_export_bytes(res.mesh, pe);
         }

@@ -92,9 +92,15 @@ struct SimplifyOptions {
     double max_normal_change_deg = 60.0;
     /// Creases (SPEC §7): an interior edge whose two faces' normals differ by more than this angle
     /// (degrees; 0 = off) is a crease. Crease vertices (two crease edges) may only slide along
-    /// their crease into a neighbour on it; corners (one, or three or more crease edges) stay; a
-    /// collapse onto a crease or corner vertex keeps that vertex's position.
+    /// their crease into a neighbour on it, the loose end of a crease (one crease edge) only
+    /// retreat along it; corners (three or more crease edges) stay; a collapse onto a crease or
+    /// corner vertex keeps that vertex's position. A PN base stores its creases as split vertices
+    /// (one copy per side, at the same position, each with its side's normal), which every
+    /// tessellation of it reads as creases with no angle given.
     double crease_angle_deg = 0.0;
+    /// Crease lines (chains of crease edges between loose ends and corners) of fewer input edges
+    /// than this are dropped as noise, repeatedly (SPEC §7); 0 or 1 keeps every crease edge.
+    std::size_t crease_min_edges = 5;
     /// Weight of the boundary-preserving planes (Garland & Heckbert): perpendicular to each open
     /// boundary edge's face; relative to one face plane.
     double boundary_weight = 10.0;
@@ -131,6 +137,9 @@ struct SimplifyStats {
     std::size_t degenerate_input_faces = 0;  ///< repeated-index faces dropped before simplifying
     std::size_t locked_vertices = 0;         ///< on non-manifold edges or vertices: never moved
     std::size_t crease_edges = 0;            ///< input edges over crease_angle_deg
+    /// PN base with creases: base edges on a crease, and the vertex copies added to store them
+    /// as split vertices (SPEC §7).
+    std::size_t base_crease_edges = 0, crease_copies = 0;
     // Candidates popped from the queue and refused, by reason.
     std::size_t rejected_link = 0;      ///< would break manifoldness (link condition)
     std::size_t rejected_flip = 0;      ///< a face would turn more than max_normal_change_deg or vanish

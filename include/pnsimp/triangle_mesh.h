@@ -54,12 +54,16 @@ std::vector<Vec3> angle_weighted_normals(const TriangleMesh& mesh);
 /// - degenerate faces: a repeated index; zero-area faces: exact zero cross product (includes
 ///   degenerate ones).
 /// - misoriented edges: manifold interior edges whose two faces run it the same direction.
+/// - split crease edges (only for a mesh with normals): pairs of boundary edges at the same two
+///   positions whose vertices' normals differ: creases stored as split vertices (SPEC §7), which
+///   the tessellation reads as creases; they count among the boundary edges too.
 struct MeshInfo {
     std::size_t vertices = 0, faces = 0;
     std::size_t unreferenced_vertices = 0, duplicate_positions = 0;
     std::size_t degenerate_faces = 0, zero_area_faces = 0;
     std::size_t edges = 0, boundary_edges = 0, non_manifold_edges = 0, boundary_loops = 0;
     std::size_t non_manifold_vertices = 0, misoriented_edges = 0, components = 0;
+    std::size_t split_crease_edges = 0;
     long long euler_characteristic = 0;
     int genus = -1;  ///< −1 when not manifold
     BoundingBox bbox;

@@ -110,11 +110,13 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
             }
         for (std::uint32_t a = 0; a < nv; ++a)
             for (const Neighbor& n : neighbors_[a])
-                if (a < n.v && uses[n.edge] == 2 && dot(fn[first[n.edge]], fn[second[n.edge]]) < cos_max) {
-                    crease_edge_[n.edge] = 1;
-                    ++stats_.crease_edges;
-                }
+                if (a < n.v && uses[n.edge] == 2 && dot(fn[first[n.edge]], fn[second[n.edge]]) < cos_max) crease_edge_[n.edge] = 1;
         for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
+        prune_short_creases();
+        for (std::uint32_t a = 0; a < nv; ++a)
+            for (const Neighbor& n : neighbors_[a])
+                if (a < n.v && crease_edge_[n.edge]) input_creases_.push_back({a, n.v});
+        stats_.crease_edges = input_creases_.size();
     }
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
     mark_.assign(nv, 0);
@@ -203,6 +205,45 @@ void CollapseEngine::build_quadrics() {
     }
 }
 
+void CollapseEngine::prune_short_creases() {
+    // A crease line (a chain of crease edges between ends and corners) of fewer than
+    // crease_min_edges input edges is taken for noise of the tessellation, not a feature: a
+    // scan's sharp folds, a fillet's badly shaped triangles. Pruning it can join the lines it
+    // met into longer ones, so this repeats until every line left is long enough.
+    const std::size_t min_edges = opt_.crease_min_edges;
+    if (min_edges < 2) return;
+    const auto nv = std::uint32_t(pos_.size());
+    std::vector<std::uint32_t> chain;
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::vector<char> seen(crease_edge_.size(), 0);
+        for (std::uint32_t a = 0; a < nv; ++a)
+            for (const Neighbor& n0 : neighbors_[a]) {
+                if (!crease_edge_[n0.edge] || seen[n0.edge]) continue;
+                // The chain through n0: walk both ways through vertices with two crease edges.
+                chain.assign(1, n0.edge);
+                seen[n0.edge] = 1;
+                for (auto [prev, cur] : {std::pair{a, n0.v}, std::pair{n0.v, a}}) {
+                    while (crease_degree_[cur] == 2) {
+                        const Neighbor* next = nullptr;
+                        for (const Neighbor& m : neighbors_[cur])
+                            if (crease_edge_[m.edge] && m.v != prev) next = &m;
+                        if (!next || seen[next->edge]) break;
+                        seen[next->edge] = 1;
+                        chain.push_back(next->edge);
+                        prev = cur;
+                        cur = next->v;
+                    }
+                }
+                if (chain.size() >= min_edges) continue;
+                for (auto e : chain) crease_edge_[e] = 0;
+                changed = true;
+            }
+        if (changed)
+            for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
+    }
+}
+
 void CollapseEngine::update_crease_degree(std::uint32_t v) {
     unsigned d = 0;
     for (const Neighbor& n : neighbors_[v]) d += crease_edge_[n.edge] ? 1u : 0u;
@@ -217,7 +258,11 @@ bool CollapseEngine::is_crease(std::uint32_t a, std::uint32_t b) const {
 bool CollapseEngine::removable(std::uint32_t v, bool along_crease) const {
     if (locked_[v]) return false;
     const unsigned d = crease_degree_[v];
-    return d == 0 || (d == 2 && along_crease);  // corners (1 or ≥ 3 creases) stay
+    // A vertex inside a crease line slides along it; the loose end of a line (d = 1) may retreat
+    // along it, at the cost its quadric puts on that, so that a crease that fades out, or an
+    // isolated sharp edge of a badly shaped tessellation, does not pin its ends for good; corners
+    // (≥ 3 creases) stay.
+    return d == 0 || ((d == 1 || d == 2) && along_crease);
 }
 
 bool CollapseEngine::pinned(std::uint32_t v) const {
@@ -489,7 +534,8 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     stats_.time_collapse = std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k) {
+TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k,
+                                   const std::vector<EdgePair>* creases, std::vector<EdgePair>* creases_out) {
     const std::size_t nv = start.num_vertices();
     std::vector<Vec3> pos = start.positions, nrm = start.normals;
     std::vector<std::uint32_t> into(nv);
@@ -521,6 +567,29 @@ TriangleMesh CollapseEngine::replay(const TriangleMesh& start, const std::vector
         const Triangle m = {root(t[0]), root(t[1]), root(t[2])};
         if (m[0] != m[1] && m[1] != m[2] && m[0] != m[2]) out.triangles.push_back({remap[m[0]], remap[m[1]], remap[m[2]]});
     }
+    if (creases && creases_out) {
+        // A crease collapses only along itself (removable()), so the input's crease edges whose
+        // ends did not merge are exactly the crease edges the engine had at step k.
+        creases_out->clear();
+        for (const EdgePair& e : *creases) {
+            const std::uint32_t a = root(e[0]), b = root(e[1]);
+            if (a != b && remap[a] != UINT32_MAX && remap[b] != UINT32_MAX) creases_out->push_back({remap[a], remap[b]});
+        }
+    }
+    return out;
+}
+
+std::vector<CollapseEngine::EdgePair> CollapseEngine::extract_creases() const {
+    std::vector<EdgePair> out;
+    if (opt_.crease_angle_deg <= 0) return out;
+    std::vector<std::uint32_t> remap(pos_.size(), UINT32_MAX);
+    std::uint32_t next = 0;
+    for (std::size_t v = 0; v < pos_.size(); ++v)
+        if (vertex_alive_[v]) remap[v] = next++;
+    for (std::uint32_t a = 0; a < pos_.size(); ++a)
+        if (vertex_alive_[a])
+            for (const Neighbor& n : neighbors_[a])
+                if (a < n.v && crease_edge_[n.edge]) out.push_back({remap[a], remap[n.v]});
     return out;
 }
 

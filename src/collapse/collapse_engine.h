@@ -2,6 +2,7 @@
 // Cost model (QEM or PN) · placement (quadric minimiser, or a locked end) · veto-only legality
 // (link condition, boundary, normal change) · stop condition · progress callback.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,13 @@ public:
     /// engine's normals (none if it was given none).
     TriangleMesh extract() const;
 
+    /// A vertex pair (indices of one mesh).
+    using EdgePair = std::array<std::uint32_t, 2>;
+    /// The input's crease edges (SPEC §7; none with the crease angle off), in input indices.
+    const std::vector<EdgePair>& input_creases() const { return input_creases_; }
+    /// The crease edges of the current mesh, in the indices of extract().
+    std::vector<EdgePair> extract_creases() const;
+
     /// One collapse as run: `gone` merged into `keep`, which moved to position with normal.
     struct Record {
         std::uint32_t keep, gone;
@@ -43,7 +51,10 @@ public:
     const std::vector<Record>& log() const { return log_; }
     /// The mesh after the first k collapses of `log` applied to `start` (the engine's input,
     /// with its normals): the same mesh extract() gave at that point, without re-running costs.
-    static TriangleMesh replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k);
+    /// With `creases`: also maps those edges of `start` (input_creases()) to the result's
+    /// indices, into `creases_out` (an edge whose ends merged is gone), as extract_creases() does.
+    static TriangleMesh replay(const TriangleMesh& start, const std::vector<Record>& log, std::size_t k,
+                               const std::vector<EdgePair>* creases = nullptr, std::vector<EdgePair>* creases_out = nullptr);
 
 private:
     struct Neighbor {
@@ -81,6 +92,7 @@ private:
     bool removable(std::uint32_t v, bool along_crease) const;
     bool pinned(std::uint32_t v) const;  // its position may not change
     void update_crease_degree(std::uint32_t v);
+    void prune_short_creases();
 
     const SimplifyOptions& opt_;
     const ResolvedLambda mix_;  // PN: λ and whether its terms are normalized
@@ -93,6 +105,7 @@ private:
     BigVector<char> face_alive_, vertex_alive_, locked_, boundary_;
     BigVector<char> crease_edge_;             // per edge id
     BigVector<std::uint8_t> crease_degree_;   // crease edges at each vertex (capped at 255)
+    std::vector<EdgePair> input_creases_;
     std::vector<std::vector<std::uint32_t>> vertex_faces_;
     std::vector<std::vector<Neighbor>> neighbors_;
     BigVector<std::uint32_t> mark_;

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "collapse/collapse_engine.h"
+#include "mesh/split_creases.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
 #include "pnsimp/measure.h"
@@ -87,6 +88,8 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
 
 void copy_placement_stats(const SimplifyStats& from, SimplifyStats& to) {
     to.surface_moves_refused = from.surface_moves_refused;
+    to.base_crease_edges = from.base_crease_edges;
+    to.crease_copies = from.crease_copies;
     to.fit_rms_before = from.fit_rms_before;
     to.fit_rms_after = from.fit_rms_after;
     to.fit_kept = from.fit_kept;
@@ -200,13 +203,21 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     std::optional<SurfaceIndex> index;
     if (surface || options.max_error > 0 || options.measure_output) index.emplace(target);
     // The base as it is output (in the work frame): the engine's mesh, then the placement.
-    auto place = [&](TriangleMesh m, SimplifyStats& s) {
+    // A PN base keeps its creases as split vertices (SPEC §7): its layout then needs no angle,
+    // which on a coarse base would also take smooth but strongly curved edges for creases.
+    const bool split = options.metric == Metric::PN && options.crease_angle_deg > 0;
+    const double layout_angle = split ? 0.0 : options.crease_angle_deg;
+    auto place = [&](TriangleMesh m, const std::vector<CollapseEngine::EdgePair>& creases, SimplifyStats& s) {
+        if (surface) s.surface_moves_refused = move_to_surface(m, target, *index, target_normals);
+        if (split) {
+            s.base_crease_edges = creases.size();
+            s.crease_copies = split_creases(m, creases);
+        }
         if (surface) {
-            s.surface_moves_refused = move_to_surface(m, target, *index, target_normals);
             if (fit) {
                 FitOptions fo;
                 fo.positions = s.fit_positions = options.fit_positions || pn_auto;
-                fo.crease_angle_deg = options.crease_angle_deg;
+                fo.crease_angle_deg = layout_angle;
                 fo.threads = options.threads;
                 const FitReport fr = fit_pn_surface(m, target, *index, fo);
                 s.fit_rms_before = fr.rms_before * scale;
@@ -227,7 +238,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         mo.samples = options.error_samples;
         mo.threads = options.threads;
         if (options.metric == Metric::QEM) return measure_distance(target, *index, placed, mo);
-        return measure_distance(target, *index, tessellate(placed, options.error_factor, options.threads, options.crease_angle_deg), mo);
+        return measure_distance(target, *index, tessellate(placed, options.error_factor, options.threads, layout_angle), mo);
     };
     if (options.max_error > 0) {
         // Error-bounded: the largest number of the engine's collapses whose output, measured,
@@ -245,7 +256,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         };
         auto probe = [&](std::size_t k) {
             Probe p{{}, st, {}};
-            p.mesh = place(CollapseEngine::replay(start, log, k), p.placement);
+            std::vector<CollapseEngine::EdgePair> creases;
+            TriangleMesh m = CollapseEngine::replay(start, log, k, &engine.input_creases(), &creases);
+            p.mesh = place(std::move(m), creases, p.placement);
             p.error = measured(p.mesh);
             ++st.error_probes;
             return p;
@@ -302,7 +315,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         result.mesh = std::move(best.mesh);
         record_measurement(best.error, scale, st);
     } else {
-        result.mesh = place(engine.extract(), st);
+        result.mesh = place(engine.extract(), engine.extract_creases(), st);
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;

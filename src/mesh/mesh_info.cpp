@@ -6,6 +6,7 @@
 
 #include "mesh/topology.h"
 #include "mesh/union_find.h"
+#include "tessellation/pn_layout.h"
 #include "pnsimp/triangle_mesh.h"
 
 namespace pnsimp {
@@ -97,6 +98,12 @@ MeshInfo compute_info(const TriangleMesh& mesh) {
         seen.reserve(nv);
         for (std::size_t i = 0; i < nv; ++i)
             if (!seen.emplace(mesh.positions[i], std::uint32_t(i)).second) ++info.duplicate_positions;
+    }
+
+    if (mesh.has_normals()) {
+        const PNLayout layout = pn_layout(mesh, 0.0);
+        info.split_crease_edges = std::size_t(std::count_if(layout.twin.begin(), layout.twin.end(),
+                                                            [](std::uint32_t t) { return t != UINT32_MAX; })) / 2;
     }
 
     for (const Triangle& t : mesh.triangles) {

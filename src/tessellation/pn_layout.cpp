@@ -65,6 +65,52 @@ void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
     }
 }
 
+// Split creases: edges of one face each whose end positions coincide and whose normals differ.
+void mark_split_creases(const TriangleMesh& base, PNLayout& L) {
+    const std::size_t ne = L.edges.size();
+    std::vector<std::uint32_t> uses(ne, 0);
+    for (const std::uint32_t e : L.edge_of) ++uses[e];
+    const auto& P = base.positions;
+    struct Open {
+        Vec3 lo, hi;  // end positions, lo before hi in position_less
+        std::uint32_t edge;
+    };
+    std::vector<Open> open;
+    for (std::size_t e = 0; e < ne; ++e) {
+        if (uses[e] != 1) continue;
+        const Vec3 &a = P[L.edges[e] >> 32], &b = P[std::uint32_t(L.edges[e])];
+        if (a == b) continue;
+        open.push_back(position_less(a, b) ? Open{a, b, std::uint32_t(e)} : Open{b, a, std::uint32_t(e)});
+    }
+    if (open.size() < 2) return;
+    const auto key_less = [](const Open& x, const Open& y) {
+        if (x.lo != y.lo) return position_less(x.lo, y.lo);
+        if (x.hi != y.hi) return position_less(x.hi, y.hi);
+        return x.edge < y.edge;
+    };
+    std::sort(open.begin(), open.end(), key_less);
+    const auto& N = base.normals;
+    const auto end_at = [&](std::uint32_t e, const Vec3& p) {  // the end of edge e at position p
+        const auto a = std::uint32_t(L.edges[e] >> 32);
+        return P[a] == p ? a : std::uint32_t(L.edges[e]);
+    };
+    for (std::size_t i = 0; i + 1 < open.size();) {
+        std::size_t j = i + 1;
+        while (j < open.size() && open[j].lo == open[i].lo && open[j].hi == open[i].hi) ++j;
+        if (j - i == 2) {  // exactly two: a pair (more would be a non-manifold seam; left open)
+            const std::uint32_t e = open[i].edge, f = open[i + 1].edge;
+            const bool differ = N[end_at(e, open[i].lo)] != N[end_at(f, open[i].lo)] ||
+                                N[end_at(e, open[i].hi)] != N[end_at(f, open[i].hi)];
+            if (differ) {
+                L.crease[e] = L.crease[f] = 1;
+                L.twin[e] = f;
+                L.twin[f] = e;
+            }
+        }
+        i = j;
+    }
+}
+
 }  // namespace
 
 void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
@@ -103,6 +149,8 @@ void refresh_layout(const TriangleMesh& base, double crease_angle_deg, PNLayout&
         for (std::size_t k = 0; k < 3; ++k) L.corner_normal[3 * i + k] = base.normals[base.triangles[L.faces[i]][k]];
     L.crease.assign(L.edges.size(), 0);
     L.on_crease.assign(base.positions.size(), 0);
+    L.twin.assign(L.edges.size(), UINT32_MAX);
+    mark_split_creases(base, L);
     if (crease_angle_deg > 0) mark_creases(base, crease_angle_deg, L);
 }
 

@@ -14,7 +14,13 @@ struct PNLayout {
     std::vector<std::uint64_t> edges;     ///< their unique undirected edges, key lo << 32 | hi, sorted
     std::vector<std::uint32_t> edge_of;   ///< per corner slot 3i + k: the edge (t[k], t[k+1]) of faces[i]
     std::vector<char> crease;             ///< per edge: crease (straight boundary cubic)
-    std::vector<char> on_crease;          ///< per vertex: on a crease (its corners use sector normals)
+    std::vector<char> on_crease;          ///< per vertex: on an angle-rule crease (its corners use sector normals)
+    /// Per edge: the edge on the other side of a split crease (UINT32_MAX if none). A split
+    /// crease is two edges of one face each whose ends are distinct vertices at the same two
+    /// positions with different normals at one end at least: a crease stored as split vertices
+    /// (split_creases, or a hard edge of an asset). Both are creases; the tessellator evaluates
+    /// them from the same end so their points coincide bit for bit.
+    std::vector<std::uint32_t> twin;
     std::vector<Vec3> corner_normal;      ///< per corner slot: the normal its patch uses
 
     std::array<bool, 3> straight(std::size_t i) const {
@@ -22,11 +28,19 @@ struct PNLayout {
     }
 };
 
+/// x, then y, then z: the order in which a split crease is evaluated from its lesser end.
+inline bool position_less(const Vec3& a, const Vec3& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+}
+
 /// Faces, edges and edge_of only (no normals needed); this order defines the tessellation's layout.
 void enumerate_edges(const TriangleMesh& base, PNLayout& layout);
 
-/// The full layout. `base` must carry normals. crease_angle_deg ≤ 0: no creases, every corner
-/// uses its vertex normal. Otherwise an interior edge with exactly two faces whose normals differ
+/// The full layout. `base` must carry normals. Split creases (see `twin`) are creases at any
+/// angle. crease_angle_deg ≤ 0: no other creases, every corner uses its vertex normal. Otherwise
+/// an interior edge with exactly two faces whose normals differ
 /// by more than the angle is a crease, and at a vertex on a crease each corner uses the angle-
 /// weighted normal of its sector (the faces between two creases).
 PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg);

@@ -81,9 +81,13 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             const bool lo_first = base.triangles[faces[s0 / 3]][s0 % 3] == lo;
             const Vec3& nlo = corner_normal[lo_first ? s0 : s1];
             const Vec3& nhi = corner_normal[lo_first ? s1 : s0];
-            const PNEdge pn = PNEdge::build(P[lo], P[hi], nlo, nhi, bool(crease[i]));
+            // A straight (crease) edge is evaluated from its lesser end in position, so that the
+            // two sides of a split crease, whose ends are different vertices at the same
+            // positions, get the same points bit for bit (docs/pn-export.md).
+            const bool reversed = crease[i] && position_less(P[hi], P[lo]);
+            const PNEdge pn = reversed ? PNEdge::build(P[hi], P[lo], nhi, nlo, true) : PNEdge::build(P[lo], P[hi], nlo, nhi, bool(crease[i]));
             for (std::size_t k = 1; k < N; ++k) {
-                const double t = double(k) / double(N);
+                const double t = double(reversed ? N - k : k) / double(N);
                 const std::size_t o = nv + i * per_edge + (k - 1);
                 out.positions[o] = pn.position(t);
                 out.normals[o] = pn.normal(t);
