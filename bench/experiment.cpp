@@ -5,8 +5,8 @@
 //   (f) meshoptimizer 0.18 flat   (g) CGAL Lindstrom–Turk flat   (h) CGAL Garland–Heckbert flat
 //   and, for the equal-storage view, qem flat at 2K and 1.33K faces; beyond the paper, pn with
 //   surface normals, with fitted normals, with fitted normals and positions (all with the paper's
-//   raw λ mix), the default (fitted normals and positions, normalized λ mix), and on CAD parts
-//   the crease rule at 40°;
+//   raw λ mix), the default (fitted normals and positions, normalized λ mix), the default with
+//   creases at 40° and, on CAD parts, the raw-λ fit with creases at 40°;
 // and measure each against the input with pnsimp's Metro-style measure. Every input is first
 // repaired as `pnsimp simplify` does by default (weld bit-identical duplicates, drop degenerate
 // and duplicate faces, split non-manifold vertices, orient components), so that every variant,
@@ -283,11 +283,19 @@ int main(int argc, char** argv) {
                 const TriangleMesh cl = simplify_timed(pnl, s);
                 record("x_pn_fitpos_lnorm_pn4", tessellate(cl, 4, 0), s, true, false);
             }
+            // The default with creases at 40° (split vertices, crease lines of under 5 edges
+            // dropped), on every mesh: what --crease-angle 40 costs on scans and buys on CAD.
+            if (want({"y_pn_default_crease40_pn4"})) {
+                SimplifyOptions pny;
+                pny.crease_angle_deg = 40;
+                const TriangleMesh cy = simplify_timed(pny, s);
+                record("y_pn_default_crease40_pn4", tessellate(cy, 4, 0, 0.0), s, true, false);
+            }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
                 SimplifyOptions pnc = raw;
                 pnc.crease_angle_deg = 40;
                 const TriangleMesh cc = simplify_timed(pnc, s);
-                record("w_pn_fitpos_crease40_pn4", tessellate(cc, 4, 0, 40.0), s, true, false);
+                record("w_pn_fitpos_crease40_pn4", tessellate(cc, 4, 0, 0.0), s, true, false);  // split creases
             }
             if (want({"d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8"})) {
                 SimplifyOptions paper = raw;  // --preset paper: λ = (0.5, 0.25, 0.25) raw, features on, max inheritance

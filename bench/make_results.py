@@ -26,6 +26,7 @@ NAMES = {
     "v_pn_fitpos_pn8": "pn, fitted normals and positions, raw λ + PN8",
     "w_pn_fitpos_crease40_pn4": "pn, fitted normals and positions, raw λ, crease rule 40° + PN4",
     "x_pn_fitpos_lnorm_pn4": "pn default (fitted normals and positions, normalized λ) + PN4",
+    "y_pn_default_crease40_pn4": "pn default with creases at 40° (`--crease-angle 40`) + PN4",
 }
 
 # CSV of every cell
@@ -110,7 +111,8 @@ def cellfmt(x, y, f="mean_rel", subset=None, no_worse=False):
     return f"{w}/{n} ({100 * sh:.0f} %), median ratio {med:.3f}"
 for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"),
                  ("v_pn_fitpos_pn4", "fit normals and positions + PN4"), ("v_pn_fitpos_pn2", "fit normals and positions + PN2"),
-                 ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**")):
+                 ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**"),
+                 ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
     out.append(f"| {label} | {cellfmt(k, 'a_qem_flat', subset=fixed)} | {cellfmt(k, 'g_cgal_lt', subset=fixed)} | "
@@ -119,29 +121,43 @@ for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit no
 out.append("")
 best = "x_pn_fitpos_lnorm_pn4"
 raw = "v_pn_fitpos_pn4"
-checks = [("beats (a) qem flat, same faces", share(best, "a_qem_flat", subset=fixed), 0.9),
-          ("beats (g) CGAL Lindstrom-Turk, same faces", share(best, "g_cgal_lt", subset=fixed), 0.9),
-          ("beats qem flat at 2x the faces", share(best, "qem_flat_2x", subset=fixed), 0.5),
-          ("Hausdorff no worse than (a)", share(best, "a_qem_flat", "max_rel", fixed, True), 0.9)]
-out.append("Targets of the issue, for the default + PN4 (mean error):\n")
-for label, (w, n, sh), goal in checks:
-    out.append(f"- {label}: {w} of {n} cells = {100 * sh:.1f} % (target {100 * goal:.0f} %): "
-               f"**{'holds' if sh >= goal else 'missed'}**.")
-out.append("")
+creased = "y_pn_default_crease40_pn4"
+def target_lines(k, title):
+    checks = [("beats (a) qem flat, same faces", share(k, "a_qem_flat", subset=fixed), 0.9),
+              ("beats (g) CGAL Lindstrom-Turk, same faces", share(k, "g_cgal_lt", subset=fixed), 0.9),
+              ("beats qem flat at 2x the faces", share(k, "qem_flat_2x", subset=fixed), 0.5),
+              ("Hausdorff no worse than (a)", share(k, "a_qem_flat", "max_rel", fixed, True), 0.9)]
+    out.append(f"Targets of the issue, for {title} (mean error):\n")
+    for label, (w, n, sh), goal in checks:
+        out.append(f"- {label}: {w} of {n} cells = {100 * sh:.1f} % (target {100 * goal:.0f} %): "
+                   f"**{'holds' if sh >= goal else 'missed'}**.")
+    out.append("")
+target_lines(best, "the default + PN4")
+if pairs_of(creased, "a_qem_flat", "mean_rel", fixed):
+    target_lines(creased, "the default with `--crease-angle 40` + PN4 (creases kept, stored as split vertices, SPEC §7)")
+    out.append(f"What `--crease-angle 40` buys over the default, both + PN4: mean lower in "
+               f"{compare(creased, best, subset=fixed)}; by kind: " +
+               "; ".join(f"{name} {compare(creased, best, subset=[c for c in fixed if c['cat'] == cat])}"
+                         for cat, name in (("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs"))) +
+               ". It stays off by default: it costs a few scans (those with many sharp folds) and splits the base "
+               "along its creases, which a user who wants one closed mesh does not expect.\n")
 out.append("What the normalized λ mix buys (issue 5 item 2): the default against the same fit of normals and "
            "positions with the paper's raw mix, both + PN4: mean lower in "
            f"{compare(best, raw, subset=fixed)}; RMS lower in {compare(best, raw, 'rms_rel', fixed)}; Hausdorff lower in "
            f"{compare(best, raw, 'max_rel', fixed)}.\n")
-out.append("By kind of mesh, default + PN4 (wins / cells):\n")
+out.append("By kind of mesh, default + PN4, and with `--crease-angle 40` (wins / cells):\n")
 out.append("| comparison | " + " | ".join(name for _, name in [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs")]) + " |")
 out.append("|---|---|---|---|---|")
-for y, f, label, nw in (("a_qem_flat", "mean_rel", "beats (a)", False), ("g_cgal_lt", "mean_rel", "beats (g) LT", False),
-                        ("qem_flat_2x", "mean_rel", "beats qem 2x", False), ("a_qem_flat", "max_rel", "Hausdorff no worse than (a)", True)):
-    row = []
-    for cat in ("scan", "open", "cad", "dirty"):
-        w, n, sh = share(best, y, f, [c for c in fixed if c["cat"] == cat], nw)
-        row.append(f"{w}/{n}")
-    out.append(f"| {label} | " + " | ".join(row) + " |")
+for k, suffix in ((best, ""), (creased, ", creases 40°")):
+    if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
+        continue
+    for y, f, label, nw in (("a_qem_flat", "mean_rel", "beats (a)", False), ("g_cgal_lt", "mean_rel", "beats (g) LT", False),
+                            ("qem_flat_2x", "mean_rel", "beats qem 2x", False), ("a_qem_flat", "max_rel", "Hausdorff no worse than (a)", True)):
+        row = []
+        for cat in ("scan", "open", "cad", "dirty"):
+            w, n, sh = share(k, y, f, [c for c in fixed if c["cat"] == cat], nw)
+            row.append(f"{w}/{n}")
+        out.append(f"| {label}{suffix} | " + " | ".join(row) + " |")
 out.append("")
 out.append("By base size, default + PN4 (wins / cells against (a), (g), qem 2x):\n")
 out.append("| base faces | vs (a) | vs (g) LT | vs qem 2x |")
@@ -154,14 +170,16 @@ out.append("")
 cad = [c for c in fixed if c["cat"] == "cad"]
 if cad:
     out.append("CAD parts, RMS error in % of the diagonal (the crease rule's target: PN no worse than flat QEM):\n")
-    out.append("| mesh | base faces | (a) qem flat | default + PN4 | fit, raw λ + PN4 | fit, raw λ, crease 40° + PN4 |")
-    out.append("|---|---:|---:|---:|---:|---:|")
+    out.append("| mesh | base faces | (a) qem flat | default + PN4 | default, creases 40° + PN4 | fit, raw λ + PN4 | fit, raw λ, creases 40° + PN4 |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|")
     for c in cad:
         g = lambda k: (f"{100 * val(c, k, 'rms_rel'):.4f}" if val(c, k, 'rms_rel') is not None else "–")
-        out.append(f"| {c['mesh']} | {c['target']} | {g('a_qem_flat')} | {g(best)} | {g(raw)} | {g('w_pn_fitpos_crease40_pn4')} |")
+        out.append(f"| {c['mesh']} | {c['target']} | {g('a_qem_flat')} | {g(best)} | {g(creased)} | {g(raw)} | {g('w_pn_fitpos_crease40_pn4')} |")
     w, n, sh = share(best, "a_qem_flat", "rms_rel", cad, True)
+    w3, n3, sh3 = share(creased, "a_qem_flat", "rms_rel", cad, True)
     w2, n2, sh2 = share("w_pn_fitpos_crease40_pn4", "a_qem_flat", "rms_rel", cad, True)
-    out.append(f"\nRMS no worse than (a): default {w} of {n} CAD cells; the raw λ fit with the crease rule {w2} of {n2}.\n")
+    out.append(f"\nRMS no worse than (a): default {w} of {n} CAD cells; the default with creases at 40° {w3} of {n3}; "
+               f"the raw λ fit with creases at 40° {w2} of {n2}.\n")
 for n in (2, 4, 8):
     out.append(f"- N = {n}: pn with surface normals + PN{n} vs the paper's carried normals (c): {compare(f's_pn_surface_pn{n}', f'c_pn_pn{n}')}; "
                f"fit normals and positions (raw λ) vs (c): {compare(f'v_pn_fitpos_pn{n}', f'c_pn_pn{n}')}.")
@@ -172,7 +190,9 @@ out.append("## By kind of mesh (mean error; wins / cells, median ratio)\n")
 pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn_pn2", "a_qem_flat", "(c) pn + PN2 vs (a)"),
                  ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), (best, "a_qem_flat", "pn default + PN4 vs (a)"),
                  (best, "g_cgal_lt", "pn default + PN4 vs (g) LT"),
-                 (best, "qem_flat_2x", "pn default + PN4 vs qem 2x faces"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
+                 (best, "qem_flat_2x", "pn default + PN4 vs qem 2x faces"),
+                 (creased, "a_qem_flat", "pn default, creases 40° + PN4 vs (a)"),
+                 (creased, "g_cgal_lt", "pn default, creases 40° + PN4 vs (g) LT"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
                  ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
 out.append("|---|" + "---|" * len(CATS))
@@ -191,7 +211,7 @@ out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simpli
            "(float32 positions, float32 normals for a PN base, int32 indices).\n")
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
         "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
-        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4",
+        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4", "y_pn_default_crease40_pn4",
         "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
