@@ -79,7 +79,7 @@ void mark_split_creases(const TriangleMesh& base, PNLayout& L) {
     for (std::size_t e = 0; e < ne; ++e) {
         if (uses[e] != 1) continue;
         const Vec3 &a = P[L.edges[e] >> 32], &b = P[std::uint32_t(L.edges[e])];
-        if (a == b) continue;
+        if (a == b || !std::isfinite(a.x + a.y + a.z + b.x + b.y + b.z)) continue;  // (a sort needs order)
         open.push_back(position_less(a, b) ? Open{a, b, std::uint32_t(e)} : Open{b, a, std::uint32_t(e)});
     }
     if (open.size() < 2) return;
