@@ -8,8 +8,7 @@
 namespace pnsimp {
 namespace {
 
-// SPEC §7 crease rule. Corners at a vertex are grouped into sectors joined across non-crease
-// edges, and a vertex on a crease gives each corner its sector's angle-weighted normal.
+// SPEC §7 crease rule: a vertex on a crease gives each corner its sector's angle-weighted normal.
 void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
     const std::size_t nf = L.faces.size(), ne = L.edges.size();
     const auto& P = base.positions;
@@ -30,37 +29,11 @@ void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
             const Triangle& t = base.triangles[L.faces[slot_a[e] / 3]];
             L.on_crease[t[slot_a[e] % 3]] = L.on_crease[t[(slot_a[e] % 3 + 1) % 3]] = 1;
         }
-    // Sectors: union of corners across non-crease interior edges, at each of the edge's ends.
-    std::vector<std::uint32_t> parent(3 * nf);
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    auto corner_of = [&](std::uint32_t face, std::uint32_t v) {
-        const Triangle& t = base.triangles[L.faces[face]];
-        return 3 * face + (t[0] == v ? 0u : t[1] == v ? 1u : 2u);
-    };
-    for (std::size_t e = 0; e < ne; ++e) {
-        if (uses[e] != 2 || L.crease[e]) continue;
-        const std::uint32_t fa = slot_a[e] / 3, fb = slot_b[e] / 3;
-        const Triangle& t = base.triangles[L.faces[fa]];
-        for (std::uint32_t v : {t[slot_a[e] % 3], t[(slot_a[e] % 3 + 1) % 3]}) {
-            const std::uint32_t x = find(corner_of(fa, v)), y = find(corner_of(fb, v));
-            if (x != y) parent[x] = y;
-        }
-    }
-    std::vector<Vec3> sector(3 * nf, Vec3{});
-    for (std::size_t s = 0; s < 3 * nf; ++s) {
-        const Triangle& t = base.triangles[L.faces[s / 3]];
-        const std::size_t k = s % 3;
-        const Vec3 e1 = normalized(P[t[(k + 1) % 3]] - P[t[k]]), e2 = normalized(P[t[(k + 2) % 3]] - P[t[k]]);
-        sector[find(std::uint32_t(s))] += std::acos(std::clamp(dot(e1, e2), -1.0, 1.0)) * fn[s / 3];
-    }
+    const std::vector<Vec3> sector = sector_normal_sums(base, L, L.crease);
     for (std::size_t s = 0; s < 3 * nf; ++s) {
         const std::uint32_t v = base.triangles[L.faces[s / 3]][s % 3];
         if (!L.on_crease[v]) continue;
-        const Vec3 n = normalized(sector[find(std::uint32_t(s))]);
+        const Vec3 n = normalized(sector[s]);
         if (squared_norm(n) > 0) L.corner_normal[s] = n;
     }
 }
@@ -112,6 +85,54 @@ void mark_split_creases(const TriangleMesh& base, PNLayout& L) {
 }
 
 }  // namespace
+
+std::vector<Vec3> sector_normal_sums(const TriangleMesh& base, const PNLayout& L, const std::vector<char>& crease,
+                                     std::vector<std::uint32_t>* root) {
+    const std::size_t nf = L.faces.size(), ne = L.edges.size();
+    const auto& P = base.positions;
+    std::vector<std::uint32_t> slot_a(ne, UINT32_MAX), slot_b(ne, UINT32_MAX), uses(ne, 0);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t e = L.edge_of[s];
+        (uses[e]++ == 0 ? slot_a[e] : slot_b[e]) = std::uint32_t(s);
+    }
+    // Union of corners across non-crease interior edges, at each of the edge's ends.
+    std::vector<std::uint32_t> parent(3 * nf);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    auto corner_of = [&](std::uint32_t face, std::uint32_t v) {
+        const Triangle& t = base.triangles[L.faces[face]];
+        return 3 * face + (t[0] == v ? 0u : t[1] == v ? 1u : 2u);
+    };
+    for (std::size_t e = 0; e < ne; ++e) {
+        if (uses[e] != 2 || crease[e]) continue;
+        const std::uint32_t fa = slot_a[e] / 3, fb = slot_b[e] / 3;
+        const Triangle& t = base.triangles[L.faces[fa]];
+        for (std::uint32_t v : {t[slot_a[e] % 3], t[(slot_a[e] % 3 + 1) % 3]}) {
+            const std::uint32_t x = find(corner_of(fa, v)), y = find(corner_of(fb, v));
+            if (x != y) parent[x] = y;
+        }
+    }
+    // Angle-weighted unit face normals, summed per sector in slot order.
+    std::vector<Vec3> sum(3 * nf, Vec3{});
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const Triangle& t = base.triangles[L.faces[s / 3]];
+        const std::size_t k = s % 3;
+        const Vec3 fn = normalized(cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]));
+        const Vec3 e1 = normalized(P[t[(k + 1) % 3]] - P[t[k]]), e2 = normalized(P[t[(k + 2) % 3]] - P[t[k]]);
+        sum[find(std::uint32_t(s))] += std::acos(std::clamp(dot(e1, e2), -1.0, 1.0)) * fn;
+    }
+    std::vector<Vec3> out(3 * nf);
+    if (root) root->resize(3 * nf);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t r = find(std::uint32_t(s));
+        out[s] = sum[r];
+        if (root) (*root)[s] = r;
+    }
+    return out;
+}
 
 void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
     L.faces.clear();

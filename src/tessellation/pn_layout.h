@@ -38,6 +38,13 @@ inline bool position_less(const Vec3& a, const Vec3& b) {
 /// Faces, edges and edge_of only (no normals needed); this order defines the tessellation's layout.
 void enumerate_edges(const TriangleMesh& base, PNLayout& layout);
 
+/// SPEC §7 sectors: the corner slots 3i + k of `layout`'s faces joined across interior edges (two
+/// faces) whose `crease` flag (per layout edge) is 0, at both of the edge's ends. Returns per slot
+/// the angle-weighted sum of the unit face normals of its sector (summed in slot order); `root`,
+/// if given, gets per slot one slot of its sector, the same for all of them.
+std::vector<Vec3> sector_normal_sums(const TriangleMesh& base, const PNLayout& layout, const std::vector<char>& crease,
+                                     std::vector<std::uint32_t>* root = nullptr);
+
 /// The full layout. `base` must carry normals. Split creases (see `twin`) are creases at any
 /// angle. crease_angle_deg ≤ 0: no other creases, every corner uses its vertex normal. Otherwise
 /// an interior edge with exactly two faces whose normals differ
