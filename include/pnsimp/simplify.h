@@ -136,7 +136,7 @@ struct SimplifyStats {
     std::size_t collapses = 0;
     std::size_t degenerate_input_faces = 0;  ///< repeated-index faces dropped before simplifying
     std::size_t locked_vertices = 0;         ///< on non-manifold edges or vertices: never moved
-    std::size_t crease_edges = 0;            ///< input edges over crease_angle_deg
+    std::size_t crease_edges = 0;            ///< input crease edges: over crease_angle_deg, on lines of ≥ crease_min_edges
     /// PN base with creases: base edges on a crease, and the vertex copies added to store them
     /// as split vertices (SPEC §7).
     std::size_t base_crease_edges = 0, crease_copies = 0;
