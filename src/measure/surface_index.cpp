@@ -1,13 +1,15 @@
 // Closest-point queries through CGAL's AABB tree (CGAL 3D Fast Intersection and Distance
-// Computation package). The tree and its k-d tree of hints are CGAL's; the query walks the tree
+// Computation package). The tree is CGAL's (without its k-d tree of hints); the query walks it
 // nearest box first (CGAL's traversal_with_priority) with the squared radius kept as a number, and
 // projects onto a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection, §5.1.5)
 // instead of the kernel's general projection: the same closest point, about twice as fast.
+#include <CGAL/AABB_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <boost/iterator/counting_iterator.hpp>
+#include <boost/property_map/property_map.hpp>
 #include <limits>
 #include <utility>
 
@@ -17,12 +19,42 @@
 namespace pnsimp {
 namespace {
 using K = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<K::Triangle_3>;
-using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+
+// The index's own copy of the surface, compact: positions and the triangles with area. A
+// primitive of the tree is only a triangle's slot (4 bytes); the tree reads the triangle and its
+// reference point (first corner, as CGAL's triangle primitive) through these maps, shared by all
+// primitives. (CGAL's triangle primitive stores an iterator to a stored Triangle_3: 80 bytes
+// per triangle against 16 here.)
+struct Surface {
+    std::vector<Vec3> pos;
+    std::vector<Triangle> tri;
+};
+struct TriangleOf {
+    using key_type = std::uint32_t;
+    using value_type = K::Triangle_3;
+    using reference = K::Triangle_3;
+    using category = boost::readable_property_map_tag;
+    const Surface* s = nullptr;
+    friend K::Triangle_3 get(const TriangleOf& m, std::uint32_t slot) {
+        const Triangle& t = m.s->tri[slot];
+        const Vec3 &a = m.s->pos[t[0]], &b = m.s->pos[t[1]], &c = m.s->pos[t[2]];
+        return {K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z), K::Point_3(c.x, c.y, c.z)};
+    }
+};
+struct FirstCornerOf {
+    using key_type = std::uint32_t;
+    using value_type = K::Point_3;
+    using reference = K::Point_3;
+    using category = boost::readable_property_map_tag;
+    const Surface* s = nullptr;
+    friend K::Point_3 get(const FirstCornerOf& m, std::uint32_t slot) {
+        const Vec3& a = m.s->pos[m.s->tri[slot][0]];
+        return {a.x, a.y, a.z};
+    }
+};
+using Primitive = CGAL::AABB_primitive<std::uint32_t, TriangleOf, FirstCornerOf, CGAL::Tag_true, CGAL::Tag_false>;
 using Traits = CGAL::AABB_traits<K, Primitive>;
 using Tree = CGAL::AABB_tree<Traits>;
-
-Vec3 vec(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
 // The point of triangle abc closest to p, by the Voronoi region of p: a corner, a side or the
 // interior. The triangle has positive area (the index leaves the others out).
@@ -55,12 +87,12 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 class Nearest {
 public:
     using Priority = double;
-    Nearest(const Vec3& q, double bound) : q_(q), bound_(bound) {}
+    Nearest(const Surface& s, const Vec3& q, double bound) : s_(&s), q_(q), bound_(bound) {}
 
     static constexpr bool go_further() { return true; }
     void intersection(const K::Point_3&, const Primitive& pr) {
-        const K::Triangle_3& t = *pr.id();
-        const Vec3 c = closest_on_triangle(q_, vec(t[0]), vec(t[1]), vec(t[2]));
+        const Triangle& t = s_->tri[pr.id()];
+        const Vec3 c = closest_on_triangle(q_, s_->pos[t[0]], s_->pos[t[1]], s_->pos[t[2]]);
         const double d = squared_norm(c - q_);
         if (d > bound_ || (found_ && (d > best_ || (d == best_ && pr.id() > triangle_)))) return;
         found_ = true, best_ = bound_ = d, point_ = c, triangle_ = pr.id();
@@ -77,7 +109,7 @@ public:
 
     bool found() const { return found_; }
     const Vec3& point() const { return point_; }
-    Triangles::const_iterator triangle() const { return triangle_; }
+    std::uint32_t triangle() const { return triangle_; }
 
 private:
     double box_distance(const CGAL::Bbox_3& b) const {
@@ -89,46 +121,53 @@ private:
         }
         return d;
     }
+    const Surface* s_;
     Vec3 q_, point_;
     double bound_, best_ = 0;
     bool found_ = false;
-    Triangles::const_iterator triangle_{};
+    std::uint32_t triangle_ = 0;
 };
 
 }  // namespace
 
 struct SurfaceIndex::Impl {
-    Triangles triangles;
-    std::vector<std::uint32_t> face;              // triangle → mesh face
+    Surface surface;
+    std::vector<std::uint32_t> face;  // triangle slot → mesh face
     Tree tree;
 
-    // The closest point, searched within a little more than the distance to `start`, a point on
-    // (or within rounding of) the surface; the whole tree if nothing lies that close.
-    Hit search(const Vec3& q, const Vec3& start) const {
-        const double r2 = squared_norm(start - q);
-        Nearest walk(q, r2 * (1 + 1e-9) + 1e-300);
+    // The closest point within squared distance `bound`; the whole tree if nothing lies that close.
+    Hit search(const Vec3& q, double bound) const {
+        Nearest walk(surface, q, bound);
         tree.traversal_with_priority(K::Point_3(q.x, q.y, q.z), walk);
         if (!walk.found()) {
-            walk = Nearest(q, std::numeric_limits<double>::infinity());
+            walk = Nearest(surface, q, std::numeric_limits<double>::infinity());
             tree.traversal_with_priority(K::Point_3(q.x, q.y, q.z), walk);
         }
-        return {walk.point(), face[std::size_t(walk.triangle() - triangles.cbegin())], norm(walk.point() - q)};
+        return {walk.point(), face[walk.triangle()], norm(walk.point() - q)};
     }
 };
 
 SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
+    I.surface.pos = mesh.positions;
+    I.surface.tri.reserve(mesh.triangles.size());
+    I.face.reserve(mesh.triangles.size());
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
         const Triangle& t = mesh.triangles[f];
         const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
         if (squared_norm(cross(b - a, c - a)) == 0) continue;
-        I.triangles.emplace_back(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z), K::Point_3(c.x, c.y, c.z));
+        I.surface.tri.push_back(t);
         I.face.push_back(std::uint32_t(f));
     }
-    if (I.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
-    I.tree.insert(I.triangles.cbegin(), I.triangles.cend());
+    if (I.surface.tri.empty()) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
+    // The maps point into the Impl, which stays where it is when the index is moved.
+    const auto slots = std::uint32_t(I.surface.tri.size());
+    I.tree.insert(boost::counting_iterator<std::uint32_t>(0), boost::counting_iterator<std::uint32_t>(slots),
+                  TriangleOf{&I.surface}, FirstCornerOf{&I.surface});
     I.tree.build();
-    I.tree.accelerate_distance_queries();
+    // No k-d tree of hints: the nearest-first walk finds a close triangle by itself, and the
+    // k-d tree cost ~150 bytes per triangle, more than the AABB tree and its triangles together.
+    I.tree.do_not_accelerate_distance_queries();
 }
 
 SurfaceIndex::~SurfaceIndex() = default;
@@ -136,13 +175,15 @@ SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
 SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
 
 SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& q) const {
-    // Start from the nearest triangle corner of CGAL's k-d tree.
-    return impl_->search(q, vec(impl_->tree.best_hint(K::Point_3(q.x, q.y, q.z)).first));
+    // Nearest box first over the whole tree: the first leaves it reaches bound the rest.
+    return impl_->search(q, std::numeric_limits<double>::infinity());
 }
 
 SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& q, const Vec3& near) const {
     if (!is_finite(near)) return closest(q);
-    return impl_->search(q, near);
+    // Within a little more than the distance to `near`, a point on (or within rounding of) the
+    // surface.
+    return impl_->search(q, squared_norm(near - q) * (1 + 1e-9) + 1e-300);
 }
 
 }  // namespace pnsimp
