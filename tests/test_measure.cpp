@@ -106,6 +106,33 @@ TEST(Measure, AgreesWithBruteForceOnTheSameSamples) {
     }
 }
 
+TEST(Measure, StreamedInChunksAgreesWithBruteForceOnAllSamples) {
+    // More samples than one chunk of the streamed measurement (2^18), area and edge, with a
+    // partial last chunk: the figures are those of all samples at once.
+    const TriangleMesh from = shapes::icosphere(1, 2.0), to = shapes::cube_grid(1, 1.3);
+    MeasureOptions o = small(600001);
+    o.edge_sample_fraction = 0.5;
+    const OneSidedDistance d = one_sided_distance(from, SurfaceIndex(to), o);
+    const SurfaceSamples s = sample_surface(from, 600001, 300000, o.seed);
+    ASSERT_EQ(d.area_samples, 600001u);
+    ASSERT_EQ(d.edge_samples, 300000u);
+    double area_max = 0, edge_max = 0, sum = 0, sum2 = 0;
+    for (const Vec3& p : s.area) {
+        const double x = brute_distance(to, p);
+        area_max = std::max(area_max, x);
+        sum += x;
+        sum2 += x * x;
+    }
+    for (const Vec3& p : s.edge) edge_max = std::max(edge_max, brute_distance(to, p));
+    double mx = std::max(area_max, edge_max);
+    for (const Vec3& p : from.positions) mx = std::max(mx, brute_distance(to, p));
+    EXPECT_NEAR(d.max, mx, 1e-12);
+    EXPECT_NEAR(d.mean, sum / 600001.0, 1e-12);
+    EXPECT_NEAR(d.rms, std::sqrt(sum2 / 600001.0), 1e-12);
+    // The edge samples are not a copy of the area samples (their stream starts after them).
+    EXPECT_NE(s.edge[0].x, s.area[0].x);
+}
+
 TEST(Measure, ClosestPointWithOrWithoutHintAgreesWithBruteForce) {
     // Queries near the surface, far from it and inside; searched near the previous query's point
     // (the way measurement does it) and near a point on the far side (a poor start): the same

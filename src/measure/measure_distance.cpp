@@ -43,50 +43,84 @@ void closest_in_order(const SurfaceIndex& to, const Vec3* pts, std::size_t n, in
     });
 }
 
+// Metro's samples of one surface, produced in order a chunk at a time, so that a measurement
+// holds a chunk of them rather than all (10 per face of a large input: 36 bytes each). One
+// SplitMix stream: the area samples take three numbers each, then the edge samples two.
+class SampleStream {
+public:
+    SampleStream(const TriangleMesh& from, std::size_t n_area, std::size_t n_edge, std::uint64_t seed)
+        : m_(from), n_area_(n_area), n_edge_(n_edge), area_rng_{seed * 0x2545F4914F6CDD1Dull + 1} {
+        // Cumulative face areas and side lengths, for area- and length-uniform sampling. Every
+        // face side is an edge candidate (an interior edge twice: no bias in the maximum).
+        area_cdf_.reserve(from.num_faces());
+        edge_cdf_.reserve(3 * from.num_faces());
+        for (const Triangle& t : from.triangles) {
+            const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
+            total_area_ += 0.5 * norm(cross(b - a, c - a));
+            area_cdf_.push_back(total_area_);
+            for (int k = 0; k < 3; ++k) {
+                total_length_ += norm(from.positions[t[std::size_t((k + 1) % 3)]] - from.positions[t[std::size_t(k)]]);
+                edge_cdf_.push_back(total_length_);
+            }
+        }
+        if (!(total_area_ > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
+        // The edge samples continue the stream where the area samples end (a SplitMix state
+        // advances by one constant per number).
+        edge_rng_.s = area_rng_.s + 3 * std::uint64_t(n_area) * 0x9E3779B97F4A7C15ull;
+    }
+
+    // The next area samples, up to `max`, into pts (and their faces into face, if given).
+    std::size_t area(Vec3* pts, std::uint32_t* face, std::size_t max) {
+        std::size_t k = 0;
+        for (; k < max && i_area_ < n_area_; ++k, ++i_area_) {
+            const double target = (double(i_area_) + area_rng_.uniform()) / double(n_area_) * total_area_;
+            while (f_ + 1 < area_cdf_.size() && area_cdf_[f_] < target) ++f_;
+            double r1 = area_rng_.uniform(), r2 = area_rng_.uniform();
+            if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+            const Triangle& t = m_.triangles[f_];
+            const Vec3 &a = m_.positions[t[0]], &b = m_.positions[t[1]], &c = m_.positions[t[2]];
+            pts[k] = a + r1 * (b - a) + r2 * (c - a);
+            if (face) face[k] = std::uint32_t(f_);
+        }
+        return k;
+    }
+    // The next edge samples, up to `max`.
+    std::size_t edge(Vec3* pts, std::size_t max) {
+        std::size_t k = 0;
+        for (; k < max && i_edge_ < n_edge_; ++k, ++i_edge_) {
+            const double target = (double(i_edge_) + edge_rng_.uniform()) / double(n_edge_) * total_length_;
+            while (e_ + 1 < edge_cdf_.size() && edge_cdf_[e_] < target) ++e_;
+            const Triangle& t = m_.triangles[e_ / 3];
+            const Vec3& u = m_.positions[t[e_ % 3]];
+            const Vec3& v = m_.positions[t[(e_ + 1) % 3]];
+            pts[k] = u + edge_rng_.uniform() * (v - u);
+        }
+        return k;
+    }
+
+private:
+    const TriangleMesh& m_;
+    std::size_t n_area_, n_edge_;
+    SplitMix area_rng_, edge_rng_{0};
+    std::vector<double> area_cdf_, edge_cdf_;
+    double total_area_ = 0, total_length_ = 0;
+    std::size_t i_area_ = 0, i_edge_ = 0, f_ = 0, e_ = 0;
+};
+
+// Samples per chunk of a streamed measurement: a multiple of closest_in_order's block, so the
+// blocks (and the result) are those of one pass over all samples.
+constexpr std::size_t kChunk = std::size_t(1) << 18;
+
 }  // namespace
 
 SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std::size_t n_edge, std::uint64_t seed) {
-    // Cumulative face areas and side lengths, for area- and length-uniform sampling. Every
-    // face side is an edge candidate (an interior edge twice: no bias in the maximum).
-    std::vector<double> area_cdf, edge_cdf;
-    area_cdf.reserve(from.num_faces());
-    edge_cdf.reserve(3 * from.num_faces());
-    double total_area = 0, total_length = 0;
-    for (const Triangle& t : from.triangles) {
-        const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
-        total_area += 0.5 * norm(cross(b - a, c - a));
-        area_cdf.push_back(total_area);
-        for (int k = 0; k < 3; ++k) {
-            total_length += norm(from.positions[t[std::size_t((k + 1) % 3)]] - from.positions[t[std::size_t(k)]]);
-            edge_cdf.push_back(total_length);
-        }
-    }
-    if (!(total_area > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
+    SampleStream stream(from, n_area, n_edge, seed);
     SurfaceSamples s;
     s.area.resize(n_area);
     s.area_face.resize(n_area);
     s.edge.resize(n_edge);
-    SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 1};
-    std::size_t f = 0;
-    for (std::size_t i = 0; i < n_area; ++i) {
-        const double target = (double(i) + rng.uniform()) / double(n_area) * total_area;
-        while (f + 1 < area_cdf.size() && area_cdf[f] < target) ++f;
-        double r1 = rng.uniform(), r2 = rng.uniform();
-        if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
-        const Triangle& t = from.triangles[f];
-        const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
-        s.area[i] = a + r1 * (b - a) + r2 * (c - a);
-        s.area_face[i] = std::uint32_t(f);
-    }
-    std::size_t e = 0;
-    for (std::size_t i = 0; i < n_edge; ++i) {
-        const double target = (double(i) + rng.uniform()) / double(n_edge) * total_length;
-        while (e + 1 < edge_cdf.size() && edge_cdf[e] < target) ++e;
-        const Triangle& t = from.triangles[e / 3];
-        const Vec3& u = from.positions[t[e % 3]];
-        const Vec3& v = from.positions[t[(e + 1) % 3]];
-        s.edge[i] = u + rng.uniform() * (v - u);
-    }
+    stream.area(s.area.data(), s.area_face.data(), n_area);
+    stream.edge(s.edge.data(), n_edge);
     return s;
 }
 
@@ -94,10 +128,26 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
                                     std::vector<double>* vertex_distances) {
     const std::size_t n_area = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * from.num_faces());
     const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
-    SurfaceSamples samples = sample_surface(from, n_area, n_edge, o.seed);
-    BigVector<double> d(n_area), de(n_edge);
-    closest_in_order(to, samples.area.data(), n_area, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
-    closest_in_order(to, samples.edge.data(), n_edge, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { de[i] = h.distance; });
+    SampleStream stream(from, n_area, n_edge, o.seed);
+    OneSidedDistance r;
+    // Summed in sample order, chunk after chunk: the sums of one pass over all samples.
+    double sum = 0, sum2 = 0;
+    {
+        BigVector<Vec3> pts(std::min(kChunk, std::max(n_area, n_edge)));
+        BigVector<double> d(pts.size());
+        for (std::size_t n; (n = stream.area(pts.data(), nullptr, kChunk)) > 0;) {
+            closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
+            for (std::size_t i = 0; i < n; ++i) {
+                sum += d[i];
+                sum2 += d[i] * d[i];
+                r.max = std::max(r.max, d[i]);
+            }
+        }
+        for (std::size_t n; (n = stream.edge(pts.data(), kChunk)) > 0;) {
+            closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
+            for (std::size_t i = 0; i < n; ++i) r.max = std::max(r.max, d[i]);
+        }
+    }
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
@@ -106,17 +156,9 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
         for (std::size_t i = b; i < en; ++i)
             if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
     });
-    OneSidedDistance r;
     r.area_samples = n_area;
     r.edge_samples = n_edge;
     r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));
-    double sum = 0, sum2 = 0;
-    for (std::size_t i = 0; i < n_area; ++i) {
-        sum += d[i];
-        sum2 += d[i] * d[i];
-        r.max = std::max(r.max, d[i]);
-    }
-    for (double x : de) r.max = std::max(r.max, x);
     for (double x : vd) r.max = std::max(r.max, x);
     r.mean = sum / double(n_area);
     r.rms = std::sqrt(sum2 / double(n_area));
