@@ -21,16 +21,17 @@ namespace {
 
 // Peak resident memory of `simplify`, from `/usr/bin/time -v` on the 871,414-face dragon and on
 // 19k- and 86k-face scans (README, Robustness), rounded up: the program and its reading, the
-// simplifier's arrays per input face, and for the measurement of the output (the default) the
-// samples and, for qem, an index of the input (pn has built one already).
-double memory_need_mib(std::size_t faces, const SimplifyOptions& s) {
+// simplifier's arrays per input face (the measurement of the output, the default, comes after
+// them and needs less: an index of the input and a stream of samples), and for --max-error the
+// search, which keeps the engine beside the index and places and measures bases up to the
+// input's size (for pn, a fit of such a base: about 160 MiB whatever the input).
+double memory_need_mib(std::size_t faces, const SimplifyOptions& s, bool error_bounded) {
     const bool qem = s.metric == Metric::QEM;
-    double bytes = 64.0 * (1 << 20) + double(faces) * (qem ? 300 : 800);
-    if (s.measure_output || s.max_error > 0) {
-        const double samples = s.error_samples ? double(s.error_samples) : std::max(1e6, 10.0 * double(faces));
-        bytes += 32 * samples + (qem ? 250.0 * double(faces) : 0.0);
-    }
-    return bytes / (1 << 20);
+    constexpr double mib = 1 << 20;
+    double bytes = 64 * mib + double(faces) * (qem ? 300 : 450);
+    if (s.measure_output || error_bounded) bytes += 16 * mib;
+    if (error_bounded) bytes += double(faces) * (qem ? 300 : 500) + (qem ? 0 : 160 * mib);
+    return bytes / mib;
 }
 
 }  // namespace
@@ -151,8 +152,8 @@ Command add_simplify(CLI::App& app) {
                   "consistently and unreferenced vertices removed, each counted in the report)");
     cmd->add_option("--max-memory", o->max_memory,
                     "Refuse, before simplifying, an input whose memory need exceeds this many MiB (about 64 MiB, plus "
-                    "300 bytes per input face for qem, 800 for pn, plus for the measurement of the output 32 bytes "
-                    "per sample and, for qem, 250 per face; 0 = no limit)")
+                    "300 bytes per input face for qem, 450 for pn, 16 MiB for the measurement of the output, and "
+                    "for --max-error another 300 bytes per face for qem, 500 and 160 MiB for pn; 0 = no limit)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
@@ -212,7 +213,7 @@ Command add_simplify(CLI::App& app) {
         if (!o->pn_export.empty()) require_output_folder(o->pn_export);
         ReadResult r = read_mesh(o->in);
         if (o->max_memory > 0) {
-            const double need = memory_need_mib(r.mesh.num_faces(), s);
+            const double need = memory_need_mib(r.mesh.num_faces(), s, o->max_error > 0);
             if (need > o->max_memory)
                 throw Error(ErrorKind::InvalidArgument,
                             fmt::format("{}: simplifying {} faces with --metric {}{} needs about {:.0f} MiB, above --max-memory {:.0f}",

@@ -183,7 +183,8 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     std::vector<Vec3> kept_input_normals;
     if (options.reference && options.max_error > 0) kept_input_normals = normals;
     const std::vector<Vec3>& input_normals = options.reference ? kept_input_normals : target_normals;
-    CollapseEngine engine(work, std::move(normals), std::move(weights), options, st);
+    std::optional<CollapseEngine> engine_store;
+    CollapseEngine& engine = engine_store.emplace(work, std::move(normals), std::move(weights), options, st);
     engine.record_log(options.max_error > 0);  // the error-bounded search replays it
     const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
     const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
@@ -200,6 +201,15 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     engine.run(face_target, vertex_target);
 
     t0 = Clock::now();
+    // Without the error-bounded search nothing reads the engine again: its mesh is taken and the
+    // engine goes before the spatial index is built (the two would otherwise share the peak).
+    TriangleMesh simplified;
+    std::vector<CollapseEngine::EdgePair> simplified_creases;
+    if (!(options.max_error > 0)) {
+        simplified = engine.extract();
+        simplified_creases = engine.extract_creases();
+        engine_store.reset();
+    }
     std::optional<SurfaceIndex> index;
     if (surface || options.max_error > 0 || options.measure_output) index.emplace(target);
     // The base as it is output (in the work frame): the engine's mesh, then the placement.
@@ -315,7 +325,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         result.mesh = std::move(best.mesh);
         record_measurement(best.error, scale, st);
     } else {
-        result.mesh = place(engine.extract(), engine.extract_creases(), st);
+        result.mesh = place(std::move(simplified), simplified_creases, st);
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
