@@ -75,8 +75,7 @@ public:
         // Boundary vertices: an edge used once.
         boundary_.assign(nv, 0);
         enumerate_edges(base, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
-        std::vector<int> uses(layout_.edges.size(), 0);
-        for (auto e : layout_.edge_of) ++uses[e];
+        const auto& uses = layout_.edge_uses;
         for (std::size_t e = 0; e < uses.size(); ++e)
             if (uses[e] != 2) boundary_[layout_.edges[e] >> 32] = boundary_[std::uint32_t(layout_.edges[e])] = 1;
         // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a

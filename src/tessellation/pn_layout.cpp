@@ -17,11 +17,7 @@ void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
         const Triangle& t = base.triangles[L.faces[i]];
         fn[i] = normalized(cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]));
     }
-    std::vector<std::uint32_t> slot_a(ne, UINT32_MAX), slot_b(ne, UINT32_MAX), uses(ne, 0);
-    for (std::size_t s = 0; s < 3 * nf; ++s) {
-        const std::uint32_t e = L.edge_of[s];
-        (uses[e]++ == 0 ? slot_a[e] : slot_b[e]) = std::uint32_t(s);
-    }
+    const auto &uses = L.edge_uses, &slot_a = L.edge_slot_a, &slot_b = L.edge_slot_b;
     const double cos_max = std::cos(angle_deg * 3.14159265358979323846 / 180.0);
     for (std::size_t e = 0; e < ne; ++e)
         if (uses[e] == 2 && dot(fn[slot_a[e] / 3], fn[slot_b[e] / 3]) < cos_max) {
@@ -41,8 +37,7 @@ void mark_creases(const TriangleMesh& base, double angle_deg, PNLayout& L) {
 // Split creases: edges of one face each whose end positions coincide and whose normals differ.
 void mark_split_creases(const TriangleMesh& base, PNLayout& L) {
     const std::size_t ne = L.edges.size();
-    std::vector<std::uint32_t> uses(ne, 0);
-    for (const std::uint32_t e : L.edge_of) ++uses[e];
+    const auto& uses = L.edge_uses;
     const auto& P = base.positions;
     struct Open {
         Vec3 lo, hi;  // end positions, lo before hi in position_less
@@ -90,11 +85,7 @@ std::vector<Vec3> sector_normal_sums(const TriangleMesh& base, const PNLayout& L
                                      std::vector<std::uint32_t>* root) {
     const std::size_t nf = L.faces.size(), ne = L.edges.size();
     const auto& P = base.positions;
-    std::vector<std::uint32_t> slot_a(ne, UINT32_MAX), slot_b(ne, UINT32_MAX), uses(ne, 0);
-    for (std::size_t s = 0; s < 3 * nf; ++s) {
-        const std::uint32_t e = L.edge_of[s];
-        (uses[e]++ == 0 ? slot_a[e] : slot_b[e]) = std::uint32_t(s);
-    }
+    const auto &uses = L.edge_uses, &slot_a = L.edge_slot_a, &slot_b = L.edge_slot_b;
     // Union of corners across non-crease interior edges, at each of the edge's ends.
     std::vector<std::uint32_t> parent(3 * nf);
     std::iota(parent.begin(), parent.end(), 0u);
@@ -154,6 +145,14 @@ void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
     L.edge_of.resize(3 * nf);
     for (std::size_t i = 0; i < keys.size(); ++i)
         L.edge_of[i] = std::uint32_t(std::lower_bound(L.edges.begin(), L.edges.end(), keys[i]) - L.edges.begin());
+    const std::size_t ne = L.edges.size();
+    L.edge_uses.assign(ne, 0);
+    L.edge_slot_a.assign(ne, UINT32_MAX);
+    L.edge_slot_b.assign(ne, UINT32_MAX);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t e = L.edge_of[s];
+        (L.edge_uses[e]++ == 0 ? L.edge_slot_a[e] : L.edge_slot_b[e]) = std::uint32_t(s);
+    }
 }
 
 PNLayout pn_layout(const TriangleMesh& base, double crease_angle_deg) {

@@ -13,6 +13,10 @@ struct PNLayout {
     std::vector<std::uint32_t> faces;     ///< the non-degenerate faces of the base mesh
     std::vector<std::uint64_t> edges;     ///< their unique undirected edges, key lo << 32 | hi, sorted
     std::vector<std::uint32_t> edge_of;   ///< per corner slot 3i + k: the edge (t[k], t[k+1]) of faces[i]
+    std::vector<std::uint32_t> edge_uses; ///< per edge: how many corner slots name it (faces on it)
+    /// Per edge: the first and the last slot naming it (UINT32_MAX if none; the same slot for an
+    /// edge of one face is in slot_a only): an interior edge's two faces are slot_a / 3, slot_b / 3.
+    std::vector<std::uint32_t> edge_slot_a, edge_slot_b;
     std::vector<char> crease;             ///< per edge: crease (straight boundary cubic)
     std::vector<char> on_crease;          ///< per vertex: on an angle-rule crease (its corners use sector normals)
     /// Per edge: the edge on the other side of a split crease (UINT32_MAX if none). A split
@@ -35,7 +39,8 @@ inline bool position_less(const Vec3& a, const Vec3& b) {
     return a.z < b.z;
 }
 
-/// Faces, edges and edge_of only (no normals needed); this order defines the tessellation's layout.
+/// Faces, edges, edge_of and the edges' slots only (no normals needed); this order defines the
+/// tessellation's layout.
 void enumerate_edges(const TriangleMesh& base, PNLayout& layout);
 
 /// SPEC §7 sectors: the corner slots 3i + k of `layout`'s faces joined across interior edges (two

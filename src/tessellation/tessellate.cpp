@@ -58,9 +58,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     const auto& corner_normal = layout.corner_normal;  // the vertex normal, or its sector's on a crease
     const std::size_t nf = faces.size();
     const std::size_t ne = edges.size();
-    std::vector<std::uint32_t> edge_first(ne, UINT32_MAX);  // first (face, corner) slot of each edge
-    for (std::size_t s = 0; s < 3 * nf; ++s)
-        if (edge_first[edge_of[s]] == UINT32_MAX) edge_first[edge_of[s]] = std::uint32_t(s);
+    const auto& edge_first = layout.edge_slot_a;  // first (face, corner) slot of each edge
     const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
 
     const std::size_t total_v = nv + ne * per_edge + nf * per_face;
