@@ -29,24 +29,22 @@ struct Surface {
     std::vector<Vec3> pos;
     std::vector<Triangle> tri;
 };
-struct TriangleOf {
+template <class Value>  // a readable property map from a triangle's slot, by value
+struct SlotMap {
     using key_type = std::uint32_t;
-    using value_type = K::Triangle_3;
-    using reference = K::Triangle_3;
+    using value_type = Value;
+    using reference = Value;
     using category = boost::readable_property_map_tag;
     const Surface* s = nullptr;
+};
+struct TriangleOf : SlotMap<K::Triangle_3> {
     friend K::Triangle_3 get(const TriangleOf& m, std::uint32_t slot) {
         const Triangle& t = m.s->tri[slot];
         const Vec3 &a = m.s->pos[t[0]], &b = m.s->pos[t[1]], &c = m.s->pos[t[2]];
         return {K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z), K::Point_3(c.x, c.y, c.z)};
     }
 };
-struct FirstCornerOf {
-    using key_type = std::uint32_t;
-    using value_type = K::Point_3;
-    using reference = K::Point_3;
-    using category = boost::readable_property_map_tag;
-    const Surface* s = nullptr;
+struct FirstCornerOf : SlotMap<K::Point_3> {
     friend K::Point_3 get(const FirstCornerOf& m, std::uint32_t slot) {
         const Vec3& a = m.s->pos[m.s->tri[slot][0]];
         return {a.x, a.y, a.z};
@@ -163,7 +161,7 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Im
     // The maps point into the Impl, which stays where it is when the index is moved.
     const auto slots = std::uint32_t(I.surface.tri.size());
     I.tree.insert(boost::counting_iterator<std::uint32_t>(0), boost::counting_iterator<std::uint32_t>(slots),
-                  TriangleOf{&I.surface}, FirstCornerOf{&I.surface});
+                  TriangleOf{{&I.surface}}, FirstCornerOf{{&I.surface}});
     I.tree.build();
     // No k-d tree of hints: the nearest-first walk finds a close triangle by itself, and the
     // k-d tree cost ~150 bytes per triangle, more than the AABB tree and its triangles together.
