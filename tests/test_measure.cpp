@@ -82,6 +82,24 @@ TEST(Measure, PnSphereIsCloserThanFlat) {
     EXPECT_LT(pn.max, flat.max);
 }
 
+// The one-sided figures of Metro's samples of `from` (area, edge, and its vertices) against
+// `to`, each distance by brute force.
+OneSidedDistance brute_one_sided(const TriangleMesh& from, const TriangleMesh& to, const SurfaceSamples& s) {
+    OneSidedDistance r;
+    double sum = 0, sum2 = 0;
+    for (const Vec3& p : s.area) {
+        const double x = brute_distance(to, p);
+        r.max = std::max(r.max, x);
+        sum += x;
+        sum2 += x * x;
+    }
+    for (const Vec3& p : s.edge) r.max = std::max(r.max, brute_distance(to, p));
+    for (const Vec3& p : from.positions) r.max = std::max(r.max, brute_distance(to, p));
+    r.mean = sum / double(s.area.size());
+    r.rms = std::sqrt(sum2 / double(s.area.size()));
+    return r;
+}
+
 TEST(Measure, AgreesWithBruteForceOnTheSameSamples) {
     const TriangleMesh meshes[3] = {shapes::torus(10, 6), shapes::icosphere(1, 2.0), shapes::cube_grid(2, 0.7)};
     for (int i = 0; i < 3; ++i) {
@@ -90,19 +108,10 @@ TEST(Measure, AgreesWithBruteForceOnTheSameSamples) {
         MeasureOptions o = small(3000);
         o.edge_sample_fraction = 0.2;
         const OneSidedDistance d = one_sided_distance(from, SurfaceIndex(to), o);
-        const SurfaceSamples s = sample_surface(from, 3000, 600, o.seed);
-        double mx = 0, sum = 0, sum2 = 0;
-        for (const Vec3& p : s.area) {
-            const double x = brute_distance(to, p);
-            mx = std::max(mx, x);
-            sum += x;
-            sum2 += x * x;
-        }
-        for (const Vec3& p : s.edge) mx = std::max(mx, brute_distance(to, p));
-        for (const Vec3& p : from.positions) mx = std::max(mx, brute_distance(to, p));
-        EXPECT_NEAR(d.max, mx, 1e-12);
-        EXPECT_NEAR(d.mean, sum / 3000.0, 1e-12);
-        EXPECT_NEAR(d.rms, std::sqrt(sum2 / 3000.0), 1e-12);
+        const OneSidedDistance e = brute_one_sided(from, to, sample_surface(from, 3000, 600, o.seed));
+        EXPECT_NEAR(d.max, e.max, 1e-12);
+        EXPECT_NEAR(d.mean, e.mean, 1e-12);
+        EXPECT_NEAR(d.rms, e.rms, 1e-12);
     }
 }
 
@@ -116,19 +125,10 @@ TEST(Measure, StreamedInChunksAgreesWithBruteForceOnAllSamples) {
     const SurfaceSamples s = sample_surface(from, 600001, 300000, o.seed);
     ASSERT_EQ(d.area_samples, 600001u);
     ASSERT_EQ(d.edge_samples, 300000u);
-    double area_max = 0, edge_max = 0, sum = 0, sum2 = 0;
-    for (const Vec3& p : s.area) {
-        const double x = brute_distance(to, p);
-        area_max = std::max(area_max, x);
-        sum += x;
-        sum2 += x * x;
-    }
-    for (const Vec3& p : s.edge) edge_max = std::max(edge_max, brute_distance(to, p));
-    double mx = std::max(area_max, edge_max);
-    for (const Vec3& p : from.positions) mx = std::max(mx, brute_distance(to, p));
-    EXPECT_NEAR(d.max, mx, 1e-12);
-    EXPECT_NEAR(d.mean, sum / 600001.0, 1e-12);
-    EXPECT_NEAR(d.rms, std::sqrt(sum2 / 600001.0), 1e-12);
+    const OneSidedDistance e = brute_one_sided(from, to, s);
+    EXPECT_NEAR(d.max, e.max, 1e-12);
+    EXPECT_NEAR(d.mean, e.mean, 1e-12);
+    EXPECT_NEAR(d.rms, e.rms, 1e-12);
     // The edge samples are not a copy of the area samples (their stream starts after them).
     EXPECT_NE(s.edge[0].x, s.area[0].x);
 }

@@ -183,9 +183,10 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     std::vector<Vec3> kept_input_normals;
     if (options.reference && options.max_error > 0) kept_input_normals = normals;
     const std::vector<Vec3>& input_normals = options.reference ? kept_input_normals : target_normals;
-    std::optional<CollapseEngine> engine_store;
-    CollapseEngine& engine = engine_store.emplace(work, std::move(normals), std::move(weights), options, st);
-    engine.record_log(options.max_error > 0);  // the error-bounded search replays it
+    // Optional only so that it can go before the index is built (below).
+    std::optional<CollapseEngine> engine;
+    engine.emplace(work, std::move(normals), std::move(weights), options, st);
+    engine->record_log(options.max_error > 0);  // the error-bounded search replays it
     const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
     const bool fit = options.base_normals == BaseNormals::Fit || pn_auto;
     const bool surface = fit || options.base_normals == BaseNormals::Surface;
@@ -198,7 +199,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     if (options.target_faces) face_target = options.target_faces;
     else if (options.target_ratio > 0) face_target = std::size_t(std::llround(options.target_ratio * double(st.input_faces)));
     else vertex_target = options.target_vertices;  // 0 with only max_error: as far as legal
-    engine.run(face_target, vertex_target);
+    engine->run(face_target, vertex_target);
 
     t0 = Clock::now();
     // Without the error-bounded search nothing reads the engine again: its mesh is taken and the
@@ -206,9 +207,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     TriangleMesh simplified;
     std::vector<CollapseEngine::EdgePair> simplified_creases;
     if (!(options.max_error > 0)) {
-        simplified = engine.extract();
-        simplified_creases = engine.extract_creases();
-        engine_store.reset();
+        simplified = engine->extract();
+        simplified_creases = engine->extract_creases();
+        engine.reset();
     }
     std::optional<SurfaceIndex> index;
     if (surface || options.max_error > 0 || options.measure_output) index.emplace(target);
@@ -256,7 +257,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         // !ok(hi): the result is one collapse short of breaking the bound, unless the target
         // stopped the engine first.
         const double bound = options.max_error / scale;
-        const auto& log = engine.log();
+        const auto& log = engine->log();
         TriangleMesh start = work;
         start.normals = input_normals;
         struct Probe {
@@ -267,7 +268,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         auto probe = [&](std::size_t k) {
             Probe p{{}, st, {}};
             std::vector<CollapseEngine::EdgePair> creases;
-            TriangleMesh m = CollapseEngine::replay(start, log, k, &engine.input_creases(), &creases);
+            TriangleMesh m = CollapseEngine::replay(start, log, k, &engine->input_creases(), &creases);
             p.mesh = place(std::move(m), creases, p.placement);
             p.error = measured(p.mesh);
             ++st.error_probes;
