@@ -282,6 +282,14 @@ TEST(MeshIO, CliUsageErrorsExitWith2) {
     EXPECT_EQ(pnsimp::test::run_cli("frobnicate x").exit_code, 2);
     EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 0").exit_code, 2);
     EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 2 --levels 1").exit_code, 2);
+    // A range check names its rule (not CLI11's "0 to 1.797…e308" written out in 309 digits).
+    for (const char* bad : {"--max-error -1", "--max-error -0.5", "--max-error nan"}) {
+        const auto r = pnsimp::test::run_cli(std::string("simplify a.obj -o b.obj --faces 10 ") + bad);
+        EXPECT_EQ(r.exit_code, 2) << bad;
+        EXPECT_LT(r.err.size(), 200u) << bad << ": " << r.err;
+        EXPECT_TRUE(r.err.find("must be ≥ 0") != std::string::npos || r.err.find("must be a number") != std::string::npos)
+            << bad << ": " << r.err;
+    }
     const auto help = pnsimp::test::run_cli("tessellate --help");
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--factor"), std::string::npos);

@@ -2,6 +2,7 @@
 // that runs it. Errors propagate as pnsimp::Error and are mapped to exit codes in main.cpp.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -12,6 +13,22 @@ using Command = std::function<int()>;
 /// Refuses, before any work, an output path whose folder does not exist (Error::Io naming it),
 /// so a long run does not end in a write failure after some of its files were written.
 void require_output_folder(const std::string& path);
+
+/// Option checks whose messages name the rule (CLI11's own NonNegativeNumber and PositiveNumber
+/// print the largest double as the range's top).
+inline CLI::Validator number_at_least(double low, bool strict) {
+    return CLI::Validator(
+        [low, strict](std::string& text) -> std::string {
+            double v = 0;
+            if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) return "must be a number, got '" + text + "'";
+            if (strict ? !(v > low) : !(v >= low))
+                return "must be " + std::string(strict ? "> " : "≥ ") + CLI::detail::to_string(low) + ", got " + text;
+            return {};
+        },
+        strict ? "POSITIVE" : "NONNEGATIVE");
+}
+inline CLI::Validator non_negative_number() { return number_at_least(0, false); }
+inline CLI::Validator positive_number() { return number_at_least(0, true); }
 
 Command add_info(CLI::App& app);
 Command add_tessellate(CLI::App& app);

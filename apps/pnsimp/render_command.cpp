@@ -139,7 +139,7 @@ Command add_render(CLI::App& app) {
     cmd->add_flag("--flat-shading", o->flat, "One normal per face (shows the facets)");
     cmd->add_flag("--no-lighting", o->no_lighting, "Colours exactly as mapped, unshaded");
     cmd->add_option("--error-max", o->error_max, "With --color error: the top of the colour scale, % of diagonal (0 = the largest)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative_number());
     return [=] {
         require_png(o->out);
         const auto [w, h] = parse_size(o->size);
@@ -207,7 +207,7 @@ Command add_figure(CLI::App& app) {
     auto o = std::make_shared<Opts>();
     cmd->add_option("IN", o->in, "Original mesh")->required();
     cmd->add_option("-o,--output", o->out, "PNG to write")->required();
-    cmd->add_option("--faces", o->faces, "Base face count of both simplifications")->required()->check(CLI::PositiveNumber);
+    cmd->add_option("--faces", o->faces, "Base face count of both simplifications")->required()->check(positive_number());
     cmd->add_option("--pn-factor", o->pn_factor, "Tessellation factor of the PN panels")->check(CLI::Range(2, 16))->capture_default_str();
     cmd->add_option("--panel-size", o->panel, "Size of each of the six panels, WxH")->capture_default_str();
     cmd->add_option("--view", o->view, "As for render")

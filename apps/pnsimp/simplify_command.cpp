@@ -68,7 +68,7 @@ Command add_simplify(CLI::App& app) {
                     "Error bound, a fraction of the bounding-box diagonal (see --absolute-error): the measured symmetric "
                     "Hausdorff distance of the output as it will be used (flat for qem, the PN surface at --error-factor "
                     "for pn) stays within it; alone or with a target, whichever stops first")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative_number());
     cmd->add_flag("--absolute-error", o->absolute_error, "--max-error is in model units, not a fraction of the diagonal");
     cmd->add_option("--error-factor", o->error_factor,
                     "Tessellation factor at which a pn output's error is measured (default: --tessellate N, else 4)")
@@ -154,7 +154,7 @@ Command add_simplify(CLI::App& app) {
                     "Refuse, before simplifying, an input whose memory need exceeds this many MiB (about 64 MiB, plus "
                     "300 bytes per input face for qem, 450 for pn, 16 MiB for the measurement of the output, and "
                     "for --max-error another 300 bytes per face for qem, 500 and 160 MiB for pn; 0 = no limit)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative_number());
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
