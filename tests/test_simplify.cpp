@@ -76,6 +76,30 @@ TEST(Simplify, FlatGridStaysInItsPlaneAndKeepsItsBoundary) {
     }
 }
 
+TEST(Simplify, BoundaryWeightDefaultsToTheMetricsOwn) {
+    // A spherical cap (the icosphere's faces above z = 0.3): one circular boundary loop.
+    const TriangleMesh sphere = shapes::icosphere(4);
+    TriangleMesh cap;
+    cap.positions = sphere.positions;
+    for (const Triangle& t : sphere.triangles)
+        if (sphere.positions[t[0]].z + sphere.positions[t[1]].z + sphere.positions[t[2]].z > 0.9) cap.triangles.push_back(t);
+    ASSERT_GT(compute_info(cap).boundary_edges, 20u);
+    for (Metric m : {Metric::QEM, Metric::PN}) {
+        SCOPED_TRACE(m == Metric::QEM ? "qem" : "pn");
+        SimplifyOptions o = options(m, 120);
+        EXPECT_EQ(resolved_boundary_weight(o), m == Metric::PN ? 30.0 : 10.0);
+        const TriangleMesh by_default = simplify(cap, o).mesh;
+        o.boundary_weight = m == Metric::PN ? 30.0 : 10.0;
+        const TriangleMesh stated = simplify(cap, o).mesh;
+        EXPECT_EQ(by_default.positions, stated.positions);
+        EXPECT_EQ(by_default.triangles, stated.triangles);
+        o.boundary_weight = 0.0;  // the weight matters on this shape: without the planes, another mesh
+        EXPECT_NE(simplify(cap, o).mesh.positions, by_default.positions);
+        o.boundary_weight = -1.0;
+        EXPECT_THROW(simplify(cap, o), Error);
+    }
+}
+
 TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
     // A bumpy hexagonal patch around the edge (0, 1): vertex 0 at the origin, 1 beside it.
     TriangleMesh m;

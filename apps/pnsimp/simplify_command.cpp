@@ -41,7 +41,8 @@ Command add_simplify(CLI::App& app) {
     struct Opts {
         std::string in, out, metric = "pn", preset, tess_out, rule = "step", inherit = "max", normals = "auto";
         std::size_t faces = 0, vertices = 0;
-        double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60, boundary_weight = 10;
+        double ratio = 0, feature_scale = 7, feature_percentile = 70, max_change = 60;
+        std::optional<double> boundary_weight;
         std::vector<double> lambda;
         std::string lambda_mix;  // empty: normalized, raw with --features
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
@@ -118,7 +119,10 @@ Command add_simplify(CLI::App& app) {
                   "With --normals fit: also fit the positions (boundary and crease vertices stay)");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
-    cmd->add_option("--boundary-weight", o->boundary_weight, "Weight of the boundary-preserving planes")->capture_default_str();
+    cmd->add_option("--boundary-weight", o->boundary_weight,
+                    "Weight of the boundary-preserving planes, relative to one face plane (default: 10 for qem, 30 "
+                    "for pn, whose planes are many more per collapse)")
+        ->check(non_negative_number());
     auto* tn = cmd->add_option("--tessellate", o->tessellate, "Also tessellate the result at factor N")->check(CLI::Range(1, 1024));
     auto* to = cmd->add_option("--tessellated-output", o->tess_out, "Where to write the tessellation");
     tn->needs(to);

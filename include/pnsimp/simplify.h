@@ -13,6 +13,7 @@
 #pragma once
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "pnsimp/features.h"
@@ -102,8 +103,9 @@ struct SimplifyOptions {
     /// than this are dropped as noise, repeatedly (SPEC §7); 0 or 1 keeps every crease edge.
     std::size_t crease_min_edges = 5;
     /// Weight of the boundary-preserving planes (Garland & Heckbert): perpendicular to each open
-    /// boundary edge's face; relative to one face plane.
-    double boundary_weight = 10.0;
+    /// boundary edge's face; relative to one face plane. Unset: the metric's own
+    /// (resolved_boundary_weight: 10 for QEM, 30 for PN).
+    std::optional<double> boundary_weight;
 
     int threads = 0;  ///< 0 = all cores; the result does not depend on it
     /// Called about every 1 % of the collapses with the fraction done; return false to cancel
@@ -127,6 +129,15 @@ inline ResolvedLambda resolved_lambda(const SimplifyOptions& o) {
     const bool unset = o.lambda[0] == 0 && o.lambda[1] == 0 && o.lambda[2] == 0;
     if (!unset) return {o.lambda, normalized};
     return {normalized ? std::array<double, 3>{0.6, 0.39, 0.01} : std::array<double, 3>{0.5, 0.25, 0.25}, normalized};
+}
+
+/// The boundary weight a simplify() call with these options uses. QEM weighs a boundary plane
+/// like a face plane of the edge's squared length; PN like one of its unweighted sub-triangle
+/// planes, of which each collapse sees many more, so PN's plane needs the larger weight: on the
+/// open meshes of docs/results.md 30 keeps the boundaries of a PN base closer to the input's
+/// (Hausdorff) at the same mean error.
+inline double resolved_boundary_weight(const SimplifyOptions& o) {
+    return o.boundary_weight ? *o.boundary_weight : o.metric == Metric::PN ? 30.0 : 10.0;
 }
 
 enum class StopReason { Target, NoLegalCollapse, ErrorBound };

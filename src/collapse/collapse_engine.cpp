@@ -137,6 +137,7 @@ std::uint32_t CollapseEngine::edge_id(std::uint32_t a, std::uint32_t b) const {
 void CollapseEngine::build_quadrics() {
     vertex_quadric_.assign(pos_.size(), Quadric{});
     const bool pn = opt_.metric == Metric::PN;
+    const double boundary_weight = resolved_boundary_weight(opt_);
     // The per-face quadrics are independent (computed on all threads); they are summed in face
     // order, so the result is the serial one bit for bit.
     struct FaceQuadrics {
@@ -197,7 +198,7 @@ void CollapseEngine::build_quadrics() {
             if (uses != 1) continue;
             const Vec3 e = pos_[j] - pos_[i];
             const Vec3 n = normalized(cross(e, fn));
-            const double w = opt_.boundary_weight * (pn ? 1.0 : squared_norm(e));
+            const double w = boundary_weight * (pn ? 1.0 : squared_norm(e));
             const Quadric q = Quadric::plane(n, -dot(n, pos_[i]), w);
             vertex_quadric_[i] += q;
             vertex_quadric_[j] += q;

@@ -36,7 +36,8 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
         bad("lambda must be three non-negative numbers summing to 1 (or all zero for the mix's own)");
     if (!(o.max_normal_change_deg > 0 && o.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
-    if (!(o.boundary_weight >= 0)) bad("boundary weight must be ≥ 0");
+    if (!(resolved_boundary_weight(o) >= 0) || !std::isfinite(resolved_boundary_weight(o)))
+        bad("boundary weight must be a finite number ≥ 0");
 }
 
 // SPEC §7: each base vertex goes to its closest point on the input and takes the input's
