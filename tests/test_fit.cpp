@@ -99,7 +99,9 @@ TEST(Fit, IcosphereNormalsWithinOneDegreeAndCloserThanCarried) {
     ASSERT_EQ(fit.mesh.num_faces(), 200u);
     EXPECT_EQ(fit.stats.base_normals, "fit");
     EXPECT_LT(max_angle_to_radial_deg(surface.mesh), 1.0);
-    EXPECT_LT(max_angle_to_radial_deg(fit.mesh), 2.5);
+    // The distance-optimal normals tilt a little from the exact ones (3.6° here): the fit makes
+    // the chords of the N = 4 tessellation meet the faceted input; the prior holds them (below).
+    EXPECT_LT(max_angle_to_radial_deg(fit.mesh), 4.0);
     const double e_carried = max_radial_error(tessellate(carried.mesh, 8, 1));
     const double e_surface = max_radial_error(tessellate(surface.mesh, 8, 1));
     const double e_fit = max_radial_error(tessellate(fit.mesh, 8, 1));
@@ -108,7 +110,7 @@ TEST(Fit, IcosphereNormalsWithinOneDegreeAndCloserThanCarried) {
 
     TriangleMesh held = surface.mesh;
     FitOptions fo;
-    fo.normal_prior = 0.02;
+    fo.normal_prior = 0.05;
     fo.threads = 1;
     EXPECT_TRUE(fit_pn_surface(held, sphere, fo).kept);
     EXPECT_LT(max_angle_to_radial_deg(held), 1.0);
@@ -156,6 +158,33 @@ TEST(Fit, NeverIncreasesTheMeasuredRms) {
                 }
             }
         }
+    }
+}
+
+// The reverse term (points of the original pulled onto the PN surface): from the same base,
+// the fit with it leaves the original closer to the surface (the direction the surface's own
+// points do not see) and the symmetric RMS lower than the fit without it.
+TEST(Fit, ReverseSamplesBringTheOriginalCloser) {
+    std::vector<std::pair<std::string, TriangleMesh>> meshes = {{"torus", shapes::torus(120, 60)},
+                                                                {"dome_cylinder", shapes::dome_cylinder(64)}};
+    for (auto& [name, in] : meshes) {
+        SCOPED_TRACE(name);
+        const TriangleMesh start = simplify_with(in, 300, BaseNormals::Surface).mesh;
+        TriangleMesh one = start, two = start;
+        FitOptions fo;
+        fo.positions = true;
+        fo.threads = 1;
+        fo.reverse_samples = 0;
+        ASSERT_TRUE(fit_pn_surface(one, in, fo).kept);
+        fo.reverse_samples = 20;
+        ASSERT_TRUE(fit_pn_surface(two, in, fo).kept);
+        MeasureOptions mo;
+        mo.samples = 200000;
+        mo.seed = 7;
+        const DistanceReport d1 = measure_distance(in, tessellate(one, 4, 1), mo);
+        const DistanceReport d2 = measure_distance(in, tessellate(two, 4, 1), mo);
+        EXPECT_LT(d2.a_to_b.rms, d1.a_to_b.rms);
+        EXPECT_LT(d2.rms, d1.rms);
     }
 }
 
@@ -215,6 +244,9 @@ TEST(Fit, RefusesBadArguments) {
     TriangleMesh base = in;
     FitOptions fo;
     fo.sample_factor = 0;
+    EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    fo = FitOptions{};
+    fo.reverse_samples = -1;
     EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
 }
 

@@ -3,8 +3,10 @@
 // The PN surface of a base mesh is fixed by its positions and normals. fit_pn_surface moves the
 // normals (and, optionally, the positions) so that the tessellated PN surface lies as close as
 // possible to the original: Levenberg–Marquardt on point-to-plane distances of points of the PN
-// patches (the barycentric grid at `sample_factor`) to their closest points on the original,
-// alternating footpoint projection and a sparse solve (Eigen's SimplicialLDLT). A step is kept
+// patches (the barycentric grid at `sample_factor`) to their closest points on the original, and
+// of points of the original to their closest points on the tessellated PN surface (both
+// directions of the distance), alternating footpoint projection and a sparse solve (Eigen's
+// SimplicialLDLT). A step is kept
 // only if the sum of squared true distances falls. At the end the symmetric RMS distance of
 // the tessellated surface to the original is measured before and after, and the fit is undone
 // if it did not fall: the fit never makes that figure worse.
@@ -25,13 +27,19 @@ struct FitOptions {
     MeasureOptions check{0};
     /// β of a prior β·A_v·ℓ_v²·|n_v − n0_v|² that holds each normal near its starting one (A_v:
     /// a third of the area around v, ℓ_v²: its faces' mean squared side; a tilt θ moves the patch
-    /// by about θℓ/6). 0 = pure distance fit. Measured (docs/results.md): on an icosphere the
-    /// distance-optimal normals tilt up to 1.1–1.6° from the exact ones, β = 0.02 keeps them within
-    /// 1°, at the price of 10–25 % more RMS distance on scans.
+    /// by about θℓ/6). 0 = pure distance fit. Measured: on an icosphere (5,120 faces, base of 200)
+    /// the distance-optimal normals tilt up to 3.6° from the exact ones (1.1–1.6° before the
+    /// reverse samples), β = 0.05 keeps them within 1° (0.02 did before, at the price of 10–25 %
+    /// more RMS distance on scans, docs/results.md).
     double normal_prior = 0;
     /// Bases with more faces are left as they are (FitReport::skipped): memory and time grow with
-    /// the base (about 2 KB per face with positions), and patches that small gain little.
+    /// the base (about 2 KB per face with positions, and up to reverse_samples points of ~90 bytes
+    /// each), and patches that small gain little.
     std::size_t max_faces = 60000;
+    /// The other direction of the distance: at most this many points of the original per base
+    /// face (its vertices, each for a third of the area around it) pulled toward their closest
+    /// points on the PN surface tessellated at check_factor. 0 = only the surface's own points.
+    int reverse_samples = 20;
     int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
 

@@ -1,7 +1,10 @@
 // Least-squares fit of the PN surface of a base mesh to the original (SPEC §7, beyond the paper):
 // Levenberg–Marquardt on point-to-plane residuals n_q·(b(a) − q) of grid points b(a) of the
 // patches to their closest points q on the original (n_q: the original's face normal there),
-// footpoints re-projected after every accepted step. Unknowns: two tangent-plane angles per free
+// footpoints re-projected after every accepted step; and, the other direction of the distance,
+// points of the original pulled toward their closest points on the tessellated PN surface, so
+// that what the surface misses (a tip, a rim) is seen too (Hoppe et al. 1993 fit a mesh to
+// points of the surface it approximates this way). Unknowns: two tangent-plane angles per free
 // normal, three coordinates per free position; the normal equations are block-sparse (a face
 // couples its three corners) and solved with Eigen's SimplicialLDLT.
 #include <Eigen/Sparse>
@@ -10,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "fit/pn_jacobian.h"
 #include "pnsimp/errors.h"
@@ -97,6 +101,17 @@ public:
         }
         for (std::size_t v = 0; v < nv; ++v)
             if (count[v]) prior_[v] *= o.normal_prior * len2[v] / count[v];
+        choose_reverse_samples();
+        const std::size_t R = std::size_t(std::min(o.check_factor, 8));  // the check's factor, bounded
+        for (std::size_t j = 0; j <= R; ++j)
+            for (std::size_t i = 0; i + j <= R; ++i)
+                tess_param_.push_back({1 - double(i + j) / double(R), double(i) / double(R), double(j) / double(R)});
+        const auto at = [R](std::size_t i, std::size_t j) { return std::uint32_t(j * (R + 1) - j * (j - 1) / 2 + i); };
+        for (std::size_t j = 0; j < R; ++j)
+            for (std::size_t i = 0; i + j < R; ++i) {
+                tess_tri_.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+                if (i + j + 1 < R) tess_tri_.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+            }
     }
 
     FitReport run() {
@@ -220,6 +235,7 @@ private:
         });
         double total = 0;
         for (double x : face_energy) total += x;  // in face order: independent of the thread count
+        total += evaluate_reverse();
         for (std::size_t v = 0; v < base_.num_vertices(); ++v)
             if (normal_col_[v] >= 0) total += prior_[v] * squared_norm(base_.normals[v] - anchor_[v]);
         return total;
@@ -268,6 +284,13 @@ private:
                 const std::array<bool, 3> straight = layout_.straight(i);
                 const double w = face_area(i) / double(S);
                 std::array<double, kMaxLocal> J{};
+                const auto accumulate = [&](double weight, double r) {  // Jᵀr and JᵀJ of one residual
+                    for (int x = 0; x < B.n; ++x) {
+                        B.g[std::size_t(x)] += weight * r * J[std::size_t(x)];
+                        for (int y = 0; y < B.n; ++y)
+                            B.H[std::size_t(x * kMaxLocal + y)] += weight * J[std::size_t(x)] * J[std::size_t(y)];
+                    }
+                };
                 for (std::size_t s = 0; s < S; ++s) {
                     const Vec3& nq = foot_normal_[i * S + s];
                     const double r = dot(nq, pn.position(grid_[s][1], grid_[s][2]) - foot_[i * S + s]);
@@ -280,10 +303,31 @@ private:
                         if (pofs[k] >= 0)
                             for (int c = 0; c < 3; ++c) J[std::size_t(pofs[k] + c)] = gr.d_position[k][c];
                     }
-                    for (int x = 0; x < B.n; ++x) {
-                        B.g[std::size_t(x)] += w * r * J[std::size_t(x)];
-                        for (int y = 0; y < B.n; ++y) B.H[std::size_t(x * kMaxLocal + y)] += w * J[std::size_t(x)] * J[std::size_t(y)];
+                    accumulate(w, r);
+                }
+                // Points of the original whose closest point lies on this face's patch: the
+                // tessellated point there is Σ λ_c b(a_c) over its triangle's corners.
+                const std::size_t q_end = rev_start_.empty() ? 0 : rev_start_[i + 1];
+                for (std::size_t q = rev_start_.empty() ? 0 : rev_start_[i]; q < q_end; ++q) {
+                    const std::uint32_t k = rev_order_[q];
+                    const Vec3& n = rev_dir_[k];
+                    const auto& tri = tess_tri_[rev_tri_[k] % tess_tri_.size()];
+                    Vec3 p{};
+                    J.fill(0.0);
+                    for (std::size_t c = 0; c < 3; ++c) {
+                        const double l = rev_lambda_[k][c];
+                        p += l * tess_pos_[i * tess_param_.size() + tri[c]];
+                        const PNPointGradient gr = pn_point_gradient(P, N, straight, tess_param_[tri[c]], n);
+                        for (std::size_t m = 0; m < 3; ++m) {
+                            if (nofs[m] >= 0) {
+                                J[std::size_t(nofs[m])] += l * dot(gr.d_normal[m], t1[t[m]]);
+                                J[std::size_t(nofs[m]) + 1] += l * dot(gr.d_normal[m], t2[t[m]]);
+                            }
+                            if (pofs[m] >= 0)
+                                for (int d = 0; d < 3; ++d) J[std::size_t(pofs[m] + d)] += l * gr.d_position[m][d];
+                        }
                     }
+                    accumulate(rev_[k].w, dot(n, p - rev_[k].x));
                 }
                 return B;
             },
@@ -325,6 +369,109 @@ private:
         if (solver_.info() != Eigen::Success || !delta.allFinite()) return false;
         apply(delta, t1, t2, rep);
         return true;
+    }
+
+    // Points of the original: on each face the three points of the degree-2 quadrature
+    // (2/3, 1/6, 1/6), each for a third of its area (squared distances to a smooth surface vary
+    // about quadratically over a facet; its corners alone would pull the surface out to them);
+    // at most reverse_samples per base face (every k-th face, weights scaled to the whole area).
+    void choose_reverse_samples() {
+        const std::size_t cap = std::size_t(o_.reverse_samples) * base_.num_faces();
+        if (cap == 0) return;
+        std::size_t with_area = 0;
+        double total = 0;
+        for (const Triangle& t : original_.triangles) {
+            if (is_degenerate(t)) continue;
+            const double a = norm(face_normal(original_, t)) / 2;
+            with_area += a > 0;
+            total += a;
+        }
+        const std::size_t stride = std::max<std::size_t>(1, (3 * with_area + cap - 1) / cap);
+        double chosen = 0;
+        std::size_t seen = 0;
+        for (const Triangle& t : original_.triangles) {
+            if (is_degenerate(t)) continue;
+            const double a = norm(face_normal(original_, t)) / 2;
+            if (!(a > 0) || seen++ % stride != 0) continue;
+            const Vec3 &p0 = original_.positions[t[0]], &p1 = original_.positions[t[1]], &p2 = original_.positions[t[2]];
+            for (int k = 0; k < 3; ++k) {
+                const double w0 = k == 0 ? 2.0 / 3 : 1.0 / 6, w1 = k == 1 ? 2.0 / 3 : 1.0 / 6, w2 = k == 2 ? 2.0 / 3 : 1.0 / 6;
+                rev_.push_back({w0 * p0 + w1 * p1 + w2 * p2, a / 3});
+            }
+            chosen += a;
+        }
+        for (auto& r : rev_) r.w *= total / chosen;
+    }
+
+    // The reverse term: the PN surface tessellated at check_factor (the surface the final check
+    // and every error report measure), each reverse sample's closest point on it, the area-
+    // weighted sum of squared distances. Records each sample's triangle, barycentric weights and
+    // direction for step().
+    double evaluate_reverse() {
+        if (rev_.empty()) return 0;
+        const std::size_t nf = layout_.faces.size(), G = tess_param_.size(), T = tess_tri_.size();
+        TriangleMesh tess;
+        tess.positions.resize(nf * G);
+        tess.triangles.resize(nf * T);
+        parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const PNTriangle pn = patch(i);
+                for (std::size_t g = 0; g < G; ++g) tess.positions[i * G + g] = pn.position(tess_param_[g][1], tess_param_[g][2]);
+                for (std::size_t q = 0; q < T; ++q)
+                    for (std::size_t c = 0; c < 3; ++c) tess.triangles[i * T + q][c] = std::uint32_t(i * G + tess_tri_[q][c]);
+            }
+        });
+        std::optional<SurfaceIndex> index;
+        try {
+            index.emplace(tess);
+        } catch (const Error&) {  // no triangle with area: nothing to pull toward
+            rev_start_.clear();
+            return 0;
+        }
+        const bool warm = rev_tri_.size() == rev_.size();
+        rev_tri_.resize(rev_.size());
+        rev_lambda_.resize(rev_.size());
+        rev_dir_.resize(rev_.size());
+        std::vector<double> energy(rev_.size());
+        parallel_ranges(rev_.size(), o_.threads, 256, [&](std::size_t b, std::size_t e) {
+            for (std::size_t k = b; k < e; ++k) {
+                const Vec3& x = rev_[k].x;
+                SurfaceIndex::Hit h;
+                if (warm) {  // the same barycentric point of the same triangle: on the new surface
+                    const Triangle& t = tess.triangles[rev_tri_[k]];
+                    const Vec3 near = rev_lambda_[k][0] * tess.positions[t[0]] + rev_lambda_[k][1] * tess.positions[t[1]] +
+                                      rev_lambda_[k][2] * tess.positions[t[2]];
+                    h = index->closest(x, near);
+                } else {
+                    h = index->closest(x);
+                }
+                const Triangle& t = tess.triangles[h.face];
+                const Vec3 &a = tess.positions[t[0]], &b1 = tess.positions[t[1]], &c = tess.positions[t[2]];
+                // Barycentric weights of the closest point (it lies on the triangle).
+                const Vec3 e1 = b1 - a, e2 = c - a, d = h.point - a;
+                const double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), det = d11 * d22 - d12 * d12;
+                double l1 = det > 0 ? (d22 * dot(d, e1) - d12 * dot(d, e2)) / det : 0;
+                double l2 = det > 0 ? (d11 * dot(d, e2) - d12 * dot(d, e1)) / det : 0;
+                l1 = std::clamp(l1, 0.0, 1.0);
+                l2 = std::clamp(l2, 0.0, 1.0 - l1);
+                rev_tri_[k] = h.face;
+                rev_lambda_[k] = {1 - l1 - l2, l1, l2};
+                const Vec3 fn = normalized(cross(e1, e2));
+                rev_dir_[k] = h.distance > 1e-9 * diagonal_ ? (h.point - x) / h.distance : fn;
+                energy[k] = rev_[k].w * h.distance * h.distance;
+            }
+        });
+        tess_pos_ = std::move(tess.positions);
+        // Samples by face (in sample order within a face): the blocks of step() read them.
+        rev_start_.assign(nf + 1, 0);
+        for (auto f : rev_tri_) ++rev_start_[f / T + 1];
+        for (std::size_t i = 0; i < nf; ++i) rev_start_[i + 1] += rev_start_[i];
+        rev_order_.resize(rev_.size());
+        std::vector<std::uint32_t> fill(rev_start_.begin(), rev_start_.end() - 1);
+        for (std::size_t k = 0; k < rev_.size(); ++k) rev_order_[fill[rev_tri_[k] / T]++] = std::uint32_t(k);
+        double total = 0;
+        for (double x : energy) total += x;  // in sample order
+        return total;
     }
 
     void apply(const Eigen::VectorXd& delta, const std::vector<Vec3>& t1, const std::vector<Vec3>& t2, FitReport& rep) {
@@ -387,6 +534,21 @@ private:
     std::vector<int> normal_col_, position_col_;
     int unknowns_ = 0;
     std::vector<Vec3> foot_, foot_normal_;
+    // Reverse samples (points of the original) and, from the last evaluation, the tessellation
+    // they were projected onto: its points per face (tess_param_ order), each sample's triangle
+    // (face × tess_tri_.size() + local), barycentric weights and direction; samples by face.
+    struct ReverseSample {
+        Vec3 x;
+        double w;
+    };
+    std::vector<ReverseSample> rev_;
+    std::vector<std::array<double, 3>> tess_param_;
+    std::vector<std::array<std::uint32_t, 3>> tess_tri_;
+    std::vector<Vec3> tess_pos_;
+    std::vector<std::uint32_t> rev_tri_;
+    std::vector<std::array<double, 3>> rev_lambda_;
+    std::vector<Vec3> rev_dir_;
+    std::vector<std::uint32_t> rev_start_, rev_order_;
 };
 
 }  // namespace
@@ -395,8 +557,10 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
                          const FitOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     if (!base.has_normals()) throw Error(ErrorKind::InvalidArgument, "fit: the base mesh has no normals");
-    if (o.iterations < 0 || o.sample_factor < 1 || o.sample_factor > 64 || o.check_factor < 1 || o.check_factor > 1024)
-        throw Error(ErrorKind::InvalidArgument, "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024]");
+    if (o.iterations < 0 || o.sample_factor < 1 || o.sample_factor > 64 || o.check_factor < 1 || o.check_factor > 1024 ||
+        o.reverse_samples < 0)
+        throw Error(ErrorKind::InvalidArgument,
+                    "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024], reverse samples ≥ 0");
     FitReport rep;
     if (base.num_faces() > o.max_faces) {
         rep.skipped = true;
