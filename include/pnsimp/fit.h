@@ -37,7 +37,8 @@ struct FitOptions {
     /// each), and patches that small gain little.
     std::size_t max_faces = 60000;
     /// The other direction of the distance: at most this many points of the original per base
-    /// face (its vertices, each for a third of the area around it) pulled toward their closest
+    /// face (three quadrature points on each of its faces, every k-th face, each for a third of
+    /// the face's area) pulled toward their closest
     /// points on the PN surface tessellated at check_factor. 0 = only the surface's own points.
     int reverse_samples = 20;
     int threads = 0;              ///< 0 = all cores; the result does not depend on it

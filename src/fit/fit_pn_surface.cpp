@@ -20,6 +20,7 @@
 #include "pnsimp/fit.h"
 #include "pnsimp/pn_triangle.h"
 #include "pnsimp/tessellate.h"
+#include "tessellation/patch_grid.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
 
@@ -103,15 +104,10 @@ public:
             if (count[v]) prior_[v] *= o.normal_prior * len2[v] / count[v];
         choose_reverse_samples();
         const std::size_t R = std::size_t(std::min(o.check_factor, 8));  // the check's factor, bounded
-        for (std::size_t j = 0; j <= R; ++j)
+        for (std::size_t j = 0; j <= R; ++j)  // in grid_point order
             for (std::size_t i = 0; i + j <= R; ++i)
                 tess_param_.push_back({1 - double(i + j) / double(R), double(i) / double(R), double(j) / double(R)});
-        const auto at = [R](std::size_t i, std::size_t j) { return std::uint32_t(j * (R + 1) - j * (j - 1) / 2 + i); };
-        for (std::size_t j = 0; j < R; ++j)
-            for (std::size_t i = 0; i + j < R; ++i) {
-                tess_tri_.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
-                if (i + j + 1 < R) tess_tri_.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
-            }
+        tess_tri_ = grid_triangles(R);
     }
 
     FitReport run() {
@@ -316,7 +312,7 @@ private:
                     J.fill(0.0);
                     for (std::size_t c = 0; c < 3; ++c) {
                         const double l = rev_lambda_[k][c];
-                        p += l * tess_pos_[i * tess_param_.size() + tri[c]];
+                        p += l * tess_.positions[i * tess_param_.size() + tri[c]];
                         const PNPointGradient gr = pn_point_gradient(P, N, straight, tess_param_[tri[c]], n);
                         for (std::size_t m = 0; m < 3; ++m) {
                             if (nofs[m] >= 0) {
@@ -410,15 +406,18 @@ private:
     double evaluate_reverse() {
         if (rev_.empty()) return 0;
         const std::size_t nf = layout_.faces.size(), G = tess_param_.size(), T = tess_tri_.size();
-        TriangleMesh tess;
+        TriangleMesh& tess = tess_;
+        if (tess.triangles.size() != nf * T) {  // the connectivity is fixed: once
+            tess.triangles.resize(nf * T);
+            for (std::size_t i = 0; i < nf; ++i)
+                for (std::size_t q = 0; q < T; ++q)
+                    for (std::size_t c = 0; c < 3; ++c) tess.triangles[i * T + q][c] = std::uint32_t(i * G + tess_tri_[q][c]);
+        }
         tess.positions.resize(nf * G);
-        tess.triangles.resize(nf * T);
         parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const PNTriangle pn = patch(i);
                 for (std::size_t g = 0; g < G; ++g) tess.positions[i * G + g] = pn.position(tess_param_[g][1], tess_param_[g][2]);
-                for (std::size_t q = 0; q < T; ++q)
-                    for (std::size_t c = 0; c < 3; ++c) tess.triangles[i * T + q][c] = std::uint32_t(i * G + tess_tri_[q][c]);
             }
         });
         std::optional<SurfaceIndex> index;
@@ -461,7 +460,6 @@ private:
                 energy[k] = rev_[k].w * h.distance * h.distance;
             }
         });
-        tess_pos_ = std::move(tess.positions);
         // Samples by face (in sample order within a face): the blocks of step() read them.
         rev_start_.assign(nf + 1, 0);
         for (auto f : rev_tri_) ++rev_start_[f / T + 1];
@@ -544,7 +542,7 @@ private:
     std::vector<ReverseSample> rev_;
     std::vector<std::array<double, 3>> tess_param_;
     std::vector<std::array<std::uint32_t, 3>> tess_tri_;
-    std::vector<Vec3> tess_pos_;
+    TriangleMesh tess_;
     std::vector<std::uint32_t> rev_tri_;
     std::vector<std::array<double, 3>> rev_lambda_;
     std::vector<Vec3> rev_dir_;

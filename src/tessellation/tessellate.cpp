@@ -8,6 +8,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/pn_triangle.h"
 #include "pnsimp/tessellate.h"
+#include "tessellation/patch_grid.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
 
@@ -93,6 +94,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
         }
     });
 
+    const auto local_triangles = grid_triangles(N);
     parallel_ranges(nf, threads, 128, [&](std::size_t b, std::size_t e) {
         std::vector<std::uint32_t> grid((N + 1) * (N + 2) / 2);
         for (std::size_t fi = b; fi < e; ++fi) {
@@ -100,9 +102,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             const Vec3* cn = &corner_normal[3 * fi];
             const PNTriangle pn = PNTriangle::build(P[t[0]], P[t[1]], P[t[2]], cn[0], cn[1], cn[2], layout.straight(fi));
             // Grid point (i, j): u = i/N toward corner 2, v = j/N toward corner 3.
-            auto slot = [&](std::size_t i, std::size_t j) -> std::uint32_t& {
-                return grid[j * (N + 1) - j * (j - 1) / 2 + i];  // rows of length N+1−j
-            };
+            auto slot = [&](std::size_t i, std::size_t j) -> std::uint32_t& { return grid[grid_point(N, i, j)]; };
             slot(0, 0) = t[0];
             slot(N, 0) = t[1];
             slot(0, N) = t[2];
@@ -126,11 +126,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
                     slot(i, j) = std::uint32_t(o);
                 }
             Triangle* tri = out.triangles.data() + fi * N * N;
-            for (std::size_t j = 0; j < N; ++j)
-                for (std::size_t i = 0; i + j < N; ++i) {
-                    *tri++ = {slot(i, j), slot(i + 1, j), slot(i, j + 1)};
-                    if (i + j + 1 < N) *tri++ = {slot(i + 1, j), slot(i + 1, j + 1), slot(i, j + 1)};
-                }
+            for (const auto& l : local_triangles) *tri++ = {grid[l[0]], grid[l[1]], grid[l[2]]};
         }
     });
     for (Vec3& n : out.normals)
