@@ -60,6 +60,7 @@ add_library(pnsimp
   src/tessellation/tessellate.cpp
   src/tessellation/pn_layout.cpp
   src/fit/fit_pn_surface.cpp
+  src/fit/flat_patches.cpp
   src/shapes/shapes.cpp
   src/math/quadric.cpp
   src/quadric/pn_quadrics.cpp

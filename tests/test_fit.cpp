@@ -2,9 +2,11 @@
 // least-squares fit of the PN surface, on shapes whose answer is known.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
+#include "fit/flat_patches.h"
 #include "fit/pn_jacobian.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
@@ -50,6 +52,16 @@ double max_radial_error(const TriangleMesh& tess) {
 
 double symmetric_rms(const TriangleMesh& original, const TriangleMesh& base, const MeasureOptions& mo) {
     return measure_distance(original, tessellate(base, 4, 1), mo).rms;
+}
+
+// The default simplification to 200 faces, with flat patches and without.
+std::array<SimplifyResult, 2> with_and_without_flat_patches(const TriangleMesh& in) {
+    SimplifyOptions o;
+    o.target_faces = 200;
+    o.threads = 1;
+    SimplifyResult with = simplify(in, o);
+    o.flat_patches = false;
+    return {std::move(with), simplify(in, o)};
 }
 
 }  // namespace
@@ -264,3 +276,83 @@ TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
     EXPECT_LT(symmetric_rms(in, def.mesh, mo), 0.9 * symmetric_rms(in, surf.mesh, mo));
 }
 #endif
+
+// Flat patches (SPEC §7): a cube simplified without a crease angle gets a rounded PN surface at
+// its edges; its faces' flat triangles lie on the cube, so flat patches make them flat and the
+// surface measurably closer, still watertight.
+TEST(Fit, FlatPatchesFollowACubesFacesAndStayWatertight) {
+    const TriangleMesh cube = shapes::cube_grid(12, 2.0);
+    const auto [with, without] = with_and_without_flat_patches(cube);
+    EXPECT_GT(with.stats.flat_faces, 0u);
+    EXPECT_GT(with.stats.flat_copies, 0u);
+    EXPECT_EQ(with.mesh.num_faces(), without.mesh.num_faces());
+    EXPECT_EQ(with.mesh.num_vertices(), without.mesh.num_vertices() + with.stats.flat_copies);
+    EXPECT_EQ(without.stats.flat_faces, 0u);
+    const TriangleMesh tess = tessellate(with.mesh, 4, 1, 0);
+    EXPECT_EQ(test::welded_boundary_edges(tess), 0u);
+    MeasureOptions mo;
+    mo.samples = 100000;
+    const double rw = symmetric_rms(cube, with.mesh, mo), ro = symmetric_rms(cube, without.mesh, mo);
+    EXPECT_LT(rw, 0.9 * ro) << "flat " << rw << ", curved " << ro;
+    // Points of the tessellation on the cube itself (flat patches lie in its faces).
+    const auto on_cube = [](const TriangleMesh& t) {
+        std::size_t n = 0;
+        for (const Vec3& p : t.positions)
+            n += std::abs(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) - 1.0) < 1e-4;
+        return double(n) / double(t.num_vertices());
+    };
+    const double fw = on_cube(tess), fo = on_cube(tessellate(without.mesh, 4, 1, 0));
+    EXPECT_GT(fw, fo + 0.05) << "on the cube: flat patches " << fw << ", curved " << fo;
+}
+
+// On a smooth shape no flat triangle is closer than its patch: nothing changes.
+TEST(Fit, FlatPatchesLeaveASphereCurved) {
+    const auto [with, without] = with_and_without_flat_patches(shapes::icosphere(4));
+    EXPECT_EQ(with.stats.flat_faces, 0u);
+    EXPECT_EQ(with.mesh.positions, without.mesh.positions);
+    EXPECT_EQ(with.mesh.normals, without.mesh.normals);
+}
+
+// The cube's twelve-triangle base with smooth vertex normals bulges into a rounded box; every
+// face's flat triangle is on the cube, so all twelve become flat: each corner splits into one
+// copy per cube face (3), 16 copies in all, and the surface is the cube exactly.
+TEST(Fit, FlatPatchesTurnARoundedBoxBackIntoTheCube) {
+    const TriangleMesh cube = shapes::cube_grid(8, 2.0);
+    SimplifyOptions q;
+    q.metric = Metric::QEM;
+    q.target_faces = 12;
+    q.threads = 1;
+    TriangleMesh base = simplify(cube, q).mesh;
+    ASSERT_EQ(base.num_faces(), 12u);
+    ASSERT_EQ(base.num_vertices(), 8u);
+    base.normals = angle_weighted_normals(base);
+    const SurfaceIndex index(cube);
+    FlatPatchOptions po;
+    po.threads = 1;
+    const FlatPatchReport r = flatten_patches(base, cube, index, po);
+    EXPECT_TRUE(r.kept);
+    EXPECT_EQ(r.faces, 12u);
+    EXPECT_EQ(r.copies, 16u);
+    EXPECT_EQ(base.num_vertices(), 24u);
+    EXPECT_GT(r.rms_before, 1e-3);
+    EXPECT_LT(r.rms_after, 1e-12);
+    const TriangleMesh tess = tessellate(base, 5, 1, 0);
+    EXPECT_EQ(test::welded_boundary_edges(tess), 0u);
+    double worst = 0;
+    for (const Vec3& p : tess.positions)
+        worst = std::max(worst, std::abs(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) - 1.0));
+    EXPECT_LT(worst, 1e-12);
+}
+
+TEST(Fit, FlatPatchesRefuseBadArguments) {
+    const TriangleMesh in = shapes::icosphere(2);
+    const SurfaceIndex index(in);
+    TriangleMesh no_normals = in;
+    no_normals.normals.clear();
+    EXPECT_THROW(flatten_patches(no_normals, in, index), Error);
+    TriangleMesh base = in;
+    base.normals = angle_weighted_normals(base);
+    FlatPatchOptions po;
+    po.ratio = -1;
+    EXPECT_THROW(flatten_patches(base, in, index, po), Error);
+}

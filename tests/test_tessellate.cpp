@@ -7,6 +7,7 @@
 #include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/tessellate.h"
+#include "test_util.h"
 
 using namespace pnsimp;
 
@@ -155,12 +156,6 @@ TriangleMesh split_tetrahedron() {
     return m;
 }
 
-std::size_t welded_boundary_edges(TriangleMesh m) {
-    RepairOptions ro;
-    ro.orient = false;
-    repair(m, ro);
-    return compute_info(m).boundary_edges;
-}
 
 }  // namespace
 
@@ -170,7 +165,7 @@ TEST(Tessellate, SplitVerticesAreCreasesAndStayWatertight) {
     const TriangleMesh m = split_tetrahedron();
     for (int N : {2, 5, 7, 16}) {
         const TriangleMesh t = tessellate(m, N, 1, 0.0);
-        EXPECT_EQ(welded_boundary_edges(t), 0u) << "N = " << N;
+        EXPECT_EQ(test::welded_boundary_edges(t), 0u) << "N = " << N;
         double worst = 0;  // distance of each face's points from its base plane
         for (std::size_t f = 0; f < m.num_faces(); ++f) {
             const Triangle& b = m.triangles[f];

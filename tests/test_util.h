@@ -13,6 +13,7 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "pnsimp/repair.h"
 #include "pnsimp/triangle_mesh.h"
 
 namespace pnsimp::test {
@@ -26,6 +27,15 @@ constexpr std::size_t kSanitizerMaxFaces = 60000;
 #else
 constexpr std::size_t kSanitizerMaxFaces = SIZE_MAX;
 #endif
+
+/// Boundary edges left after welding equal positions: 0 for a watertight tessellation of a
+/// closed base (split creases included).
+inline std::size_t welded_boundary_edges(TriangleMesh m) {
+    RepairOptions ro;
+    ro.orient = false;
+    repair(m, ro);
+    return compute_info(m).boundary_edges;
+}
 
 /// A gtest parameter name made of a data path: every character that is not a letter or digit
 /// becomes '_' ("scan/bunny.off" -> "scan_bunny_off").

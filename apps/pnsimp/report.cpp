@@ -56,6 +56,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"surface_moves_refused", s.surface_moves_refused},
         {"fit", {{"positions", s.fit_positions}, {"rms_before", s.fit_rms_before}, {"rms_after", s.fit_rms_after},
                  {"kept", s.fit_kept}, {"skipped", s.fit_skipped}}},
+        {"flat_patches", {{"faces", s.flat_faces}, {"copies", s.flat_copies}, {"rms_before", s.flat_rms_before},
+                          {"rms_after", s.flat_rms_after}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -106,6 +108,11 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
         const auto& f = j["fit"];
         fmt::print(out, "  fit           RMS of the PN surface (N = 4) {:.6g} -> {:.6g}{}\n", f["rms_before"].get<double>(),
                    f["rms_after"].get<double>(), f["kept"].get<bool>() ? "" : " (no gain: fit undone)");
+        const auto& p = j["flat_patches"];
+        if (p["faces"].get<std::size_t>())
+            fmt::print(out, "  flat patches  {} faces made flat ({} vertex copies): RMS {:.6g} -> {:.6g}\n",
+                       p["faces"].get<std::size_t>(), p["copies"].get<std::size_t>(), p["rms_before"].get<double>(),
+                       p["rms_after"].get<double>());
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} edges or more){}\n", j["crease_edges"].get<std::size_t>(),

@@ -86,6 +86,10 @@ struct SimplifyOptions {
     BaseNormals base_normals = BaseNormals::Auto;
     bool fit_positions = false;      ///< BaseNormals::Fit: also fit positions (not of boundary or crease
                                      ///< vertices); BaseNormals::Auto with the PN metric always does
+    /// PN with a fit (BaseNormals::Fit or Auto): after the fit, a face whose flat triangle is
+    /// much closer to the input than its PN patch is made flat (its edges to curved faces become
+    /// creases stored as split vertices), kept only if the surface's RMS falls (SPEC §7).
+    bool flat_patches = true;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -169,6 +173,10 @@ struct SimplifyStats {
     bool fit_skipped = false;    ///< the base was over FitOptions::max_faces faces
     bool fit_positions = false;  ///< the fit moved positions too
     double time_fit = 0;  ///< s
+    /// flat_patches: faces made flat and the vertex copies added for their edges (0 if the
+    /// check undid them), and the RMS of the PN surface before and after (model units).
+    std::size_t flat_faces = 0, flat_copies = 0;
+    double flat_rms_before = 0, flat_rms_after = 0;
     /// The output's measured error against the input (model units), as it will be used (see
     /// max_error): set with max_error or measure_output.
     bool measured = false;

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "collapse/collapse_engine.h"
+#include "fit/flat_patches.h"
 #include "mesh/split_creases.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
@@ -237,6 +238,24 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 s.fit_kept = fr.kept;
                 s.fit_skipped = fr.skipped;
                 s.time_fit += fr.seconds;
+                if (options.flat_patches && options.metric == Metric::PN && !fr.skipped) {
+                    // Then flat patches where the input is flat, and the fit once more: the
+                    // curved faces beside them now have straight edges (mean error −5…−23 % on
+                    // the CAD and dirty meshes of docs/results.md against no second fit).
+                    const auto t = Clock::now();
+                    FlatPatchOptions po;
+                    po.threads = options.threads;
+                    const FlatPatchReport pr = flatten_patches(m, target, *index, po);
+                    s.flat_faces = pr.faces;
+                    s.flat_copies = pr.copies;
+                    s.flat_rms_before = pr.rms_before * scale;
+                    s.flat_rms_after = pr.rms_after * scale;
+                    if (pr.kept) {
+                        const FitReport refit = fit_pn_surface(m, target, *index, fo);
+                        if (refit.kept) s.flat_rms_after = refit.rms_after * scale;
+                    }
+                    s.time_fit += since(t);
+                }
             }
         } else if (options.metric == Metric::QEM) {
             m.normals = angle_weighted_normals(m);

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "fit/pn_jacobian.h"
+#include "fit/surface_check.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
 #include "pnsimp/pn_triangle.h"
@@ -44,14 +45,9 @@ Vec3 face_normal(const TriangleMesh& m, const Triangle& t) {
     return cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]);
 }
 
-// Symmetric RMS of the tessellated surface against the original (SPEC §6).
 double check_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
                  const FitOptions& o) {
-    const TriangleMesh tess = tessellate(base, o.check_factor, o.threads, o.crease_angle_deg);
-    MeasureOptions mo = o.check;
-    mo.threads = o.threads;  // the caller's thread budget covers the check too
-    if (mo.samples == 0) mo.samples = std::clamp<std::size_t>(20 * std::max(original.num_faces(), tess.num_faces()), 20000, 100000);
-    return measure_distance(original, original_index, tess, mo).rms;
+    return pn_surface_rms(base, original, original_index, o.check_factor, o.crease_angle_deg, o.check, o.threads);
 }
 
 class Fitter {

@@ -1,0 +1,22 @@
+// The check that the fit and the flat patches pass before they keep a change: the symmetric RMS
+// distance of the PN surface, tessellated, to the original (SPEC §6).
+#pragma once
+#include <algorithm>
+
+#include "pnsimp/measure.h"
+#include "pnsimp/tessellate.h"
+
+namespace pnsimp {
+
+/// `check.samples` 0: 20 per face of the larger of the original and the tessellation, at least
+/// 20,000 and at most 100,000 per direction.
+inline double pn_surface_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
+                             int factor, double crease_angle_deg, MeasureOptions check, int threads) {
+    const TriangleMesh tess = tessellate(base, factor, threads, crease_angle_deg);
+    check.threads = threads;  // the caller's thread budget covers the check too
+    if (check.samples == 0)
+        check.samples = std::clamp<std::size_t>(20 * std::max(original.num_faces(), tess.num_faces()), 20000, 100000);
+    return measure_distance(original, original_index, tess, check).rms;
+}
+
+}  // namespace pnsimp
