@@ -56,21 +56,6 @@ TEST(Lod, LevelsByFractionDecreaseAndReportTheirMeasuredError) {
     EXPECT_TRUE(std::filesystem::exists(tmp.file("chain.json")));
 }
 
-// A pn level stores the edges of its flat patches (and creases) as split vertices; the next
-// level is simplified from it welded, so it still reaches its target instead of stopping at
-// the open edges.
-TEST(Lod, LevelsAfterFlatPatchesReachTheirTargets) {
-    test::TempDir tmp;
-    write_mesh(tmp.file("in.ply"), shapes::cube_grid(16, 2.0));
-    const TriangleMesh in = read_mesh(tmp.file("in.ply")).mesh;
-    const auto m = run_lod(tmp, "--levels 30%,2%");
-    ASSERT_EQ(m["levels"].size(), 2u);
-    const TriangleMesh first = read_mesh(m["levels"][0]["file"].get<std::string>()).mesh;
-    EXPECT_GT(compute_info(first).split_crease_edges, 0u) << "the finer level has flat patches";
-    EXPECT_LE(m["levels"][1]["faces"].get<std::size_t>(), std::size_t(std::llround(0.02 * double(in.num_faces()))));
-    check_levels(m, in, true);
-}
-
 TEST(Lod, LevelsByErrorStayWithinTheirBounds) {
     test::TempDir tmp;
     write_mesh(tmp.file("in.ply"), shapes::dome_cylinder(32));

@@ -100,11 +100,10 @@ Command add_lod(CLI::App& app) {
                                    {"error_as_used", o->metric == "pn" ? fmt::format("PN surface, N = {}", o->error_factor) : "flat"},
                                    {"glb", o->prefix + ".glb"}, {"levels", nlohmann::json::array()}};
         for (std::size_t i = 0; i < steps.size(); ++i) {
-            // A pn level stores its creases and the edges of its flat patches as split vertices;
-            // the next level is simplified from it welded (creases found again by angle), not
-            // from a mesh open along them.
+            // A pn level stores its creases as split vertices; the next level is simplified from
+            // it welded (its creases found again by angle), not from a mesh open along them.
             TriangleMesh welded;
-            if (!levels.empty() && o->metric == "pn") {
+            if (!levels.empty() && o->metric == "pn" && o->crease > 0) {
                 welded = levels.back();
                 RepairOptions weld_only;
                 weld_only.remove_degenerate_faces = weld_only.remove_duplicate_faces = false;
