@@ -6,7 +6,8 @@
 //   and, for the equal-storage view, qem flat at 2K and 1.33K faces; beyond the paper, pn with
 //   surface normals, with fitted normals, with fitted normals and positions (all with the paper's
 //   raw λ mix), the default (fitted normals and positions, normalized λ mix), the default with
-//   creases at 40° and, on CAD parts, the raw-λ fit with creases at 40°;
+//   creases at 40° (with its flat patches), the default with flat patches alone (`--flat-patches`)
+//   and, on CAD parts, the raw-λ fit with creases at 40°;
 // and measure each against the input with pnsimp's Metro-style measure. Every input is first
 // repaired as `pnsimp simplify` does by default (weld bit-identical duplicates, drop degenerate
 // and duplicate faces, split non-manifold vertices, orient components), so that every variant,
@@ -282,6 +283,14 @@ int main(int argc, char** argv) {
                 SimplifyOptions pnl;
                 const TriangleMesh cl = simplify_timed(pnl, s);
                 record("x_pn_fitpos_lnorm_pn4", tessellate(cl, 4, 0), s, true, false);
+            }
+            // The default with flat patches (`--flat-patches`, on by default only with creases):
+            // what they buy where the base may be split.
+            if (want({"z_pn_default_flat_pn4"})) {
+                SimplifyOptions pnz;
+                pnz.flat_patches = true;
+                const TriangleMesh cz = simplify_timed(pnz, s);
+                record("z_pn_default_flat_pn4", tessellate(cz, 4, 0, 0.0), s, true, false);  // split edges
             }
             // The default with creases at 40° (split vertices, crease lines of under 5 edges
             // dropped), on every mesh: what --crease-angle 40 costs on scans and buys on CAD.

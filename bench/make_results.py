@@ -26,7 +26,8 @@ NAMES = {
     "v_pn_fitpos_pn8": "pn, fitted normals and positions, raw λ + PN8",
     "w_pn_fitpos_crease40_pn4": "pn, fitted normals and positions, raw λ, crease rule 40° + PN4",
     "x_pn_fitpos_lnorm_pn4": "pn default (fitted normals and positions, normalized λ) + PN4",
-    "y_pn_default_crease40_pn4": "pn default with creases at 40° (`--crease-angle 40`) + PN4",
+    "y_pn_default_crease40_pn4": "pn default with creases at 40° (`--crease-angle 40`, with flat patches) + PN4",
+    "z_pn_default_flat_pn4": "pn default with flat patches (`--flat-patches`) + PN4",
 }
 
 # CSV of every cell
@@ -112,6 +113,7 @@ def cellfmt(x, y, f="mean_rel", subset=None, no_worse=False):
 for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"),
                  ("v_pn_fitpos_pn4", "fit normals and positions + PN4"), ("v_pn_fitpos_pn2", "fit normals and positions + PN2"),
                  ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**"),
+                 ("z_pn_default_flat_pn4", "default, flat patches + PN4"),
                  ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
@@ -122,6 +124,7 @@ out.append("")
 best = "x_pn_fitpos_lnorm_pn4"
 raw = "v_pn_fitpos_pn4"
 creased = "y_pn_default_crease40_pn4"
+flat = "z_pn_default_flat_pn4"
 def target_lines(k, title):
     checks = [("beats (a) qem flat, same faces", share(k, "a_qem_flat", subset=fixed), 0.9),
               ("beats (g) CGAL Lindstrom-Turk, same faces", share(k, "g_cgal_lt", subset=fixed), 0.9),
@@ -134,13 +137,28 @@ def target_lines(k, title):
     out.append("")
 target_lines(best, "the default + PN4")
 if pairs_of(creased, "a_qem_flat", "mean_rel", fixed):
-    target_lines(creased, "the default with `--crease-angle 40` + PN4 (creases kept, stored as split vertices, SPEC §7)")
+    target_lines(creased, "the default with `--crease-angle 40` + PN4 (creases kept, stored as split vertices, SPEC §7; "
+                          "flat patches on, as they are with any crease angle)")
     out.append(f"What `--crease-angle 40` buys over the default, both + PN4: mean lower in "
                f"{compare(creased, best, subset=fixed)}; by kind: " +
                "; ".join(f"{name} {compare(creased, best, subset=[c for c in fixed if c['cat'] == cat])}"
                          for cat, name in (("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs"))) +
                ". It stays off by default: it costs a few scans (those with many sharp folds) and splits the base "
                "along its creases, which a user who wants one closed mesh does not expect.\n")
+if pairs_of(flat, "a_qem_flat", "mean_rel", fixed):
+    target_lines(flat, "the default with `--flat-patches` + PN4 (flat patches without creases)")
+    fb = [(c, c["variants"][flat], c["variants"][best]) for c in fixed if flat in c["variants"] and best in c["variants"]]
+    changed = [(c, z, x) for c, z, x in fb if z["mean_rel"] != x["mean_rel"] or z["max_rel"] != x["max_rel"]]
+    out.append(f"What flat patches buy over the default, both + PN4: the output changed in {len(changed)} of {len(fb)} cells "
+               f"(in the others no face qualified or the check undid them); mean lower in "
+               f"{sum(z['mean_rel'] < x['mean_rel'] for _, z, x in changed)} of them, "
+               f"median ratio {statistics.median(z['mean_rel'] / x['mean_rel'] for _, z, x in changed) if changed else float('nan'):.3f}, "
+               f"best {min((z['mean_rel'] / x['mean_rel'] for _, z, x in changed), default=float('nan')):.3f}, "
+               f"worst {max((z['mean_rel'] / x['mean_rel'] for _, z, x in changed), default=float('nan')):.3f}; Hausdorff lower in "
+               f"{sum(z['max_rel'] < x['max_rel'] for _, z, x in changed)}; vertices of the PN4 tessellation, median ratio "
+               f"{statistics.median(z['vertices'] / x['vertices'] for _, z, x in fb):.3f}, largest "
+               f"{max(z['vertices'] / x['vertices'] for _, z, x in fb):.2f}. Off by default without creases: the base is "
+               "split along the flat patches' edges, no longer one closed mesh by index.\n")
 out.append("What the normalized λ mix buys (issue 5 item 2): the default against the same fit of normals and "
            "positions with the paper's raw mix, both + PN4: mean lower in "
            f"{compare(best, raw, subset=fixed)}; RMS lower in {compare(best, raw, 'rms_rel', fixed)}; Hausdorff lower in "
@@ -211,8 +229,8 @@ out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simpli
            "(float32 positions, float32 normals for a PN base, int32 indices).\n")
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
         "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
-        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4", "y_pn_default_crease40_pn4",
-        "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
+        "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4", "z_pn_default_flat_pn4",
+        "y_pn_default_crease40_pn4", "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
     out.append("| variant | faces | Hausdorff % | mean % | RMS % | time s | bytes |")

@@ -59,6 +59,7 @@ std::array<SimplifyResult, 2> with_and_without_flat_patches(const TriangleMesh& 
     SimplifyOptions o;
     o.target_faces = 200;
     o.threads = 1;
+    o.flat_patches = true;
     SimplifyResult with = simplify(in, o);
     o.flat_patches = false;
     return {std::move(with), simplify(in, o)};

@@ -46,7 +46,7 @@ Command add_simplify(CLI::App& app) {
         std::vector<double> lambda;
         std::string lambda_mix;  // empty: normalized, raw with --features
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
-             fit_positions = false, no_flat_patches = false;
+             fit_positions = false, flat_patches = false, no_flat_patches = false;
         bool no_repair = false;
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
@@ -117,10 +117,12 @@ Command add_simplify(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--fit-positions", o->fit_positions,
                   "With --normals fit: also fit the positions (boundary and crease vertices stay)");
-    cmd->add_flag("--no-flat-patches", o->no_flat_patches,
-                  "pn with a fit: keep every patch curved (default: after the fit, a face whose flat triangle is much "
-                  "closer to the input than its PN patch, as on a CAD part's facets, is made flat, its edges to curved "
-                  "faces stored as creases; kept only if the measured RMS falls)");
+    auto* fp = cmd->add_flag("--flat-patches", o->flat_patches,
+                             "pn with a fit: after the fit, make flat each face whose flat triangle is much closer to the "
+                             "input than its PN patch (a CAD part's facets, flat panels), its edges to curved faces stored "
+                             "as creases (split vertices: the base is no longer one closed mesh by index); kept only if "
+                             "the measured RMS falls, then the fit runs again. Default: on with --crease-angle");
+    cmd->add_flag("--no-flat-patches", o->no_flat_patches, "Keep every patch curved, also with --crease-angle")->excludes(fp);
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight,
@@ -199,7 +201,8 @@ Command add_simplify(CLI::App& app) {
         if (o->fit_positions && s.base_normals != BaseNormals::Fit)
             throw Error(ErrorKind::InvalidArgument, "--fit-positions needs --normals fit");
         s.fit_positions = o->fit_positions;
-        s.flat_patches = !o->no_flat_patches;
+        if (o->flat_patches) s.flat_patches = true;
+        if (o->no_flat_patches) s.flat_patches = false;
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
         s.crease_min_edges = o->crease_min_edges;

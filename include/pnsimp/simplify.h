@@ -88,8 +88,10 @@ struct SimplifyOptions {
                                      ///< vertices); BaseNormals::Auto with the PN metric always does
     /// PN with a fit (BaseNormals::Fit or Auto): after the fit, a face whose flat triangle is
     /// much closer to the input than its PN patch is made flat (its edges to curved faces become
-    /// creases stored as split vertices), kept only if the surface's RMS falls (SPEC §7).
-    bool flat_patches = true;
+    /// creases stored as split vertices), kept only if the surface's RMS falls, then the fit runs
+    /// again (SPEC §7). Unset: on where the base is split anyway (crease_angle_deg > 0), so that
+    /// the default base stays one closed mesh by index (resolved_flat_patches).
+    std::optional<bool> flat_patches;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -142,6 +144,11 @@ inline ResolvedLambda resolved_lambda(const SimplifyOptions& o) {
 /// (Hausdorff) at the same mean error.
 inline double resolved_boundary_weight(const SimplifyOptions& o) {
     return o.boundary_weight ? *o.boundary_weight : o.metric == Metric::PN ? 30.0 : 10.0;
+}
+
+/// Whether a simplify() call with these options makes flat patches (see flat_patches).
+inline bool resolved_flat_patches(const SimplifyOptions& o) {
+    return o.metric == Metric::PN && (o.flat_patches ? *o.flat_patches : o.crease_angle_deg > 0);
 }
 
 enum class StopReason { Target, NoLegalCollapse, ErrorBound };

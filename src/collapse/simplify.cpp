@@ -238,7 +238,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 s.fit_kept = fr.kept;
                 s.fit_skipped = fr.skipped;
                 s.time_fit += fr.seconds;
-                if (options.flat_patches && options.metric == Metric::PN && !fr.skipped) {
+                if (resolved_flat_patches(options) && !fr.skipped) {
                     // Then flat patches where the input is flat, and the fit once more: the
                     // curved faces beside them now have straight edges (mean error −5…−23 % on
                     // the CAD and dirty meshes of docs/results.md against no second fit).
