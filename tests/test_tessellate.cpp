@@ -4,7 +4,6 @@
 #include <set>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/tessellate.h"
 #include "test_util.h"
@@ -155,7 +154,6 @@ TriangleMesh split_tetrahedron() {
     }
     return m;
 }
-
 
 }  // namespace
 

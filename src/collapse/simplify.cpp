@@ -245,6 +245,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     const auto t = Clock::now();
                     FlatPatchOptions po;
                     po.threads = options.threads;
+                    po.rms_before = fr.rms_after;  // the fit's check of this base, the same measurement
                     const FlatPatchReport pr = flatten_patches(m, target, *index, po);
                     s.flat_faces = pr.faces;
                     s.flat_copies = pr.copies;

@@ -70,7 +70,7 @@ FlatPatchReport flatten_patches(TriangleMesh& base, const TriangleMesh& original
     }
 
     TriangleMesh before = base;
-    r.rms_before = pn_surface_rms(base, original, index, N, 0.0, o.check, o.threads);
+    r.rms_before = o.rms_before ? *o.rms_before : pn_surface_rms(base, original, index, N, 0.0, o.check, o.threads);
     r.copies = split_creases(base, creases);
     // split_creases gives a sector on a crease its faces' angle-weighted normal, and leaves a
     // vertex inside one plane of flat faces alone: a flat face's corners take the mean normal of
@@ -79,7 +79,7 @@ FlatPatchReport flatten_patches(TriangleMesh& base, const TriangleMesh& original
     std::vector<Vec3> plane_sum(base.positions.size(), Vec3{0, 0, 0});
     for (std::size_t i = 0; i < nf; ++i)
         if (flat[i])
-            for (std::uint32_t v : base.triangles[L.faces[i]]) plane_sum[v] = plane_sum[v] + unit_normal[i];
+            for (std::uint32_t v : base.triangles[L.faces[i]]) plane_sum[v] += unit_normal[i];
     for (std::size_t i = 0; i < nf; ++i) {
         const std::uint32_t f = L.faces[i];
         for (int k = 0; k < 3; ++k) {

@@ -3,6 +3,7 @@
 // facets: flat QEM reproduces them exactly, a PN surface rounds every edge between them).
 #pragma once
 #include <cstddef>
+#include <optional>
 
 #include "pnsimp/measure.h"
 #include "pnsimp/triangle_mesh.h"
@@ -18,6 +19,9 @@ struct FlatPatchOptions {
     /// corners (one plane); otherwise the edge between them is a crease.
     double coplanar_angle = 1e-4;
     MeasureOptions check{0};  ///< the final check (samples 0: as fit_pn_surface's check)
+    /// The check's RMS of `base` as given, if the caller has it already (fit_pn_surface's
+    /// rms_after with the same check): not measured again. Unset: measured here.
+    std::optional<double> rms_before;
     int threads = 0;
 };
 
