@@ -33,6 +33,10 @@ const double kCosMaxTurn = std::cos(45.0 * 3.14159265358979323846 / 180.0);
 // A face must stay within 75° of the input surface its samples project onto (or no further from
 // it than where the fit found it), the engine's rule for collapses.
 const double kCosMaxFromInput = std::cos(75.0 * 3.14159265358979323846 / 180.0);
+// Levenberg–Marquardt damping after a rejected step (Marquardt's scaling: μ times JᵀJ's diagonal).
+// Accepted steps shrink μ towards 1e-7, so ×10 alone retried nearly the same undamped step up to
+// three times; a rejection jumps to at least μ = 1 (each unknown's step about half Gauss–Newton's).
+constexpr double kMuAfterRejection = 1.0;
 
 void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
     const Vec3 a = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
@@ -130,7 +134,7 @@ public:
                 base_ = saved;
                 relayout();
                 evaluate();  // footpoints of the restored state
-                mu *= 10;
+                mu = std::max(mu * 10, kMuAfterRejection);
             }
         }
         return rep;
