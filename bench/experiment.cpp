@@ -300,6 +300,21 @@ int main(int argc, char** argv) {
                 const TriangleMesh cy = simplify_timed(pny, s);
                 record("y_pn_default_crease40_pn4", tessellate(cy, 4, 0, 0.0), s, true, false);
             }
+            // The QEM trial (`--qem-trial`): flat QEM's collapses placed and fitted the same way,
+            // the base with the lower measured RMS kept; with the default and with creases at 40°.
+            if (want({"q_pn_default_qemtrial_pn4"})) {
+                SimplifyOptions pnq;
+                pnq.qem_trial = true;
+                const TriangleMesh cq = simplify_timed(pnq, s);
+                record("q_pn_default_qemtrial_pn4", tessellate(cq, 4, 0), s, true, false);
+            }
+            if (want({"r_pn_crease40_qemtrial_pn4"})) {
+                SimplifyOptions pnr;
+                pnr.crease_angle_deg = 40;
+                pnr.qem_trial = true;
+                const TriangleMesh cr = simplify_timed(pnr, s);
+                record("r_pn_crease40_qemtrial_pn4", tessellate(cr, 4, 0, 0.0), s, true, false);  // split edges
+            }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
                 SimplifyOptions pnc = raw;
                 pnc.crease_angle_deg = 40;

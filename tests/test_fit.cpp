@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "fit/flat_patches.h"
@@ -356,4 +357,78 @@ TEST(Fit, FlatPatchesRefuseBadArguments) {
     FlatPatchOptions po;
     po.ratio = -1;
     EXPECT_THROW(flatten_patches(base, in, index, po), Error);
+}
+
+namespace {
+
+// The QEM trial against its two pipelines run alone: the default (the PN metric's base) and
+// flat QEM's collapses with the same placement and fit. The trial's output must be one of them,
+// bit for bit, the one with the lower RMS it reports, and that RMS the one its pipeline reports.
+std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
+    SimplifyOptions o;
+    o.target_faces = faces;
+    o.threads = 1;
+    const SimplifyResult pn = simplify(in, o);
+    SimplifyOptions q = o;
+    q.metric = Metric::QEM;
+    q.base_normals = BaseNormals::Fit;
+    q.fit_positions = true;
+    const SimplifyResult qem = simplify(in, q);
+    o.qem_trial = true;
+    const SimplifyResult t = simplify(in, o);
+    const auto rms = [](const SimplifyStats& s) { return s.fit_kept ? s.fit_rms_after : s.fit_rms_before; };
+    EXPECT_EQ(t.stats.trial_rms_pn, rms(pn.stats));
+    EXPECT_EQ(t.stats.trial_rms_qem, rms(qem.stats));
+    EXPECT_TRUE(pn.stats.trial_kept.empty());
+    const bool take_qem = rms(qem.stats) < rms(pn.stats);
+    EXPECT_EQ(t.stats.trial_kept, take_qem ? "qem" : "pn");
+    const SimplifyResult& kept = take_qem ? qem : pn;
+    EXPECT_EQ(t.mesh.triangles, kept.mesh.triangles);
+    EXPECT_EQ(t.mesh.positions, kept.mesh.positions);
+    EXPECT_EQ(t.mesh.normals, kept.mesh.normals);
+    EXPECT_EQ(t.stats.collapses, kept.stats.collapses);
+    EXPECT_EQ(t.stats.output_faces, kept.stats.output_faces);
+    return t.stats.trial_kept;
+}
+
+}  // namespace
+
+TEST(Fit, QemTrialKeepsTheLowerRmsOfItsTwoPipelines) {
+    // On these smooth shapes the PN metric's base wins (measured); the checks hold either way.
+    for (const auto& [mesh, faces] : {std::pair{shapes::torus(60, 30), 300}, std::pair{shapes::cube_grid(10, 2.0), 200},
+                                      std::pair{shapes::dome_cylinder(48), 200}}) {
+        const std::string kept = check_qem_trial(mesh, std::size_t(faces));
+        EXPECT_TRUE(kept == "pn" || kept == "qem") << kept;
+    }
+}
+
+// A scan whose PN-metric base fits badly at 1000 faces (docs/results.md: man 1000): the trial
+// takes flat QEM's base, whose fitted PN surface is several times closer.
+TEST(Fit, QemTrialTakesQemsBaseWhereItFitsBetter) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh man = read_mesh(test::shared_data() + "/scan/man_cgal.off").mesh;
+    EXPECT_EQ(check_qem_trial(man, 1000), "qem");
+}
+
+TEST(Fit, QemTrialRefusesWhatItCannotCompare) {
+    const TriangleMesh sphere = shapes::icosphere(3);
+    SimplifyOptions o;
+    o.target_faces = 100;
+    o.qem_trial = true;
+    for (auto change : std::initializer_list<std::function<void(SimplifyOptions&)>>{
+             [](SimplifyOptions& s) { s.metric = Metric::QEM; },
+             [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
+             [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
+             [](SimplifyOptions& s) { s.max_error = 0.01; },
+             [&](SimplifyOptions& s) { s.reference = &sphere; }}) {
+        SimplifyOptions bad = o;
+        change(bad);
+        try {
+            simplify(sphere, bad);
+            ADD_FAILURE() << "accepted";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+            EXPECT_NE(std::string(e.what()).find("QEM trial"), std::string::npos) << e.what();
+        }
+    }
 }

@@ -148,6 +148,31 @@ TEST(TessellateCli, UsesTheBasesNormalsAndItsSplitCreases) {
     }
 }
 
+// --qem-trial on the command line: the report and the JSON say which base was kept and the two
+// RMS figures it chose by; with --max-error it is refused before any file is written.
+TEST(SimplifyCli, QemTrialReportsItsChoiceAndRefusesAnErrorBound) {
+    TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::torus(60, 30));
+    const auto j = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("a.ply") + "' --faces 300 --qem-trial --json");
+    ASSERT_EQ(j.exit_code, 0) << j.err;
+    const auto report = nlohmann::json::parse(j.out);
+    const auto& q = report["qem_trial"];
+    ASSERT_TRUE(q.is_object()) << j.out;
+    const double pn = q["rms_pn"].get<double>(), qem = q["rms_qem"].get<double>();
+    EXPECT_GT(pn, 0);
+    EXPECT_GT(qem, 0);
+    EXPECT_EQ(q["kept"].get<std::string>(), qem < pn ? "qem" : "pn");
+    const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 300 --qem-trial");
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    EXPECT_NE(text.err.find("qem trial"), std::string::npos) << text.err;
+    EXPECT_TRUE(nlohmann::json::parse(run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("c.ply") +
+                                              "' --faces 300 --json").out)["qem_trial"].is_null());
+    const auto bad = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("d.ply") + "' --faces 300 --qem-trial --max-error 0.01");
+    EXPECT_EQ(bad.exit_code, 2) << "a usage error";
+    EXPECT_NE(bad.err.find("QEM trial"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(tmp.file("d.ply")));
+}
+
 TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
     // Four jobs, both metrics, each single-threaded inside, run serially and then all at once.
     std::vector<TriangleMesh> inputs = {shapes::torus(60, 30), shapes::icosphere(4), shapes::cube_grid(12),

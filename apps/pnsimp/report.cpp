@@ -58,6 +58,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
                  {"kept", s.fit_kept}, {"skipped", s.fit_skipped}}},
         {"flat_patches", {{"faces", s.flat_faces}, {"copies", s.flat_copies}, {"rms_before", s.flat_rms_before},
                           {"rms_after", s.flat_rms_after}}},
+        {"qem_trial", s.trial_kept.empty() ? nlohmann::json(nullptr)
+                                           : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem}, {"kept", s.trial_kept}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -113,6 +115,11 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
             fmt::print(out, "  flat patches  {} faces made flat ({} vertex copies): RMS {:.6g} -> {:.6g}\n",
                        p["faces"].get<std::size_t>(), p["copies"].get<std::size_t>(), p["rms_before"].get<double>(),
                        p["rms_after"].get<double>());
+    }
+    if (!j["qem_trial"].is_null()) {
+        const auto& q = j["qem_trial"];
+        fmt::print(out, "  qem trial     RMS of the placed PN surface from the pn base {:.6g}, from the qem base {:.6g}: kept {}\n",
+                   q["rms_pn"].get<double>(), q["rms_qem"].get<double>(), q["kept"].get<std::string>());
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} edges or more){}\n", j["crease_edges"].get<std::size_t>(),

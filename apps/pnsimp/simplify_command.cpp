@@ -46,7 +46,7 @@ Command add_simplify(CLI::App& app) {
         std::vector<double> lambda;
         std::string lambda_mix;  // empty: normalized, raw with --features
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
-             fit_positions = false, flat_patches = false, no_flat_patches = false;
+             fit_positions = false, flat_patches = false, no_flat_patches = false, qem_trial = false;
         bool no_repair = false;
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
@@ -123,6 +123,10 @@ Command add_simplify(CLI::App& app) {
                              "as creases (split vertices: the base is no longer one closed mesh by index); kept only if "
                              "the measured RMS falls, then the fit runs again. Default: on with --crease-angle");
     cmd->add_flag("--no-flat-patches", o->no_flat_patches, "Keep every patch curved, also with --crease-angle")->excludes(fp);
+    cmd->add_flag("--qem-trial", o->qem_trial,
+                  "pn with a fit: also simplify with flat QEM's collapses, place and fit that base the same way, and keep "
+                  "the base whose PN surface measures the lower RMS (the report says which); about twice the time. "
+                  "Not with --max-error");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight,
@@ -203,6 +207,7 @@ Command add_simplify(CLI::App& app) {
         s.fit_positions = o->fit_positions;
         if (o->flat_patches) s.flat_patches = true;
         if (o->no_flat_patches) s.flat_patches = false;
+        s.qem_trial = o->qem_trial;
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
         s.crease_min_edges = o->crease_min_edges;

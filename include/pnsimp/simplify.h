@@ -92,6 +92,12 @@ struct SimplifyOptions {
     /// again (SPEC §7). Unset: on where the base is split anyway (crease_angle_deg > 0), so that
     /// the default base stays one closed mesh by index (resolved_flat_patches).
     std::optional<bool> flat_patches;
+    /// PN with a fit, without max_error or reference: also simplify with flat QEM (same target,
+    /// boundaries and creases), place and fit that base the same way, and keep whichever base's
+    /// PN surface has the lower RMS distance to the input in the fit's check (N = 4). The PN
+    /// metric's base is not always the better start for the fit (docs/results.md); costs a second
+    /// engine run and placement.
+    bool qem_trial = false;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -184,6 +190,10 @@ struct SimplifyStats {
     /// check undid them), and the RMS of the PN surface before and after (model units).
     std::size_t flat_faces = 0, flat_copies = 0;
     double flat_rms_before = 0, flat_rms_after = 0;
+    /// qem_trial: the RMS (model units) of the placed PN surface from each metric's base, and
+    /// the metric whose base was kept ("pn" or "qem"; empty without the trial).
+    double trial_rms_pn = 0, trial_rms_qem = 0;
+    std::string trial_kept;
     /// The output's measured error against the input (model units), as it will be used (see
     /// max_error): set with max_error or measure_output.
     bool measured = false;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "collapse/collapse_engine.h"
@@ -39,6 +40,17 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
         bad("max normal change must be in (0, 180] degrees");
     if (const double w = resolved_boundary_weight(o); !(w >= 0) || !std::isfinite(w))
         bad("boundary weight must be a finite number ≥ 0");
+    if (o.qem_trial && (o.metric != Metric::PN || o.base_normals == BaseNormals::Carried ||
+                        o.base_normals == BaseNormals::Surface || o.max_error > 0 || o.reference))
+        bad("the QEM trial needs the PN metric with a fit (normals auto or fit), no maximum error and no reference");
+}
+
+// The RMS of a placed base's PN surface as place() measured it last: the fit's check, or flat
+// patches' if they were kept (infinite if the fit was skipped: nothing was measured).
+double placed_rms(const SimplifyStats& s) {
+    if (s.fit_skipped) return std::numeric_limits<double>::infinity();
+    if (s.flat_faces > 0) return s.flat_rms_after;
+    return s.fit_kept ? s.fit_rms_after : s.fit_rms_before;
 }
 
 // SPEC §7: each base vertex goes to its closest point on the input and takes the input's
@@ -187,6 +199,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     const std::vector<Vec3>& input_normals = options.reference ? kept_input_normals : target_normals;
     // Optional only so that it can go before the index is built (below).
     std::optional<CollapseEngine> engine;
+    const SimplifyStats before_engine = st;  // the QEM trial's engine starts from here
     engine.emplace(work, std::move(normals), std::move(weights), options, st);
     engine->record_log(options.max_error > 0);  // the error-bounded search replays it
     const bool pn_auto = options.base_normals == BaseNormals::Auto && options.metric == Metric::PN;
@@ -348,6 +361,38 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         record_measurement(best.error, scale, st);
     } else {
         result.mesh = place(std::move(simplified), simplified_creases, st);
+        if (options.qem_trial) {
+            // The same run with flat QEM's collapses (options check: PN with a fit, no bound, no
+            // reference), placed and fitted alike; the lower measured RMS is kept.
+            SimplifyOptions qo = options;
+            qo.metric = Metric::QEM;
+            qo.features = false;
+            SimplifyStats qs = before_engine;
+            TriangleMesh qm;
+            std::vector<CollapseEngine::EdgePair> qc;
+            {
+                CollapseEngine qe(work, target_normals, {}, qo, qs);
+                qe.run(face_target, vertex_target);
+                qm = qe.extract();
+                qc = qe.extract_creases();
+            }
+            qm = place(std::move(qm), qc, qs);
+            st.trial_rms_pn = placed_rms(st);
+            st.trial_rms_qem = placed_rms(qs);
+            const bool take_qem = st.trial_rms_qem < st.trial_rms_pn;
+            SimplifyStats& other = take_qem ? st : qs;  // the run not kept: its times still count
+            SimplifyStats& winner = take_qem ? qs : st;
+            winner.time_queue += other.time_queue - before_engine.time_queue;
+            winner.time_collapse += other.time_collapse - before_engine.time_collapse;
+            winner.time_fit += other.time_fit;
+            winner.trial_rms_pn = st.trial_rms_pn;
+            winner.trial_rms_qem = st.trial_rms_qem;
+            winner.trial_kept = take_qem ? "qem" : "pn";
+            if (take_qem) {
+                st = qs;
+                result.mesh = std::move(qm);
+            }
+        }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
     for (Vec3& p : result.mesh.positions) p = p * scale + centre;
