@@ -28,6 +28,8 @@ NAMES = {
     "x_pn_fitpos_lnorm_pn4": "pn default (fitted normals and positions, normalized λ) + PN4",
     "y_pn_default_crease40_pn4": "pn default with creases at 40° (`--crease-angle 40`, with flat patches) + PN4",
     "z_pn_default_flat_pn4": "pn default with flat patches (`--flat-patches`) + PN4",
+    "q_pn_default_qemtrial_pn4": "pn default with the QEM trial (`--qem-trial`) + PN4",
+    "r_pn_crease40_qemtrial_pn4": "pn default with creases at 40° and the QEM trial (`--crease-angle 40 --qem-trial`) + PN4",
 }
 
 # CSV of every cell
@@ -114,7 +116,9 @@ for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit no
                  ("v_pn_fitpos_pn4", "fit normals and positions + PN4"), ("v_pn_fitpos_pn2", "fit normals and positions + PN2"),
                  ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**"),
                  ("z_pn_default_flat_pn4", "default, flat patches + PN4"),
-                 ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**")):
+                 ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**"),
+                 ("q_pn_default_qemtrial_pn4", "default, QEM trial + PN4"),
+                 ("r_pn_crease40_qemtrial_pn4", "**default, creases 40°, QEM trial + PN4**")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
     out.append(f"| {label} | {cellfmt(k, 'a_qem_flat', subset=fixed)} | {cellfmt(k, 'g_cgal_lt', subset=fixed)} | "
@@ -125,6 +129,8 @@ best = "x_pn_fitpos_lnorm_pn4"
 raw = "v_pn_fitpos_pn4"
 creased = "y_pn_default_crease40_pn4"
 flat = "z_pn_default_flat_pn4"
+trial = "q_pn_default_qemtrial_pn4"
+trial_creased = "r_pn_crease40_qemtrial_pn4"
 def target_lines(k, title):
     checks = [("beats (a) qem flat, same faces", share(k, "a_qem_flat", subset=fixed), 0.9),
               ("beats (g) CGAL Lindstrom-Turk, same faces", share(k, "g_cgal_lt", subset=fixed), 0.9),
@@ -159,6 +165,23 @@ if pairs_of(flat, "a_qem_flat", "mean_rel", fixed):
                f"{statistics.median(z['vertices'] / x['vertices'] for _, z, x in fb):.3f}, largest "
                f"{max(z['vertices'] / x['vertices'] for _, z, x in fb):.2f}. Off by default without creases: the base is "
                "split along the flat patches' edges, no longer one closed mesh by index.\n")
+def trial_lines(k, base, title):
+    tb = [(c, c["variants"][k], c["variants"][base]) for c in fixed if k in c["variants"] and base in c["variants"]]
+    if not tb:
+        return
+    target_lines(k, title)
+    changed = [(c, q, x) for c, q, x in tb if q["mean_rel"] != x["mean_rel"] or q["max_rel"] != x["max_rel"]]
+    where = ", ".join(f"{c['mesh']} {c['target']}" for c, _, _ in changed) or "none"
+    out.append(f"What the QEM trial buys over the same run without it, both + PN4: flat QEM's base was kept in "
+               f"{len(changed)} of {len(tb)} cells ({where}); "
+               f"mean there median ratio "
+               f"{statistics.median(q['mean_rel'] / x['mean_rel'] for _, q, x in changed) if changed else float('nan'):.3f}, best "
+               f"{min((q['mean_rel'] / x['mean_rel'] for _, q, x in changed), default=float('nan')):.3f}; Hausdorff lower in "
+               f"{sum(q['max_rel'] < x['max_rel'] for _, q, x in changed)} of them; time (simplification), median ratio "
+               f"{statistics.median(q['seconds'] / x['seconds'] for _, q, x in tb):.2f}.\n")
+trial_lines(trial, best, "the default with `--qem-trial` + PN4 (flat QEM's collapses placed and fitted too, the lower "
+                         "measured RMS kept)")
+trial_lines(trial_creased, creased, "the default with `--crease-angle 40 --qem-trial` + PN4")
 out.append("What the normalized λ mix buys (issue 5 item 2): the default against the same fit of normals and "
            "positions with the paper's raw mix, both + PN4: mean lower in "
            f"{compare(best, raw, subset=fixed)}; RMS lower in {compare(best, raw, 'rms_rel', fixed)}; Hausdorff lower in "
@@ -166,7 +189,7 @@ out.append("What the normalized λ mix buys (issue 5 item 2): the default agains
 out.append("By kind of mesh, default + PN4, and with `--crease-angle 40` (wins / cells):\n")
 out.append("| comparison | " + " | ".join(name for _, name in [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs")]) + " |")
 out.append("|---|---|---|---|---|")
-for k, suffix in ((best, ""), (creased, ", creases 40°")):
+for k, suffix in ((best, ""), (creased, ", creases 40°"), (trial_creased, ", creases 40°, QEM trial")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
     for y, f, label, nw in (("a_qem_flat", "mean_rel", "beats (a)", False), ("g_cgal_lt", "mean_rel", "beats (g) LT", False),
@@ -210,7 +233,11 @@ pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn
                  (best, "g_cgal_lt", "pn default + PN4 vs (g) LT"),
                  (best, "qem_flat_2x", "pn default + PN4 vs qem 2x faces"),
                  (creased, "a_qem_flat", "pn default, creases 40° + PN4 vs (a)"),
-                 (creased, "g_cgal_lt", "pn default, creases 40° + PN4 vs (g) LT"), ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
+                 (creased, "g_cgal_lt", "pn default, creases 40° + PN4 vs (g) LT"),
+                 (trial_creased, "a_qem_flat", "pn creases 40°, QEM trial + PN4 vs (a)"),
+                 (trial_creased, "g_cgal_lt", "pn creases 40°, QEM trial + PN4 vs (g) LT"),
+                 (trial_creased, "qem_flat_2x", "pn creases 40°, QEM trial + PN4 vs qem 2x faces"),
+                 ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
                  ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
 out.append("|---|" + "---|" * len(CATS))
@@ -230,7 +257,7 @@ out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simpli
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
         "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
         "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4", "z_pn_default_flat_pn4",
-        "y_pn_default_crease40_pn4", "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
+        "y_pn_default_crease40_pn4", "q_pn_default_qemtrial_pn4", "r_pn_crease40_qemtrial_pn4", "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
     out.append("| variant | faces | Hausdorff % | mean % | RMS % | time s | bytes |")
