@@ -174,9 +174,11 @@ def trial_lines(k, base, title):
     where = ", ".join(f"{c['mesh']} {c['target']}" for c, _, _ in changed) or "none"
     out.append(f"What the QEM trial buys over the same run without it, both + PN4: flat QEM's base was kept in "
                f"{len(changed)} of {len(tb)} cells ({where}); "
-               f"mean there median ratio "
+               f"mean lower in {sum(q['mean_rel'] < x['mean_rel'] for _, q, x in changed)} of them, RMS in "
+               f"{sum(q['rms_rel'] < x['rms_rel'] for _, q, x in changed)}, median ratio of the mean "
                f"{statistics.median(q['mean_rel'] / x['mean_rel'] for _, q, x in changed) if changed else float('nan'):.3f}, best "
-               f"{min((q['mean_rel'] / x['mean_rel'] for _, q, x in changed), default=float('nan')):.3f}; Hausdorff lower in "
+               f"{min((q['mean_rel'] / x['mean_rel'] for _, q, x in changed), default=float('nan')):.3f}, worst "
+               f"{max((q['mean_rel'] / x['mean_rel'] for _, q, x in changed), default=float('nan')):.3f}; Hausdorff lower in "
                f"{sum(q['max_rel'] < x['max_rel'] for _, q, x in changed)} of them; time (simplification), median ratio "
                f"{statistics.median(q['seconds'] / x['seconds'] for _, q, x in tb):.2f}.\n")
 trial_lines(trial, best, "the default with `--qem-trial` + PN4 (flat QEM's collapses placed and fitted too, the lower "
