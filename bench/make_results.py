@@ -151,10 +151,13 @@ if pairs_of(creased, "a_qem_flat", "mean_rel", fixed):
                          for cat, name in (("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs"))) +
                ". It stays off by default: it costs a few scans (those with many sharp folds) and splits the base "
                "along its creases, which a user who wants one closed mesh does not expect.\n")
+def against(k, base):
+    """(cell, k's figures, base's figures) of the fixed cells with both, and those where k's output differed."""
+    both = [(c, c["variants"][k], c["variants"][base]) for c in fixed if k in c["variants"] and base in c["variants"]]
+    return both, [(c, y, x) for c, y, x in both if y["mean_rel"] != x["mean_rel"] or y["max_rel"] != x["max_rel"]]
 if pairs_of(flat, "a_qem_flat", "mean_rel", fixed):
     target_lines(flat, "the default with `--flat-patches` + PN4 (flat patches without creases)")
-    fb = [(c, c["variants"][flat], c["variants"][best]) for c in fixed if flat in c["variants"] and best in c["variants"]]
-    changed = [(c, z, x) for c, z, x in fb if z["mean_rel"] != x["mean_rel"] or z["max_rel"] != x["max_rel"]]
+    fb, changed = against(flat, best)
     out.append(f"What flat patches buy over the default, both + PN4: the output changed in {len(changed)} of {len(fb)} cells "
                f"(in the others no face qualified or the check undid them); mean lower in "
                f"{sum(z['mean_rel'] < x['mean_rel'] for _, z, x in changed)} of them, "
@@ -166,11 +169,10 @@ if pairs_of(flat, "a_qem_flat", "mean_rel", fixed):
                f"{max(z['vertices'] / x['vertices'] for _, z, x in fb):.2f}. Off by default without creases: the base is "
                "split along the flat patches' edges, no longer one closed mesh by index.\n")
 def trial_lines(k, base, title):
-    tb = [(c, c["variants"][k], c["variants"][base]) for c in fixed if k in c["variants"] and base in c["variants"]]
+    tb, changed = against(k, base)
     if not tb:
         return
     target_lines(k, title)
-    changed = [(c, q, x) for c, q, x in tb if q["mean_rel"] != x["mean_rel"] or q["max_rel"] != x["max_rel"]]
     where = ", ".join(f"{c['mesh']} {c['target']}" for c, _, _ in changed) or "none"
     out.append(f"What the QEM trial buys over the same run without it, both + PN4: flat QEM's base was kept in "
                f"{len(changed)} of {len(tb)} cells ({where}); "

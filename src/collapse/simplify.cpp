@@ -377,21 +377,21 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 qc = qe.extract_creases();
             }
             qm = place(std::move(qm), qc, qs);
-            st.trial_rms_pn = placed_rms(st);
-            st.trial_rms_qem = placed_rms(qs);
-            const bool take_qem = st.trial_rms_qem < st.trial_rms_pn;
-            SimplifyStats& other = take_qem ? st : qs;  // the run not kept: its times still count
-            SimplifyStats& winner = take_qem ? qs : st;
-            winner.time_queue += other.time_queue - before_engine.time_queue;
-            winner.time_collapse += other.time_collapse - before_engine.time_collapse;
-            winner.time_fit += other.time_fit;
-            winner.trial_rms_pn = st.trial_rms_pn;
-            winner.trial_rms_qem = st.trial_rms_qem;
-            winner.trial_kept = take_qem ? "qem" : "pn";
+            const double rms_pn = placed_rms(st), rms_qem = placed_rms(qs);
+            const bool take_qem = rms_qem < rms_pn;
+            // Both runs' times count, whichever is kept.
+            const double queue = st.time_queue + qs.time_queue, collapse = st.time_collapse + qs.time_collapse,
+                         fit_time = st.time_fit + qs.time_fit;
             if (take_qem) {
-                st = qs;
+                st = std::move(qs);
                 result.mesh = std::move(qm);
             }
+            st.time_queue = queue;
+            st.time_collapse = collapse;
+            st.time_fit = fit_time;
+            st.trial_rms_pn = rms_pn;
+            st.trial_rms_qem = rms_qem;
+            st.trial_kept = take_qem ? "qem" : "pn";
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
