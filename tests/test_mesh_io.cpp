@@ -283,7 +283,7 @@ TEST(MeshIO, CliUsageErrorsExitWith2) {
     EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 0").exit_code, 2);
     EXPECT_EQ(pnsimp::test::run_cli("tessellate a.obj -o b.obj --factor 2 --levels 1").exit_code, 2);
     // A range check names its rule (not CLI11's "0 to 1.797…e308" written out in 309 digits).
-    for (const char* bad : {"--boundary-weight -1", "--max-error -0.5", "--boundary-weight nan"}) {
+    for (const char* bad : {"--boundary-weight -1", "--max-error -0.5", "--boundary-weight nan", "--crease-min-base-edges -2"}) {
         const auto r = pnsimp::test::run_cli(std::string("simplify a.obj -o b.obj --faces 10 ") + bad);
         EXPECT_EQ(r.exit_code, 2) << bad;
         EXPECT_LT(r.err.size(), 200u) << bad << ": " << r.err;

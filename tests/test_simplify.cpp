@@ -549,6 +549,34 @@ TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
     EXPECT_TRUE(t.closed() && t.manifold()) << t.boundary_edges << " boundary edges in the welded tessellation";
 }
 
+// A crease line shorter than crease_min_base_edges edges of the base at its target is dropped.
+// Cube of side s = 2, area 6 s², 12 crease lines of length s: the base edge at F faces is
+// L = sqrt(4 · 6 s² / (√3 F)), so two base edges exceed s below F = 96 / √3 ≈ 55.4 faces, one
+// below 13.9.
+TEST(Simplify, CreaseLinesTooShortForTheBaseAreDropped) {
+    const TriangleMesh cube = shapes::cube_grid(8, 2.0);  // 768 faces, 8 crease edges per cube edge
+    auto creases = [&](std::size_t faces, double base_edges, std::size_t vertices = 0, double ratio = 0) {
+        SimplifyOptions o = options(Metric::PN, faces);
+        o.target_vertices = vertices;
+        o.target_ratio = ratio;
+        o.crease_angle_deg = 40;
+        o.crease_min_base_edges = base_edges;
+        o.base_normals = BaseNormals::Carried;
+        return simplify(cube, o).stats.crease_edges;
+    };
+    EXPECT_EQ(SimplifyOptions{}.crease_min_base_edges, 2.0);
+    EXPECT_EQ(creases(60, 2), 96u) << "2L = 0.96 s: every cube edge is long enough";
+    EXPECT_EQ(creases(50, 2), 0u) << "2L = 1.05 s: no cube edge is";
+    EXPECT_EQ(creases(50, 1), 96u);
+    EXPECT_EQ(creases(50, 0), 96u) << "0: by input edges only";
+    EXPECT_EQ(creases(0, 2, 25), 0u) << "a vertex target counts as twice its faces";
+    EXPECT_EQ(creases(0, 2, 30), 96u);
+    EXPECT_EQ(creases(0, 2, 0, 50.0 / 768), 0u) << "a ratio counts as its share of the input's faces";
+    EXPECT_EQ(creases(0, 2, 0, 60.0 / 768), 96u);
+    EXPECT_THROW(creases(60, -1), Error);
+    EXPECT_THROW(creases(60, std::nan("")), Error);
+}
+
 // The input's creases mapped through the collapse log are the engine's creases at the end.
 TEST(Simplify, CollapseLogReplaysToTheEnginesCreases) {
     TriangleMesh base = shapes::cube_grid(6, 2.0);

@@ -70,6 +70,7 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"crease_angle", o.crease_angle_deg},
         {"crease_edges", s.crease_edges},
         {"crease_min_edges", o.crease_min_edges},
+        {"crease_min_base_edges", o.crease_min_base_edges},
         {"base_crease_edges", s.base_crease_edges},
         {"crease_copies", s.crease_copies},
         {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
@@ -122,8 +123,9 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                    q["rms_pn"].get<double>(), q["rms_qem"].get<double>(), q["kept"].get<std::string>());
     }
     if (j["crease_angle"].get<double>() > 0)
-        fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} edges or more){}\n", j["crease_edges"].get<std::size_t>(),
-                   j["crease_angle"].get<double>(), j["crease_min_edges"].get<std::size_t>(),
+        fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more){}\n",
+                   j["crease_edges"].get<std::size_t>(), j["crease_angle"].get<double>(), j["crease_min_edges"].get<std::size_t>(),
+                   j["crease_min_base_edges"].get<double>(),
                    j["base_crease_edges"].get<std::size_t>() || j["crease_copies"].get<std::size_t>()
                        ? fmt::format("; {} base edges, stored as {} split vertex copies", j["base_crease_edges"].get<std::size_t>(),
                                      j["crease_copies"].get<std::size_t>())

@@ -52,6 +52,7 @@ Command add_simplify(CLI::App& app) {
         int tessellate = 0, threads = 0;
         double crease = 0, max_error = 0;
         std::size_t crease_min_edges = SimplifyOptions{}.crease_min_edges;
+        double crease_min_base_edges = SimplifyOptions{}.crease_min_base_edges;
         bool absolute_error = false, no_measure = false, pn_float64 = false;
         std::string pn_export;
         int error_factor = 0;
@@ -149,6 +150,12 @@ Command add_simplify(CLI::App& app) {
                     "input edges are noise, not features, and are dropped (repeatedly, as dropping one can join others); "
                     "0 keeps every crease edge")
         ->capture_default_str();
+    cmd->add_option("--crease-min-base-edges", o->crease_min_base_edges,
+                    "With --crease-angle: crease lines shorter than this many edges of the base at its target (an "
+                    "equilateral triangle's edge for the input's area over the target faces) are dropped too, as "
+                    "features the base cannot draw; 0 = by input edges only")
+        ->check(non_negative_number())
+        ->capture_default_str();
     cmd->add_option("--pn-export", o->pn_export,
                     "Also write the base mesh's PN patches (10 control points, 6 normal coefficients and crease flags "
                     "per face, the creases of --crease-angle) for a GPU to evaluate: binary with a JSON header, "
@@ -211,6 +218,7 @@ Command add_simplify(CLI::App& app) {
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
         s.crease_min_edges = o->crease_min_edges;
+        s.crease_min_base_edges = o->crease_min_base_edges;
         s.boundary_weight = o->boundary_weight;
         s.threads = o->threads;
         if (o->preset == "paper") {

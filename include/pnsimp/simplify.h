@@ -114,6 +114,12 @@ struct SimplifyOptions {
     /// Crease lines (chains of crease edges between loose ends and corners) of fewer input edges
     /// than this are dropped as noise, repeatedly (SPEC §7); 0 or 1 keeps every crease edge.
     std::size_t crease_min_edges = 5;
+    /// ... and crease lines shorter than this many edges of the base at its target (the edge of
+    /// an equilateral triangle of the input's area over the target face count; vertex target:
+    /// twice its faces) are dropped too: a feature that the base cannot draw with two edges
+    /// only holds collapses back (man 1000: 757 crease edges, mean error 0.43 % against 0.27 %;
+    /// docs/method.md). 0 = by input edges only; no effect with only an error bound.
+    double crease_min_base_edges = 2.0;
     /// Weight of the boundary-preserving planes (Garland & Heckbert): perpendicular to each open
     /// boundary edge's face; relative to one face plane. Unset: the metric's own
     /// (resolved_boundary_weight: 10 for QEM, 30 for PN).

@@ -209,10 +209,25 @@ void CollapseEngine::build_quadrics() {
 void CollapseEngine::prune_short_creases() {
     // A crease line (a chain of crease edges between ends and corners) of fewer than
     // crease_min_edges input edges is taken for noise of the tessellation, not a feature: a
-    // scan's sharp folds, a fillet's badly shaped triangles. Pruning it can join the lines it
-    // met into longer ones, so this repeats until every line left is long enough.
+    // scan's sharp folds, a fillet's badly shaped triangles; one shorter than
+    // crease_min_base_edges edges of the base at its target is a feature the base cannot draw.
+    // Pruning it can join the lines it met into longer ones, so this repeats until every line
+    // left is long enough.
     const std::size_t min_edges = opt_.crease_min_edges;
-    if (min_edges < 2) return;
+    // The length a line needs at the target's resolution: crease_min_base_edges edges of a base
+    // of equilateral triangles of the input's area at the target face count.
+    double min_length = 0;
+    {
+        const double target = opt_.target_faces    ? double(opt_.target_faces)
+                              : opt_.target_ratio > 0 ? std::round(opt_.target_ratio * double(faces_))
+                                                      : 2.0 * double(opt_.target_vertices);
+        if (target > 0 && opt_.crease_min_base_edges > 0) {
+            double area = 0;
+            for (const Triangle& t : tri_) area += 0.5 * norm(cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]));
+            min_length = opt_.crease_min_base_edges * std::sqrt(4 * area / (std::sqrt(3.0) * target));
+        }
+    }
+    if (min_edges < 2 && min_length == 0) return;
     const auto nv = std::uint32_t(pos_.size());
     std::vector<std::uint32_t> chain;
     for (bool changed = true; changed;) {
@@ -224,6 +239,7 @@ void CollapseEngine::prune_short_creases() {
                 // The chain through n0: walk both ways through vertices with two crease edges.
                 chain.assign(1, n0.edge);
                 seen[n0.edge] = 1;
+                double length = norm(pos_[a] - pos_[n0.v]);
                 for (auto [prev, cur] : {std::pair{a, n0.v}, std::pair{n0.v, a}}) {
                     while (crease_degree_[cur] == 2) {
                         const Neighbor* next = nullptr;
@@ -232,11 +248,12 @@ void CollapseEngine::prune_short_creases() {
                         if (!next || seen[next->edge]) break;
                         seen[next->edge] = 1;
                         chain.push_back(next->edge);
+                        length += norm(pos_[next->v] - pos_[cur]);
                         prev = cur;
                         cur = next->v;
                     }
                 }
-                if (chain.size() >= min_edges) continue;
+                if (chain.size() >= min_edges && length >= min_length) continue;
                 for (auto e : chain) crease_edge_[e] = 0;
                 changed = true;
             }

@@ -38,6 +38,8 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
         bad("lambda must be three non-negative numbers summing to 1 (or all zero for the mix's own)");
     if (!(o.max_normal_change_deg > 0 && o.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
+    if (!(o.crease_min_base_edges >= 0) || !std::isfinite(o.crease_min_base_edges))
+        bad("crease minimum in base edges must be a finite number ≥ 0");
     if (const double w = resolved_boundary_weight(o); !(w >= 0) || !std::isfinite(w))
         bad("boundary weight must be a finite number ≥ 0");
     if (o.qem_trial && (o.metric != Metric::PN || o.base_normals == BaseNormals::Carried ||
