@@ -12,6 +12,7 @@
 // The QEM metric replaces 2.–3. with area-weighted plane quadrics of the flat input faces.
 #pragma once
 #include <array>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -156,6 +157,18 @@ inline ResolvedLambda resolved_lambda(const SimplifyOptions& o) {
 /// (Hausdorff) at the same mean error.
 inline double resolved_boundary_weight(const SimplifyOptions& o) {
     return o.boundary_weight ? *o.boundary_weight : o.metric == Metric::PN ? 30.0 : 10.0;
+}
+
+/// The targets a simplify() call with these options runs to, for an input of `input_faces`
+/// faces: a face target (target_faces, else target_ratio of the input), else a vertex target;
+/// both 0 with only an error bound (as far as legal).
+struct ResolvedTargets {
+    std::size_t faces = 0, vertices = 0;
+};
+inline ResolvedTargets resolved_targets(const SimplifyOptions& o, std::size_t input_faces) {
+    if (o.target_faces) return {o.target_faces, 0};
+    if (o.target_ratio > 0) return {std::size_t(std::llround(o.target_ratio * double(input_faces))), 0};
+    return {0, o.target_vertices};
 }
 
 /// Whether a simplify() call with these options makes flat patches (see flat_patches).

@@ -218,9 +218,9 @@ void CollapseEngine::prune_short_creases() {
     // of equilateral triangles of the input's area at the target face count.
     double min_length = 0;
     {
-        const double target = opt_.target_faces    ? double(opt_.target_faces)
-                              : opt_.target_ratio > 0 ? std::round(opt_.target_ratio * double(faces_))
-                                                      : 2.0 * double(opt_.target_vertices);
+        // The input's face count as simplify() counts it (degenerate faces included).
+        const ResolvedTargets goal = resolved_targets(opt_, faces_ + stats_.degenerate_input_faces);
+        const double target = goal.faces ? double(goal.faces) : 2.0 * double(goal.vertices);
         if (target > 0 && opt_.crease_min_base_edges > 0) {
             double area = 0;
             for (const Triangle& t : tri_) area += 0.5 * norm(cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]));

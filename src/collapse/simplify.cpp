@@ -212,10 +212,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     if (!options.reference && !surface && !(options.max_error > 0) && !options.measure_output) work = TriangleMesh{};
     st.time_setup += since(t0);
 
-    std::size_t face_target = 0, vertex_target = 0;
-    if (options.target_faces) face_target = options.target_faces;
-    else if (options.target_ratio > 0) face_target = std::size_t(std::llround(options.target_ratio * double(st.input_faces)));
-    else vertex_target = options.target_vertices;  // 0 with only max_error: as far as legal
+    const auto [face_target, vertex_target] = resolved_targets(options, st.input_faces);
     engine->run(face_target, vertex_target);
 
     t0 = Clock::now();
