@@ -51,6 +51,28 @@ TEST(Simplify, QemCubeGridCollapsesToItsTwelveCornerTriangles) {
     EXPECT_EQ(i.misoriented_edges, 0u);
 }
 
+// A thin plate (the cube grid squashed to 1/40 of its height): its rim vertices' input regions
+// are mostly the big faces, at right angles to the thin walls' slivers. QEM must still reach the
+// plate's eight corners exactly; a face-to-region cone tighter than 90° refuses the walls'
+// collapses and stops short.
+TEST(Simplify, QemSimplifiesAThinPlateToItsTwelveCornerTriangles) {
+    TriangleMesh plate = shapes::cube_grid(8, 2.0);
+    for (Vec3& p : plate.positions) p.z *= 0.025;
+    const SimplifyResult r = simplify(plate, options(Metric::QEM, 12));
+    EXPECT_EQ(r.stats.stop, StopReason::Target);
+    ASSERT_EQ(r.mesh.num_faces(), 12u);
+    ASSERT_EQ(r.mesh.num_vertices(), 8u);
+    const double diag = bounding_box(plate.positions).diagonal();
+    for (const Vec3& p : r.mesh.positions) {
+        EXPECT_NEAR(std::abs(p.x), 1.0, 1e-9 * diag);
+        EXPECT_NEAR(std::abs(p.y), 1.0, 1e-9 * diag);
+        EXPECT_NEAR(std::abs(p.z), 0.025, 1e-9 * diag);
+    }
+    const MeshInfo i = compute_info(r.mesh);
+    EXPECT_TRUE(i.closed() && i.manifold());
+    EXPECT_EQ(i.misoriented_edges, 0u);
+}
+
 TEST(Simplify, FlatGridStaysInItsPlaneAndKeepsItsBoundary) {
     for (Metric m : {Metric::QEM, Metric::PN}) {
         SCOPED_TRACE(m == Metric::QEM ? "qem" : "pn");
@@ -371,6 +393,28 @@ TEST(SimplifyRealMeshes, ClosedQualityMeshesReachTheTargetClosedManifoldAndUnfli
             const bool fine_detail = path.find("man_cgal") != std::string::npos;
             EXPECT_LE(against, fine_detail ? 20u : 0u) << "faces pointing against the original surface";
         }
+    }
+}
+
+// Thin-walled CAD parts (featuretype: an open STL part with pockets; boeing: a low-poly
+// aircraft): flat QEM reaches 1000 faces with a mean distance CGAL's Garland–Heckbert does not
+// beat (0.021 % and 0.012 % of the diagonal at 929 and 1000 faces). Measured 0.009 % and 0.0025 %;
+// with a 75° face-to-region cone the engine stopped at 1496 and 1236 faces, 0.43 % and 0.066 %.
+TEST(SimplifyRealMeshes, QemReachesTheTargetOnThinWalledCadParts) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    for (const char* name : {"cad/featuretype_trimesh.stl", "dirty/boeing_cgal.off"}) {
+        SCOPED_TRACE(name);
+        const TriangleMesh in = read_mesh(pnsimp::test::shared_data() + "/" + name).mesh;
+        SimplifyOptions o = options(Metric::QEM, 1000);
+        o.threads = 0;
+        const SimplifyResult r = simplify(in, o);
+        EXPECT_EQ(r.stats.stop, StopReason::Target);
+        EXPECT_GE(r.mesh.num_faces(), 999u);
+        EXPECT_LE(r.mesh.num_faces(), 1000u);
+        MeasureOptions mo;
+        mo.samples = 200000;
+        const double diag = bounding_box(in.positions).diagonal();
+        EXPECT_LT(measure_distance(in, r.mesh, mo).mean, 2e-4 * diag);
     }
 }
 

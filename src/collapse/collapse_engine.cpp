@@ -31,7 +31,8 @@ CollapseEngine::CollapseEngine(const TriangleMesh& mesh, std::vector<Vec3> norma
       pos_(mesh.positions.begin(), mesh.positions.end()),
       normal_(normals.begin(), normals.end()),
       weight_(weights.begin(), weights.end()),
-      cos_max_change_(std::cos(options.max_normal_change_deg * std::numbers::pi / 180.0)) {
+      cos_max_change_(std::cos(options.max_normal_change_deg * std::numbers::pi / 180.0)),
+      cos_max_region_(options.metric == Metric::PN ? 0.25 : 0.0) {
     if (options.metric == Metric::PN && normal_.size() != pos_.size())
         throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
     build_adjacency(mesh);
@@ -408,10 +409,14 @@ CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, con
             const double lb = norm(before);
             if (lb > 0 && dot(before, after) < cos_max_change_ * la * lb) return Veto::Flip;
             // Against the input: the face must face the same side as the input surface its three
-            // vertices stand for, or repeated small turns could flip it in the end.
+            // vertices stand for, or repeated small turns could flip it in the end. QEM asks only
+            // that (within 90°): at a CAD part's thin walls and corners the region normals average
+            // perpendicular faces, and a tighter cone refused exact collapses there until none was
+            // left. PN keeps a 75° cone: its patches bend by the angle between face and vertex
+            // normals, which the placement takes from that region.
             Vec3 ref{};
             for (auto w : t) ref += (w == a || w == b) ? region_normal_[a] + region_normal_[b] : region_normal_[w];
-            if (dot(ref, after) <= 0.25 * norm(ref) * la) return Veto::Flip;  // within 75°
+            if (dot(ref, after) <= cos_max_region_ * norm(ref) * la) return Veto::Flip;
             // PN: the vertex normal must stay on the outer side of its faces, or the patch folds.
             if (opt_.metric == Metric::PN && dot(c.normal, after) <= 0) return Veto::Flip;
         }

@@ -116,6 +116,7 @@ private:
     bool record_log_ = false;
     std::size_t faces_ = 0, vertices_ = 0;
     double cos_max_change_;
+    double cos_max_region_;  // a face's turn from its vertices' input region: 90° (QEM), 75° (PN)
 };
 
 }  // namespace pnsimp
