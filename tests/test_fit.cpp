@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <numbers>
 #include <random>
 
 #include "fit/flat_patches.h"
@@ -344,6 +346,74 @@ TEST(Fit, FlatPatchesTurnARoundedBoxBackIntoTheCube) {
     for (const Vec3& p : tess.positions)
         worst = std::max(worst, std::abs(std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) - 1.0));
     EXPECT_LT(worst, 1e-12);
+}
+
+namespace {
+
+// A faceted solid: an n-sided prism of radius 1 and height 2, each side a g × g grid, each cap
+// a fan from its centre to the side grids' rim points.
+TriangleMesh faceted_prism(int n, int g) {
+    TriangleMesh m;
+    std::map<std::array<int, 3>, std::uint32_t> ids;  // (side, along, up); along == g is the next side's 0
+    auto side = [&](int i, int a, int b) {
+        if (a == g) i = (i + 1) % n, a = 0;
+        const auto [it, added] = ids.try_emplace({i, a, b}, std::uint32_t(m.positions.size()));
+        if (added) {
+            const double t0 = 2 * std::numbers::pi * i / n, t1 = 2 * std::numbers::pi * (i + 1) / n, s = double(a) / g;
+            m.positions.push_back({std::cos(t0) * (1 - s) + std::cos(t1) * s, std::sin(t0) * (1 - s) + std::sin(t1) * s,
+                                   -1 + 2.0 * b / g});
+        }
+        return it->second;
+    };
+    for (int i = 0; i < n; ++i)
+        for (int a = 0; a < g; ++a)
+            for (int b = 0; b < g; ++b) {
+                const auto v00 = side(i, a, b), v10 = side(i, a + 1, b), v11 = side(i, a + 1, b + 1), v01 = side(i, a, b + 1);
+                m.triangles.push_back({v00, v10, v11});
+                m.triangles.push_back({v00, v11, v01});
+            }
+    for (int top = 0; top < 2; ++top) {
+        const auto c = std::uint32_t(m.positions.size());
+        m.positions.push_back({0, 0, top ? 1.0 : -1.0});
+        for (int i = 0; i < n; ++i)
+            for (int a = 0; a < g; ++a) {
+                const auto u = side(i, a, top ? g : 0), w = side(i, a + 1, top ? g : 0);
+                m.triangles.push_back(top ? Triangle{c, u, w} : Triangle{c, w, u});
+            }
+    }
+    return m;
+}
+
+}  // namespace
+
+// Flat patches in both orders (SPEC §7): on a faceted solid (a 16-sided prism, 22.5° between
+// sides, under the crease angle) the base's vertices lie on the facets until the fit moves them;
+// made flat first, the faces stay on them, and that order measures lower (0.00077 against
+// 0.00127) and is kept; the output's measured RMS is the kept order's. On a smooth torus no face
+// qualifies before the fit and the fit-first base stays.
+TEST(Fit, FlatPatchesBeforeTheFitWhereTheInputIsFaceted) {
+    const TriangleMesh prism = faceted_prism(16, 12);
+    const MeshInfo info = compute_info(prism);
+    ASSERT_TRUE(info.closed() && info.manifold());
+    ASSERT_EQ(info.misoriented_edges, 0u);
+    SimplifyOptions o;
+    o.target_faces = 300;
+    o.crease_angle_deg = 40;
+    o.threads = 1;
+    const SimplifyResult r = simplify(prism, o);
+    EXPECT_TRUE(r.stats.flat_first);
+    EXPECT_GT(r.stats.flat_rms_flat_first, 0.0);
+    EXPECT_LT(r.stats.flat_rms_flat_first, 0.8 * r.stats.flat_rms_fit_first);
+    EXPECT_EQ(r.stats.flat_rms_after, r.stats.flat_rms_flat_first);
+    MeasureOptions mo;
+    mo.samples = 200000;
+    const double measured = measure_distance(prism, tessellate(r.mesh, 4, 1, 0), mo).rms;
+    EXPECT_NEAR(measured, r.stats.flat_rms_after, 0.05 * r.stats.flat_rms_after);
+    EXPECT_EQ(test::welded_boundary_edges(tessellate(r.mesh, 4, 1, 0)), 0u);
+
+    const SimplifyResult t = simplify(shapes::torus(48, 24), o);
+    EXPECT_FALSE(t.stats.flat_first);
+    EXPECT_EQ(t.stats.flat_rms_flat_first, 0.0);
 }
 
 TEST(Fit, FlatPatchesRefuseBadArguments) {

@@ -57,7 +57,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"fit", {{"positions", s.fit_positions}, {"rms_before", s.fit_rms_before}, {"rms_after", s.fit_rms_after},
                  {"kept", s.fit_kept}, {"skipped", s.fit_skipped}}},
         {"flat_patches", {{"faces", s.flat_faces}, {"copies", s.flat_copies}, {"rms_before", s.flat_rms_before},
-                          {"rms_after", s.flat_rms_after}}},
+                          {"rms_after", s.flat_rms_after}, {"before_fit", s.flat_first},
+                          {"rms_fit_first", s.flat_rms_fit_first}, {"rms_flat_first", s.flat_rms_flat_first}}},
         {"qem_trial", s.trial_kept.empty() ? nlohmann::json(nullptr)
                                            : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem}, {"kept", s.trial_kept}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
@@ -113,9 +114,14 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                    f["rms_after"].get<double>(), f["kept"].get<bool>() ? "" : " (no gain: fit undone)");
         const auto& p = j["flat_patches"];
         if (p["faces"].get<std::size_t>())
-            fmt::print(out, "  flat patches  {} faces made flat ({} vertex copies): RMS {:.6g} -> {:.6g}\n",
-                       p["faces"].get<std::size_t>(), p["copies"].get<std::size_t>(), p["rms_before"].get<double>(),
-                       p["rms_after"].get<double>());
+            fmt::print(out, "  flat patches  {} faces made flat ({} vertex copies){}: RMS {:.6g} -> {:.6g}{}\n",
+                       p["faces"].get<std::size_t>(), p["copies"].get<std::size_t>(),
+                       p["before_fit"].get<bool>() ? " before the fit" : "", p["rms_before"].get<double>(),
+                       p["rms_after"].get<double>(),
+                       p["rms_flat_first"].get<double>() > 0
+                           ? fmt::format(" (fit first {:.6g}, flat first {:.6g})", p["rms_fit_first"].get<double>(),
+                                         p["rms_flat_first"].get<double>())
+                           : std::string());
     }
     if (!j["qem_trial"].is_null()) {
         const auto& q = j["qem_trial"];

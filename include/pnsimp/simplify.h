@@ -209,6 +209,12 @@ struct SimplifyStats {
     /// check undid them), and the RMS of the PN surface before and after (model units).
     std::size_t flat_faces = 0, flat_copies = 0;
     double flat_rms_before = 0, flat_rms_after = 0;
+    /// flat_patches with a fit, both orders: the placed RMS (model units) of the fit then flat
+    /// patches, and of flat patches made before the fit (0 if none qualified there); whether the
+    /// second was kept (it measured lower; flat_* then describe it, flat_rms_before being the
+    /// RMS before anything was fitted).
+    double flat_rms_fit_first = 0, flat_rms_flat_first = 0;
+    bool flat_first = false;
     /// qem_trial: the RMS (model units) of the placed PN surface from each metric's base, and
     /// the metric whose base was kept ("pn" or "qem"; empty without the trial).
     double trial_rms_pn = 0, trial_rms_qem = 0;

@@ -244,13 +244,16 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 fo.positions = s.fit_positions = options.fit_positions || pn_auto;
                 fo.crease_angle_deg = layout_angle;
                 fo.threads = options.threads;
+                const bool flat = resolved_flat_patches(options);
+                // The other order's start: flat patches before the fit (below).
+                TriangleMesh flat_first = flat ? m : TriangleMesh{};
                 const FitReport fr = fit_pn_surface(m, target, *index, fo);
                 s.fit_rms_before = fr.rms_before * scale;
                 s.fit_rms_after = fr.rms_after * scale;
                 s.fit_kept = fr.kept;
                 s.fit_skipped = fr.skipped;
                 s.time_fit += fr.seconds;
-                if (resolved_flat_patches(options) && !fr.skipped) {
+                if (flat && !fr.skipped) {
                     // Then flat patches where the input is flat, and the fit once more: the
                     // curved faces beside them now have straight edges (mean error −5…−23 % on
                     // the CAD and dirty meshes of docs/results.md against no second fit).
@@ -266,6 +269,33 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     if (pr.kept) {
                         const FitReport refit = fit_pn_surface(m, target, *index, fo);
                         if (refit.kept) s.flat_rms_after = refit.rms_after * scale;
+                    }
+                    // The other order: flat patches on the placed base before its fit, where a
+                    // base from a faceted input still has its vertices on the input's facets
+                    // (the fit moves them off, and then the faces no longer qualify), then the
+                    // fit, flat patches and the fit again. The lower RMS of the two is kept.
+                    s.flat_rms_fit_first = placed_rms(s);
+                    po.rms_before.reset();
+                    const FlatPatchReport first = flatten_patches(flat_first, target, *index, po);
+                    if (first.kept) {
+                        const FitReport ff = fit_pn_surface(flat_first, target, *index, fo);
+                        po.rms_before = ff.rms_after;
+                        const FlatPatchReport again = flatten_patches(flat_first, target, *index, po);
+                        double rms = ff.rms_after;  // the fit's check (its rms_before if undone)
+                        if (again.kept) {
+                            rms = again.rms_after;
+                            const FitReport refit = fit_pn_surface(flat_first, target, *index, fo);
+                            if (refit.kept) rms = refit.rms_after;
+                        }
+                        s.flat_rms_flat_first = rms * scale;
+                        if (s.flat_rms_flat_first < s.flat_rms_fit_first) {
+                            m = std::move(flat_first);
+                            s.flat_first = true;
+                            s.flat_faces = first.faces + (again.kept ? again.faces : 0);
+                            s.flat_copies = first.copies + (again.kept ? again.copies : 0);
+                            s.flat_rms_before = first.rms_before * scale;
+                            s.flat_rms_after = s.flat_rms_flat_first;
+                        }
                     }
                     s.time_fit += since(t);
                 }
