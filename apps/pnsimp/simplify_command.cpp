@@ -122,7 +122,9 @@ Command add_simplify(CLI::App& app) {
                              "pn with a fit: after the fit, make flat each face whose flat triangle is much closer to the "
                              "input than its PN patch (a CAD part's facets, flat panels), its edges to curved faces stored "
                              "as creases (split vertices: the base is no longer one closed mesh by index); kept only if "
-                             "the measured RMS falls, then the fit runs again. Default: on with --crease-angle");
+                             "the measured RMS falls, then the fit runs again. Also tried before the fit (where a faceted "
+                             "input's base still has its vertices on the facets); the order measuring the lower RMS is "
+                             "kept. Default: on with --crease-angle");
     cmd->add_flag("--no-flat-patches", o->no_flat_patches, "Keep every patch curved, also with --crease-angle")->excludes(fp);
     cmd->add_flag("--qem-trial", o->qem_trial,
                   "pn with a fit: also simplify with flat QEM's collapses, place and fit that base the same way, and keep "
