@@ -414,6 +414,19 @@ TEST(Fit, FlatPatchesBeforeTheFitWhereTheInputIsFaceted) {
     const SimplifyResult t = simplify(shapes::torus(48, 24), o);
     EXPECT_FALSE(t.stats.flat_first);
     EXPECT_EQ(t.stats.flat_rms_flat_first, 0.0);
+
+    // Under an error bound the search places its probes fit first; the base it ends on tries
+    // flat patches before the fit as well, and reports them. A loose bound: the face target
+    // comes first, so it is the base above, in the order it took.
+    SimplifyOptions b = o;
+    b.max_error = 0.05 * bounding_box(prism.positions).diagonal();
+    const SimplifyResult e = simplify(prism, b);
+    EXPECT_TRUE(e.stats.max_error_met);
+    EXPECT_EQ(e.stats.output_faces, r.stats.output_faces);
+    EXPECT_TRUE(e.stats.flat_first);
+    EXPECT_GT(e.stats.flat_faces, 0u);
+    EXPECT_EQ(e.stats.flat_rms_after, r.stats.flat_rms_after);
+    EXPECT_LE(e.stats.measured_max, b.max_error);
 }
 
 TEST(Fit, FlatPatchesRefuseBadArguments) {

@@ -112,6 +112,13 @@ void copy_placement_stats(const SimplifyStats& from, SimplifyStats& to) {
     to.fit_skipped = from.fit_skipped;
     to.fit_positions = from.fit_positions;
     to.time_fit = from.time_fit;
+    to.flat_faces = from.flat_faces;
+    to.flat_copies = from.flat_copies;
+    to.flat_rms_before = from.flat_rms_before;
+    to.flat_rms_after = from.flat_rms_after;
+    to.flat_rms_fit_first = from.flat_rms_fit_first;
+    to.flat_rms_flat_first = from.flat_rms_flat_first;
+    to.flat_first = from.flat_first;
 }
 
 void record_measurement(const DistanceReport& d, double scale, SimplifyStats& st) {
@@ -232,7 +239,10 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     // which on a coarse base would also take smooth but strongly curved edges for creases.
     const bool split = options.metric == Metric::PN && options.crease_angle_deg > 0;
     const double layout_angle = split ? 0.0 : options.crease_angle_deg;
-    auto place = [&](TriangleMesh m, const std::vector<CollapseEngine::EdgePair>& creases, SimplifyStats& s) {
+    // both_orders: with flat patches, also try them before the fit (below); the error-bounded
+    // search places each probe fit first only and tries the other order on its result.
+    auto place = [&](TriangleMesh m, const std::vector<CollapseEngine::EdgePair>& creases, SimplifyStats& s,
+                     bool both_orders = true) {
         if (surface) s.surface_moves_refused = move_to_surface(m, target, *index, target_normals);
         if (split) {
             s.base_crease_edges = creases.size();
@@ -246,7 +256,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 fo.threads = options.threads;
                 const bool flat = resolved_flat_patches(options);
                 // The other order's start: flat patches before the fit (below).
-                TriangleMesh flat_first = flat ? m : TriangleMesh{};
+                TriangleMesh flat_first = flat && both_orders ? m : TriangleMesh{};
                 const FitReport fr = fit_pn_surface(m, target, *index, fo);
                 s.fit_rms_before = fr.rms_before * scale;
                 s.fit_rms_after = fr.rms_after * scale;
@@ -275,6 +285,10 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     // (the fit moves them off, and then the faces no longer qualify), then the
                     // fit, flat patches and the fit again. The lower RMS of the two is kept.
                     s.flat_rms_fit_first = placed_rms(s);
+                    if (!both_orders) {
+                        s.time_fit += since(t);
+                        return m;
+                    }
                     po.rms_before.reset();
                     const FlatPatchReport first = flatten_patches(flat_first, target, *index, po);
                     if (first.kept) {
@@ -332,7 +346,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             Probe p{{}, st, {}};
             std::vector<CollapseEngine::EdgePair> creases;
             TriangleMesh m = CollapseEngine::replay(start, log, k, &engine->input_creases(), &creases);
-            p.mesh = place(std::move(m), creases, p.placement);
+            p.mesh = place(std::move(m), creases, p.placement, /*both_orders=*/false);
             p.error = measured(p.mesh);
             ++st.error_probes;
             return p;
@@ -382,6 +396,22 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 st.error_bound_stop = "the input itself, as used, is not within the bound";
             }
             st.stop = StopReason::ErrorBound;
+        }
+        if (fit && resolved_flat_patches(options) && best.error.max <= bound) {
+            // Flat patches before the fit, on the chosen base only (each probe above placed
+            // fit first): taken when the fit's check prefers it and it still holds the bound.
+            Probe both{{}, st, {}};
+            std::vector<CollapseEngine::EdgePair> creases;
+            TriangleMesh m = CollapseEngine::replay(start, log, lo, &engine->input_creases(), &creases);
+            both.mesh = place(std::move(m), creases, both.placement);
+            if (both.placement.flat_first) {
+                both.error = measured(both.mesh);
+                ++st.error_probes;
+                if (both.error.max <= bound) best = std::move(both);
+                else best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
+            } else {
+                best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
+            }
         }
         copy_placement_stats(best.placement, st);
         st.collapses = lo;
