@@ -418,6 +418,28 @@ TEST(SimplifyRealMeshes, QemReachesTheTargetOnThinWalledCadParts) {
     }
 }
 
+// Flat patches before the fit cost two more fits; they are tried only where the flattened base,
+// before any fit, is within 2x of the fit-first result. kitten at 1000 faces (a smooth scan: 2.5x)
+// skips them and keeps the fit-first base; fandisk at 5000 (CAD facets: 1.3x) tries them and
+// keeps them (RMS 0.000185 against 0.000217 fit first, measured).
+TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    SimplifyOptions o;
+    o.crease_angle_deg = 40;
+    o.threads = 0;
+    o.target_faces = 1000;
+    const SimplifyResult smooth = simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, o);
+    EXPECT_EQ(smooth.stats.output_faces, 1000u);
+    EXPECT_GT(smooth.stats.flat_rms_fit_first, 0.0);
+    EXPECT_EQ(smooth.stats.flat_rms_flat_first, 0.0);
+    EXPECT_FALSE(smooth.stats.flat_first);
+    o.target_faces = 5000;
+    const SimplifyResult cad = simplify(read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh, o);
+    EXPECT_TRUE(cad.stats.flat_first);
+    EXPECT_GT(cad.stats.flat_rms_flat_first, 0.0);
+    EXPECT_LT(cad.stats.flat_rms_flat_first, cad.stats.flat_rms_fit_first);
+}
+
 TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
     PNSIMP_REQUIRE_SHARED_DATA();
     for (const char* name : {"open/bunny_stanford_zipper.obj", "open/face_igl.obj", "open/beetle_alt_c3d.obj"}) {

@@ -291,7 +291,12 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     }
                     po.rms_before.reset();
                     const FlatPatchReport first = flatten_patches(flat_first, target, *index, po);
-                    if (first.kept) {
+                    // Its fits (two) only where the flattened base, not yet fitted, is within 2×
+                    // of the fit-first result: in 40 runs (20 cells, pn and QEM trial) flat first
+                    // won only below 1.8× (CAD parts 0.02–1.3×), never above 2× (smooth scans
+                    // 2–3×), where it doubled the time of `--crease-angle` runs for nothing (the
+                    // demo's dome, 2.4×, kept it by a margin its 1 M-sample measure does not see).
+                    if (first.kept && first.rms_after * scale <= 2 * s.flat_rms_fit_first) {
                         const FitReport ff = fit_pn_surface(flat_first, target, *index, fo);
                         po.rms_before = ff.rms_after;
                         const FlatPatchReport again = flatten_patches(flat_first, target, *index, po);
