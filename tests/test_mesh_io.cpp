@@ -179,6 +179,14 @@ std::vector<BadCase> bad_cases() {
                            "property float y\nproperty float z\nend_header\n" + std::string(100, '\0');
     std::string stl_trunc(84, '\0');
     stl_trunc[80] = 10;  // claims 10 triangles, holds none
+    // Found by fuzzing: a GLB whose BIN chunk meets a buffer of byteLength 0 (tinygltf threw
+    // std::out_of_range out of the reader).
+    std::string glb_json = R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":0}]})";
+    glb_json.resize((glb_json.size() + 3) / 4 * 4, ' ');
+    const auto u32 = [](std::uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; };
+    const std::string glb_body = u32(std::uint32_t(glb_json.size())) + "JSON" + glb_json + u32(8) + std::string("BIN\0", 4) +
+                                 std::string(8, '\0');
+    const std::string glb_empty_buffer = "glTF" + u32(2) + u32(std::uint32_t(12 + glb_body.size())) + glb_body;
     return {
         {"malformed.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n", "line 2"},
         {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "NaN"},
@@ -199,6 +207,7 @@ std::vector<BadCase> bad_cases() {
         {"notply.ply", "hello\n", "not a PLY"},
         {"noheaderend.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "end_header"},
         {"bad.gltf", "{ this is not json", "bad.gltf"},
+        {"emptybuffer.glb", glb_empty_buffer, "malformed glTF"},
         {"bad.obj.gz", "not gzip data at all", "gzip"},
         {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
         // Found by fuzzing: an index far outside any integer type (was undefined behaviour while

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -151,10 +152,16 @@ ReadResult read_gltf(std::string_view data, const std::string& source, const std
     if (data.size() > 0xffffffffu) throw Error(ErrorKind::Unsupported, source + ": glTF data larger than 4 GiB");
     tinygltf::Model model;
     std::string err, warn;
-    const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                                         reinterpret_cast<const unsigned char*>(data.data()),
-                                                         unsigned(data.size()), base_dir)
-                           : loader.LoadASCIIFromString(&model, &err, &warn, data.data(), unsigned(data.size()), base_dir);
+    bool ok = false;
+    try {
+        ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(data.data()),
+                                                  unsigned(data.size()), base_dir)
+                    : loader.LoadASCIIFromString(&model, &err, &warn, data.data(), unsigned(data.size()), base_dir);
+    } catch (const std::exception& e) {
+        // tinygltf checks some indices with vector::at (found by fuzzing: a GLB whose BIN chunk
+        // meets a buffer of byteLength 0 threw std::out_of_range out of the reader).
+        throw Error(ErrorKind::Parse, source + ": malformed glTF (" + e.what() + ")");
+    }
     if (!ok) {
         std::string msg = err.empty() ? "cannot parse glTF" : err;
         while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
