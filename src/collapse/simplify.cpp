@@ -409,14 +409,14 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             std::vector<CollapseEngine::EdgePair> creases;
             TriangleMesh m = CollapseEngine::replay(start, log, lo, &engine->input_creases(), &creases);
             both.mesh = place(std::move(m), creases, both.placement);
+            bool take = false;
             if (both.placement.flat_first) {
                 both.error = measured(both.mesh);
                 ++st.error_probes;
-                if (both.error.max <= bound) best = std::move(both);
-                else best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
-            } else {
-                best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
+                take = both.error.max <= bound;
             }
+            if (take) best = std::move(both);
+            else best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
         }
         copy_placement_stats(best.placement, st);
         st.collapses = lo;
