@@ -440,6 +440,43 @@ TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
     EXPECT_LT(cad.stats.flat_rms_flat_first, cad.stats.flat_rms_fit_first);
 }
 
+// The QEM trial with creases also tries flat QEM's own base (no creases, its vertices where its
+// quadrics put them) with flat patches first. On a CAD part that base, nearly all flat, is the
+// closest of the three (fandisk 2000: PN4 mean 0.95× flat QEM's, where the two crease bases
+// measured 1.15×), and the output must be closer to the input than flat QEM's own output, by the
+// same measurement, with a watertight surface. On a smooth scan the order does not run (its
+// flattened base is far from the others' RMS).
+TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh fandisk = read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
+    SimplifyOptions q;
+    q.metric = Metric::QEM;
+    q.target_faces = 2000;
+    q.threads = 0;
+    q.measure_output = true;
+    const SimplifyResult flat = simplify(fandisk, q);
+    SimplifyOptions o = q;
+    o.metric = Metric::PN;
+    o.crease_angle_deg = 40;
+    o.qem_trial = true;
+    const SimplifyResult r = simplify(fandisk, o);
+    EXPECT_EQ(r.stats.output_faces, 2000u);
+    EXPECT_EQ(r.stats.trial_kept, "qem-flat");
+    EXPECT_GT(r.stats.trial_rms_qem_flat, 0.0);
+    EXPECT_LT(r.stats.trial_rms_qem_flat, std::min(r.stats.trial_rms_pn, r.stats.trial_rms_qem));
+    EXPECT_EQ(r.stats.flat_rms_after, r.stats.trial_rms_qem_flat);
+    EXPECT_TRUE(r.stats.flat_first);
+    EXPECT_GT(r.stats.flat_faces, 1000u);
+    ASSERT_TRUE(r.stats.measured && flat.stats.measured);
+    EXPECT_LT(r.stats.measured_mean, flat.stats.measured_mean);
+    EXPECT_EQ(pnsimp::test::welded_boundary_edges(tessellate(r.mesh, 4, 0, 0)), 0u);
+
+    o.target_faces = 1000;
+    const SimplifyResult smooth = simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, o);
+    EXPECT_NE(smooth.stats.trial_kept, "qem-flat");
+    EXPECT_EQ(smooth.stats.trial_rms_qem_flat, 0.0);
+}
+
 TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
     PNSIMP_REQUIRE_SHARED_DATA();
     for (const char* name : {"open/bunny_stanford_zipper.obj", "open/face_igl.obj", "open/beetle_alt_c3d.obj"}) {

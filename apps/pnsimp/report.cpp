@@ -60,7 +60,8 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
                           {"rms_after", s.flat_rms_after}, {"before_fit", s.flat_first},
                           {"rms_fit_first", s.flat_rms_fit_first}, {"rms_flat_first", s.flat_rms_flat_first}}},
         {"qem_trial", s.trial_kept.empty() ? nlohmann::json(nullptr)
-                                           : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem}, {"kept", s.trial_kept}}},
+                                           : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem},
+                                                            {"rms_qem_flat", s.trial_rms_qem_flat}, {"kept", s.trial_kept}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -118,15 +119,18 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                        p["faces"].get<std::size_t>(), p["copies"].get<std::size_t>(),
                        p["before_fit"].get<bool>() ? " before the fit" : "", p["rms_before"].get<double>(),
                        p["rms_after"].get<double>(),
-                       p["rms_flat_first"].get<double>() > 0
+                       p["rms_flat_first"].get<double>() > 0 && p["rms_fit_first"].get<double>() > 0
                            ? fmt::format(" (fit first {:.6g}, flat first {:.6g})", p["rms_fit_first"].get<double>(),
                                          p["rms_flat_first"].get<double>())
                            : std::string());
     }
     if (!j["qem_trial"].is_null()) {
         const auto& q = j["qem_trial"];
-        fmt::print(out, "  qem trial     RMS of the placed PN surface from the pn base {:.6g}, from the qem base {:.6g}: kept {}\n",
-                   q["rms_pn"].get<double>(), q["rms_qem"].get<double>(), q["kept"].get<std::string>());
+        const double own = q["rms_qem_flat"].get<double>();
+        fmt::print(out, "  qem trial     RMS of the placed PN surface from the pn base {:.6g}, from the qem base {:.6g}{}: kept {}\n",
+                   q["rms_pn"].get<double>(), q["rms_qem"].get<double>(),
+                   own > 0 ? fmt::format(", from flat QEM's own base made flat first {:.6g}", own) : std::string(),
+                   q["kept"].get<std::string>());
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more){}\n",

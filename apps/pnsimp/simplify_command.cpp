@@ -129,7 +129,8 @@ Command add_simplify(CLI::App& app) {
     cmd->add_flag("--qem-trial", o->qem_trial,
                   "pn with a fit: also simplify with flat QEM's collapses, place and fit that base the same way, and keep "
                   "the base whose PN surface measures the lower RMS (the report says which); about twice the time. "
-                  "Not with --max-error");
+                  "With flat patches, flat QEM's own base (no creases, its vertices not moved) made flat first is a "
+                  "third candidate (a CAD part's best, nearly all flat). Not with --max-error");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight,

@@ -216,8 +216,11 @@ struct SimplifyStats {
     double flat_rms_fit_first = 0, flat_rms_flat_first = 0;
     bool flat_first = false;
     /// qem_trial: the RMS (model units) of the placed PN surface from each metric's base, and
-    /// the metric whose base was kept ("pn" or "qem"; empty without the trial).
-    double trial_rms_pn = 0, trial_rms_qem = 0;
+    /// the base that was kept ("pn", "qem", or "qem-flat"; empty without the trial). With flat
+    /// patches, trial_rms_qem_flat is that of flat QEM's own base (no creases, not moved onto
+    /// the surface) with flat patches first (0 where that order did not run: no face qualified,
+    /// or the flattened base measured over twice the better of the other two).
+    double trial_rms_pn = 0, trial_rms_qem = 0, trial_rms_qem_flat = 0;
     std::string trial_kept;
     /// The output's measured error against the input (model units), as it will be used (see
     /// max_error): set with max_error or measure_output.

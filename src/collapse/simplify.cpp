@@ -58,9 +58,10 @@ double placed_rms(const SimplifyStats& s) {
 // SPEC §7: each base vertex goes to its closest point on the input and takes the input's
 // smoothed normal there. A move that would turn a face around the vertex by 90° or more, or
 // leave it without area, is not made (the vertex keeps its place and gets the normal of its
-// closest point). Returns how many moves were refused.
+// closest point). Returns how many moves were refused. With `move` false only the normals are
+// set (flat QEM's own base in the QEM trial keeps its vertices where its quadrics put them).
 std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const SurfaceIndex& index,
-                            const std::vector<Vec3>& input_normals) {
+                            const std::vector<Vec3>& input_normals, bool move = true) {
     const std::size_t nv = base.num_vertices();
     std::vector<Vec3> target(nv), normal(nv);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -92,7 +93,7 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
             const Vec3 after = cross(at(t[1]) - at(t[0]), at(t[2]) - at(t[0]));
             if (!(dot(before, after) > 0)) ok = false;
         }
-        if (ok) base.positions[i] = target[i];
+        if (ok && move) base.positions[i] = target[i];
         else {
             base.positions[i] = old;
             ++refused;
@@ -241,6 +242,56 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     const double layout_angle = split ? 0.0 : options.crease_angle_deg;
     // both_orders: with flat patches, also try them before the fit (below); the error-bounded
     // search places each probe fit first only and tries the other order on its result.
+    const bool flat = fit && resolved_flat_patches(options);
+    FitOptions fo;
+    fo.positions = options.fit_positions || pn_auto;
+    fo.crease_angle_deg = layout_angle;
+    fo.threads = options.threads;
+    FlatPatchOptions po;
+    po.threads = options.threads;
+    // The flat-first order on a placed base not yet fitted: flat patches, then the fit, flat
+    // patches and the fit again. Its fits (two) run only where the flattened base is within 2×
+    // of `gate` (model units; the RMS to beat): in 40 runs (20 cells, pn and QEM trial) flat
+    // first won only below 1.8× (CAD parts 0.02–1.3×), never above 2× (smooth scans 2–3×),
+    // where it doubled the time of `--crease-angle` runs for nothing (the demo's dome, 2.4×,
+    // kept it by a margin its 1 M-sample measure does not see). `m` is left as it ends; the
+    // result's rms is infinite where the order did not run to the end.
+    struct FlatFirst {
+        double rms = std::numeric_limits<double>::infinity();  // model units
+        double rms_unfitted = 0;                               // before anything (model units)
+        std::size_t faces = 0, copies = 0;
+        double fit_rms_before = 0, fit_rms_after = 0;
+        bool fit_kept = false;
+    };
+    auto flat_first_order = [&](TriangleMesh& m, double gate, SimplifyStats& s) {
+        FlatFirst r;
+        const auto t = Clock::now();
+        FlatPatchOptions first_po = po;
+        const FlatPatchReport first = flatten_patches(m, target, *index, first_po);
+        if (first.kept && first.rms_after * scale <= 2 * gate) {
+            const FitReport ff = fit_pn_surface(m, target, *index, fo);
+            FlatPatchOptions again_po = po;
+            again_po.rms_before = ff.rms_after;
+            const FlatPatchReport again = flatten_patches(m, target, *index, again_po);
+            double rms = ff.rms_after;  // the fit's check (its rms_before if undone)
+            if (again.kept) {
+                rms = again.rms_after;
+                const FitReport refit = fit_pn_surface(m, target, *index, fo);
+                if (refit.kept) rms = refit.rms_after;
+            }
+            r.rms = rms * scale;
+            r.rms_unfitted = first.rms_before * scale;
+            r.faces = first.faces + (again.kept ? again.faces : 0);
+            r.copies = first.copies + (again.kept ? again.copies : 0);
+            r.fit_rms_before = ff.rms_before * scale;
+            r.fit_rms_after = ff.rms_after * scale;
+            r.fit_kept = ff.kept;
+        }
+        s.time_fit += since(t);
+        return r;
+    };
+    // both_orders: with flat patches, also try them before the fit (flat_first_order); the
+    // error-bounded search places each probe fit first only and tries the other order on its result.
     auto place = [&](TriangleMesh m, const std::vector<CollapseEngine::EdgePair>& creases, SimplifyStats& s,
                      bool both_orders = true) {
         if (surface) s.surface_moves_refused = move_to_surface(m, target, *index, target_normals);
@@ -250,11 +301,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         }
         if (surface) {
             if (fit) {
-                FitOptions fo;
-                fo.positions = s.fit_positions = options.fit_positions || pn_auto;
-                fo.crease_angle_deg = layout_angle;
-                fo.threads = options.threads;
-                const bool flat = resolved_flat_patches(options);
+                s.fit_positions = fo.positions;
                 // The other order's start: flat patches before the fit (below).
                 TriangleMesh flat_first = flat && both_orders ? m : TriangleMesh{};
                 const FitReport fr = fit_pn_surface(m, target, *index, fo);
@@ -268,10 +315,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     // curved faces beside them now have straight edges (mean error −5…−23 % on
                     // the CAD and dirty meshes of docs/results.md against no second fit).
                     const auto t = Clock::now();
-                    FlatPatchOptions po;
-                    po.threads = options.threads;
-                    po.rms_before = fr.rms_after;  // the fit's check of this base, the same measurement
-                    const FlatPatchReport pr = flatten_patches(m, target, *index, po);
+                    FlatPatchOptions fit_po = po;
+                    fit_po.rms_before = fr.rms_after;  // the fit's check of this base, the same measurement
+                    const FlatPatchReport pr = flatten_patches(m, target, *index, fit_po);
                     s.flat_faces = pr.faces;
                     s.flat_copies = pr.copies;
                     s.flat_rms_before = pr.rms_before * scale;
@@ -280,43 +326,23 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                         const FitReport refit = fit_pn_surface(m, target, *index, fo);
                         if (refit.kept) s.flat_rms_after = refit.rms_after * scale;
                     }
+                    s.time_fit += since(t);
                     // The other order: flat patches on the placed base before its fit, where a
                     // base from a faceted input still has its vertices on the input's facets
-                    // (the fit moves them off, and then the faces no longer qualify), then the
-                    // fit, flat patches and the fit again. The lower RMS of the two is kept.
+                    // (the fit moves them off, and then the faces no longer qualify). The lower
+                    // RMS of the two is kept.
                     s.flat_rms_fit_first = placed_rms(s);
-                    if (!both_orders) {
-                        s.time_fit += since(t);
-                        return m;
+                    if (!both_orders) return m;
+                    const FlatFirst ff = flat_first_order(flat_first, s.flat_rms_fit_first, s);
+                    if (std::isfinite(ff.rms)) s.flat_rms_flat_first = ff.rms;
+                    if (ff.rms < s.flat_rms_fit_first) {
+                        m = std::move(flat_first);
+                        s.flat_first = true;
+                        s.flat_faces = ff.faces;
+                        s.flat_copies = ff.copies;
+                        s.flat_rms_before = ff.rms_unfitted;
+                        s.flat_rms_after = ff.rms;
                     }
-                    po.rms_before.reset();
-                    const FlatPatchReport first = flatten_patches(flat_first, target, *index, po);
-                    // Its fits (two) only where the flattened base, not yet fitted, is within 2×
-                    // of the fit-first result: in 40 runs (20 cells, pn and QEM trial) flat first
-                    // won only below 1.8× (CAD parts 0.02–1.3×), never above 2× (smooth scans
-                    // 2–3×), where it doubled the time of `--crease-angle` runs for nothing (the
-                    // demo's dome, 2.4×, kept it by a margin its 1 M-sample measure does not see).
-                    if (first.kept && first.rms_after * scale <= 2 * s.flat_rms_fit_first) {
-                        const FitReport ff = fit_pn_surface(flat_first, target, *index, fo);
-                        po.rms_before = ff.rms_after;
-                        const FlatPatchReport again = flatten_patches(flat_first, target, *index, po);
-                        double rms = ff.rms_after;  // the fit's check (its rms_before if undone)
-                        if (again.kept) {
-                            rms = again.rms_after;
-                            const FitReport refit = fit_pn_surface(flat_first, target, *index, fo);
-                            if (refit.kept) rms = refit.rms_after;
-                        }
-                        s.flat_rms_flat_first = rms * scale;
-                        if (s.flat_rms_flat_first < s.flat_rms_fit_first) {
-                            m = std::move(flat_first);
-                            s.flat_first = true;
-                            s.flat_faces = first.faces + (again.kept ? again.faces : 0);
-                            s.flat_copies = first.copies + (again.kept ? again.copies : 0);
-                            s.flat_rms_before = first.rms_before * scale;
-                            s.flat_rms_after = s.flat_rms_flat_first;
-                        }
-                    }
-                    s.time_fit += since(t);
                 }
             }
         } else if (options.metric == Metric::QEM) {
@@ -432,7 +458,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             qo.metric = Metric::QEM;
             qo.features = false;
             SimplifyStats qs = before_engine;
-            TriangleMesh qm;
+            TriangleMesh qm, own;
             std::vector<CollapseEngine::EdgePair> qc;
             {
                 CollapseEngine qe(work, target_normals, {}, qo, qs);
@@ -440,22 +466,61 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 qm = qe.extract();
                 qc = qe.extract_creases();
             }
+            // Flat QEM's own base (its collapses without creases, its vertices where its quadrics
+            // put them) with flat patches first: on a CAD part most of its faces lie on the
+            // input's facets, where the creases' constraint and the move onto the surface cost
+            // a flat base accuracy (fandisk at 3000 faces: flat RMS 4.24e-5 free, 4.48e-5 with
+            // creases at 40°, 7.76e-5 moved). Only with flat patches, and with their gate.
+            SimplifyStats os = before_engine;
+            const bool try_own = flat;
+            if (try_own && options.crease_angle_deg > 0) {
+                SimplifyOptions oo = qo;
+                oo.crease_angle_deg = 0;
+                CollapseEngine oe(work, target_normals, {}, oo, os);
+                oe.run(face_target, vertex_target);
+                own = oe.extract();
+            } else if (try_own) {
+                own = qm;  // no creases: the same collapses
+                os = qs;
+            }
             qm = place(std::move(qm), qc, qs);
             const double rms_pn = placed_rms(st), rms_qem = placed_rms(qs);
-            const bool take_qem = rms_qem < rms_pn;
-            // Both runs' times count, whichever is kept.
-            const double queue = st.time_queue + qs.time_queue, collapse = st.time_collapse + qs.time_collapse,
-                         fit_time = st.time_fit + qs.time_fit;
-            if (take_qem) {
+            FlatFirst of;
+            if (try_own && std::isfinite(std::min(rms_pn, rms_qem))) {
+                move_to_surface(own, target, *index, target_normals, /*move=*/false);
+                of = flat_first_order(own, std::min(rms_pn, rms_qem), os);
+            }
+            const std::string chosen = of.rms < std::min(rms_pn, rms_qem) ? "qem-flat" : rms_qem < rms_pn ? "qem" : "pn";
+            // All runs' times count, whichever is kept (os: its own engine's only with creases;
+            // its fit time is the flat-first order's alone, as os left the engine before any fit).
+            const bool own_engine = try_own && options.crease_angle_deg > 0;
+            const double queue = st.time_queue + qs.time_queue + (own_engine ? os.time_queue : 0),
+                         collapse = st.time_collapse + qs.time_collapse + (own_engine ? os.time_collapse : 0),
+                         fit_time = st.time_fit + qs.time_fit + os.time_fit;
+            if (chosen == "qem") {
                 st = std::move(qs);
                 result.mesh = std::move(qm);
+            } else if (chosen == "qem-flat") {
+                st = std::move(os);
+                st.crease_edges = qs.crease_edges;  // found on the input, not kept by this base
+                st.fit_positions = fo.positions;
+                st.fit_rms_before = of.fit_rms_before;
+                st.fit_rms_after = of.fit_rms_after;
+                st.fit_kept = of.fit_kept;
+                st.flat_first = true;
+                st.flat_faces = of.faces;
+                st.flat_copies = of.copies;
+                st.flat_rms_before = of.rms_unfitted;
+                st.flat_rms_after = st.flat_rms_flat_first = of.rms;
+                result.mesh = std::move(own);
             }
             st.time_queue = queue;
             st.time_collapse = collapse;
             st.time_fit = fit_time;
             st.trial_rms_pn = rms_pn;
             st.trial_rms_qem = rms_qem;
-            st.trial_kept = take_qem ? "qem" : "pn";
+            st.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
+            st.trial_kept = chosen;
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }
