@@ -174,7 +174,8 @@ def trial_lines(k, base, title):
         return
     target_lines(k, title)
     where = ", ".join(f"{c['mesh']} {c['target']}" for c, _, _ in changed) or "none"
-    out.append(f"What the QEM trial buys over the same run without it, both + PN4: flat QEM's base was kept in "
+    out.append(f"What the QEM trial buys over the same run without it, both + PN4: the output differs (a base from "
+               f"flat QEM's collapses kept) in "
                f"{len(changed)} of {len(tb)} cells ({where}); "
                f"mean lower in {sum(q['mean_rel'] < x['mean_rel'] for _, q, x in changed)} of them, RMS in "
                f"{sum(q['rms_rel'] < x['rms_rel'] for _, q, x in changed)}, median ratio of the mean "

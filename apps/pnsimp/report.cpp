@@ -139,6 +139,8 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                    j["base_crease_edges"].get<std::size_t>() || j["crease_copies"].get<std::size_t>()
                        ? fmt::format("; {} base edges, stored as {} split vertex copies", j["base_crease_edges"].get<std::size_t>(),
                                      j["crease_copies"].get<std::size_t>())
+                   : !j["qem_trial"].is_null() && j["qem_trial"]["kept"].get<std::string>() == "qem-flat"
+                       ? std::string("; not followed by the base kept (flat QEM's own: its flat patches draw them)")
                        : std::string());
     if (!j["measured"].is_null()) {
         const auto& m = j["measured"];
