@@ -79,6 +79,10 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
         target[i] = h.point;
         normal[i] = s;
     }
+    if (!move) {
+        for (std::size_t i = 0; i < nv; ++i) base.normals[i] = normal[i];
+        return 0;
+    }
     std::vector<std::vector<std::uint32_t>> faces_of(nv);
     for (std::size_t f = 0; f < base.num_faces(); ++f)
         for (auto v : base.triangles[f]) faces_of[v].push_back(std::uint32_t(f));
@@ -93,7 +97,7 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
             const Vec3 after = cross(at(t[1]) - at(t[0]), at(t[2]) - at(t[0]));
             if (!(dot(before, after) > 0)) ok = false;
         }
-        if (ok && move) base.positions[i] = target[i];
+        if (ok) base.positions[i] = target[i];
         else {
             base.positions[i] = old;
             ++refused;
@@ -240,8 +244,6 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     // which on a coarse base would also take smooth but strongly curved edges for creases.
     const bool split = options.metric == Metric::PN && options.crease_angle_deg > 0;
     const double layout_angle = split ? 0.0 : options.crease_angle_deg;
-    // both_orders: with flat patches, also try them before the fit (below); the error-bounded
-    // search places each probe fit first only and tries the other order on its result.
     const bool flat = fit && resolved_flat_patches(options);
     FitOptions fo;
     fo.positions = options.fit_positions || pn_auto;
@@ -266,8 +268,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     auto flat_first_order = [&](TriangleMesh& m, double gate, SimplifyStats& s) {
         FlatFirst r;
         const auto t = Clock::now();
-        FlatPatchOptions first_po = po;
-        const FlatPatchReport first = flatten_patches(m, target, *index, first_po);
+        const FlatPatchReport first = flatten_patches(m, target, *index, po);
         if (first.kept && first.rms_after * scale <= 2 * gate) {
             const FitReport ff = fit_pn_surface(m, target, *index, fo);
             FlatPatchOptions again_po = po;
@@ -289,6 +290,14 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         }
         s.time_fit += since(t);
         return r;
+    };
+    // A flat-first result taken: the flat-patch stats describe it.
+    auto take_flat_first = [](const FlatFirst& ff, SimplifyStats& s) {
+        s.flat_first = true;
+        s.flat_faces = ff.faces;
+        s.flat_copies = ff.copies;
+        s.flat_rms_before = ff.rms_unfitted;
+        s.flat_rms_after = ff.rms;
     };
     // both_orders: with flat patches, also try them before the fit (flat_first_order); the
     // error-bounded search places each probe fit first only and tries the other order on its result.
@@ -337,11 +346,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                     if (std::isfinite(ff.rms)) s.flat_rms_flat_first = ff.rms;
                     if (ff.rms < s.flat_rms_fit_first) {
                         m = std::move(flat_first);
-                        s.flat_first = true;
-                        s.flat_faces = ff.faces;
-                        s.flat_copies = ff.copies;
-                        s.flat_rms_before = ff.rms_unfitted;
-                        s.flat_rms_after = ff.rms;
+                        take_flat_first(ff, s);
                     }
                 }
             }
@@ -507,11 +512,8 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 st.fit_rms_before = of.fit_rms_before;
                 st.fit_rms_after = of.fit_rms_after;
                 st.fit_kept = of.fit_kept;
-                st.flat_first = true;
-                st.flat_faces = of.faces;
-                st.flat_copies = of.copies;
-                st.flat_rms_before = of.rms_unfitted;
-                st.flat_rms_after = st.flat_rms_flat_first = of.rms;
+                take_flat_first(of, st);
+                st.flat_rms_flat_first = of.rms;
                 result.mesh = std::move(own);
             }
             st.time_queue = queue;
