@@ -446,7 +446,8 @@ namespace {
 
 // The QEM trial against its two pipelines run alone: the default (the PN metric's base) and
 // flat QEM's collapses with the same placement and fit. The trial's output must be one of them,
-// bit for bit, the one with the lower RMS it reports, and that RMS the one its pipeline reports.
+// bit for bit, the one with the lower RMS it reports (or, in a near tie, the lower maximum), and
+// that RMS the one its pipeline reports.
 std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
     SimplifyOptions o;
     o.target_faces = faces;
@@ -463,7 +464,17 @@ std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
     EXPECT_EQ(t.stats.trial_rms_pn, rms(pn.stats));
     EXPECT_EQ(t.stats.trial_rms_qem, rms(qem.stats));
     EXPECT_TRUE(pn.stats.trial_kept.empty());
-    const bool take_qem = rms(qem.stats) < rms(pn.stats);
+    // Lower RMS wins, but a near tie (within 5 %) goes to the lower maximum of the same check.
+    const double lo = std::min(rms(qem.stats), rms(pn.stats)), hi = std::max(rms(qem.stats), rms(pn.stats));
+    EXPECT_EQ(t.stats.trial_tie, hi <= 1.05 * lo);
+    const bool take_qem = t.stats.trial_tie ? t.stats.trial_max_qem < t.stats.trial_max_pn : rms(qem.stats) < rms(pn.stats);
+    if (t.stats.trial_tie) {
+        EXPECT_GT(t.stats.trial_max_pn, 0.0);
+        EXPECT_GT(t.stats.trial_max_qem, 0.0);
+    } else {
+        EXPECT_EQ(t.stats.trial_max_pn, 0.0);
+        EXPECT_EQ(t.stats.trial_max_qem, 0.0);
+    }
     EXPECT_EQ(t.stats.trial_kept, take_qem ? "qem" : "pn");
     const SimplifyResult& kept = take_qem ? qem : pn;
     EXPECT_EQ(t.mesh.triangles, kept.mesh.triangles);

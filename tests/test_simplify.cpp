@@ -477,6 +477,34 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     EXPECT_EQ(smooth.stats.trial_rms_qem_flat, 0.0);
 }
 
+// A near tie in the QEM trial goes to the lower maximum: on man at 3000 faces flat QEM's base
+// measures 0.5 % lower RMS than the PN metric's but a Hausdorff distance above flat QEM's own;
+// the PN metric's base is kept, its check's maximum the lower, and the output's measured
+// Hausdorff distance is below flat QEM's (0.61× measured here) while its mean still is (0.52×).
+TEST(SimplifyRealMeshes, QemTrialNearTieGoesToTheLowerMaximum) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh man = read_mesh(pnsimp::test::shared_data() + "/scan/man_cgal.off").mesh;
+    SimplifyOptions q;
+    q.metric = Metric::QEM;
+    q.target_faces = 3000;
+    q.threads = 0;
+    q.measure_output = true;
+    const SimplifyResult flat = simplify(man, q);
+    SimplifyOptions o = q;
+    o.metric = Metric::PN;
+    o.crease_angle_deg = 40;
+    o.qem_trial = true;
+    const SimplifyResult r = simplify(man, o);
+    EXPECT_TRUE(r.stats.trial_tie);
+    EXPECT_LT(r.stats.trial_rms_qem, r.stats.trial_rms_pn);
+    EXPECT_LE(r.stats.trial_rms_pn, 1.05 * r.stats.trial_rms_qem);
+    EXPECT_EQ(r.stats.trial_kept, "pn");
+    EXPECT_LT(r.stats.trial_max_pn, r.stats.trial_max_qem);
+    ASSERT_TRUE(r.stats.measured && flat.stats.measured);
+    EXPECT_LT(r.stats.measured_max, flat.stats.measured_max);
+    EXPECT_LT(r.stats.measured_mean, flat.stats.measured_mean);
+}
+
 TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
     PNSIMP_REQUIRE_SHARED_DATA();
     for (const char* name : {"open/bunny_stanford_zipper.obj", "open/face_igl.obj", "open/beetle_alt_c3d.obj"}) {

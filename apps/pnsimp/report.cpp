@@ -61,7 +61,10 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
                           {"rms_fit_first", s.flat_rms_fit_first}, {"rms_flat_first", s.flat_rms_flat_first}}},
         {"qem_trial", s.trial_kept.empty() ? nlohmann::json(nullptr)
                                            : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem},
-                                                            {"rms_qem_flat", s.trial_rms_qem_flat}, {"kept", s.trial_kept}}},
+                                                            {"rms_qem_flat", s.trial_rms_qem_flat}, {"kept", s.trial_kept},
+                                                            {"near_tie", s.trial_tie},
+                                                            {"max_pn", s.trial_max_pn}, {"max_qem", s.trial_max_qem},
+                                                            {"max_qem_flat", s.trial_max_qem_flat}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -131,6 +134,13 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                    q["rms_pn"].get<double>(), q["rms_qem"].get<double>(),
                    own > 0 ? fmt::format(", from flat QEM's own base made flat first {:.6g}", own) : std::string(),
                    q["kept"].get<std::string>());
+        if (q["near_tie"].get<bool>()) {
+            std::string maxima;
+            for (auto [key, name] : {std::pair{"max_pn", "pn"}, {"max_qem", "qem"}, {"max_qem_flat", "qem-flat"}})
+                if (const double m = q[key].get<double>(); m > 0)
+                    maxima += fmt::format("{}{} {:.6g}", maxima.empty() ? "" : ", ", name, m);
+            fmt::print(out, "                RMS within 5 %: kept the lower maximum of the same check ({})\n", maxima);
+        }
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more){}\n",

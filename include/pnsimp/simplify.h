@@ -221,6 +221,11 @@ struct SimplifyStats {
     /// the surface) with flat patches first (0 where that order did not run: no face qualified,
     /// or the flattened base measured over twice the better of the other two).
     double trial_rms_pn = 0, trial_rms_qem = 0, trial_rms_qem_flat = 0;
+    /// qem_trial, a near tie (RMS within 5 % of the lowest): the candidates
+    /// in it were measured again by the same check and the lowest maximum kept; their maxima
+    /// (model units; 0 for a candidate outside the tie).
+    bool trial_tie = false;
+    double trial_max_pn = 0, trial_max_qem = 0, trial_max_qem_flat = 0;
     std::string trial_kept;
     /// The output's measured error against the input (model units), as it will be used (see
     /// max_error): set with max_error or measure_output.

@@ -8,6 +8,7 @@
 
 #include "collapse/collapse_engine.h"
 #include "fit/flat_patches.h"
+#include "fit/surface_check.h"
 #include "mesh/split_creases.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
@@ -17,6 +18,9 @@
 
 namespace pnsimp {
 namespace {
+
+// The QEM trial's near tie: candidates whose placed RMS is within this factor of the lowest.
+constexpr double tie_margin = 1.05;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -495,13 +499,44 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 move_to_surface(own, target, *index, target_normals, /*move=*/false);
                 of = flat_first_order(own, std::min(rms_pn, rms_qem), os);
             }
-            const std::string chosen = of.rms < std::min(rms_pn, rms_qem) ? "qem-flat" : rms_qem < rms_pn ? "qem" : "pn";
+            std::string chosen = of.rms < std::min(rms_pn, rms_qem) ? "qem-flat" : rms_qem < rms_pn ? "qem" : "pn";
+            // A near tie (RMS within 5 % of the lowest) goes to the lower maximum of the same
+            // check: on smooth scans flat QEM's base often won by 0.5–2 % of RMS with a larger
+            // Hausdorff distance (man 3000 / 5000: 1.03 / 1.10× flat QEM's, the PN metric's base
+            // 0.60 / 0.55×). The check measures each placed base as it measured it last, so its
+            // RMS is the one compared.
+            {
+                const double lowest = std::min({rms_pn, rms_qem, of.rms});
+                struct Candidate {
+                    const char* name;
+                    double rms;
+                    const TriangleMesh* mesh;
+                    double* max;
+                };
+                const Candidate all[] = {{"pn", rms_pn, &result.mesh, &st.trial_max_pn},
+                                         {"qem", rms_qem, &qm, &qs.trial_max_qem},
+                                         {"qem-flat", of.rms, &own, &os.trial_max_qem_flat}};
+                std::vector<const Candidate*> near;
+                for (const Candidate& c : all)
+                    if (std::isfinite(c.rms) && c.rms <= tie_margin * lowest) near.push_back(&c);
+                if (near.size() > 1) {
+                    const Candidate* pick = nullptr;
+                    for (const Candidate* c : near) {
+                        *c->max = pn_surface_error(*c->mesh, target, *index, 4, layout_angle, FitOptions{}.check,
+                                                   options.threads).max * scale;
+                        if (!pick || *c->max < *pick->max) pick = c;
+                    }
+                    chosen = pick->name;
+                    st.trial_tie = qs.trial_tie = os.trial_tie = true;
+                }
+            }
             // All runs' times count, whichever is kept (os: its own engine's only with creases;
             // its fit time is the flat-first order's alone, as os left the engine before any fit).
             const bool own_engine = try_own && options.crease_angle_deg > 0;
             const double queue = st.time_queue + qs.time_queue + (own_engine ? os.time_queue : 0),
                          collapse = st.time_collapse + qs.time_collapse + (own_engine ? os.time_collapse : 0),
                          fit_time = st.time_fit + qs.time_fit + os.time_fit;
+            const double pn_max = st.trial_max_pn, qem_max = qs.trial_max_qem, own_max = os.trial_max_qem_flat;
             if (chosen == "qem") {
                 st = std::move(qs);
                 result.mesh = std::move(qm);
@@ -522,6 +557,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             st.trial_rms_pn = rms_pn;
             st.trial_rms_qem = rms_qem;
             st.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
+            st.trial_max_pn = pn_max;
+            st.trial_max_qem = qem_max;
+            st.trial_max_qem_flat = own_max;
             st.trial_kept = chosen;
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);

@@ -10,13 +10,20 @@ namespace pnsimp {
 
 /// `check.samples` 0: 20 per face of the larger of the original and the tessellation, at least
 /// 20,000 and at most 100,000 per direction.
-inline double pn_surface_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
-                             int factor, double crease_angle_deg, MeasureOptions check, int threads) {
+inline DistanceReport pn_surface_error(const TriangleMesh& base, const TriangleMesh& original,
+                                       const SurfaceIndex& original_index, int factor, double crease_angle_deg,
+                                       MeasureOptions check, int threads) {
     const TriangleMesh tess = tessellate(base, factor, threads, crease_angle_deg);
     check.threads = threads;  // the caller's thread budget covers the check too
     if (check.samples == 0)
         check.samples = std::clamp<std::size_t>(20 * std::max(original.num_faces(), tess.num_faces()), 20000, 100000);
-    return measure_distance(original, original_index, tess, check).rms;
+    return measure_distance(original, original_index, tess, check);
+}
+
+/// The check's symmetric RMS (pn_surface_error's).
+inline double pn_surface_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
+                             int factor, double crease_angle_deg, MeasureOptions check, int threads) {
+    return pn_surface_error(base, original, original_index, factor, crease_angle_deg, check, threads).rms;
 }
 
 }  // namespace pnsimp
