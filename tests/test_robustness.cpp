@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -161,7 +162,12 @@ TEST(SimplifyCli, QemTrialReportsItsChoiceAndRefusesAnErrorBound) {
     const double pn = q["rms_pn"].get<double>(), qem = q["rms_qem"].get<double>();
     EXPECT_GT(pn, 0);
     EXPECT_GT(qem, 0);
-    EXPECT_EQ(q["kept"].get<std::string>(), qem < pn ? "qem" : "pn");
+    // The lower RMS is kept; a near tie (within 5 %) goes to the lower maximum of the same check.
+    const bool tie = q["near_tie"].get<bool>();
+    EXPECT_EQ(tie, std::max(pn, qem) <= 1.05 * std::min(pn, qem));
+    const bool take_qem = tie ? q["max_qem"].get<double>() < q["max_pn"].get<double>() : qem < pn;
+    if (tie) EXPECT_GT(std::min(q["max_pn"].get<double>(), q["max_qem"].get<double>()), 0.0);
+    EXPECT_EQ(q["kept"].get<std::string>(), take_qem ? "qem" : "pn");
     const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 300 --qem-trial");
     ASSERT_EQ(text.exit_code, 0) << text.err;
     EXPECT_NE(text.err.find("qem trial"), std::string::npos) << text.err;

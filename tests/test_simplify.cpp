@@ -440,6 +440,23 @@ TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
     EXPECT_LT(cad.stats.flat_rms_flat_first, cad.stats.flat_rms_fit_first);
 }
 
+namespace {
+
+// The options of the QEM trial tests: flat QEM (`trial` false) or the PN metric with creases at
+// 40° and the QEM trial, at `faces`, the output measured.
+SimplifyOptions trial_test_options(std::size_t faces, bool trial) {
+    SimplifyOptions o = options(trial ? Metric::PN : Metric::QEM, faces);
+    o.threads = 0;
+    o.measure_output = true;
+    if (trial) {
+        o.crease_angle_deg = 40;
+        o.qem_trial = true;
+    }
+    return o;
+}
+
+}  // namespace
+
 // The QEM trial with creases also tries flat QEM's own base (no creases, its vertices where its
 // quadrics put them) with flat patches first. On a CAD part that base, nearly all flat, is the
 // closest of the three (fandisk 2000: PN4 mean 0.95× flat QEM's, where the two crease bases
@@ -449,17 +466,8 @@ TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
 TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh fandisk = read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
-    SimplifyOptions q;
-    q.metric = Metric::QEM;
-    q.target_faces = 2000;
-    q.threads = 0;
-    q.measure_output = true;
-    const SimplifyResult flat = simplify(fandisk, q);
-    SimplifyOptions o = q;
-    o.metric = Metric::PN;
-    o.crease_angle_deg = 40;
-    o.qem_trial = true;
-    const SimplifyResult r = simplify(fandisk, o);
+    const SimplifyResult flat = simplify(fandisk, trial_test_options(2000, false));
+    const SimplifyResult r = simplify(fandisk, trial_test_options(2000, true));
     EXPECT_EQ(r.stats.output_faces, 2000u);
     EXPECT_EQ(r.stats.trial_kept, "qem-flat");
     EXPECT_GT(r.stats.trial_rms_qem_flat, 0.0);
@@ -471,8 +479,8 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     EXPECT_LT(r.stats.measured_mean, flat.stats.measured_mean);
     EXPECT_EQ(pnsimp::test::welded_boundary_edges(tessellate(r.mesh, 4, 0, 0)), 0u);
 
-    o.target_faces = 1000;
-    const SimplifyResult smooth = simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, o);
+    const SimplifyResult smooth =
+        simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, trial_test_options(1000, true));
     EXPECT_NE(smooth.stats.trial_kept, "qem-flat");
     EXPECT_EQ(smooth.stats.trial_rms_qem_flat, 0.0);
 }
@@ -484,17 +492,8 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
 TEST(SimplifyRealMeshes, QemTrialNearTieGoesToTheLowerMaximum) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh man = read_mesh(pnsimp::test::shared_data() + "/scan/man_cgal.off").mesh;
-    SimplifyOptions q;
-    q.metric = Metric::QEM;
-    q.target_faces = 3000;
-    q.threads = 0;
-    q.measure_output = true;
-    const SimplifyResult flat = simplify(man, q);
-    SimplifyOptions o = q;
-    o.metric = Metric::PN;
-    o.crease_angle_deg = 40;
-    o.qem_trial = true;
-    const SimplifyResult r = simplify(man, o);
+    const SimplifyResult flat = simplify(man, trial_test_options(3000, false));
+    const SimplifyResult r = simplify(man, trial_test_options(3000, true));
     EXPECT_TRUE(r.stats.trial_tie);
     EXPECT_LT(r.stats.trial_rms_qem, r.stats.trial_rms_pn);
     EXPECT_LE(r.stats.trial_rms_pn, 1.05 * r.stats.trial_rms_qem);
