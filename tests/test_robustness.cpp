@@ -166,7 +166,9 @@ TEST(SimplifyCli, QemTrialReportsItsChoiceAndRefusesAnErrorBound) {
     const bool tie = q["near_tie"].get<bool>();
     EXPECT_EQ(tie, std::max(pn, qem) <= 1.05 * std::min(pn, qem));
     const bool take_qem = tie ? q["max_qem"].get<double>() < q["max_pn"].get<double>() : qem < pn;
-    if (tie) EXPECT_GT(std::min(q["max_pn"].get<double>(), q["max_qem"].get<double>()), 0.0);
+    if (tie) {
+        EXPECT_GT(std::min(q["max_pn"].get<double>(), q["max_qem"].get<double>()), 0.0);
+    }
     EXPECT_EQ(q["kept"].get<std::string>(), take_qem ? "qem" : "pn");
     const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 300 --qem-trial");
     ASSERT_EQ(text.exit_code, 0) << text.err;
