@@ -504,31 +504,25 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             // check: on smooth scans flat QEM's base often won by 0.5–2 % of RMS with a larger
             // Hausdorff distance (man 3000 / 5000: 1.03 / 1.10× flat QEM's, the PN metric's base
             // 0.60 / 0.55×). The check measures each placed base as it measured it last, so its
-            // RMS is the one compared.
+            // RMS is the one compared. maxima: pn, qem, qem-flat (model units; 0 outside the tie).
+            double maxima[3] = {0, 0, 0};
+            bool tie = false;
             {
+                const char* const names[] = {"pn", "qem", "qem-flat"};
+                const double rms[] = {rms_pn, rms_qem, of.rms};
+                const TriangleMesh* const meshes[] = {&result.mesh, &qm, &own};
                 const double lowest = std::min({rms_pn, rms_qem, of.rms});
-                struct Candidate {
-                    const char* name;
-                    double rms;
-                    const TriangleMesh* mesh;
-                    double* max;
-                };
-                const Candidate all[] = {{"pn", rms_pn, &result.mesh, &st.trial_max_pn},
-                                         {"qem", rms_qem, &qm, &qs.trial_max_qem},
-                                         {"qem-flat", of.rms, &own, &os.trial_max_qem_flat}};
-                std::vector<const Candidate*> near;
-                for (const Candidate& c : all)
-                    if (std::isfinite(c.rms) && c.rms <= tie_margin * lowest) near.push_back(&c);
-                if (near.size() > 1) {
-                    const Candidate* pick = nullptr;
-                    for (const Candidate* c : near) {
-                        *c->max = pn_surface_error(*c->mesh, target, *index, 4, layout_angle, FitOptions{}.check,
-                                                   options.threads).max * scale;
-                        if (!pick || *c->max < *pick->max) pick = c;
-                    }
-                    chosen = pick->name;
-                    st.trial_tie = qs.trial_tie = os.trial_tie = true;
+                bool near[3];
+                for (int k = 0; k < 3; ++k) near[k] = std::isfinite(rms[k]) && rms[k] <= tie_margin * lowest;
+                tie = near[0] + near[1] + near[2] > 1;
+                int pick = -1;
+                for (int k = 0; tie && k < 3; ++k) {
+                    if (!near[k]) continue;
+                    maxima[k] = pn_surface_error(*meshes[k], target, *index, 4, layout_angle, FitOptions{}.check,
+                                                 options.threads).max * scale;
+                    if (pick < 0 || maxima[k] < maxima[pick]) pick = k;
                 }
+                if (tie) chosen = names[pick];
             }
             // All runs' times count, whichever is kept (os: its own engine's only with creases;
             // its fit time is the flat-first order's alone, as os left the engine before any fit).
@@ -536,7 +530,6 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             const double queue = st.time_queue + qs.time_queue + (own_engine ? os.time_queue : 0),
                          collapse = st.time_collapse + qs.time_collapse + (own_engine ? os.time_collapse : 0),
                          fit_time = st.time_fit + qs.time_fit + os.time_fit;
-            const double pn_max = st.trial_max_pn, qem_max = qs.trial_max_qem, own_max = os.trial_max_qem_flat;
             if (chosen == "qem") {
                 st = std::move(qs);
                 result.mesh = std::move(qm);
@@ -557,9 +550,10 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             st.trial_rms_pn = rms_pn;
             st.trial_rms_qem = rms_qem;
             st.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
-            st.trial_max_pn = pn_max;
-            st.trial_max_qem = qem_max;
-            st.trial_max_qem_flat = own_max;
+            st.trial_tie = tie;
+            st.trial_max_pn = maxima[0];
+            st.trial_max_qem = maxima[1];
+            st.trial_max_qem_flat = maxima[2];
             st.trial_kept = chosen;
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
