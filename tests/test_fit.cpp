@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
@@ -16,6 +17,7 @@
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/pn_triangle.h"
+#include "pnsimp/repair.h"
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
@@ -264,6 +266,14 @@ TEST(Fit, RefusesBadArguments) {
     fo = FitOptions{};
     fo.reverse_samples = -1;
     EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    fo = FitOptions{};
+    fo.tail_weight = -1;
+    EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    fo = FitOptions{};
+    fo.tail_weight = std::nan("");
+    EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    fo.tail_weight = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
 }
 
 #ifdef PNSIMP_SHARED_DATA
@@ -504,25 +514,152 @@ TEST(Fit, QemTrialTakesQemsBaseWhereItFitsBetter) {
     EXPECT_EQ(check_qem_trial(man, 1000), "qem");
 }
 
+namespace {
+
+using OptionChange = std::function<void(SimplifyOptions&)>;
+
+// Each change of `o` makes simplify() refuse with an InvalidArgument error naming `what`.
+void expect_refused(const TriangleMesh& in, const SimplifyOptions& o, std::initializer_list<OptionChange> changes,
+                    const std::string& what) {
+    for (const auto& change : changes) {
+        SimplifyOptions bad = o;
+        change(bad);
+        try {
+            simplify(in, bad);
+            ADD_FAILURE() << "accepted";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
+
 TEST(Fit, QemTrialRefusesWhatItCannotCompare) {
     const TriangleMesh sphere = shapes::icosphere(3);
     SimplifyOptions o;
     o.target_faces = 100;
     o.qem_trial = true;
-    for (auto change : std::initializer_list<std::function<void(SimplifyOptions&)>>{
-             [](SimplifyOptions& s) { s.metric = Metric::QEM; },
-             [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
-             [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
-             [](SimplifyOptions& s) { s.max_error = 0.01; },
-             [&](SimplifyOptions& s) { s.reference = &sphere; }}) {
-        SimplifyOptions bad = o;
-        change(bad);
-        try {
-            simplify(sphere, bad);
-            ADD_FAILURE() << "accepted";
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
-            EXPECT_NE(std::string(e.what()).find("QEM trial"), std::string::npos) << e.what();
+    expect_refused(sphere, o,
+                   {[](SimplifyOptions& s) { s.metric = Metric::QEM; },
+                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
+                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
+                    [](SimplifyOptions& s) { s.max_error = 0.01; }, [&](SimplifyOptions& s) { s.reference = &sphere; }},
+                   "QEM trial");
+}
+
+namespace {
+
+// The symmetric Hausdorff distance of a base's PN surface at N = 4, with samples of its own.
+double pn4_hausdorff(const TriangleMesh& original, const TriangleMesh& base) {
+    MeasureOptions mo;
+    mo.samples = 150000;
+    mo.seed = 7;
+    mo.threads = 1;
+    return measure_distance(original, tessellate(base, 4, 1), mo).max;
+}
+
+// The Hausdorff pass against the same run without it: its starting figures are that run's,
+// kept means a lower maximum for at most 1 % more RMS (in its check, and in a measurement of
+// its own), undone means the output of the run without it, bit for bit. Returns whether kept.
+bool check_hausdorff_pass(const TriangleMesh& in, SimplifyOptions o) {
+    o.threads = 1;
+    o.hausdorff_pass = false;
+    const SimplifyResult without = simplify(in, o);
+    o.hausdorff_pass = true;
+    const SimplifyResult with = simplify(in, o);
+    const SimplifyStats& s = with.stats;
+    EXPECT_TRUE(s.hausdorff_ran);
+    EXPECT_FALSE(without.stats.hausdorff_ran);
+    const double rms_without = without.stats.flat_faces > 0 ? without.stats.flat_rms_after
+                               : without.stats.fit_kept     ? without.stats.fit_rms_after
+                                                            : without.stats.fit_rms_before;
+    EXPECT_NEAR(s.hausdorff_rms_before, rms_without, 1e-9 * rms_without);
+    EXPECT_GT(s.hausdorff_max_before, 0.0);
+    if (s.hausdorff_kept) {
+        EXPECT_LT(s.hausdorff_max_after, s.hausdorff_max_before);
+        EXPECT_LE(s.hausdorff_rms_after, 1.01 * s.hausdorff_rms_before);
+        EXPECT_TRUE(with.mesh.positions != without.mesh.positions || with.mesh.normals != without.mesh.normals);
+        EXPECT_LT(pn4_hausdorff(in, with.mesh), pn4_hausdorff(in, without.mesh));
+    } else {
+        EXPECT_EQ(s.hausdorff_max_after, s.hausdorff_max_before);
+        EXPECT_EQ(with.mesh.positions, without.mesh.positions);
+        EXPECT_EQ(with.mesh.normals, without.mesh.normals);
+    }
+    EXPECT_EQ(with.mesh.triangles, without.mesh.triangles);
+    return s.hausdorff_kept;
+}
+
+}  // namespace
+
+TEST(Fit, HausdorffPassLowersTheMaximumOrLeavesTheBase) {
+    SimplifyOptions o;
+    o.target_faces = 200;
+    for (const TriangleMesh& in : {shapes::torus(60, 30), shapes::dome_cylinder(48)}) check_hausdorff_pass(in, o);
+}
+
+TEST(Fit, HausdorffPassRefusesWhatItCannotDo) {
+    SimplifyOptions o;
+    o.target_faces = 100;
+    o.hausdorff_pass = true;
+    expect_refused(shapes::icosphere(3), o,
+                   {[](SimplifyOptions& s) { s.metric = Metric::QEM; },
+                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
+                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
+                    [](SimplifyOptions& s) { s.max_error = 0.01; }},
+                   "Hausdorff pass");
+}
+
+// A coarse base of a small scan whose worst spot the default fit leaves (measured: suzanne at
+// 200 faces, Hausdorff distance of the check 0.41 -> 0.29, RMS lower too).
+TEST(Fit, HausdorffPassLowersTheMaximumOfASmallScan) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
+    SimplifyOptions o;
+    o.target_faces = 200;
+    EXPECT_TRUE(check_hausdorff_pass(suzanne, o));
+}
+
+// With the QEM trial: the kept base is one of the candidates; if its maximum after the pass is
+// above flat QEM's own, no other candidate within 1.25× the lowest RMS measured within it; where
+// the first choice stayed above it, the base kept instead is within it. Suzanne at 300 faces:
+// flat QEM's collapses kept (RMS 0.0084), flat QEM's own base 1.04× its RMS and above the
+// maximum, the PN metric's base (within it) 1.67×: no switch. (man 2000 switches, from flat QEM's
+// collapses to the PN metric's base, 1.13× their RMS: too slow a test under the sanitizers.)
+TEST(Fit, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCan) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
+    repair(suzanne);  // as pnsimp simplify does (the figures above are the CLI's)
+    SimplifyOptions o;
+    o.target_faces = 300;
+    o.crease_angle_deg = 40;
+    o.qem_trial = true;
+    o.hausdorff_pass = true;
+    o.threads = 1;
+    const SimplifyStats s = simplify(suzanne, o).stats;
+    ASSERT_TRUE(s.hausdorff_ran);
+    ASSERT_GT(s.hausdorff_flat_max, 0.0);
+    const std::map<std::string, double> maxima = {{"pn", s.trial_max_pn}, {"qem", s.trial_max_qem}, {"qem-flat", s.trial_max_qem_flat}};
+    ASSERT_TRUE(maxima.count(s.trial_kept)) << s.trial_kept;
+    if (!s.hausdorff_switched_from.empty()) {
+        EXPECT_NE(s.hausdorff_switched_from, s.trial_kept);
+        EXPECT_LE(s.hausdorff_max_after, s.hausdorff_flat_max);
+        EXPECT_LE(maxima.at(s.trial_kept), s.hausdorff_flat_max);
+    }
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::map<std::string, double> rms = {{"pn", s.trial_rms_pn}, {"qem", s.trial_rms_qem},
+                                               {"qem-flat", s.trial_rms_qem_flat > 0 ? s.trial_rms_qem_flat : inf}};
+    const double lowest = std::min({rms.at("pn"), rms.at("qem"), rms.at("qem-flat")});
+    EXPECT_GT(s.hausdorff_max_after, s.hausdorff_flat_max);  // measured: the case checked below
+    std::size_t compared = 0;
+    if (s.hausdorff_max_after > s.hausdorff_flat_max) {
+        for (const auto& [name, m] : maxima) {
+            if (name != s.trial_kept && rms.at(name) <= 1.25 * lowest) {
+                EXPECT_GT(m, s.hausdorff_flat_max) << name;  // measured (not 0) and above
+                ++compared;
+            }
         }
     }
+    EXPECT_GE(compared, 1u);
 }

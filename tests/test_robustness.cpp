@@ -181,6 +181,36 @@ TEST(SimplifyCli, QemTrialReportsItsChoiceAndRefusesAnErrorBound) {
     EXPECT_FALSE(fs::exists(tmp.file("d.ply")));
 }
 
+// --hausdorff-pass on the command line: the JSON gives the check's figures before and after
+// (kept: a lower maximum for at most 1 % more RMS; undone: the same figures), the text report a
+// line; with --max-error or --metric qem it is refused before any file is written.
+TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
+    TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::dome_cylinder(48));
+    const auto j = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("a.ply") + "' --faces 200 --hausdorff-pass --json");
+    ASSERT_EQ(j.exit_code, 0) << j.err;
+    const auto h = nlohmann::json::parse(j.out)["hausdorff_pass"];
+    ASSERT_TRUE(h.is_object()) << j.out;
+    const double before = h["max_before"].get<double>(), after = h["max_after"].get<double>();
+    EXPECT_GT(before, 0);
+    if (h["kept"].get<bool>()) {
+        EXPECT_LT(after, before);
+        EXPECT_LE(h["rms_after"].get<double>(), 1.01 * h["rms_before"].get<double>());
+    } else {
+        EXPECT_EQ(after, before);
+    }
+    EXPECT_EQ(h["trial_flat_max"].get<double>(), 0.0) << "no trial";
+    const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 200 --hausdorff-pass");
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    EXPECT_NE(text.err.find("hausdorff     maximum of the check"), std::string::npos) << text.err;
+    for (const std::string& flags : {std::string(" --max-error 0.01"), std::string(" --metric qem")}) {
+        const auto bad = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("d.ply") + "' --faces 200 --hausdorff-pass" + flags);
+        EXPECT_EQ(bad.exit_code, 2) << flags << ": a usage error";
+        EXPECT_NE(bad.err.find("Hausdorff pass"), std::string::npos) << bad.err;
+        EXPECT_FALSE(fs::exists(tmp.file("d.ply")));
+    }
+}
+
 TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
     // Four jobs, both metrics, each single-threaded inside, run serially and then all at once.
     std::vector<TriangleMesh> inputs = {shapes::torus(60, 30), shapes::icosphere(4), shapes::cube_grid(12),

@@ -65,6 +65,13 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
                                                             {"near_tie", s.trial_tie},
                                                             {"max_pn", s.trial_max_pn}, {"max_qem", s.trial_max_qem},
                                                             {"max_qem_flat", s.trial_max_qem_flat}}},
+        {"hausdorff_pass", !s.hausdorff_ran ? nlohmann::json(nullptr)
+                                            : nlohmann::json{{"kept", s.hausdorff_kept}, {"max_before", s.hausdorff_max_before},
+                                                             {"max_after", s.hausdorff_max_after},
+                                                             {"rms_before", s.hausdorff_rms_before},
+                                                             {"rms_after", s.hausdorff_rms_after},
+                                                             {"trial_flat_max", s.hausdorff_flat_max},
+                                                             {"trial_switched_from", s.hausdorff_switched_from}}},
         {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
         {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
         {"collapses", s.collapses},
@@ -141,6 +148,15 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                     maxima += fmt::format("{}{} {:.6g}", maxima.empty() ? "" : ", ", name, m);
             fmt::print(out, "                RMS within 5 %: kept the lower maximum of the same check ({})\n", maxima);
         }
+    }
+    if (!j["hausdorff_pass"].is_null()) {
+        const auto& h = j["hausdorff_pass"];
+        fmt::print(out, "  hausdorff     maximum of the check {:.6g} -> {:.6g}, RMS {:.6g} -> {:.6g}: {}\n",
+                   h["max_before"].get<double>(), h["max_after"].get<double>(), h["rms_before"].get<double>(),
+                   h["rms_after"].get<double>(), h["kept"].get<bool>() ? "kept" : "undone (no lower maximum within 1 % of RMS)");
+        if (const auto from = h["trial_switched_from"].get<std::string>(); !from.empty())
+            fmt::print(out, "                the {} base stayed above flat QEM's own maximum {:.6g}: kept the lowest RMS within it\n",
+                       from, h["trial_flat_max"].get<double>());
     }
     if (j["crease_angle"].get<double>() > 0)
         fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more){}\n",

@@ -46,7 +46,7 @@ Command add_simplify(CLI::App& app) {
         std::vector<double> lambda;
         std::string lambda_mix;  // empty: normalized, raw with --features
         bool features = false, no_features = false, json = false, quiet = false, ascii = false, file_normals = false,
-             fit_positions = false, flat_patches = false, no_flat_patches = false, qem_trial = false;
+             fit_positions = false, flat_patches = false, no_flat_patches = false, qem_trial = false, hausdorff_pass = false;
         bool no_repair = false;
         double weld = 0, max_memory = 0;
         int tessellate = 0, threads = 0;
@@ -131,6 +131,13 @@ Command add_simplify(CLI::App& app) {
                   "the base whose PN surface measures the lower RMS (the report says which); about twice the time. "
                   "With flat patches, flat QEM's own base (no creases, its vertices not moved) made flat first is a "
                   "third candidate (a CAD part's best, nearly all flat). Not with --max-error");
+    cmd->add_flag("--hausdorff-pass", o->hausdorff_pass,
+                  "pn with a fit: a last fit of the base that weighs the points furthest from the input (and of the "
+                  "input furthest from the surface) up to 30x more; kept only if the measured Hausdorff distance of "
+                  "its check falls and its RMS rises by at most 1 %. With --qem-trial and flat patches, if the kept "
+                  "base then still measures a larger Hausdorff distance than flat QEM's own output, the candidate with "
+                  "the lowest RMS among those within it (and within 1.25x the lowest RMS) is kept instead. Not with "
+                  "--max-error");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight,
@@ -218,6 +225,7 @@ Command add_simplify(CLI::App& app) {
         if (o->flat_patches) s.flat_patches = true;
         if (o->no_flat_patches) s.flat_patches = false;
         s.qem_trial = o->qem_trial;
+        s.hausdorff_pass = o->hausdorff_pass;
         s.max_normal_change_deg = o->max_change;
         s.crease_angle_deg = o->crease;
         s.crease_min_edges = o->crease_min_edges;

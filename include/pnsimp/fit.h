@@ -41,11 +41,18 @@ struct FitOptions {
     /// the face's area) pulled toward their closest
     /// points on the PN surface tessellated at check_factor. 0 = only the surface's own points.
     int reverse_samples = 20;
+    /// The Hausdorff pass (W; 0 = off): the points furthest from the other surface, in both
+    /// directions, weigh up to W times more (1 + W (d / d_max)⁴ for the patches' grid points;
+    /// the original's vertices beyond d_max / 2 join the reverse samples), and the result is
+    /// kept only if the check's maximum falls and its RMS rises by at most `tail_rms_rise`.
+    double tail_weight = 0;
+    double tail_rms_rise = 0.01;
     int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
 
 struct FitReport {
     double rms_before = 0, rms_after = 0;  ///< the final check's symmetric RMS, model units
+    double max_before = 0, max_after = 0;  ///< its maximum (measured with tail_weight only)
     int steps = 0, steps_accepted = 0;
     std::size_t free_normals = 0, free_positions = 0;
     std::size_t reverted = 0;  ///< vertex updates undone: a normal against a face, or a face flipped

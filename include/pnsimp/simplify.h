@@ -99,6 +99,13 @@ struct SimplifyOptions {
     /// metric's base is not always the better start for the fit (docs/results.md); costs a second
     /// engine run and placement.
     bool qem_trial = false;
+    /// PN with a fit, without max_error: a last fit of the kept base that weighs the points
+    /// furthest from the other surface (both directions) up to 30× more, kept only if the
+    /// check's maximum distance falls and its RMS rises by at most 1 % (FitOptions::tail_weight).
+    /// With qem_trial and flat patches, if the kept base's maximum is still above that of flat
+    /// QEM's own output (flat, as `--metric qem` gives it), the candidate with the lowest RMS
+    /// among those within it (and within 1.25× the lowest RMS) is kept instead (and gets the pass).
+    bool hausdorff_pass = false;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
     /// (degrees) or loses its area. 60° keeps folds out while allowing collapses across mild
@@ -223,10 +230,21 @@ struct SimplifyStats {
     double trial_rms_pn = 0, trial_rms_qem = 0, trial_rms_qem_flat = 0;
     /// qem_trial, a near tie (RMS within 5 % of the lowest): the candidates
     /// in it were measured again by the same check and the lowest maximum kept; their maxima
-    /// (model units; 0 for a candidate outside the tie).
+    /// (model units; 0 for a candidate outside the tie, unless the Hausdorff pass looked for
+    /// one within flat QEM's maximum).
     bool trial_tie = false;
     double trial_max_pn = 0, trial_max_qem = 0, trial_max_qem_flat = 0;
     std::string trial_kept;
+    /// hausdorff_pass: the check's maximum and RMS (model units) before and after, and whether
+    /// the pass was kept.
+    double hausdorff_max_before = 0, hausdorff_max_after = 0, hausdorff_rms_before = 0, hausdorff_rms_after = 0;
+    bool hausdorff_kept = false, hausdorff_ran = false;
+    /// hausdorff_pass with qem_trial and flat patches: the maximum (model units) of flat QEM's
+    /// own output, flat, that the trial's candidates had to stay within (0: not measured).
+    double hausdorff_flat_max = 0;
+    /// The candidate first kept, whose maximum after the pass stayed above flat_max, where one
+    /// within it was kept instead (empty otherwise).
+    std::string hausdorff_switched_from;
     /// The output's measured error against the input (model units), as it will be used (see
     /// max_error): set with max_error or measure_output.
     bool measured = false;

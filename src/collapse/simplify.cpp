@@ -21,6 +21,9 @@ namespace {
 
 // The QEM trial's near tie: candidates whose placed RMS is within this factor of the lowest.
 constexpr double tie_margin = 1.05;
+// The Hausdorff pass's switch to a base within flat QEM's maximum: at most this much more RMS
+// than the lowest (man 2000 took 1.13×; unbounded, suzanne at 300 faces traded 1.67×).
+constexpr double switch_margin = 1.25;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -49,6 +52,9 @@ void check_options(const SimplifyOptions& o, std::size_t faces, std::size_t vert
     if (o.qem_trial && (o.metric != Metric::PN || o.base_normals == BaseNormals::Carried ||
                         o.base_normals == BaseNormals::Surface || o.max_error > 0 || o.reference))
         bad("the QEM trial needs the PN metric with a fit (normals auto or fit), no maximum error and no reference");
+    if (o.hausdorff_pass && (o.metric != Metric::PN || o.base_normals == BaseNormals::Carried ||
+                             o.base_normals == BaseNormals::Surface || o.max_error > 0))
+        bad("the Hausdorff pass needs the PN metric with a fit (normals auto or fit) and no maximum error");
 }
 
 // The RMS of a placed base's PN surface as place() measured it last: the fit's check, or flat
@@ -368,6 +374,21 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         if (options.metric == Metric::QEM) return measure_distance(target, *index, placed, mo);
         return measure_distance(target, *index, tessellate(placed, options.error_factor, options.threads, layout_angle), mo);
     };
+    // The Hausdorff pass (SimplifyOptions::hausdorff_pass): a last fit weighing the points
+    // furthest from the other surface, kept only if the check's maximum falls.
+    auto hausdorff = [&](TriangleMesh& m) {
+        FitOptions ho = fo;
+        ho.tail_weight = 30;
+        return fit_pn_surface(m, target, *index, ho);
+    };
+    auto record_pass = [&](const FitReport& hr, SimplifyStats& s) {
+        s.hausdorff_ran = true;
+        s.hausdorff_kept = hr.kept;
+        s.hausdorff_max_before = hr.max_before * scale;
+        s.hausdorff_max_after = hr.max_after * scale;
+        s.hausdorff_rms_before = hr.rms_before * scale;
+        s.hausdorff_rms_after = hr.rms_after * scale;
+    };
     if (options.max_error > 0) {
         // Error-bounded: the largest number of the engine's collapses whose output, measured,
         // is within the bound. A search over the collapse log, keeping ok(lo) and
@@ -492,6 +513,15 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 own = qm;  // no creases: the same collapses
                 os = qs;
             }
+            // With the Hausdorff pass, flat QEM's own output as it is (flat, unplaced) is the
+            // maximum to stay within (below).
+            double flat_max = std::numeric_limits<double>::infinity();
+            if (options.hausdorff_pass && try_own) {
+                MeasureOptions fm = FitOptions{}.check;
+                fm.threads = options.threads;
+                fm.samples = std::clamp<std::size_t>(20 * std::max(target.num_faces(), 16 * own.num_faces()), 20000, 100000);
+                flat_max = measure_distance(target, *index, own, fm).max * scale;
+            }
             qm = place(std::move(qm), qc, qs);
             const double rms_pn = placed_rms(st), rms_qem = placed_rms(qs);
             FlatFirst of;
@@ -499,30 +529,61 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 move_to_surface(own, target, *index, target_normals, /*move=*/false);
                 of = flat_first_order(own, std::min(rms_pn, rms_qem), os);
             }
-            std::string chosen = of.rms < std::min(rms_pn, rms_qem) ? "qem-flat" : rms_qem < rms_pn ? "qem" : "pn";
-            // A near tie (RMS within 5 % of the lowest) goes to the lower maximum of the same
-            // check: on smooth scans flat QEM's base often won by 0.5–2 % of RMS with a larger
-            // Hausdorff distance (man 3000 / 5000: 1.03 / 1.10× flat QEM's, the PN metric's base
-            // 0.60 / 0.55×). The check measures each placed base as it measured it last, so its
-            // RMS is the one compared. maxima: pn, qem, qem-flat (model units; 0 outside the tie).
+            std::string chosen;
+            // The lowest RMS is kept, but a near tie (RMS within 5 % of the lowest) goes to the
+            // lower maximum of the same check: on smooth scans flat QEM's base often won by
+            // 0.5–2 % of RMS with a larger Hausdorff distance (man 3000 / 5000: 1.03 / 1.10× flat
+            // QEM's, the PN metric's base 0.60 / 0.55×). The check measures each placed base as
+            // it measured it last, so its RMS is the one compared. With the Hausdorff pass the
+            // kept base then gets the pass, and if its maximum is still above flat QEM's own
+            // output's, the candidate with the lowest RMS among those within that maximum and
+            // switch_margin of the lowest RMS is kept instead and gets the pass (man 2000: flat
+            // QEM's collapses measured 12 % lower RMS and 1.01× flat QEM's Hausdorff distance,
+            // the PN metric's base 0.60×). maxima: pn, qem, qem-flat (model units; 0 where not
+            // measured).
             double maxima[3] = {0, 0, 0};
             bool tie = false;
+            std::optional<FitReport> pass;
+            double pass_time = 0;
+            std::string switched_from;
             {
                 const char* const names[] = {"pn", "qem", "qem-flat"};
                 const double rms[] = {rms_pn, rms_qem, of.rms};
-                const TriangleMesh* const meshes[] = {&result.mesh, &qm, &own};
+                TriangleMesh* const meshes[] = {&result.mesh, &qm, &own};
+                auto max_of = [&](int k) {
+                    if (maxima[k] == 0)
+                        maxima[k] = pn_surface_error(*meshes[k], target, *index, 4, layout_angle, FitOptions{}.check,
+                                                     options.threads).max * scale;
+                    return maxima[k];
+                };
                 const double lowest = std::min({rms_pn, rms_qem, of.rms});
+                int pick = of.rms < std::min(rms_pn, rms_qem) ? 2 : rms_qem < rms_pn ? 1 : 0;
                 bool near[3];
                 for (int k = 0; k < 3; ++k) near[k] = std::isfinite(rms[k]) && rms[k] <= tie_margin * lowest;
                 tie = near[0] + near[1] + near[2] > 1;
-                int pick = -1;
-                for (int k = 0; tie && k < 3; ++k) {
-                    if (!near[k]) continue;
-                    maxima[k] = pn_surface_error(*meshes[k], target, *index, 4, layout_angle, FitOptions{}.check,
-                                                 options.threads).max * scale;
-                    if (pick < 0 || maxima[k] < maxima[pick]) pick = k;
+                if (tie) {
+                    pick = -1;
+                    for (int k = 0; k < 3; ++k)
+                        if (near[k] && (pick < 0 || max_of(k) < max_of(pick))) pick = k;
                 }
-                if (tie) chosen = names[pick];
+                if (options.hausdorff_pass) {
+                    pass = hausdorff(*meshes[pick]);
+                    pass_time += pass->seconds;
+                    if (std::isfinite(flat_max) && pass->max_after * scale > flat_max) {
+                        int within = -1;
+                        for (int k = 0; k < 3; ++k)
+                            if (k != pick && rms[k] <= switch_margin * lowest && max_of(k) <= flat_max &&
+                                (within < 0 || rms[k] < rms[within]))
+                                within = k;
+                        if (within >= 0) {
+                            switched_from = names[pick];
+                            pick = within;
+                            pass = hausdorff(*meshes[pick]);
+                            pass_time += pass->seconds;
+                        }
+                    }
+                }
+                chosen = names[pick];
             }
             // All runs' times count, whichever is kept (os: its own engine's only with creases;
             // its fit time is the flat-first order's alone, as os left the engine before any fit).
@@ -546,15 +607,23 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             }
             st.time_queue = queue;
             st.time_collapse = collapse;
-            st.time_fit = fit_time;
+            st.time_fit = fit_time + pass_time;
             st.trial_rms_pn = rms_pn;
             st.trial_rms_qem = rms_qem;
             st.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
+            if (pass && !pass->skipped) record_pass(*pass, st);
             st.trial_tie = tie;
+            st.hausdorff_flat_max = std::isfinite(flat_max) ? flat_max : 0;
+            st.hausdorff_switched_from = switched_from;
             st.trial_max_pn = maxima[0];
             st.trial_max_qem = maxima[1];
             st.trial_max_qem_flat = maxima[2];
             st.trial_kept = chosen;
+        }
+        if (options.hausdorff_pass && !options.qem_trial && !st.fit_skipped) {
+            const FitReport hr = hausdorff(result.mesh);
+            record_pass(hr, st);
+            st.time_fit += hr.seconds;
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }

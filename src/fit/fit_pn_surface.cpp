@@ -117,6 +117,10 @@ public:
         if (unknowns_ == 0) return rep;
         double energy = evaluate();
         set_input_normals();
+        if (o_.tail_weight > 0) {
+            weigh_the_tail();
+            energy = evaluate();
+        }
         double mu = 1e-3;
         for (int it = 0; it < o_.iterations; ++it) {
             ++rep.steps;
@@ -210,6 +214,7 @@ private:
         const bool warm = foot_.size() == nf * S;
         foot_.resize(nf * S);
         foot_normal_.resize(nf * S);
+        if (!tail_.empty()) forward_distance_.resize(nf * S);
         std::vector<double> face_energy(nf, 0.0);
         parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
@@ -224,7 +229,8 @@ private:
                                                         : index_.closest(p);
                     foot_[k] = h.point;
                     foot_normal_[k] = foot_normal(p, h);
-                    sum += w * h.distance * h.distance;
+                    sum += w * forward_weight(k) * h.distance * h.distance;
+                    if (!tail_.empty()) forward_distance_[k] = h.distance;
                 }
                 face_energy[i] = sum;
             }
@@ -299,7 +305,7 @@ private:
                         if (pofs[k] >= 0)
                             for (int c = 0; c < 3; ++c) J[std::size_t(pofs[k] + c)] = gr.d_position[k][c];
                     }
-                    accumulate(w, r);
+                    accumulate(w * forward_weight(i * S + s), r);
                 }
                 // Points of the original whose closest point lies on this face's patch: the
                 // tessellated point there is Σ λ_c b(a_c) over its triangle's corners.
@@ -365,6 +371,48 @@ private:
         if (solver_.info() != Eigen::Success || !delta.allFinite()) return false;
         apply(delta, t1, t2, rep);
         return true;
+    }
+
+    double forward_weight(std::size_t k) const { return tail_.empty() ? 1.0 : tail_[k]; }
+
+    // The tail (FitOptions::tail_weight): with d_max the largest distance found in either
+    // direction (grid points of the patches to the original, the original's vertices to the
+    // surface tessellated at check_factor), a grid point at distance d weighs
+    // 1 + W (d / d_max)⁴, and each vertex of the original with d > d_max / 2 joins the reverse
+    // samples with W (d / d_max)⁴ times their mean weight: the fit then trades a little of its
+    // sum of squares for the few points that make the Hausdorff distance.
+    void weigh_the_tail() {
+        const std::size_t n = foot_.size();
+        forward_distance_.assign(n, 0.0);
+        tail_.assign(n, 1.0);
+        evaluate();  // fills forward_distance_ (the weights are still 1)
+        evaluate_reverse();  // tess_ at check_factor
+        std::vector<double> rev_d(original_.num_vertices(), 0.0);
+        if (!tess_.triangles.empty()) {
+            const SurfaceIndex tess_index(tess_);
+            parallel_ranges(rev_d.size(), o_.threads, 256, [&](std::size_t b, std::size_t e) {
+                for (std::size_t v = b; v < e; ++v) rev_d[v] = tess_index.closest(original_.positions[v]).distance;
+            });
+        }
+        double d_max = 0;
+        for (double d : forward_distance_) d_max = std::max(d_max, d);
+        for (double d : rev_d) d_max = std::max(d_max, d);
+        if (!(d_max > 0)) {
+            tail_.clear();
+            return;
+        }
+        const double W = o_.tail_weight;
+        for (std::size_t k = 0; k < n; ++k) tail_[k] = 1 + W * std::pow(forward_distance_[k] / d_max, 4);
+        double mean_w = 0;
+        for (const auto& r : rev_) mean_w += r.w;
+        mean_w = rev_.empty() ? 0 : mean_w / double(rev_.size());
+        if (!(mean_w > 0)) {  // no reverse samples: weigh the vertices as a face's share of the area
+            double area = 0;
+            for (std::size_t i = 0; i < layout_.faces.size(); ++i) area += face_area(i);
+            mean_w = area / double(std::max<std::size_t>(1, 3 * layout_.faces.size()));
+        }
+        for (std::size_t v = 0; v < rev_d.size(); ++v)
+            if (rev_d[v] > 0.5 * d_max) rev_.push_back({original_.positions[v], mean_w * W * std::pow(rev_d[v] / d_max, 4)});
     }
 
     // Points of the original: on each face the three points of the degree-2 quadrature
@@ -532,6 +580,7 @@ private:
     std::vector<int> normal_col_, position_col_;
     int unknowns_ = 0;
     std::vector<Vec3> foot_, foot_normal_;
+    std::vector<double> tail_, forward_distance_;  // per grid point: its weight and distance (tail only)
     // Reverse samples (points of the original) and, from the last evaluation, the tessellation
     // they were projected onto: its points per face (tess_param_ order), each sample's triangle
     // (face × tess_tri_.size() + local), barycentric weights and direction; samples by face.
@@ -556,26 +605,39 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
     const auto t0 = std::chrono::steady_clock::now();
     if (!base.has_normals()) throw Error(ErrorKind::InvalidArgument, "fit: the base mesh has no normals");
     if (o.iterations < 0 || o.sample_factor < 1 || o.sample_factor > 64 || o.check_factor < 1 || o.check_factor > 1024 ||
-        o.reverse_samples < 0)
+        o.reverse_samples < 0 || !(o.tail_weight >= 0) || !std::isfinite(o.tail_weight) ||
+        !(o.tail_rms_rise >= 0) || !std::isfinite(o.tail_rms_rise))
         throw Error(ErrorKind::InvalidArgument,
-                    "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024], reverse samples ≥ 0");
+                    "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024], reverse samples ≥ 0, tail "
+                    "weight and tail RMS rise finite and ≥ 0");
     FitReport rep;
     if (base.num_faces() > o.max_faces) {
         rep.skipped = true;
         return rep;
     }
     const TriangleMesh before = base;
-    rep.rms_before = check_rms(base, original, original_index, o);
-    {
-        const double rms_before = rep.rms_before;
-        rep = Fitter(base, original, original_index, o).run();
-        rep.rms_before = rms_before;
+    const bool tail = o.tail_weight > 0;
+    auto check = [&] { return pn_surface_error(base, original, original_index, o.check_factor, o.crease_angle_deg, o.check, o.threads); };
+    DistanceReport start;
+    if (tail) start = check();
+    else start.rms = check_rms(base, original, original_index, o);
+    rep = Fitter(base, original, original_index, o).run();
+    rep.rms_before = start.rms;
+    rep.max_before = start.max;
+    if (rep.steps_accepted) {
+        const DistanceReport end = tail ? check() : DistanceReport{};
+        rep.rms_after = tail ? end.rms : check_rms(base, original, original_index, o);
+        rep.max_after = end.max;
+    } else {
+        rep.rms_after = rep.rms_before;
+        rep.max_after = rep.max_before;
     }
-    rep.rms_after = rep.steps_accepted ? check_rms(base, original, original_index, o) : rep.rms_before;
-    rep.kept = rep.rms_after < rep.rms_before;
+    rep.kept = tail ? rep.max_after < rep.max_before && rep.rms_after <= (1 + o.tail_rms_rise) * rep.rms_before
+                    : rep.rms_after < rep.rms_before;
     if (!rep.kept) {
         base = before;
         rep.rms_after = rep.rms_before;
+        rep.max_after = rep.max_before;
     }
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return rep;
