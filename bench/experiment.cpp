@@ -315,6 +315,16 @@ int main(int argc, char** argv) {
                 const TriangleMesh cr = simplify_timed(pnr, s);
                 record("r_pn_crease40_qemtrial_pn4", tessellate(cr, 4, 0, 0.0), s, true, false);  // split edges
             }
+            // The same with the Hausdorff pass (`--hausdorff-pass`): a last fit weighing the
+            // furthest points, and a base within flat QEM's maximum preferred where the trial has one.
+            if (want({"t_pn_crease40_qemtrial_hausdorff_pn4"})) {
+                SimplifyOptions pnt;
+                pnt.crease_angle_deg = 40;
+                pnt.qem_trial = true;
+                pnt.hausdorff_pass = true;
+                const TriangleMesh ct = simplify_timed(pnt, s);
+                record("t_pn_crease40_qemtrial_hausdorff_pn4", tessellate(ct, 4, 0, 0.0), s, true, false);  // split edges
+            }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
                 SimplifyOptions pnc = raw;
                 pnc.crease_angle_deg = 40;

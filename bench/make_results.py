@@ -30,6 +30,8 @@ NAMES = {
     "z_pn_default_flat_pn4": "pn default with flat patches (`--flat-patches`) + PN4",
     "q_pn_default_qemtrial_pn4": "pn default with the QEM trial (`--qem-trial`) + PN4",
     "r_pn_crease40_qemtrial_pn4": "pn default with creases at 40° and the QEM trial (`--crease-angle 40 --qem-trial`) + PN4",
+    "t_pn_crease40_qemtrial_hausdorff_pn4": "pn default with creases at 40°, the QEM trial and the Hausdorff pass "
+                                            "(`--crease-angle 40 --qem-trial --hausdorff-pass`) + PN4",
 }
 
 # CSV of every cell
@@ -118,7 +120,8 @@ for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit no
                  ("z_pn_default_flat_pn4", "default, flat patches + PN4"),
                  ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**"),
                  ("q_pn_default_qemtrial_pn4", "default, QEM trial + PN4"),
-                 ("r_pn_crease40_qemtrial_pn4", "**default, creases 40°, QEM trial + PN4**")):
+                 ("r_pn_crease40_qemtrial_pn4", "**default, creases 40°, QEM trial + PN4**"),
+                 ("t_pn_crease40_qemtrial_hausdorff_pn4", "**default, creases 40°, QEM trial, Hausdorff pass + PN4**")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
     out.append(f"| {label} | {cellfmt(k, 'a_qem_flat', subset=fixed)} | {cellfmt(k, 'g_cgal_lt', subset=fixed)} | "
@@ -131,6 +134,7 @@ creased = "y_pn_default_crease40_pn4"
 flat = "z_pn_default_flat_pn4"
 trial = "q_pn_default_qemtrial_pn4"
 trial_creased = "r_pn_crease40_qemtrial_pn4"
+hausdorff = "t_pn_crease40_qemtrial_hausdorff_pn4"
 def target_lines(k, title):
     checks = [("beats (a) qem flat, same faces", share(k, "a_qem_flat", subset=fixed), 0.9),
               ("beats (g) CGAL Lindstrom-Turk, same faces", share(k, "g_cgal_lt", subset=fixed), 0.9),
@@ -187,6 +191,20 @@ def trial_lines(k, base, title):
 trial_lines(trial, best, "the default with `--qem-trial` + PN4 (flat QEM's collapses placed and fitted too, the lower "
                          "measured RMS kept)")
 trial_lines(trial_creased, creased, "the default with `--crease-angle 40 --qem-trial` + PN4")
+hb, hchanged = against(hausdorff, trial_creased)
+if hb:
+    target_lines(hausdorff, "the default with `--crease-angle 40 --qem-trial --hausdorff-pass` + PN4")
+    out.append(f"What the Hausdorff pass buys over the same run without it (`--crease-angle 40 --qem-trial`), both + PN4: "
+               f"the output differs in {len(hchanged)} of {len(hb)} cells; Hausdorff lower in "
+               f"{sum(z['max_rel'] < x['max_rel'] for _, z, x in hchanged)} of them, higher in "
+               f"{sum(z['max_rel'] > x['max_rel'] for _, z, x in hchanged)}, median ratio "
+               f"{statistics.median(z['max_rel'] / x['max_rel'] for _, z, x in hchanged) if hchanged else float('nan'):.3f}, best "
+               f"{min((z['max_rel'] / x['max_rel'] for _, z, x in hchanged), default=float('nan')):.3f}; mean lower in "
+               f"{sum(z['mean_rel'] < x['mean_rel'] for _, z, x in hchanged)}, median ratio "
+               f"{statistics.median(z['mean_rel'] / x['mean_rel'] for _, z, x in hchanged) if hchanged else float('nan'):.3f}, worst "
+               f"{max((z['mean_rel'] / x['mean_rel'] for _, z, x in hchanged), default=float('nan')):.3f}; "
+               f"time (simplification), median ratio {statistics.median(z['seconds'] / x['seconds'] for _, z, x in hb):.2f} "
+               f"(each variant's times are from the session that ran it; the VM's speed varies by up to 1.7× between sessions).\n")
 out.append("What the normalized λ mix buys (issue 5 item 2): the default against the same fit of normals and "
            "positions with the paper's raw mix, both + PN4: mean lower in "
            f"{compare(best, raw, subset=fixed)}; RMS lower in {compare(best, raw, 'rms_rel', fixed)}; Hausdorff lower in "
@@ -194,7 +212,8 @@ out.append("What the normalized λ mix buys (issue 5 item 2): the default agains
 out.append("By kind of mesh, default + PN4, and with `--crease-angle 40` (wins / cells):\n")
 out.append("| comparison | " + " | ".join(name for _, name in [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD"), ("dirty", "dirty inputs")]) + " |")
 out.append("|---|---|---|---|---|")
-for k, suffix in ((best, ""), (creased, ", creases 40°"), (trial_creased, ", creases 40°, QEM trial")):
+for k, suffix in ((best, ""), (creased, ", creases 40°"), (trial_creased, ", creases 40°, QEM trial"),
+                  (hausdorff, ", creases 40°, QEM trial, Hausdorff pass")):
     if not pairs_of(k, "a_qem_flat", "mean_rel", fixed):
         continue
     for y, f, label, nw in (("a_qem_flat", "mean_rel", "beats (a)", False), ("g_cgal_lt", "mean_rel", "beats (g) LT", False),
@@ -242,6 +261,7 @@ pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn
                  (trial_creased, "a_qem_flat", "pn creases 40°, QEM trial + PN4 vs (a)"),
                  (trial_creased, "g_cgal_lt", "pn creases 40°, QEM trial + PN4 vs (g) LT"),
                  (trial_creased, "qem_flat_2x", "pn creases 40°, QEM trial + PN4 vs qem 2x faces"),
+                 (hausdorff, "a_qem_flat", "pn creases 40°, QEM trial, Hausdorff pass + PN4 vs (a)"),
                  ("a_qem_flat", "g_cgal_lt", "(a) vs (g) LT"),
                  ("a_qem_flat", "f_meshopt", "(a) vs (f) meshoptimizer")]
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " |")
@@ -262,7 +282,8 @@ out.append("Hausdorff / mean / RMS in % of the diagonal; time in seconds (simpli
 keys = ["a_qem_flat", "b_qem_pn4", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8", "d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8",
         "s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8", "u_pn_fit_pn4", "v_pn_fitpos_pn2", "v_pn_fitpos_pn4",
         "v_pn_fitpos_pn8", "w_pn_fitpos_crease40_pn4", "x_pn_fitpos_lnorm_pn4", "z_pn_default_flat_pn4",
-        "y_pn_default_crease40_pn4", "q_pn_default_qemtrial_pn4", "r_pn_crease40_qemtrial_pn4", "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
+        "y_pn_default_crease40_pn4", "q_pn_default_qemtrial_pn4", "r_pn_crease40_qemtrial_pn4",
+        "t_pn_crease40_qemtrial_hausdorff_pn4", "f_meshopt", "g_cgal_lt", "h_cgal_gh", "qem_flat_2x", "qem_flat_1.33x"]
 for c in cells:
     out.append(f"### {c['mesh']} ({c['cat']}, {c['input_faces']:,} faces) at {c['target']:,} base faces\n")
     out.append("| variant | faces | Hausdorff % | mean % | RMS % | time s | bytes |")
