@@ -52,7 +52,7 @@ struct FitOptions {
 
 struct FitReport {
     double rms_before = 0, rms_after = 0;  ///< the final check's symmetric RMS, model units
-    double max_before = 0, max_after = 0;  ///< its maximum (measured with tail_weight only)
+    double max_before = 0, max_after = 0;  ///< its maximum
     int steps = 0, steps_accepted = 0;
     std::size_t free_normals = 0, free_positions = 0;
     std::size_t reverted = 0;  ///< vertex updates undone: a normal against a face, or a face flipped

@@ -519,7 +519,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             if (options.hausdorff_pass && try_own) {
                 MeasureOptions fm = FitOptions{}.check;
                 fm.threads = options.threads;
-                fm.samples = std::clamp<std::size_t>(20 * std::max(target.num_faces(), 16 * own.num_faces()), 20000, 100000);
+                fm.samples = check_samples(target.num_faces(), 16 * own.num_faces());  // as for its PN4 tessellation
                 flat_max = measure_distance(target, *index, own, fm).max * scale;
             }
             qm = place(std::move(qm), qc, qs);

@@ -49,11 +49,6 @@ Vec3 face_normal(const TriangleMesh& m, const Triangle& t) {
     return cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]);
 }
 
-double check_rms(const TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& original_index,
-                 const FitOptions& o) {
-    return pn_surface_rms(base, original, original_index, o.check_factor, o.crease_angle_deg, o.check, o.threads);
-}
-
 class Fitter {
 public:
     Fitter(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& index, const FitOptions& o)
@@ -385,8 +380,7 @@ private:
         const std::size_t n = foot_.size();
         forward_distance_.assign(n, 0.0);
         tail_.assign(n, 1.0);
-        evaluate();  // fills forward_distance_ (the weights are still 1)
-        evaluate_reverse();  // tess_ at check_factor
+        evaluate();  // fills forward_distance_ (the weights are still 1) and tess_ at check_factor
         std::vector<double> rev_d(original_.num_vertices(), 0.0);
         if (!tess_.triangles.empty()) {
             const SurfaceIndex tess_index(tess_);
@@ -618,15 +612,13 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
     const TriangleMesh before = base;
     const bool tail = o.tail_weight > 0;
     auto check = [&] { return pn_surface_error(base, original, original_index, o.check_factor, o.crease_angle_deg, o.check, o.threads); };
-    DistanceReport start;
-    if (tail) start = check();
-    else start.rms = check_rms(base, original, original_index, o);
+    const DistanceReport start = check();
     rep = Fitter(base, original, original_index, o).run();
     rep.rms_before = start.rms;
     rep.max_before = start.max;
     if (rep.steps_accepted) {
-        const DistanceReport end = tail ? check() : DistanceReport{};
-        rep.rms_after = tail ? end.rms : check_rms(base, original, original_index, o);
+        const DistanceReport end = check();
+        rep.rms_after = end.rms;
         rep.max_after = end.max;
     } else {
         rep.rms_after = rep.rms_before;
