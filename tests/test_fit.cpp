@@ -2,6 +2,7 @@
 // least-squares fit of the PN surface, on shapes whose answer is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -274,6 +275,15 @@ TEST(Fit, RefusesBadArguments) {
     EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
     fo.tail_weight = std::numeric_limits<double>::infinity();
     EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+        fo = FitOptions{};
+        fo.tail_goal = bad;
+        EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+        fo = FitOptions{};
+        fo.tail_goal_rms = bad;
+        EXPECT_THROW(fit_pn_surface(base, in, fo), Error);
+    }
+    EXPECT_EQ(base.positions, in.positions);  // nothing was fitted
 }
 
 #ifdef PNSIMP_SHARED_DATA
@@ -588,7 +598,27 @@ bool check_hausdorff_pass(const TriangleMesh& in, SimplifyOptions o) {
         EXPECT_EQ(with.mesh.normals, without.mesh.normals);
     }
     EXPECT_EQ(with.mesh.triangles, without.mesh.triangles);
+    // Its two runs (plain, mending normals): each one's maximum is the starting one or lower
+    // (a run is kept only if it falls), and the kept run is the one with the lower maximum.
+    EXPECT_LE(s.hausdorff_max_plain, s.hausdorff_max_before);
+    EXPECT_LE(s.hausdorff_max_mended, s.hausdorff_max_before);
+    EXPECT_EQ(s.hausdorff_max_after, std::min(s.hausdorff_max_plain, s.hausdorff_max_mended));
+    EXPECT_EQ(s.hausdorff_max_after, s.hausdorff_mended ? s.hausdorff_max_mended : s.hausdorff_max_plain);
+    if (s.hausdorff_mended) {
+        EXPECT_TRUE(s.hausdorff_kept);
+    }
     return s.hausdorff_kept;
+}
+
+// Vertices of `base` whose normal points against (or along) one of their faces.
+std::size_t normals_against_faces(const TriangleMesh& base) {
+    std::vector<char> against(base.num_vertices(), 0);
+    for (const Triangle& t : base.triangles) {
+        const Vec3 n = cross(base.positions[t[1]] - base.positions[t[0]], base.positions[t[2]] - base.positions[t[0]]);
+        for (auto v : t)
+            if (!(dot(base.normals[v], n) > 0)) against[v] = 1;
+    }
+    return std::size_t(std::count(against.begin(), against.end(), 1));
 }
 
 }  // namespace
@@ -619,6 +649,81 @@ TEST(Fit, HausdorffPassLowersTheMaximumOfASmallScan) {
     SimplifyOptions o;
     o.target_faces = 200;
     EXPECT_TRUE(check_hausdorff_pass(suzanne, o));
+}
+
+// FitOptions::mend_normals: where a step leaves a vertex's faces fine but its normal against
+// one of them, the normal becomes its faces' instead of the step being undone. On suzanne's
+// 200-face base (the Hausdorff pass's weights, which move its worst spots furthest) it mends
+// some, leaves fewer normals against a face than it found, and the plain fit no more.
+TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
+    repair(suzanne);
+    SimplifyOptions so;
+    so.target_faces = 200;
+    so.threads = 1;
+    const TriangleMesh start = simplify(suzanne, so).mesh;
+    // Measured: 25 of its vertices start with a normal against a face (placed there, never
+    // updated by the fit: its guard only undoes what a step did); the mending run mends 6.
+    const std::size_t against = normals_against_faces(start);
+    ASSERT_GT(against, 0u);
+    FitOptions fo;
+    fo.positions = true;
+    fo.tail_weight = 30;
+    fo.threads = 1;
+    TriangleMesh plain = start, mended = start;
+    const FitReport rp = fit_pn_surface(plain, suzanne, fo);
+    fo.mend_normals = true;
+    const FitReport rm = fit_pn_surface(mended, suzanne, fo);
+    EXPECT_EQ(rp.mended, 0u);
+    EXPECT_GT(rm.mended, 0u);
+    EXPECT_LE(normals_against_faces(plain), against);  // the plain fit makes none
+    EXPECT_NE(mended.normals, plain.normals);  // the mending changed the fit's path
+    EXPECT_EQ(rm.rms_before, rp.rms_before);
+    ASSERT_TRUE(rm.kept);  // measured: check maximum 0.411 -> 0.289
+    EXPECT_LT(rm.max_after, rm.max_before);
+    EXPECT_LE(rm.rms_after, 1.01 * rm.rms_before);
+    EXPECT_LT(normals_against_faces(mended), against);
+}
+
+// FitOptions::tail_goal: a pass whose RMS rose more than tail_rms_rise is kept exactly when its
+// maximum reached the goal and its RMS stayed within the goal's RMS. Kitten's 500-face base with
+// a tail weight of 300, which trades RMS for the maximum (measured: check RMS +5.4 %, maximum
+// -15 %).
+TEST(Fit, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh kitten = read_mesh(test::shared_data() + "/scan/kitten_ddg.obj").mesh;
+    SimplifyOptions so;
+    so.target_faces = 500;
+    so.threads = 1;
+    const TriangleMesh start = simplify(kitten, so).mesh;
+    FitOptions fo;
+    fo.positions = true;
+    fo.threads = 1;
+    fo.tail_weight = 300;
+    auto run = [&](double goal, double goal_rms, TriangleMesh& base) {
+        fo.tail_goal = goal;
+        fo.tail_goal_rms = goal_rms;
+        base = start;
+        return fit_pn_surface(base, kitten, fo);
+    };
+    TriangleMesh reached, base;
+    const FitReport free = run(1e9, 1e9, reached);
+    ASSERT_TRUE(free.kept);
+    ASSERT_LT(free.max_after, free.max_before);
+    ASSERT_GT(free.rms_after, 1.01 * free.rms_before);  // the rise the goal is for
+    const double m = free.max_after, q = free.rms_after;
+    const FitReport at = run(m, q, base);
+    EXPECT_TRUE(at.kept);
+    EXPECT_EQ(base.positions, reached.positions);
+    EXPECT_EQ(base.normals, reached.normals);
+    for (const auto& [goal, goal_rms] : {std::pair{0.999 * m, q}, std::pair{m, 0.999 * q}, std::pair{0.0, 0.0}}) {
+        const FitReport r = run(goal, goal_rms, base);
+        EXPECT_FALSE(r.kept) << goal << " " << goal_rms;
+        EXPECT_EQ(r.max_after, r.max_before);
+        EXPECT_EQ(base.positions, start.positions);
+        EXPECT_EQ(base.normals, start.normals);
+    }
 }
 
 // With the QEM trial: the kept base is one of the candidates; if its maximum after the pass is
@@ -662,4 +767,10 @@ TEST(Fit, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCan) {
         }
     }
     EXPECT_GE(compared, 1u);
+    // A pass kept for more than 1 % more RMS is one that reached flat QEM's maximum within
+    // 1.25x the lowest RMS (FitOptions::tail_goal).
+    if (s.hausdorff_kept && s.hausdorff_rms_after > 1.01 * s.hausdorff_rms_before) {
+        EXPECT_LE(s.hausdorff_max_after, s.hausdorff_flat_max);
+        EXPECT_LE(s.hausdorff_rms_after, 1.25 * lowest);
+    }
 }

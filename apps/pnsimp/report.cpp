@@ -68,6 +68,9 @@ nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
         {"hausdorff_pass", !s.hausdorff_ran ? nlohmann::json(nullptr)
                                             : nlohmann::json{{"kept", s.hausdorff_kept}, {"max_before", s.hausdorff_max_before},
                                                              {"max_after", s.hausdorff_max_after},
+                                                             {"max_plain", s.hausdorff_max_plain},
+                                                             {"max_mended", s.hausdorff_max_mended},
+                                                             {"mended", s.hausdorff_mended},
                                                              {"rms_before", s.hausdorff_rms_before},
                                                              {"rms_after", s.hausdorff_rms_after},
                                                              {"trial_flat_max", s.hausdorff_flat_max},
@@ -153,7 +156,9 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
         const auto& h = j["hausdorff_pass"];
         fmt::print(out, "  hausdorff     maximum of the check {:.6g} -> {:.6g}, RMS {:.6g} -> {:.6g}: {}\n",
                    h["max_before"].get<double>(), h["max_after"].get<double>(), h["rms_before"].get<double>(),
-                   h["rms_after"].get<double>(), h["kept"].get<bool>() ? "kept" : "undone (no lower maximum within 1 % of RMS)");
+                   h["rms_after"].get<double>(), !h["kept"].get<bool>()     ? "undone (no lower maximum within 1 % of RMS)"
+                   : h["mended"].get<bool>() ? "kept (the run that mends normals against a face: lower maximum)"
+                                             : "kept");
         if (const auto from = h["trial_switched_from"].get<std::string>(); !from.empty())
             fmt::print(out, "                the {} base stayed above flat QEM's own maximum {:.6g}: kept the lowest RMS within it\n",
                        from, h["trial_flat_max"].get<double>());

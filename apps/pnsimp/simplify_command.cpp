@@ -134,8 +134,11 @@ Command add_simplify(CLI::App& app) {
     cmd->add_flag("--hausdorff-pass", o->hausdorff_pass,
                   "pn with a fit: a last fit of the base that weighs the points furthest from the input (and of the "
                   "input furthest from the surface) up to 30x more; kept only if the measured Hausdorff distance of "
-                  "its check falls and its RMS rises by at most 1 %. With --qem-trial and flat patches, if the kept "
-                  "base then still measures a larger Hausdorff distance than flat QEM's own output, the candidate with "
+                  "its check falls and its RMS rises by at most 1 %. It runs twice, the second time giving a vertex "
+                  "whose normal ends up against one of its faces its faces' normal instead of undoing its move, and "
+                  "keeps the lower Hausdorff distance. With --qem-trial and flat patches, a pass that brings it "
+                  "within flat QEM's own output's is also kept for an RMS up to 1.25x the lowest candidate's; if the "
+                  "kept base then still measures a larger Hausdorff distance than flat QEM's own output, the candidate with "
                   "the lowest RMS among those within it (and within 1.25x the lowest RMS) is kept instead. Not with "
                   "--max-error");
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")

@@ -18,6 +18,10 @@ namespace pnsimp {
 
 struct FitOptions {
     bool positions = false;       ///< also move positions (never of boundary or crease vertices)
+    /// A vertex whose updated normal points against one of its faces, while its faces are
+    /// fine, takes its faces' area-weighted normal instead of losing its whole update (off:
+    /// the update is undone).
+    bool mend_normals = false;
     int iterations = 6;           ///< Levenberg–Marquardt steps tried at most
     int sample_factor = 4;        ///< points per patch: the barycentric grid at this factor
     double crease_angle_deg = 0;  ///< the crease rule of the tessellation the surface is for (0 = off)
@@ -47,6 +51,11 @@ struct FitOptions {
     /// kept only if the check's maximum falls and its RMS rises by at most `tail_rms_rise`.
     double tail_weight = 0;
     double tail_rms_rise = 0.01;
+    /// With the tail, a maximum to reach (model units; 0 = none): a result whose maximum falls to
+    /// at most `tail_goal` is also kept if its RMS is at most `tail_goal_rms` (model units),
+    /// however far it rose (SimplifyOptions::hausdorff_pass with the QEM trial: flat QEM's own
+    /// maximum, and 1.25x the lowest RMS of the trial's candidates).
+    double tail_goal = 0, tail_goal_rms = 0;
     int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
 
@@ -56,6 +65,7 @@ struct FitReport {
     int steps = 0, steps_accepted = 0;
     std::size_t free_normals = 0, free_positions = 0;
     std::size_t reverted = 0;  ///< vertex updates undone: a normal against a face, or a face flipped
+    std::size_t mended = 0;    ///< normals replaced by their faces' (FitOptions::mend_normals)
     bool kept = false;         ///< false: the check found no gain and the input base was restored
     bool skipped = false;      ///< the base has more than max_faces faces: not fitted
     double seconds = 0;

@@ -236,9 +236,11 @@ struct SimplifyStats {
     double trial_max_pn = 0, trial_max_qem = 0, trial_max_qem_flat = 0;
     std::string trial_kept;
     /// hausdorff_pass: the check's maximum and RMS (model units) before and after, and whether
-    /// the pass was kept.
+    /// the pass was kept; each of its two runs' maximum after (before, where it was undone) and
+    /// whether the one that mends normals was kept (the lower maximum of the two kept runs).
     double hausdorff_max_before = 0, hausdorff_max_after = 0, hausdorff_rms_before = 0, hausdorff_rms_after = 0;
-    bool hausdorff_kept = false, hausdorff_ran = false;
+    double hausdorff_max_plain = 0, hausdorff_max_mended = 0;
+    bool hausdorff_kept = false, hausdorff_ran = false, hausdorff_mended = false;
     /// hausdorff_pass with qem_trial and flat patches: the maximum (model units) of flat QEM's
     /// own output, flat, that the trial's candidates had to stay within (0: not measured).
     double hausdorff_flat_max = 0;

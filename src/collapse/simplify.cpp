@@ -375,17 +375,45 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         return measure_distance(target, *index, tessellate(placed, options.error_factor, options.threads, layout_angle), mo);
     };
     // The Hausdorff pass (SimplifyOptions::hausdorff_pass): a last fit weighing the points
-    // furthest from the other surface, kept only if the check's maximum falls.
-    auto hausdorff = [&](TriangleMesh& m) {
+    // furthest from the other surface, kept only if the check's maximum falls. It runs twice,
+    // with and without mending normals that end up against a face (FitOptions::mend_normals),
+    // and the lower maximum is kept: neither is better everywhere (measured, check maxima plain /
+    // mended: kitten 5000 faces 1.87e-3 (undone) / 1.43e-3, kitten 1000 2.15e-3 / 2.56e-3).
+    struct Pass {
+        FitReport report;
+        double max_plain = 0, max_mended = 0;  // each run's maximum after (before, if undone)
+        bool mended = false;                   // the mended run was kept
+    };
+    auto hausdorff = [&](TriangleMesh& m, double goal = 0, double goal_rms = 0) {
         FitOptions ho = fo;
         ho.tail_weight = 30;
-        return fit_pn_surface(m, target, *index, ho);
+        ho.tail_goal = goal;  // model units, as the fit's
+        ho.tail_goal_rms = goal_rms;
+        TriangleMesh other = m;
+        Pass p{fit_pn_surface(m, target, *index, ho)};
+        if (p.report.skipped) return p;
+        ho.mend_normals = true;
+        const FitReport mended = fit_pn_surface(other, target, *index, ho);
+        p.max_plain = p.report.max_after;
+        p.max_mended = mended.max_after;
+        const double seconds = p.report.seconds + mended.seconds;
+        if (mended.kept && (!p.report.kept || mended.max_after < p.report.max_after)) {
+            m = std::move(other);
+            p.report = mended;
+            p.mended = true;
+        }
+        p.report.seconds = seconds;
+        return p;
     };
-    auto record_pass = [&](const FitReport& hr, SimplifyStats& s) {
+    auto record_pass = [&](const Pass& p, SimplifyStats& s) {
+        const FitReport& hr = p.report;
         s.hausdorff_ran = true;
         s.hausdorff_kept = hr.kept;
+        s.hausdorff_mended = p.mended;
         s.hausdorff_max_before = hr.max_before * scale;
         s.hausdorff_max_after = hr.max_after * scale;
+        s.hausdorff_max_plain = p.max_plain * scale;
+        s.hausdorff_max_mended = p.max_mended * scale;
         s.hausdorff_rms_before = hr.rms_before * scale;
         s.hausdorff_rms_after = hr.rms_after * scale;
     };
@@ -543,7 +571,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             // measured).
             double maxima[3] = {0, 0, 0};
             bool tie = false;
-            std::optional<FitReport> pass;
+            std::optional<Pass> pass;
             double pass_time = 0;
             std::string switched_from;
             {
@@ -567,9 +595,14 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                         if (near[k] && (pick < 0 || max_of(k) < max_of(pick))) pick = k;
                 }
                 if (options.hausdorff_pass) {
-                    pass = hausdorff(*meshes[pick]);
-                    pass_time += pass->seconds;
-                    if (std::isfinite(flat_max) && pass->max_after * scale > flat_max) {
+                    // Within flat QEM's maximum, the pass may cost RMS up to switch_margin of
+                    // the lowest, as a switch may (beetle 1000: its maximum fell from 1.09 to
+                    // 0.93x flat QEM's for 1.13x its RMS, undone without the goal).
+                    const double goal = std::isfinite(flat_max) ? flat_max / scale : 0,
+                                 goal_rms = switch_margin * lowest / scale;
+                    pass = hausdorff(*meshes[pick], goal, goal_rms);
+                    pass_time += pass->report.seconds;
+                    if (std::isfinite(flat_max) && pass->report.max_after * scale > flat_max) {
                         int within = -1;
                         for (int k = 0; k < 3; ++k)
                             if (k != pick && rms[k] <= switch_margin * lowest && max_of(k) <= flat_max &&
@@ -578,8 +611,8 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                         if (within >= 0) {
                             switched_from = names[pick];
                             pick = within;
-                            pass = hausdorff(*meshes[pick]);
-                            pass_time += pass->seconds;
+                            pass = hausdorff(*meshes[pick], goal, goal_rms);
+                            pass_time += pass->report.seconds;
                         }
                     }
                 }
@@ -611,7 +644,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             st.trial_rms_pn = rms_pn;
             st.trial_rms_qem = rms_qem;
             st.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
-            if (pass && !pass->skipped) record_pass(*pass, st);
+            if (pass && !pass->report.skipped) record_pass(*pass, st);
             st.trial_tie = tie;
             st.hausdorff_flat_max = std::isfinite(flat_max) ? flat_max : 0;
             st.hausdorff_switched_from = switched_from;
@@ -621,9 +654,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
             st.trial_kept = chosen;
         }
         if (options.hausdorff_pass && !options.qem_trial && !st.fit_skipped) {
-            const FitReport hr = hausdorff(result.mesh);
-            record_pass(hr, st);
-            st.time_fit += hr.seconds;
+            const Pass hp = hausdorff(result.mesh);
+            if (!hp.report.skipped) record_pass(hp, st);
+            st.time_fit += hp.report.seconds;
         }
         if (options.measure_output) record_measurement(measured(result.mesh), scale, st);
     }

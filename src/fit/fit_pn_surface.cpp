@@ -534,16 +534,38 @@ private:
         for (bool changed = true; changed;) {
             changed = false;
             for (std::size_t v = 0; v < nv; ++v) {
-                bool bad = false;
-                for (std::size_t k = face_start_[v]; k < face_start_[v + 1] && !bad; ++k) {
-                    const Triangle& t = base_.triangles[vertex_faces_[k]];
-                    const Vec3 now = face_normal(base_, t);
-                    const std::uint32_t f = vertex_faces_[k];
-                    const Vec3 unit = normalized(now);
-                    if (!(dot(unit, start_normal_[f]) >= kCosMaxTurn)) bad = true;
-                    else if (!(dot(unit, input_normal_[f]) >= min_cos_input_[f])) bad = true;
-                    else if (normal_col_[v] >= 0 && !(dot(base_.normals[v], now) > 0)) bad = true;
+                bool bad = false, against = false;
+                Vec3 around{0, 0, 0};
+                auto judge = [&] {
+                    bad = against = false;
+                    around = {0, 0, 0};
+                    for (std::size_t k = face_start_[v]; k < face_start_[v + 1] && !bad; ++k) {
+                        const Triangle& t = base_.triangles[vertex_faces_[k]];
+                        const Vec3 now = face_normal(base_, t);
+                        const std::uint32_t f = vertex_faces_[k];
+                        const Vec3 unit = normalized(now);
+                        around = around + now;
+                        if (!(dot(unit, start_normal_[f]) >= kCosMaxTurn)) bad = true;
+                        else if (!(dot(unit, input_normal_[f]) >= min_cos_input_[f])) bad = true;
+                        else if (normal_col_[v] >= 0 && !(dot(base_.normals[v], now) > 0)) against = true;
+                    }
+                };
+                judge();
+                if (!bad && against && o_.mend_normals) {
+                    // FitOptions::mend_normals: the faces are fine, only the normal is not. Kept
+                    // only if it mends it (otherwise as if not tried: no change, no loop).
+                    const Vec3 was = base_.normals[v];
+                    base_.normals[v] = normalized(around);
+                    judge();
+                    if (!bad && !against) {
+                        ++rep.mended;
+                        changed = true;
+                        continue;
+                    }
+                    base_.normals[v] = was;
+                    bad = false, against = true;
                 }
+                bad = bad || against;
                 if (bad && (base_.positions[v] != old_p[v] || base_.normals[v] != old_n[v])) {
                     base_.positions[v] = old_p[v];
                     base_.normals[v] = old_n[v];
@@ -600,10 +622,11 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
     if (!base.has_normals()) throw Error(ErrorKind::InvalidArgument, "fit: the base mesh has no normals");
     if (o.iterations < 0 || o.sample_factor < 1 || o.sample_factor > 64 || o.check_factor < 1 || o.check_factor > 1024 ||
         o.reverse_samples < 0 || !(o.tail_weight >= 0) || !std::isfinite(o.tail_weight) ||
-        !(o.tail_rms_rise >= 0) || !std::isfinite(o.tail_rms_rise))
+        !(o.tail_rms_rise >= 0) || !std::isfinite(o.tail_rms_rise) || !(o.tail_goal >= 0) || !std::isfinite(o.tail_goal) ||
+        !(o.tail_goal_rms >= 0) || !std::isfinite(o.tail_goal_rms))
         throw Error(ErrorKind::InvalidArgument,
                     "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024], reverse samples ≥ 0, tail "
-                    "weight and tail RMS rise finite and ≥ 0");
+                    "weight, tail RMS rise, tail goal and its RMS finite and ≥ 0");
     FitReport rep;
     if (base.num_faces() > o.max_faces) {
         rep.skipped = true;
@@ -624,7 +647,8 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
         rep.rms_after = rep.rms_before;
         rep.max_after = rep.max_before;
     }
-    rep.kept = tail ? rep.max_after < rep.max_before && rep.rms_after <= (1 + o.tail_rms_rise) * rep.rms_before
+    const bool reached = o.tail_goal > 0 && rep.max_after <= o.tail_goal && rep.rms_after <= o.tail_goal_rms;
+    rep.kept = tail ? rep.max_after < rep.max_before && (rep.rms_after <= (1 + o.tail_rms_rise) * rep.rms_before || reached)
                     : rep.rms_after < rep.rms_before;
     if (!rep.kept) {
         base = before;
