@@ -66,6 +66,9 @@ def compare(x, y, f="mean_rel", subset=None):
     return f"{wins} of {len(pairs)} cells, median ratio {statistics.median(p / q for p, q in pairs):.3f}"
 
 
+ROUNDING = 1e-7  # of the diagonal: float32 resolution of a coordinate of that size
+
+
 def share(x, y, f="mean_rel", subset=None, no_worse=False):
     """(wins, cells, share) of cells where x < y (or x <= y)."""
     pairs = pairs_of(x, y, f, subset)
@@ -144,6 +147,18 @@ def target_lines(k, title):
     for label, (w, n, sh), goal in checks:
         out.append(f"- {label}: {w} of {n} cells = {100 * sh:.1f} % (target {100 * goal:.0f} %): "
                    f"**{'holds' if sh >= goal else 'missed'}**.")
+    # The strict reading above counts a difference of one rounding as a loss; a second reading
+    # (not the target's verdict) counts as ties the cells within ROUNDING of the diagonal: the
+    # resolution of float32 coordinates, which most inputs are stored in.
+    pairs = [(c, c["variants"][k]["max_rel"], c["variants"]["a_qem_flat"]["max_rel"]) for c in fixed
+             if k in c["variants"] and "a_qem_flat" in c["variants"] and "max_rel" in c["variants"][k]
+             and "max_rel" in c["variants"]["a_qem_flat"]]
+    ties = [c for c, p, q in pairs if q < p <= q + ROUNDING]
+    w, n, _ = share(k, "a_qem_flat", "max_rel", fixed, True)
+    if ties:
+        out.append(f"- Hausdorff no worse than (a) within {ROUNDING:g} of the diagonal (float32 rounding; not the "
+                   f"target's reading): {w + len(ties)} of {n} cells = {100 * (w + len(ties)) / n:.1f} % (ties: " +
+                   ", ".join(f"{c['mesh']} {c['target']}" for c in ties) + ").")
     out.append("")
 target_lines(best, "the default + PN4")
 if pairs_of(creased, "a_qem_flat", "mean_rel", fixed):
