@@ -150,10 +150,8 @@ def target_lines(k, title):
     # The strict reading above counts a difference of one rounding as a loss; a second reading
     # (not the target's verdict) counts as ties the cells within ROUNDING of the diagonal: the
     # resolution of float32 coordinates, which most inputs are stored in.
-    pairs = [(c, c["variants"][k]["max_rel"], c["variants"]["a_qem_flat"]["max_rel"]) for c in fixed
-             if k in c["variants"] and "a_qem_flat" in c["variants"] and "max_rel" in c["variants"][k]
-             and "max_rel" in c["variants"]["a_qem_flat"]]
-    ties = [c for c, p, q in pairs if q < p <= q + ROUNDING]
+    ties = [c for c in fixed if (p := val(c, k, "max_rel")) is not None and (q := val(c, "a_qem_flat", "max_rel"))
+            is not None and q < p <= q + ROUNDING]
     w, n, _ = share(k, "a_qem_flat", "max_rel", fixed, True)
     if ties:
         out.append(f"- Hausdorff no worse than (a) within {ROUNDING:g} of the diagonal (float32 rounding; not the "

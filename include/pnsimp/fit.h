@@ -11,6 +11,8 @@
 // the tessellated surface to the original is measured before and after, and the fit is undone
 // if it did not fall: the fit never makes that figure worse.
 #pragma once
+#include <optional>
+
 #include "pnsimp/measure.h"
 #include "pnsimp/triangle_mesh.h"
 
@@ -56,6 +58,9 @@ struct FitOptions {
     /// however far it rose (SimplifyOptions::hausdorff_pass with the QEM trial: flat QEM's own
     /// maximum, and 1.25x the lowest RMS of the trial's candidates).
     double tail_goal = 0, tail_goal_rms = 0;
+    /// The final check of `base` as given (its rms and max), if the caller has it already (a
+    /// second fit of the same base): not measured again. Unset: measured.
+    std::optional<DistanceReport> start;
     int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
 

@@ -393,6 +393,9 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         Pass p{fit_pn_surface(m, target, *index, ho)};
         if (p.report.skipped) return p;
         ho.mend_normals = true;
+        ho.start = DistanceReport{};  // the same base: the first run's starting check
+        ho.start->rms = p.report.rms_before;
+        ho.start->max = p.report.max_before;
         const FitReport mended = fit_pn_surface(other, target, *index, ho);
         p.max_plain = p.report.max_after;
         p.max_mended = mended.max_after;

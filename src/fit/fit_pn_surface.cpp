@@ -635,7 +635,7 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
     const TriangleMesh before = base;
     const bool tail = o.tail_weight > 0;
     auto check = [&] { return pn_surface_error(base, original, original_index, o.check_factor, o.crease_angle_deg, o.check, o.threads); };
-    const DistanceReport start = check();
+    const DistanceReport start = o.start ? *o.start : check();
     rep = Fitter(base, original, original_index, o).run();
     rep.rms_before = start.rms;
     rep.max_before = start.max;
