@@ -1,6 +1,7 @@
 #include "report.h"
 
 #include "pnsimp/fit.h"
+#include "pnsimp/simplify.h"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -149,14 +150,17 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
             for (auto [key, name] : {std::pair{"max_pn", "pn"}, {"max_qem", "qem"}, {"max_qem_flat", "qem-flat"}})
                 if (const double m = q[key].get<double>(); m > 0)
                     maxima += fmt::format("{}{} {:.6g}", maxima.empty() ? "" : ", ", name, m);
-            fmt::print(out, "                RMS within 5 %: kept the lower maximum of the same check ({})\n", maxima);
+            fmt::print(out, "                RMS within {:g} %: kept the lower maximum of the same check ({})\n",
+                       100 * (kTrialTieMargin - 1), maxima);
         }
     }
     if (!j["hausdorff_pass"].is_null()) {
         const auto& h = j["hausdorff_pass"];
+        const std::string undone =
+            fmt::format("undone (no lower maximum within {:g} % of RMS)", 100 * FitOptions{}.tail_rms_rise);
         fmt::print(out, "  hausdorff     maximum of the check {:.6g} -> {:.6g}, RMS {:.6g} -> {:.6g}: {}\n",
                    h["max_before"].get<double>(), h["max_after"].get<double>(), h["rms_before"].get<double>(),
-                   h["rms_after"].get<double>(), !h["kept"].get<bool>()     ? "undone (no lower maximum within 1 % of RMS)"
+                   h["rms_after"].get<double>(), !h["kept"].get<bool>()     ? undone.c_str()
                    : h["mended"].get<bool>() ? "kept (the run that mends normals against a face: lower maximum)"
                                              : "kept");
         if (const auto from = h["trial_switched_from"].get<std::string>(); !from.empty())

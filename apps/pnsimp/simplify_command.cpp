@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
+#include "pnsimp/fit.h"
 #include "pnsimp/mesh_io.h"
 #include "pnsimp/pn_export.h"
 #include "pnsimp/repair.h"
@@ -132,15 +133,17 @@ Command add_simplify(CLI::App& app) {
                   "With flat patches, flat QEM's own base (no creases, its vertices not moved) made flat first is a "
                   "third candidate (a CAD part's best, nearly all flat). Not with --max-error");
     cmd->add_flag("--hausdorff-pass", o->hausdorff_pass,
-                  "pn with a fit: a last fit of the base that weighs the points furthest from the input (and of the "
-                  "input furthest from the surface) up to 30x more; kept only if the measured Hausdorff distance of "
-                  "its check falls and its RMS rises by at most 1 %. It runs twice, the second time giving a vertex "
-                  "whose normal ends up against one of its faces its faces' normal instead of undoing its move, and "
-                  "keeps the lower Hausdorff distance. With --qem-trial and flat patches, a pass that brings it "
-                  "within flat QEM's own output's is also kept for an RMS up to 1.25x the lowest candidate's; if the "
-                  "kept base then still measures a larger Hausdorff distance than flat QEM's own output, the candidate with "
-                  "the lowest RMS among those within it (and within 1.25x the lowest RMS) is kept instead. Not with "
-                  "--max-error");
+                  fmt::format(
+                      "pn with a fit: a last fit of the base that weighs the points furthest from the input (and of the "
+                      "input furthest from the surface) up to {0:g}x more; kept only if the measured Hausdorff distance of "
+                      "its check falls and its RMS rises by at most {1:g} %. It runs twice, the second time giving a vertex "
+                      "whose normal ends up against one of its faces its faces' normal instead of undoing its move, and "
+                      "keeps the lower Hausdorff distance. With --qem-trial and flat patches, a pass that brings it "
+                      "within flat QEM's own output's is also kept for an RMS up to {2:g}x the lowest candidate's; if the "
+                      "kept base then still measures a larger Hausdorff distance than flat QEM's own output, the candidate "
+                      "with the lowest RMS among those within it (and within {2:g}x the lowest RMS) is kept instead. Not "
+                      "with --max-error",
+                      kHausdorffPassWeight, 100 * FitOptions{}.tail_rms_rise, kHausdorffSwitchMargin));
     cmd->add_option("--max-normal-change", o->max_change, "Refuse collapses that turn a face by more than this (degrees)")
         ->capture_default_str();
     cmd->add_option("--boundary-weight", o->boundary_weight,

@@ -52,6 +52,17 @@ enum class LambdaMix {
     Raw,         ///< the paper's sum of unnormalized terms (eq. 5)
 };
 
+/// SimplifyOptions::qem_trial: a near tie is a candidate whose placed RMS is within this factor
+/// of the lowest (the lower maximum of the tie is kept).
+inline constexpr double kTrialTieMargin = 1.05;
+/// SimplifyOptions::hausdorff_pass: how much more the furthest points weigh at most
+/// (FitOptions::tail_weight); the RMS rise it may cost is FitOptions{}.tail_rms_rise.
+inline constexpr double kHausdorffPassWeight = 30;
+/// SimplifyOptions::hausdorff_pass with qem_trial: a pass reaching flat QEM's maximum, or a
+/// switch to a candidate within it, may cost up to this factor of the lowest RMS (man 2000 took
+/// 1.13×; unbounded, suzanne at 300 faces traded 1.67×).
+inline constexpr double kHausdorffSwitchMargin = 1.25;
+
 struct SimplifyOptions {
     Metric metric = Metric::PN;
     // Target: the first of these that is set (> 0) is used; faces take precedence.
@@ -100,11 +111,13 @@ struct SimplifyOptions {
     /// engine run and placement.
     bool qem_trial = false;
     /// PN with a fit, without max_error: a last fit of the kept base that weighs the points
-    /// furthest from the other surface (both directions) up to 30× more, kept only if the
-    /// check's maximum distance falls and its RMS rises by at most 1 % (FitOptions::tail_weight).
+    /// furthest from the other surface (both directions) up to kHausdorffPassWeight times more,
+    /// kept only if the check's maximum distance falls and its RMS rises by at most
+    /// FitOptions{}.tail_rms_rise (1 %).
     /// With qem_trial and flat patches, if the kept base's maximum is still above that of flat
     /// QEM's own output (flat, as `--metric qem` gives it), the candidate with the lowest RMS
-    /// among those within it (and within 1.25× the lowest RMS) is kept instead (and gets the pass).
+    /// among those within it (and within kHausdorffSwitchMargin of the lowest RMS) is kept instead
+    /// (and gets the pass).
     bool hausdorff_pass = false;
 
     /// A collapse is refused if any face around the new vertex turns by more than this angle
@@ -228,7 +241,7 @@ struct SimplifyStats {
     /// the surface) with flat patches first (0 where that order did not run: no face qualified,
     /// or the flattened base measured over twice the better of the other two).
     double trial_rms_pn = 0, trial_rms_qem = 0, trial_rms_qem_flat = 0;
-    /// qem_trial, a near tie (RMS within 5 % of the lowest): the candidates
+    /// qem_trial, a near tie (RMS within kTrialTieMargin of the lowest): the candidates
     /// in it were measured again by the same check and the lowest maximum kept; their maxima
     /// (model units; 0 for a candidate outside the tie, unless the Hausdorff pass looked for
     /// one within flat QEM's maximum).

@@ -19,11 +19,9 @@
 namespace pnsimp {
 namespace {
 
-// The QEM trial's near tie: candidates whose placed RMS is within this factor of the lowest.
-constexpr double tie_margin = 1.05;
-// The Hausdorff pass's switch to a base within flat QEM's maximum: at most this much more RMS
-// than the lowest (man 2000 took 1.13×; unbounded, suzanne at 300 faces traded 1.67×).
-constexpr double switch_margin = 1.25;
+// The trial's tie and the pass's margin are public (simplify.h): the CLI's help quotes them.
+constexpr double tie_margin = kTrialTieMargin;
+constexpr double switch_margin = kHausdorffSwitchMargin;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -386,7 +384,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
     };
     auto hausdorff = [&](TriangleMesh& m, double goal = 0, double goal_rms = 0) {
         FitOptions ho = fo;
-        ho.tail_weight = 30;
+        ho.tail_weight = kHausdorffPassWeight;
         ho.tail_goal = goal;  // model units, as the fit's
         ho.tail_goal_rms = goal_rms;
         TriangleMesh other = m;
@@ -561,7 +559,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
                 of = flat_first_order(own, std::min(rms_pn, rms_qem), os);
             }
             std::string chosen;
-            // The lowest RMS is kept, but a near tie (RMS within 5 % of the lowest) goes to the
+            // The lowest RMS is kept, but a near tie (RMS within tie_margin of the lowest) goes to the
             // lower maximum of the same check: on smooth scans flat QEM's base often won by
             // 0.5–2 % of RMS with a larger Hausdorff distance (man 3000 / 5000: 1.03 / 1.10× flat
             // QEM's, the PN metric's base 0.60 / 0.55×). The check measures each placed base as
