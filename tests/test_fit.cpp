@@ -22,6 +22,7 @@
 #include "pnsimp/shapes.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/tessellate.h"
+#include "tessellation/pn_layout.h"
 #include "test_util.h"
 
 using namespace pnsimp;
@@ -677,7 +678,9 @@ TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
     const FitReport rm = fit_pn_surface(mended, suzanne, fo);
     EXPECT_EQ(rp.mended, 0u);
     EXPECT_GT(rm.mended, 0u);
-    EXPECT_LE(normals_against_faces(plain), against);  // the plain fit makes none
+    // The plain run's guard undoes a vertex's own update only: a neighbour's move can still turn
+    // a face against a normal that did not move (measured: 26 left, from 25). Mending leaves fewer.
+    EXPECT_LT(normals_against_faces(mended), normals_against_faces(plain));
     EXPECT_NE(mended.normals, plain.normals);  // the mending changed the fit's path
     EXPECT_EQ(rm.rms_before, rp.rms_before);
     ASSERT_TRUE(rm.kept);  // measured: check maximum 0.411 -> 0.289
@@ -686,9 +689,71 @@ TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
     EXPECT_LT(normals_against_faces(mended), against);
 }
 
+// FitOptions::crease_positions on fandisk's 1000-face base with creases at 40° (split into
+// copies, one per side): a point on one crease line moves, its copies with it, bit for bit; a
+// corner where creases meet and a crease's loose end stay; the fit is kept only for a lower RMS.
+TEST(Fit, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh fandisk = read_mesh(test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
+    SimplifyOptions so;
+    so.target_faces = 1000;
+    so.crease_angle_deg = 40;
+    so.threads = 1;
+    const TriangleMesh start = simplify(fandisk, so).mesh;
+    // Points (copies of one position), and the crease edges at each (a split crease's twins once).
+    std::map<std::array<double, 3>, std::vector<std::uint32_t>> points;
+    for (std::uint32_t v = 0; v < start.num_vertices(); ++v) {
+        const Vec3& p = start.positions[v];
+        points[{p.x, p.y, p.z}].push_back(v);
+    }
+    const PNLayout L = pn_layout(start, 40);
+    std::map<std::array<double, 3>, int> crease_edges;
+    for (std::size_t e = 0; e < L.edges.size(); ++e)
+        if (L.crease[e] && (L.twin[e] == UINT32_MAX || e < L.twin[e]))
+            for (std::uint32_t v : {std::uint32_t(L.edges[e] >> 32), std::uint32_t(L.edges[e])}) {
+                const Vec3& p = start.positions[v];
+                ++crease_edges[{p.x, p.y, p.z}];
+            }
+    std::size_t split = 0, corners = 0;
+    for (const auto& [p, copies] : points) split += copies.size() > 1;
+    for (const auto& [p, n] : crease_edges) corners += n != 2;
+    ASSERT_GT(split, 50u);
+    ASSERT_GT(corners, 5u);
+
+    FitOptions fo;
+    fo.positions = true;
+    fo.crease_angle_deg = 40;
+    fo.threads = 1;
+    TriangleMesh held = start, moved = start;
+    const FitReport rh = fit_pn_surface(held, fandisk, fo);
+    fo.crease_positions = true;
+    const FitReport rm = fit_pn_surface(moved, fandisk, fo);
+    EXPECT_GT(rm.free_positions, rh.free_positions);
+    ASSERT_TRUE(rm.kept);  // measured: RMS 2.35e-3 -> 1.73e-3 (held: 2.00e-3); 118 crease points moved
+    EXPECT_LT(rm.rms_after, rm.rms_before);
+    std::size_t crease_points_moved = 0;
+    for (const auto& [p, copies] : points) {
+        const Vec3 now = moved.positions[copies[0]];
+        for (std::uint32_t v : copies) EXPECT_EQ(moved.positions[v], now) << "a copy left its point";
+        const auto c = crease_edges.find(p);
+        const int n = c == crease_edges.end() ? 0 : c->second;
+        const bool changed = now != start.positions[copies[0]];
+        if (n != 0 && n != 2) {
+            EXPECT_FALSE(changed) << "a corner or a crease's loose end moved";
+        }
+        crease_points_moved += n == 2 && changed;
+    }
+    EXPECT_GT(crease_points_moved, 0u);
+    // Without the option no copy of a split point moves.
+    for (const auto& [p, copies] : points)
+        if (copies.size() > 1) {
+            for (std::uint32_t v : copies) EXPECT_EQ(held.positions[v], start.positions[v]);
+        }
+}
+
 // FitOptions::tail_goal: a pass whose RMS rose more than tail_rms_rise is kept exactly when its
 // maximum reached the goal and its RMS stayed within the goal's RMS. Kitten's 500-face base with
-// a tail weight of 300, which trades RMS for the maximum (measured: check RMS +5.4 %, maximum
+// a tail weight of 300, which trades RMS for the maximum (measured: check RMS +5.0 %, maximum
 // -15 %).
 TEST(Fit, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
     PNSIMP_REQUIRE_SHARED_DATA();

@@ -161,7 +161,7 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
         fmt::print(out, "  hausdorff     maximum of the check {:.6g} -> {:.6g}, RMS {:.6g} -> {:.6g}: {}\n",
                    h["max_before"].get<double>(), h["max_after"].get<double>(), h["rms_before"].get<double>(),
                    h["rms_after"].get<double>(), !h["kept"].get<bool>()     ? undone.c_str()
-                   : h["mended"].get<bool>() ? "kept (the run that mends normals against a face: lower maximum)"
+                   : h["mended"].get<bool>() ? "kept (the second run, mending normals and moving crease points: lower maximum)"
                                              : "kept");
         if (const auto from = h["trial_switched_from"].get<std::string>(); !from.empty())
             fmt::print(out, "                the {} base stayed above flat QEM's own maximum {:.6g}: kept the lowest RMS within it\n",

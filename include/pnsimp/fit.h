@@ -19,7 +19,12 @@
 namespace pnsimp {
 
 struct FitOptions {
-    bool positions = false;       ///< also move positions (never of boundary or crease vertices)
+    bool positions = false;       ///< also move positions (never of boundary vertices, nor of crease vertices unless below)
+    /// With `positions`, a point on one crease line (two crease edges) moves too, its copies (a
+    /// crease split into sectors) as one; a corner where creases meet, a crease's loose end and
+    /// the welded surface's boundary stay. Its normals do not move (an angle-rule crease's sector
+    /// normals follow its faces). Off: every copy of a split point is held like a boundary.
+    bool crease_positions = false;
     /// A vertex whose updated normal points against one of its faces, while its faces are
     /// fine, takes its faces' area-weighted normal instead of losing its whole update (off:
     /// the update is undone).

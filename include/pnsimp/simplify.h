@@ -113,7 +113,8 @@ struct SimplifyOptions {
     /// PN with a fit, without max_error: a last fit of the kept base that weighs the points
     /// furthest from the other surface (both directions) up to kHausdorffPassWeight times more,
     /// kept only if the check's maximum distance falls and its RMS rises by at most
-    /// FitOptions{}.tail_rms_rise (1 %).
+    /// FitOptions{}.tail_rms_rise (1 %). It runs twice from the same base, plain and with
+    /// FitOptions::mend_normals and crease_positions; the lower maximum of the kept runs wins.
     /// With qem_trial and flat patches, if the kept base's maximum is still above that of flat
     /// QEM's own output (flat, as `--metric qem` gives it), the candidate with the lowest RMS
     /// among those within it (and within kHausdorffSwitchMargin of the lowest RMS) is kept instead
@@ -250,7 +251,8 @@ struct SimplifyStats {
     std::string trial_kept;
     /// hausdorff_pass: the check's maximum and RMS (model units) before and after, and whether
     /// the pass was kept; each of its two runs' maximum after (before, where it was undone) and
-    /// whether the one that mends normals was kept (the lower maximum of the two kept runs).
+    /// whether the second one (FitOptions::mend_normals and crease_positions) was kept (the
+    /// lower maximum of the two kept runs).
     double hausdorff_max_before = 0, hausdorff_max_after = 0, hausdorff_rms_before = 0, hausdorff_rms_after = 0;
     double hausdorff_max_plain = 0, hausdorff_max_mended = 0;
     bool hausdorff_kept = false, hausdorff_ran = false, hausdorff_mended = false;

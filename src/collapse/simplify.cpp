@@ -391,6 +391,7 @@ SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
         Pass p{fit_pn_surface(m, target, *index, ho)};
         if (p.report.skipped) return p;
         ho.mend_normals = true;
+        ho.crease_positions = true;  // beetle 2000 / 3000: the worst point on a crease held by its ends
         ho.start = DistanceReport{};  // the same base: the first run's starting check
         ho.start->rms = p.report.rms_before;
         ho.start->max = p.report.max_before;

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include "fit/pn_jacobian.h"
 #include "fit/surface_check.h"
@@ -78,6 +79,7 @@ public:
         const auto& uses = layout_.edge_uses;
         for (std::size_t e = 0; e < uses.size(); ++e)
             if (uses[e] != 2) boundary_[layout_.edges[e] >> 32] = boundary_[std::uint32_t(layout_.edges[e])] = 1;
+        if (o.positions && o.crease_positions) group_copies();
         // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a
         // third of the area around v, ℓ_v² the mean squared length of its faces' sides).
         anchor_ = base.normals;
@@ -108,6 +110,10 @@ public:
     FitReport run() {
         FitReport rep;
         relayout();
+        if (o_.tail_weight > 0) {
+            start_area_.resize(layout_.faces.size());
+            for (std::size_t i = 0; i < start_area_.size(); ++i) start_area_[i] = face_area(i);
+        }
         assign_unknowns(rep);
         if (unknowns_ == 0) return rep;
         double energy = evaluate();
@@ -142,6 +148,47 @@ public:
 private:
     void relayout() { refresh_layout(base_, o_.crease_angle_deg, layout_); }
 
+    // FitOptions::crease_positions: copies of one point (a crease split into sectors) move as
+    // one, and are on the boundary only where the surface welded at them is. group_[v]: the
+    // lowest-numbered vertex at v's position; its members are listed per group.
+    void group_copies() {
+        const std::size_t nv = base_.num_vertices();
+        const auto& P = base_.positions;
+        std::vector<std::uint32_t> order(nv);
+        for (std::size_t v = 0; v < nv; ++v) order[v] = std::uint32_t(v);
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+            const Vec3 &p = P[a], &q = P[b];
+            return std::make_tuple(p.x, p.y, p.z, a) < std::make_tuple(q.x, q.y, q.z, b);
+        });
+        group_.assign(nv, 0);
+        for (std::size_t k = 0; k < nv; ++k)
+            group_[order[k]] = k > 0 && P[order[k]] == P[order[k - 1]] ? group_[order[k - 1]] : order[k];
+        group_start_.assign(nv + 1, 0);
+        for (std::size_t v = 0; v < nv; ++v) ++group_start_[group_[v] + 1];
+        for (std::size_t v = 0; v < nv; ++v) group_start_[v + 1] += group_start_[v];
+        group_members_.resize(nv);
+        std::vector<std::size_t> fill(group_start_.begin(), group_start_.end() - 1);
+        for (std::size_t v = 0; v < nv; ++v) group_members_[fill[group_[v]]++] = std::uint32_t(v);
+        // The welded surface's boundary: its edges used other than twice.
+        std::vector<std::uint64_t> edges;
+        for (const Triangle& t : base_.triangles) {
+            if (is_degenerate(t)) continue;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::uint64_t a = group_[t[k]], b = group_[t[(k + 1) % 3]];
+                edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        std::fill(boundary_.begin(), boundary_.end(), 0);
+        for (std::size_t i = 0; i < edges.size();) {
+            std::size_t j = i;
+            while (j < edges.size() && edges[j] == edges[i]) ++j;
+            if (j - i != 2) boundary_[edges[i] >> 32] = boundary_[std::uint32_t(edges[i])] = 1;
+            i = j;
+        }
+        for (std::size_t v = 0; v < nv; ++v) boundary_[v] = boundary_[group_[v]];
+    }
+
     // Per base face, the mean of the input's face normals at its samples' footpoints, and how far
     // the face may lean from it (see kCosMaxFromInput).
     void set_input_normals() {
@@ -165,17 +212,39 @@ private:
         std::vector<char> used(nv, 0);
         for (auto f : layout_.faces)
             for (auto v : base_.triangles[f]) used[v] = 1;
+        // crease_positions: crease edges per point (a split crease's two edges counted once).
+        std::vector<int> crease_edges(group_.empty() ? 0 : nv, 0);
+        if (!group_.empty())
+            for (std::size_t e = 0; e < layout_.edges.size(); ++e)
+                if (layout_.crease[e] && (layout_.twin[e] == UINT32_MAX || e < layout_.twin[e])) {
+                    ++crease_edges[group_[layout_.edges[e] >> 32]];
+                    ++crease_edges[group_[std::uint32_t(layout_.edges[e])]];
+                }
         int col = 0;
         for (std::size_t v = 0; v < nv; ++v) {
-            if (!used[v] || layout_.on_crease[v]) continue;
-            normal_col_[v] = col;
-            col += 2;
-            ++rep.free_normals;
-            if (o_.positions && !boundary_[v]) {
+            if (!used[v]) continue;
+            const bool crease = layout_.on_crease[v];
+            if (!crease) {
+                normal_col_[v] = col;
+                col += 2;
+                ++rep.free_normals;
+            }
+            if (!o_.positions || boundary_[v]) continue;
+            if (group_.empty()) {  // crease vertices and copies stay
+                if (crease) continue;
                 position_col_[v] = col;
                 col += 3;
                 ++rep.free_positions;
+                continue;
             }
+            const std::uint32_t g = group_[v];
+            if (crease_edges[g] != 0 && crease_edges[g] != 2) continue;  // a corner or a loose end
+            if (position_col_[g] < 0) {  // the group's first member (g itself, unless unused)
+                position_col_[g] = col;
+                col += 3;
+                ++rep.free_positions;
+            }
+            position_col_[v] = position_col_[g];
         }
         unknowns_ = col;
     }
@@ -186,6 +255,12 @@ private:
         const auto& P = base_.positions;
         return PNTriangle::build(P[t[0]], P[t[1]], P[t[2]], cn[0], cn[1], cn[2], layout_.straight(i));
     }
+
+    // The area that weighs a face's grid points. With the tail, the face's area at the start of
+    // the run: the steps do not model how a face's area changes, and with points weighing up to
+    // 30x more that change outweighed the distances (beetle at 2000 faces: every step of the
+    // pass made the energy rise, in proportion to its length).
+    double weight_area(std::size_t i) const { return start_area_.empty() ? face_area(i) : start_area_[i]; }
 
     double face_area(std::size_t i) const { return 0.5 * norm(face_normal(base_, base_.triangles[layout_.faces[i]])); }
 
@@ -214,7 +289,7 @@ private:
         parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const PNTriangle pn = patch(i);
-                const double w = face_area(i) / double(S);
+                const double w = weight_area(i) / double(S);
                 double sum = 0;
                 for (std::size_t s = 0; s < S; ++s) {
                     const Vec3 p = pn.position(grid_[s][1], grid_[s][2]);
@@ -279,7 +354,7 @@ private:
                 const std::array<Vec3, 3> N = {layout_.corner_normal[3 * i], layout_.corner_normal[3 * i + 1],
                                                layout_.corner_normal[3 * i + 2]};
                 const std::array<bool, 3> straight = layout_.straight(i);
-                const double w = face_area(i) / double(S);
+                const double w = weight_area(i) / double(S);
                 std::array<double, kMaxLocal> J{};
                 const auto accumulate = [&](double weight, double r) {  // Jᵀr and JᵀJ of one residual
                     for (int x = 0; x < B.n; ++x) {
@@ -569,6 +644,9 @@ private:
                 if (bad && (base_.positions[v] != old_p[v] || base_.normals[v] != old_n[v])) {
                     base_.positions[v] = old_p[v];
                     base_.normals[v] = old_n[v];
+                    if (!group_.empty())  // its copies with it
+                        for (std::size_t k = group_start_[group_[v]]; k < group_start_[group_[v] + 1]; ++k)
+                            base_.positions[group_members_[k]] = old_p[group_members_[k]];
                     ++rep.reverted;
                     changed = true;
                 }
@@ -587,6 +665,9 @@ private:
     std::vector<std::size_t> face_start_;
     std::vector<std::uint32_t> vertex_faces_;
     std::vector<char> boundary_;
+    std::vector<std::uint32_t> group_, group_members_;  // crease_positions: copies of a point (group_copies)
+    std::vector<std::size_t> group_start_;
+    std::vector<double> start_area_;  // with the tail: per face, its area at the start (weight_area)
     std::vector<Vec3> anchor_;        // starting vertex normals
     std::vector<Vec3> start_normal_;  // starting unit face normals
     std::vector<Vec3> input_normal_;  // per face: the input's mean normal under it (set_input_normals)
