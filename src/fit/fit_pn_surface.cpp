@@ -257,9 +257,9 @@ private:
     }
 
     // The area that weighs a face's grid points. With the tail, the face's area at the start of
-    // the run: the steps do not model how a face's area changes, and with points weighing up to
-    // 30x more that change outweighed the distances (beetle at 2000 faces: every step of the
-    // pass made the energy rise, in proportion to its length).
+    // the run: the steps do not model how a face's area changes, and at the heavily weighted
+    // worst points that change can outweigh the distances (beetle at 2000 faces, tail weight
+    // 300: every step made the energy rise, in proportion to its length; at 30, 2 of 5).
     double weight_area(std::size_t i) const { return start_area_.empty() ? face_area(i) : start_area_[i]; }
 
     double face_area(std::size_t i) const { return 0.5 * norm(face_normal(base_, base_.triangles[layout_.faces[i]])); }
