@@ -74,11 +74,8 @@ public:
             if (!is_degenerate(base.triangles[f]))
                 for (auto v : base.triangles[f]) vertex_faces_[fill[v]++] = std::uint32_t(f);
         // Boundary vertices: an edge used once.
-        boundary_.assign(nv, 0);
         enumerate_edges(base, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
-        const auto& uses = layout_.edge_uses;
-        for (std::size_t e = 0; e < uses.size(); ++e)
-            if (uses[e] != 2) boundary_[layout_.edges[e] >> 32] = boundary_[std::uint32_t(layout_.edges[e])] = 1;
+        mark_boundary(layout_);
         if (o.positions && o.crease_positions) group_copies();
         // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a
         // third of the area around v, ℓ_v² the mean squared length of its faces' sides).
@@ -169,24 +166,22 @@ private:
         group_members_.resize(nv);
         std::vector<std::size_t> fill(group_start_.begin(), group_start_.end() - 1);
         for (std::size_t v = 0; v < nv; ++v) group_members_[fill[group_[v]]++] = std::uint32_t(v);
-        // The welded surface's boundary: its edges used other than twice.
-        std::vector<std::uint64_t> edges;
-        for (const Triangle& t : base_.triangles) {
-            if (is_degenerate(t)) continue;
-            for (std::size_t k = 0; k < 3; ++k) {
-                const std::uint64_t a = group_[t[k]], b = group_[t[(k + 1) % 3]];
-                edges.push_back(std::min(a, b) << 32 | std::max(a, b));
-            }
-        }
-        std::sort(edges.begin(), edges.end());
-        std::fill(boundary_.begin(), boundary_.end(), 0);
-        for (std::size_t i = 0; i < edges.size();) {
-            std::size_t j = i;
-            while (j < edges.size() && edges[j] == edges[i]) ++j;
-            if (j - i != 2) boundary_[edges[i] >> 32] = boundary_[std::uint32_t(edges[i])] = 1;
-            i = j;
-        }
+        // The welded surface's boundary: the same rule on its faces, each copy named by its group.
+        TriangleMesh welded;
+        welded.triangles = base_.triangles;
+        for (Triangle& t : welded.triangles)
+            for (auto& v : t) v = group_[v];
+        PNLayout edges;
+        enumerate_edges(welded, edges);
+        mark_boundary(edges);
         for (std::size_t v = 0; v < nv; ++v) boundary_[v] = boundary_[group_[v]];
+    }
+
+    // Boundary vertices: on an edge used other than twice.
+    void mark_boundary(const PNLayout& L) {
+        boundary_.assign(base_.num_vertices(), 0);
+        for (std::size_t e = 0; e < L.edge_uses.size(); ++e)
+            if (L.edge_uses[e] != 2) boundary_[L.edges[e] >> 32] = boundary_[std::uint32_t(L.edges[e])] = 1;
     }
 
     // Per base face, the mean of the input's face normals at its samples' footpoints, and how far
