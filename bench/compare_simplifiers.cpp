@@ -46,23 +46,33 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
     int runs = 3;
     std::size_t samples = 1000000;
     std::string json_path, targets_arg = "1%";
     bool pn_features = false;
     std::vector<std::string> meshes;
+    const char* usage = "usage: pnsimp_compare [--runs K] [--samples N] [--pn-features] [--json FILE] --targets 1000,1% MESH...\n"
+                        "MESH: a mesh file, or gen:torus:F (a generated torus of about F faces); bench/README.md\n";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
+        if (a == "-h" || a == "--help") {
+            std::fputs(usage, stdout);
+            return 0;
+        }
         if (a == "--runs" && i + 1 < argc) runs = std::stoi(argv[++i]);
         else if (a == "--samples" && i + 1 < argc) samples = std::stoul(argv[++i]);
         else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
         else if (a == "--targets" && i + 1 < argc) targets_arg = argv[++i];
         else if (a == "--pn-features") pn_features = true;
-        else meshes.push_back(a);
+        else if (a.rfind("--", 0) == 0) {
+            std::fprintf(stderr, "pnsimp_compare: unknown option or missing value: %s\n", a.c_str());
+            std::fputs(usage, stderr);
+            return 2;
+        } else meshes.push_back(a);
     }
     if (meshes.empty()) {
-        std::fprintf(stderr, "usage: pnsimp_compare [--runs K] [--samples N] [--json FILE] --targets 1000,1%% MESH...\n");
+        std::fputs(usage, stderr);
         return 2;
     }
     nlohmann::json all = nlohmann::json::array();
@@ -119,4 +129,13 @@ int main(int argc, char** argv) {
     }
     if (!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";
     return 0;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {  // an unreadable mesh, a bad number
+        std::fprintf(stderr, "pnsimp_compare: %s\n", e.what());
+        return 1;
+    }
 }

@@ -21,19 +21,34 @@
 
 using namespace pnsimp;
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
     std::size_t samples = 300000;
     std::vector<double> errors = {0.001, 0.01};
     std::vector<std::string> meshes;
+    const char* usage = "usage: pnsimp_error_bound [--samples 300000] [--errors 0.001,0.01] MESH...  (JSON lines on stdout;\n"
+                        "errors are fractions of the bounding-box diagonal; bench/README.md)\n";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
+        if (a == "-h" || a == "--help") {
+            std::fputs(usage, stdout);
+            return 0;
+        }
         if (a == "--samples" && i + 1 < argc) samples = std::stoul(argv[++i]);
         else if (a == "--errors" && i + 1 < argc) {
             errors.clear();
             std::stringstream ss(argv[++i]);
             for (std::string x; std::getline(ss, x, ',');) errors.push_back(std::stod(x));
+        } else if (a.rfind("--", 0) == 0) {
+            std::fprintf(stderr, "pnsimp_error_bound: unknown option or missing value: %s\n", a.c_str());
+            std::fputs(usage, stderr);
+            return 2;
         } else meshes.push_back(a);
     }
+    if (meshes.empty()) {
+        std::fputs(usage, stderr);
+        return 2;
+    }
+    int failed = 0;
     MeasureOptions mo;
     mo.samples = samples;
     for (const std::string& path : meshes) {
@@ -42,7 +57,8 @@ int main(int argc, char** argv) {
             in = read_mesh(path).mesh;
             repair(in, RepairOptions{});
         } catch (const Error& e) {
-            std::fprintf(stderr, "%s\n", e.what());
+            std::fprintf(stderr, "pnsimp_error_bound: %s\n", e.what());
+            ++failed;
             continue;
         }
         const BoundingBox box = bounding_box(in.positions);
@@ -73,5 +89,14 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
         }
     }
-    return 0;
+    return failed ? 1 : 0;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {  // a bad number, a failed simplification
+        std::fprintf(stderr, "pnsimp_error_bound: %s\n", e.what());
+        return 1;
+    }
 }
