@@ -1,10 +1,12 @@
 // minimize_quadric (src/math/quadric.h): the plain solve where the quadric is well conditioned,
-// the truncated one (Lindstrom 2000) where a direction is unconstrained, with closed-form answers.
+// the truncated one (Lindstrom 2000) where a direction is unconstrained, with closed-form answers;
+// and the PN midpoint transfer (src/quadric/pn_quadrics.h) against the PN edge curve it stands for.
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "math/quadric.h"
+#include "quadric/pn_quadrics.h"
 
 using namespace pnsimp;
 
@@ -46,7 +48,8 @@ TEST(MinimizeQuadric, AnUnconstrainedDirectionKeepsTheReference) {
 }
 
 // A third plane of weight w: below the cutoff (1e-7 of the largest eigenvalue) it is ignored,
-// above it the planes' common point is the answer — on both sides of the fast path's 1e-4 bound.
+// above it the planes' common point is the answer (w ≥ 1e-6 takes the fast path, w ≤ 1e-8 the
+// eigen-solver).
 TEST(MinimizeQuadric, TheCutoffDecidesOnEachSideOfIt) {
     const Vec3 p{0.5, -0.25, 0.75};
     const Quadric two = plane_through({1, 0, 0}, p) + plane_through({0, 1, 0}, p);
@@ -70,3 +73,27 @@ TEST(MinimizeQuadric, AZeroQuadricReturnsTheReference) {
 }
 
 }  // namespace
+
+// SPEC §3, paper eq. 3: the transferred quadric, at any new vertex position v, measures the old
+// quadric at the midpoint of the PN edge curve from v (normal n) to p (normal n_p): the cubic
+// Bézier of Vlachos et al. 2001 with inner control points (2 P0 + P3 − ((P3 − P0)·n0) n0) / 3
+// and its mirror, evaluated at t = ½ as (P0 + 3 P1 + 3 P2 + P3) / 8.
+TEST(PnMidpointTransfer, MeasuresTheOldQuadricAtTheNewEdgeCurvesMidpoint) {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> g;
+    const auto unit = [&] { return normalized(Vec3{g(rng), g(rng), g(rng)}); };
+    for (int i = 0; i < 200; ++i) {
+        Quadric q;
+        for (int k = 0; k < 4; ++k) q += plane_through(unit(), {g(rng), g(rng), g(rng)}, 0.5 + k);
+        const Vec3 p{g(rng), g(rng), g(rng)}, np = unit(), n = unit();
+        const Quadric t = pn_midpoint_transfer(q, p, np, n);
+        for (int k = 0; k < 5; ++k) {
+            const Vec3 v{g(rng), g(rng), g(rng)};
+            const Vec3 P1 = (1.0 / 3.0) * (2.0 * v + p - dot(p - v, n) * n);
+            const Vec3 P2 = (1.0 / 3.0) * (2.0 * p + v - dot(v - p, np) * np);
+            const Vec3 mid = 0.125 * (v + 3.0 * P1 + 3.0 * P2 + p);
+            const double expected = q.evaluate(mid);
+            EXPECT_NEAR(t.evaluate(v), expected, 1e-11 * std::max(1.0, expected)) << "case " << i << ", point " << k;
+        }
+    }
+}
