@@ -487,12 +487,21 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
 void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
     ++mark_round_;
     for (auto v : vs) mark_[v] = mark_round_;
+    // The costs first, then the queue updates in the same order: a queue entry is a cache miss
+    // on a large mesh, so each is fetched while the costs after it are computed.
+    pushes_.clear();
     for (auto v : vs)
         for (const Neighbor& n : neighbors_[v]) {
             if (mark_[n.v] == mark_round_ && n.v < v) continue;  // pushed from the other end
-            const std::uint32_t a = std::min(v, n.v), b = std::max(v, n.v);
-            heap_.set(n.edge, {evaluate(a, b).cost, a, b});
+            heap_.prefetch_position(n.edge);
+            pushes_.push_back({{0.0, std::min(v, n.v), std::max(v, n.v)}, n.edge});
         }
+    for (std::size_t i = 0; i < pushes_.size(); ++i) {
+        if (i + 1 < pushes_.size()) heap_.prefetch_entry(pushes_[i + 1].key);
+        Entry& e = pushes_[i].e;
+        e.cost = evaluate(e.a, e.b).cost;
+    }
+    for (const auto& p : pushes_) heap_.set(p.key, p.e);
 }
 
 void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {

@@ -110,6 +110,7 @@ private:
     std::vector<std::vector<Neighbor>> neighbors_;
     BigVector<std::uint32_t> mark_;
     std::vector<std::uint32_t> dying_;  // scratch of collapse(): the faces on the collapsed edge
+    std::vector<IndexedHeap<Entry, EntryAfter>::Node> pushes_;  // scratch of push_edges_of()
     std::uint32_t mark_round_ = 0;
     IndexedHeap<Entry, EntryAfter> heap_;  // one entry per edge id that may collapse
     std::vector<Record> log_;

@@ -50,6 +50,14 @@ public:
         else sift_down(i);
     }
 
+    /// Hints that key's entry is about to be set (set() then mostly waits on memory): the first
+    /// call fetches its position, the second, once that has arrived, its entry.
+    void prefetch_position(std::uint32_t key) const { __builtin_prefetch(&where_[key]); }
+    void prefetch_entry(std::uint32_t key) const {
+        const std::uint32_t i = where_[key];
+        if (i != npos) __builtin_prefetch(&nodes_[i]);
+    }
+
     /// Removes key's entry if it has one.
     void erase(std::uint32_t key) {
         const std::uint32_t i = where_[key];
