@@ -1,7 +1,6 @@
 // Robust quadric minimisation (see quadric.h).
 #include "math/quadric.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace pnsimp {
