@@ -1,11 +1,17 @@
 // SPEC §1 tessellation: exact counts, watertightness, and accuracy on spheres.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
 #include <set>
+#include <utility>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/shapes.h"
+#include "pnsimp/pn_triangle.h"
 #include "pnsimp/tessellate.h"
+#include "tessellation/pn_layout.h"
 #include "test_util.h"
 
 using namespace pnsimp;
@@ -207,4 +213,62 @@ TEST(Tessellate, SplitWithEqualNormalsIsNoCrease) {
         worst = std::max(worst, best);
     }
     EXPECT_LT(worst, 1e-12);
+}
+
+// enumerate_edges: every undirected edge once, in (lo, hi) order, from the triangles alone. A
+// torus (χ = 0) has E = 3F/2 edges, each used by two faces; the vertex numbering is shuffled and
+// half the faces turned, so lo is not the first corner, and a degenerate face is left out.
+TEST(PnLayout, EnumeratesEachUndirectedEdgeOnceInOrder) {
+    TriangleMesh m = shapes::torus(9, 7);
+    std::vector<std::uint32_t> perm(m.num_vertices());
+    std::iota(perm.begin(), perm.end(), 0u);
+    std::shuffle(perm.begin(), perm.end(), std::mt19937(5));
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+        for (auto& v : m.triangles[f]) v = perm[v];
+        if (f % 2) std::swap(m.triangles[f][1], m.triangles[f][2]);
+    }
+    const std::size_t nf = m.triangles.size();
+    m.triangles.push_back({3, 3, 8});  // degenerate
+    PNLayout L;
+    enumerate_edges(m, L);
+    ASSERT_EQ(L.faces.size(), nf);
+    EXPECT_EQ(L.faces.back(), nf - 1);
+    ASSERT_EQ(L.edges.size(), 3 * nf / 2);
+    for (std::size_t e = 1; e < L.edges.size(); ++e) EXPECT_LT(L.edges[e - 1], L.edges[e]);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const Triangle& t = m.triangles[L.faces[s / 3]];
+        const std::uint64_t a = t[s % 3], b = t[(s % 3 + 1) % 3];
+        EXPECT_EQ(L.edges[L.edge_of[s]], std::min(a, b) << 32 | std::max(a, b)) << "slot " << s;
+    }
+    for (std::size_t e = 0; e < L.edges.size(); ++e) {
+        EXPECT_EQ(L.edge_uses[e], 2u);
+        EXPECT_LT(L.edge_slot_a[e], L.edge_slot_b[e]);
+        EXPECT_EQ(L.edge_of[L.edge_slot_a[e]], e);
+        EXPECT_EQ(L.edge_of[L.edge_slot_b[e]], e);
+    }
+    TriangleMesh bare;  // connectivity only, as the fit passes its welded copy
+    bare.triangles = m.triangles;
+    PNLayout B;
+    enumerate_edges(bare, B);
+    EXPECT_EQ(B.edges, L.edges);
+    EXPECT_EQ(B.edge_of, L.edge_of);
+}
+
+// The precomputed weights: the cubic ones are the Bernstein basis (they sum to (w + u + v)³ = 1);
+// the normal patch's are Vlachos's, without the 2 of the mixed terms (the sum is normalized), so
+// they sum to (w + u + v)² − (wu + uv + wv). At a corner only that corner's weight is non-zero.
+TEST(PnTriangleWeights, AreBernsteinBases) {
+    for (const auto& [u, v] : {std::pair{0.2, 0.3}, {0.125, 0.625}, {0.7, 0.1}}) {
+        const auto k = PNTriangle::Weights::at(u, v);
+        double c = 0, q = 0;
+        for (double x : k.cubic) c += x;
+        for (double x : k.quadratic) q += x;
+        EXPECT_NEAR(c, 1.0, 1e-15);
+        const double w = 1 - u - v;
+        EXPECT_NEAR(q + w * u + u * v + w * v, 1.0, 1e-15);
+        EXPECT_DOUBLE_EQ(k.cubic[9], 6 * (1 - u - v) * u * v);
+    }
+    const auto corner = PNTriangle::Weights::at(1, 0);  // P2
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(corner.cubic[i], i == 1 ? 1.0 : 0.0) << i;
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(corner.quadratic[i], i == 1 ? 1.0 : 0.0) << i;
 }

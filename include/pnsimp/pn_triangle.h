@@ -27,10 +27,33 @@ struct PNTriangle {
     static PNTriangle build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
                             const Vec3& n2, const Vec3& n3, const std::array<bool, 3>& straight);
 
+    /// The Bernstein weights of one parameter point, in the order position() and normal() sum
+    /// them. A tessellator evaluates every patch at the same few points: it computes these once.
+    struct Weights {
+        double cubic[10];     // w³ u³ v³ 3w²u 3wu² 3w²v 3u²v 3wv² 3uv² 6wuv
+        double quadratic[6];  // w² u² v² wu uv wv
+        static Weights at(double u, double v) {
+            const double w = 1.0 - u - v;
+            return {{w * w * w, u * u * u, v * v * v, 3 * w * w * u, 3 * w * u * u, 3 * w * w * v, 3 * u * u * v,
+                     3 * w * v * v, 3 * u * v * v, 6 * w * u * v},
+                    {w * w, u * u, v * v, w * u, u * v, w * v}};
+        }
+    };
+
     /// b(u, v), the cubic patch.
-    Vec3 position(double u, double v) const;
+    Vec3 position(double u, double v) const { return position(Weights::at(u, v)); }
     /// normalize(n(u, v)), the quadratic normal patch; zero only if the patch normal vanishes.
-    Vec3 normal(double u, double v) const;
+    Vec3 normal(double u, double v) const { return normal(Weights::at(u, v)); }
+    /// The same at precomputed weights, bit for bit.
+    Vec3 position(const Weights& k) const {
+        const double* c = k.cubic;
+        return c[0] * b300 + c[1] * b030 + c[2] * b003 + c[3] * b210 + c[4] * b120 + c[5] * b201 + c[6] * b021 +
+               c[7] * b102 + c[8] * b012 + c[9] * b111;
+    }
+    Vec3 normal(const Weights& k) const {
+        const double* q = k.quadratic;
+        return normalized(q[0] * n200 + q[1] * n020 + q[2] * n002 + q[3] * n110 + q[4] * n011 + q[5] * n101);
+    }
 };
 
 /// One boundary curve of a PN surface on its own: the cubic (p0, b0, b1, p1) and the quadratic
@@ -42,9 +65,15 @@ struct PNEdge {
     /// `straight`: the crease rule (inner control points at 1/3 and 2/3 of the edge).
     static PNEdge build(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, bool straight);
     /// s = 1 − t; (s³) p0 + (3s²t) b0 + (3st²) b1 + (t³) p1, in this order (docs/pn-export.md).
-    Vec3 position(double t) const;
+    Vec3 position(double t) const {
+        const double s = 1.0 - t;
+        return (s * s * s) * p0 + (3.0 * s * s * t) * b0 + (3.0 * s * t * t) * b1 + (t * t * t) * p1;
+    }
     /// normalize((s²) n0 + (st) nm + (t²) n1); zero only if that sum vanishes.
-    Vec3 normal(double t) const;
+    Vec3 normal(double t) const {
+        const double s = 1.0 - t;
+        return normalized((s * s) * n0 + (s * t) * nm + (t * t) * n1);
+    }
 };
 
 /// Inner control point of a boundary cubic next to Pi on edge (Pi, Pj): (2 Pi + Pj − w_ij Ni)/3.

@@ -42,16 +42,6 @@ PNEdge PNEdge::build(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3&
     return e;
 }
 
-Vec3 PNEdge::position(double t) const {
-    const double s = 1.0 - t;
-    return (s * s * s) * p0 + (3.0 * s * s * t) * b0 + (3.0 * s * t * t) * b1 + (t * t * t) * p1;
-}
-
-Vec3 PNEdge::normal(double t) const {
-    const double s = 1.0 - t;
-    return normalized((s * s) * n0 + (s * t) * nm + (t * t) * n1);
-}
-
 PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1, const Vec3& n2,
                              const Vec3& n3) {
     return build(p1, p2, p3, n1, n2, n3, {false, false, false});
@@ -83,19 +73,6 @@ PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, con
     t.n011 = mid_normal(p2, p3, n2, n3);
     t.n101 = mid_normal(p3, p1, n3, n1);
     return t;
-}
-
-Vec3 PNTriangle::position(double u, double v) const {
-    const double w = 1.0 - u - v;
-    return (w * w * w) * b300 + (u * u * u) * b030 + (v * v * v) * b003 + (3 * w * w * u) * b210 +
-           (3 * w * u * u) * b120 + (3 * w * w * v) * b201 + (3 * u * u * v) * b021 + (3 * w * v * v) * b102 +
-           (3 * u * v * v) * b012 + (6 * w * u * v) * b111;
-}
-
-Vec3 PNTriangle::normal(double u, double v) const {
-    const double w = 1.0 - u - v;
-    return normalized((w * w) * n200 + (u * u) * n020 + (v * v) * n002 + (w * u) * n110 + (u * v) * n011 +
-                      (w * v) * n101);
 }
 
 std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 namespace pnsimp {
 namespace {
@@ -131,20 +132,35 @@ void enumerate_edges(const TriangleMesh& base, PNLayout& L) {
     for (std::size_t f = 0; f < base.triangles.size(); ++f)
         if (!is_degenerate(base.triangles[f])) L.faces.push_back(std::uint32_t(f));
     const std::size_t nf = L.faces.size();
-    std::vector<std::uint64_t> keys(3 * nf);
-    for (std::size_t i = 0; i < nf; ++i) {
-        const Triangle& t = base.triangles[L.faces[i]];
-        for (int k = 0; k < 3; ++k) {
-            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-            keys[3 * i + std::size_t(k)] = (std::min(a, b) << 32 | std::max(a, b));
+    std::size_t nv = 0;  // from the indices: callers may pass connectivity alone (no positions)
+    for (std::uint32_t f : L.faces)
+        for (std::uint32_t v : base.triangles[f]) nv = std::max<std::size_t>(nv, v + std::size_t(1));
+    // The unique edges in (lo, hi) order, by a counting sort on lo and a sort on hi within each
+    // lo's few slots: linear, where sorting the keys and searching each slot's was not.
+    const auto ends = [&](std::size_t s) {
+        const Triangle& t = base.triangles[L.faces[s / 3]];
+        const std::uint32_t a = t[s % 3], b = t[(s % 3 + 1) % 3];
+        return std::pair{std::min(a, b), std::max(a, b)};
+    };
+    std::vector<std::uint32_t> start(nv + 1, 0), by_lo(3 * nf);
+    for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+        for (std::size_t s = 0; s < 3 * nf; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
+    }
+    L.edges.clear();
+    L.edge_of.resize(3 * nf);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
+    for (std::size_t v = 0; v < nv; ++v) {
+        run.clear();
+        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
+        std::sort(run.begin(), run.end());
+        for (std::size_t k = 0; k < run.size(); ++k) {
+            if (k == 0 || run[k].first != run[k - 1].first) L.edges.push_back(std::uint64_t(v) << 32 | run[k].first);
+            L.edge_of[run[k].second] = std::uint32_t(L.edges.size() - 1);
         }
     }
-    L.edges = keys;
-    std::sort(L.edges.begin(), L.edges.end());
-    L.edges.erase(std::unique(L.edges.begin(), L.edges.end()), L.edges.end());
-    L.edge_of.resize(3 * nf);
-    for (std::size_t i = 0; i < keys.size(); ++i)
-        L.edge_of[i] = std::uint32_t(std::lower_bound(L.edges.begin(), L.edges.end(), keys[i]) - L.edges.begin());
     const std::size_t ne = L.edges.size();
     L.edge_uses.assign(ne, 0);
     L.edge_slot_a.assign(ne, UINT32_MAX);

@@ -39,8 +39,8 @@ inline bool position_less(const Vec3& a, const Vec3& b) {
     return a.z < b.z;
 }
 
-/// Faces, edges, edge_of and the edges' slots only (no normals needed); this order defines the
-/// tessellation's layout.
+/// Faces, edges, edge_of and the edges' slots only, from the triangles alone (no positions or
+/// normals needed); this order defines the tessellation's layout.
 void enumerate_edges(const TriangleMesh& base, PNLayout& layout);
 
 /// SPEC §7 sectors: the corner slots 3i + k of `layout`'s faces joined across interior edges (two

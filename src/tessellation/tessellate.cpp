@@ -66,7 +66,9 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     out.positions.resize(total_v);
     out.normals.resize(total_v);
     std::copy(base.positions.begin(), base.positions.end(), out.positions.begin());
-    std::copy(base.normals.begin(), base.normals.end(), out.normals.begin());
+    // A vanishing normal (a patch whose normal sum cancels, or a zero base normal) is written as +z.
+    const auto nonzero = [](const Vec3& n) { return squared_norm(n) == 0 ? Vec3{0, 0, 1} : n; };
+    std::transform(base.normals.begin(), base.normals.end(), out.normals.begin(), nonzero);
     out.triangles.resize(nf * N * N);
     const auto& P = base.positions;
 
@@ -89,12 +91,17 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
                 const double t = double(reversed ? N - k : k) / double(N);
                 const std::size_t o = nv + i * per_edge + (k - 1);
                 out.positions[o] = pn.position(t);
-                out.normals[o] = pn.normal(t);
+                out.normals[o] = nonzero(pn.normal(t));
             }
         }
     });
 
     const auto local_triangles = grid_triangles(N);
+    // Every patch is evaluated at the same interior points, in the order they are written.
+    std::vector<PNTriangle::Weights> interior;
+    interior.reserve(per_face);
+    for (std::size_t j = 1; j < N; ++j)
+        for (std::size_t i = 1; i + j < N; ++i) interior.push_back(PNTriangle::Weights::at(double(i) / double(N), double(j) / double(N)));
     parallel_ranges(nf, threads, 128, [&](std::size_t b, std::size_t e) {
         std::vector<std::uint32_t> grid((N + 1) * (N + 2) / 2);
         for (std::size_t fi = b; fi < e; ++fi) {
@@ -118,19 +125,17 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
                 slot(0, N - s) = edge_vertex(2, s);  // corner 3 → 1
             }
             std::size_t o = nv + ne * per_edge + fi * per_face;
+            const PNTriangle::Weights* k = interior.data();
             for (std::size_t j = 1; j < N; ++j)
-                for (std::size_t i = 1; i + j < N; ++i, ++o) {
-                    const double u = double(i) / double(N), v = double(j) / double(N);
-                    out.positions[o] = pn.position(u, v);
-                    out.normals[o] = pn.normal(u, v);
+                for (std::size_t i = 1; i + j < N; ++i, ++o, ++k) {
+                    out.positions[o] = pn.position(*k);
+                    out.normals[o] = nonzero(pn.normal(*k));
                     slot(i, j) = std::uint32_t(o);
                 }
             Triangle* tri = out.triangles.data() + fi * N * N;
             for (const auto& l : local_triangles) *tri++ = {grid[l[0]], grid[l[1]], grid[l[2]]};
         }
     });
-    for (Vec3& n : out.normals)
-        if (squared_norm(n) == 0) n = {0, 0, 1};
 }
 
 }  // namespace pnsimp
