@@ -23,6 +23,9 @@ find_package(fmt REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
+# CHOLMOD (SuiteSparse 5.12 in Debian 12 ships neither a CMake package nor a .pc file).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(pnsimp_warnings INTERFACE)
@@ -74,9 +77,9 @@ add_library(pnsimp
 add_library(pnsimp::pnsimp ALIAS pnsimp)
 target_include_directories(pnsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL)
+  nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL ${CHOLMOD_LIBRARY})
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Pictures (OpenGL through OSMesa): a library of its own so the core does not depend on GL.

@@ -13,6 +13,8 @@ packages=(
   libstb-dev           # image headers tinygltf includes
   zlib1g-dev           # *.gz reading and writing
   libcgal-dev          # AABB tree: exact closest-point queries for error measurement
+  libsuitesparse-dev   # CHOLMOD: the fit's sparse Cholesky factorization
+  libopenblas0-serial  # BLAS under CHOLMOD's supernodes (serial: results independent of BLAS threads)
   libtbb-dev           # threads (tessellation, measurement, per-vertex passes)
   libgtest-dev         # unit tests
   libbenchmark-dev     # micro-benchmarks

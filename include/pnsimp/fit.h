@@ -5,8 +5,8 @@
 // possible to the original: Levenberg–Marquardt on point-to-plane distances of points of the PN
 // patches (the barycentric grid at `sample_factor`) to their closest points on the original, and
 // of points of the original to their closest points on the tessellated PN surface (both
-// directions of the distance), alternating footpoint projection and a sparse solve (Eigen's
-// SimplicialLDLT). A step is kept
+// directions of the distance), alternating footpoint projection and a sparse solve (CHOLMOD's
+// supernodal Cholesky). A step is kept
 // only if the sum of squared true distances falls. At the end the symmetric RMS distance of
 // the tessellated surface to the original is measured before and after, and the fit is undone
 // if it did not fall: the fit never makes that figure worse.

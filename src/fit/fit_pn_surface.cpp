@@ -6,9 +6,10 @@
 // that what the surface misses (a tip, a rim) is seen too (Hoppe et al. 1993 fit a mesh to
 // points of the surface it approximates this way). Unknowns: two tangent-plane angles per free
 // normal, three coordinates per free position; the normal equations are block-sparse (a face
-// couples its three corners) and solved with Eigen's SimplicialLDLT.
+// couples its three corners) and solved by CHOLMOD's supernodal Cholesky factorization (Chen,
+// Davis, Hager, Rajamanickam, ACM TOMS 35(3), 2008) through Eigen's CholmodSupport.
+#include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <chrono>
@@ -427,6 +428,7 @@ private:
         // The pattern of H is the same at every step (the connectivity is fixed): its ordering
         // and symbolic factorization are computed once.
         if (H.nonZeros() != analyzed_nonzeros_) {
+            solver_.cholmod().print = 0;  // a failure (not positive definite) is reported by info(), not printed
             solver_.analyzePattern(H);
             analyzed_nonzeros_ = H.nonZeros();
         }
@@ -654,7 +656,9 @@ private:
     const SurfaceIndex& index_;
     const FitOptions& o_;
     double diagonal_;  // of the original
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver_;
+    // Supernodal: dense BLAS on the supernodes. On a 40k-face base (99,855 unknowns) one factorization
+    // took 4.7 s with Eigen's SimplicialLDLT and 0.6 s here (serial OpenBLAS).
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver_;
     Eigen::Index analyzed_nonzeros_ = -1;
     std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
     std::vector<std::size_t> face_start_;
