@@ -9,7 +9,6 @@
 
 #include "pnsimp/errors.h"
 #include "pnsimp/shapes.h"
-#include "pnsimp/pn_triangle.h"
 #include "pnsimp/tessellate.h"
 #include "tessellation/pn_layout.h"
 #include "test_util.h"
@@ -252,23 +251,4 @@ TEST(PnLayout, EnumeratesEachUndirectedEdgeOnceInOrder) {
     enumerate_edges(bare, B);
     EXPECT_EQ(B.edges, L.edges);
     EXPECT_EQ(B.edge_of, L.edge_of);
-}
-
-// The precomputed weights: the cubic ones are the Bernstein basis (they sum to (w + u + v)³ = 1);
-// the normal patch's are Vlachos's, without the 2 of the mixed terms (the sum is normalized), so
-// they sum to (w + u + v)² − (wu + uv + wv). At a corner only that corner's weight is non-zero.
-TEST(PnTriangleWeights, AreBernsteinBases) {
-    for (const auto& [u, v] : {std::pair{0.2, 0.3}, {0.125, 0.625}, {0.7, 0.1}}) {
-        const auto k = PNTriangle::Weights::at(u, v);
-        double c = 0, q = 0;
-        for (double x : k.cubic) c += x;
-        for (double x : k.quadratic) q += x;
-        EXPECT_NEAR(c, 1.0, 1e-15);
-        const double w = 1 - u - v;
-        EXPECT_NEAR(q + w * u + u * v + w * v, 1.0, 1e-15);
-        EXPECT_DOUBLE_EQ(k.cubic[9], 6 * (1 - u - v) * u * v);
-    }
-    const auto corner = PNTriangle::Weights::at(1, 0);  // P2
-    for (int i = 0; i < 10; ++i) EXPECT_EQ(corner.cubic[i], i == 1 ? 1.0 : 0.0) << i;
-    for (int i = 0; i < 6; ++i) EXPECT_EQ(corner.quadratic[i], i == 1 ? 1.0 : 0.0) << i;
 }

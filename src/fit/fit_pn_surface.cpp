@@ -55,6 +55,7 @@ class Fitter {
 public:
     Fitter(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& index, const FitOptions& o)
         : base_(base), original_(original), index_(index), o_(o), diagonal_(bounding_box(original.positions).diagonal()) {
+        solver_.cholmod().print = 0;  // a failure (not positive definite) is reported by info(), not printed
         const std::size_t M = std::size_t(o.sample_factor);
         for (std::size_t j = 0; j <= M; ++j)
             for (std::size_t i = 0; i + j <= M; ++i) {
@@ -428,7 +429,6 @@ private:
         // The pattern of H is the same at every step (the connectivity is fixed): its ordering
         // and symbolic factorization are computed once.
         if (H.nonZeros() != analyzed_nonzeros_) {
-            solver_.cholmod().print = 0;  // a failure (not positive definite) is reported by info(), not printed
             solver_.analyzePattern(H);
             analyzed_nonzeros_ = H.nonZeros();
         }
