@@ -64,6 +64,7 @@ add_library(pnsimp
   src/tessellation/pn_layout.cpp
   src/fit/fit_pn_surface.cpp
   src/fit/flat_patches.cpp
+  src/fit/sparse_cholesky.cpp
   src/shapes/shapes.cpp
   src/math/quadric.cpp
   src/quadric/pn_quadrics.cpp

@@ -16,6 +16,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 echo "== library calls from several threads at once, under ThreadSanitizer =="
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPNSIMP_TSAN=ON -DPNSIMP_BUILD_BENCH=OFF
 cmake --build build-tsan -j2 --target pnsimp_tests
-TSAN_OPTIONS="halt_on_error=1 suppressions=$PWD/tests/tsan.supp" ./build-tsan/tests/pnsimp_tests --gtest_filter='ThreadSafety.*'
+TSAN_OPTIONS="halt_on_error=1 suppressions=$PWD/tests/tsan.supp" ./build-tsan/tests/pnsimp_tests --gtest_filter='ThreadSafety.*:SparseCholesky.*'
 echo "== fuzz targets: replay tests/fuzz-regressions, then 30 s each =="
 bash scripts/fuzz.sh "${PNSIMP_FUZZ_SECONDS:-30}"

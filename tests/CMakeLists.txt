@@ -17,9 +17,10 @@ add_executable(pnsimp_tests
   test_quadric.cpp
   test_huge_page_allocator.cpp
   test_indexed_heap.cpp
+  test_sparse_cholesky.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
-target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(pnsimp_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(pnsimp_tests PRIVATE

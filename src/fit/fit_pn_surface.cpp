@@ -6,9 +6,8 @@
 // that what the surface misses (a tip, a rim) is seen too (Hoppe et al. 1993 fit a mesh to
 // points of the surface it approximates this way). Unknowns: two tangent-plane angles per free
 // normal, three coordinates per free position; the normal equations are block-sparse (a face
-// couples its three corners) and solved by CHOLMOD's supernodal Cholesky factorization (Chen,
-// Davis, Hager, Rajamanickam, ACM TOMS 35(3), 2008) through Eigen's CholmodSupport.
-#include <Eigen/CholmodSupport>
+// couples its three corners) and solved by CHOLMOD's supernodal Cholesky factorization
+// (fit/sparse_cholesky.h).
 #include <Eigen/Sparse>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <tuple>
 
 #include "fit/pn_jacobian.h"
+#include "fit/sparse_cholesky.h"
 #include "fit/surface_check.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/fit.h"
@@ -55,7 +55,6 @@ class Fitter {
 public:
     Fitter(TriangleMesh& base, const TriangleMesh& original, const SurfaceIndex& index, const FitOptions& o)
         : base_(base), original_(original), index_(index), o_(o), diagonal_(bounding_box(original.positions).diagonal()) {
-        solver_.cholmod().print = 0;  // a failure (not positive definite) is reported by info(), not printed
         const std::size_t M = std::size_t(o.sample_factor);
         for (std::size_t j = 0; j <= M; ++j)
             for (std::size_t i = 0; i + j <= M; ++i) {
@@ -426,16 +425,10 @@ private:
         for (int c = 0; c < unknowns_; ++c) max_diag = std::max(max_diag, H.coeff(c, c));
         if (!(max_diag > 0)) return false;
         for (int c = 0; c < unknowns_; ++c) H.coeffRef(c, c) += mu * H.coeff(c, c) + 1e-9 * max_diag;
-        // The pattern of H is the same at every step (the connectivity is fixed): its ordering
-        // and symbolic factorization are computed once.
-        if (H.nonZeros() != analyzed_nonzeros_) {
-            solver_.analyzePattern(H);
-            analyzed_nonzeros_ = H.nonZeros();
-        }
-        solver_.factorize(H);
-        if (solver_.info() != Eigen::Success) return false;
-        const Eigen::VectorXd delta = solver_.solve(-g);
-        if (solver_.info() != Eigen::Success || !delta.allFinite()) return false;
+        // The pattern of H is the same at every step (the connectivity is fixed): SparseCholesky
+        // computes its ordering and symbolic factorization once.
+        Eigen::VectorXd delta;
+        if (!solver_.factorize(H) || !solver_.solve(-g, delta)) return false;
         apply(delta, t1, t2, rep);
         return true;
     }
@@ -656,10 +649,7 @@ private:
     const SurfaceIndex& index_;
     const FitOptions& o_;
     double diagonal_;  // of the original
-    // Supernodal: dense BLAS on the supernodes. On a 40k-face base (99,855 unknowns) one factorization
-    // took 4.7 s with Eigen's SimplicialLDLT and 0.6 s here (serial OpenBLAS).
-    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper> solver_;
-    Eigen::Index analyzed_nonzeros_ = -1;
+    SparseCholesky solver_;
     std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
     std::vector<std::size_t> face_start_;
     std::vector<std::uint32_t> vertex_faces_;
