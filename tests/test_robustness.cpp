@@ -258,8 +258,9 @@ namespace {
 
 TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     TempDir tmp;
-    // 40,000 faces, measured (the default): about 97 MiB for pn, 91 for qem; 81 for pn with
-    // --no-measure; with --max-error 0.01 about 276 for pn.
+    // 40,000 faces, measured (the default): an estimate of about 102 MiB for pn, 91 for qem; 86
+    // for pn with --no-measure; with --max-error 0.01 about 285 for pn (peaks measured with
+    // /usr/bin/time -v: 84, 76, 84 and 98 MiB).
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";
     const auto refused = run_cli(base + " --max-memory 95");
@@ -267,8 +268,8 @@ TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     EXPECT_NE(refused.err.find("above --max-memory 95"), std::string::npos) << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
     EXPECT_EQ(run_cli(base + " --max-memory 95 --metric qem").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 100").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 85 --no-measure").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 105").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 90 --no-measure").exit_code, 0);
     EXPECT_EQ(run_cli(base + " --max-memory 80 --no-measure").exit_code, 2);
     EXPECT_EQ(run_cli(base + " --max-memory 270 --max-error 0.01").exit_code, 2);
 }

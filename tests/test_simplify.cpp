@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <map>
 #include <random>
+#include <set>
 
 #include "collapse/collapse_engine.h"
 #include "pnsimp/errors.h"
@@ -751,6 +752,53 @@ TEST(Simplify, CollapseLogReplaysToTheEnginesMesh) {
     EXPECT_EQ(replayed.positions, extracted.positions);
     EXPECT_EQ(replayed.normals, extracted.normals);
     EXPECT_EQ(CollapseEngine::replay(start, engine.log(), 0).triangles, base.triangles);
+}
+
+// PN's midpoint cache (#7): after many collapses every cached Q_w equals its sum computed again,
+// and the engine with the cache ends where the one without it does, to rounding.
+TEST(Simplify, PnMidpointCacheMatchesSumsComputedAgain) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.004, 0.004);
+    TriangleMesh torus = shapes::torus(60, 30), plate = shapes::plane_grid(40, 1.0), cube = shapes::cube_grid(10, 0.6);
+    for (Vec3& p : torus.positions) p = p / 3.0 + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+    for (Vec3& p : plate.positions) p = p - Vec3{0.5, 0.5, 0} + Vec3{0, 0, 0.05 * std::sin(9 * p.x) * std::cos(7 * p.y)};
+    // Jittered: a symmetric shape's equal costs would order its collapses by rounding.
+    for (Vec3& p : cube.positions) p = p + 0.25 * Vec3{jitter(rng), jitter(rng), jitter(rng)};
+    struct Case {
+        const char* name;
+        TriangleMesh mesh;
+        double crease;
+    };
+    for (const Case& k : {Case{"jittered torus", torus, 0}, Case{"bumpy plate (boundary)", plate, 0},
+                          Case{"cube (creases)", cube, 40}}) {
+        const std::size_t target = k.mesh.num_faces() / 10;
+        SimplifyOptions o = options(Metric::PN, target);
+        o.crease_angle_deg = k.crease;
+        o.threads = 2;  // the initial costs fill the cache in parallel
+        auto run = [&](bool cached, CollapseEngine::CacheCheck* check) {
+            SimplifyStats st;
+            CollapseEngine engine(k.mesh, angle_weighted_normals(k.mesh), {}, o, st);
+            engine.cache_midpoint_terms(cached);
+            engine.run(target, 0);
+            if (check) *check = engine.check_midpoint_cache();
+            EXPECT_EQ(st.stop, StopReason::Target) << k.name;
+            return engine.extract();
+        };
+        CollapseEngine::CacheCheck on, off;
+        const TriangleMesh with = run(true, &on), without = run(false, &off);
+        std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+        for (const Triangle& t : with.triangles)
+            for (int i = 0; i < 3; ++i) edges.insert(std::minmax(t[std::size_t(i)], t[std::size_t((i + 1) % 3)]));
+        EXPECT_GE(on.cached, 9 * edges.size() / 10) << k.name << ": nearly every edge has its sum cached";
+        EXPECT_LT(on.max_relative_error, 1e-10) << k.name;
+        EXPECT_EQ(off.cached, 0u) << k.name;
+        EXPECT_EQ(with.num_faces(), without.num_faces()) << k.name;
+        MeasureOptions mo;
+        mo.samples = 40000;
+        mo.threads = 1;
+        const double rms_with = measure_distance(k.mesh, with, mo).rms, rms_without = measure_distance(k.mesh, without, mo).rms;
+        EXPECT_NEAR(rms_with, rms_without, 0.05 * rms_without) << k.name;
+    }
 }
 
 // --max-error: the measured symmetric Hausdorff of the output as used is within the bound, the

@@ -29,7 +29,7 @@ namespace {
 double memory_need_mib(std::size_t faces, const SimplifyOptions& s, bool error_bounded) {
     const bool qem = s.metric == Metric::QEM;
     constexpr double mib = 1 << 20;
-    double bytes = 64 * mib + double(faces) * (qem ? 300 : 450);
+    double bytes = 64 * mib + double(faces) * (qem ? 300 : 570);  // pn: 120 of them the midpoint cache
     if (s.measure_output || error_bounded) bytes += 16 * mib;
     if (error_bounded) bytes += double(faces) * (qem ? 300 : 500) + (qem ? 0 : 160 * mib);
     return bytes / mib;
@@ -190,7 +190,7 @@ Command add_simplify(CLI::App& app) {
                   "consistently and unreferenced vertices removed, each counted in the report)");
     cmd->add_option("--max-memory", o->max_memory,
                     "Refuse, before simplifying, an input whose memory need exceeds this many MiB (about 64 MiB, plus "
-                    "300 bytes per input face for qem, 450 for pn, 16 MiB for the measurement of the output, and "
+                    "300 bytes per input face for qem, 570 for pn, 16 MiB for the measurement of the output, and "
                     "for --max-error another 300 bytes per face for qem, 500 and 160 MiB for pn; 0 = no limit)")
         ->check(non_negative_number());
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII");

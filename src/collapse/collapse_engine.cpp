@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -303,16 +304,99 @@ Vec3 CollapseEngine::merged_normal(std::uint32_t a, std::uint32_t b) const {
     return squared_norm(n) > 0 ? n : normal_[a];
 }
 
-Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal) const {
-    if (opt_.metric == Metric::QEM) return vertex_quadric_[a] + vertex_quadric_[b];
-    // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
-    // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
-    const auto& L = mix_.lambda;
+Quadric CollapseEngine::midpoint_terms(std::uint32_t a, std::uint32_t b, const Vec3& normal) const {
+    // SPEC §3, paper eq. 3: Q_w = Σ_p M_pᵀ Q_m(p) M_p over the edges (a, p) and (b, p), p ≠ a, b.
     Quadric qw;
     for (auto v : {a, b}) {
         const std::uint32_t other = v == a ? b : a;
         for (const Neighbor& n : neighbors_[v])
             if (n.v != other) qw += pn_midpoint_transfer(edge_quadric_[n.edge], pos_[n.v], normal_[n.v], normal);
+    }
+    return qw;
+}
+
+namespace {
+constexpr double kNotCached = std::numeric_limits<double>::quiet_NaN();
+double trace(const Quadric& q) { return q.a00 + q.a11 + q.a22; }
+}  // namespace
+
+// The midpoint cache (#7: reuse of the per-edge terms a collapse did not touch). After collapsing
+// (keep, gone), an edge (a, b) with neither end keep nor gone has the same merged normal, and of
+// the terms of its Q_w only those of keep and gone (neighbours of a or b) changed: their
+// position, normal and edge quadric. So those leave its cached sum before the collapse and
+// keep's enters it after; the edges at keep are summed again.
+void CollapseEngine::uncache_terms_of(std::uint32_t keep, std::uint32_t gone) {
+    ++mark_round_;
+    ring_.clear();
+    mark_[keep] = mark_[gone] = mark_round_;
+    for (auto v : {keep, gone})
+        for (const Neighbor& n : neighbors_[v])
+            if (mark_[n.v] != mark_round_) {
+                mark_[n.v] = mark_round_;
+                ring_.push_back(n.v);
+            }
+    for (auto a : ring_)
+        for (const Neighbor& e : neighbors_[a]) {
+            if (e.v == keep || e.v == gone) continue;
+            Quadric& q = midpoint_cache_[e.edge];
+            if (std::isnan(q.c)) continue;
+            const double before = trace(q);
+            const Vec3 n = normalized(normal_[a] + normal_[e.v]);  // merged_normal's (cached only so)
+            for (const Neighbor& p : neighbors_[a])
+                if (p.v == keep || p.v == gone)
+                    q += -1.0 * pn_midpoint_transfer(edge_quadric_[p.edge], pos_[p.v], normal_[p.v], n);
+            // The terms are positive semi-definite: a sum that lost nearly all its weight would be
+            // mostly rounding now, and is summed again instead.
+            if (!(trace(q) > 1e-3 * before)) q.c = kNotCached;
+        }
+}
+
+void CollapseEngine::cache_terms_of(std::uint32_t keep) {
+    for (const Neighbor& e : neighbors_[keep]) midpoint_cache_[e.edge].c = kNotCached;
+    for (auto a : ring_) {  // each is a neighbour of keep now
+        std::uint32_t ak = UINT32_MAX;
+        for (const Neighbor& p : neighbors_[a])
+            if (p.v == keep) ak = p.edge;
+        for (const Neighbor& e : neighbors_[a]) {
+            if (e.v == keep) continue;
+            Quadric& q = midpoint_cache_[e.edge];
+            if (std::isnan(q.c)) continue;
+            q += pn_midpoint_transfer(edge_quadric_[ak], pos_[keep], normal_[keep], normalized(normal_[a] + normal_[e.v]));
+        }
+    }
+}
+
+CollapseEngine::CacheCheck CollapseEngine::check_midpoint_cache() const {
+    CacheCheck r;
+    if (midpoint_cache_.empty()) return r;
+    for (std::uint32_t a = 0; a < neighbors_.size(); ++a)
+        for (const Neighbor& e : neighbors_[a]) {
+            const Quadric& c = midpoint_cache_[e.edge];
+            if (a > e.v || std::isnan(c.c)) continue;
+            ++r.cached;
+            const Quadric s = midpoint_terms(a, e.v, merged_normal(a, e.v));
+            const double d[10] = {c.a00 - s.a00, c.a01 - s.a01, c.a02 - s.a02, c.a11 - s.a11, c.a12 - s.a12,
+                                  c.a22 - s.a22, c.b0 - s.b0,   c.b1 - s.b1,   c.b2 - s.b2,   c.c - s.c};
+            double worst = 0;
+            for (double x : d) worst = std::max(worst, std::abs(x));
+            r.max_relative_error = std::max(r.max_relative_error, worst / std::max(trace(s), 1e-300));
+        }
+    return r;
+}
+
+Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal, std::uint32_t edge) const {
+    if (opt_.metric == Metric::QEM) return vertex_quadric_[a] + vertex_quadric_[b];
+    // SPEC §3, paper eq. 1–5: Q = λ1 Q_v + λ2 Q_w + λ3 Q_e, with
+    // Q_w = Σ_p M_pᵀ Q_old(p) M_p, summed edge by edge (M_p is linear in Q_old).
+    const auto& L = mix_.lambda;
+    const bool cache = edge != UINT32_MAX && !midpoint_cache_.empty();
+    Quadric qw;
+    if (cache && !std::isnan(midpoint_cache_[edge].c)) {
+        qw = midpoint_cache_[edge];
+    } else {
+        qw = midpoint_terms(a, b, normal);
+        // Cached only with the plain merged normal: the fallback's depends on the faces around.
+        if (cache && squared_norm(normal_[a] + normal_[b]) > 1e-8) midpoint_cache_[edge] = qw;
     }
     if (mix_.normalized) {
         // Each term over the trace of its 3×3 part — for Q_v the weighted number of its planes,
@@ -338,10 +422,10 @@ double CollapseEngine::cost_at(std::uint32_t a, std::uint32_t b, const Vec3& pos
     return collapse_quadric(a, b, n).evaluate(position);
 }
 
-CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_t b) const {
+CollapseEngine::Candidate CollapseEngine::evaluate(std::uint32_t a, std::uint32_t b, std::uint32_t edge) const {
     Candidate c;
     c.normal = opt_.metric == Metric::PN ? merged_normal(a, b) : normal_.empty() ? Vec3{} : normal_[a];
-    const Quadric q = collapse_quadric(a, b, c.normal);
+    const Quadric q = collapse_quadric(a, b, c.normal, edge);
     const bool crease = is_crease(a, b);
     const bool ra = removable(a, crease), rb = removable(b, crease);
     if (!ra && !rb) {  // vetoed in check(); a cost is still needed for the queue
@@ -426,6 +510,7 @@ CollapseEngine::Veto CollapseEngine::check(std::uint32_t a, std::uint32_t b, con
 void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c) {
     // Faces on the edge disappear (collected first: erasing edits keep's own list). The scratch
     // list is a member so that a collapse allocates nothing once it has grown.
+    if (!midpoint_cache_.empty()) uncache_terms_of(keep, gone);
     dying_.clear();
     for (auto f : vertex_faces_[keep]) {
         const Triangle& t = tri_[f];
@@ -478,6 +563,7 @@ void CollapseEngine::collapse(std::uint32_t keep, std::uint32_t gone, const Cand
         }
     }
     boundary_[keep] = boundary_[keep] || boundary_[gone];
+    if (!midpoint_cache_.empty()) cache_terms_of(keep);
     if (opt_.crease_angle_deg > 0) {
         update_crease_degree(keep);
         for (const Neighbor& n : neighbors_[keep]) update_crease_degree(n.v);
@@ -499,7 +585,7 @@ void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
     for (std::size_t i = 0; i < pushes_.size(); ++i) {
         if (i + 1 < pushes_.size()) heap_.prefetch_entry(pushes_[i + 1].key);
         Entry& e = pushes_[i].e;
-        e.cost = evaluate(e.a, e.b).cost;
+        e.cost = evaluate(e.a, e.b, pushes_[i].key).cost;
     }
     for (const auto& p : pushes_) heap_.set(p.key, p.e);
 }
@@ -507,6 +593,11 @@ void CollapseEngine::push_edges_of(const std::vector<std::uint32_t>& vs) {
 void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();
+    if (opt_.metric == Metric::PN && cache_midpoint_terms_) {
+        Quadric none;
+        none.c = kNotCached;
+        midpoint_cache_.assign(edge_quadric_.size(), none);
+    }
     // Initial costs, in parallel (each edge independent), then one heap.
     std::vector<IndexedHeap<Entry, EntryAfter>::Node> items;
     items.reserve(heap_.keys());
@@ -514,7 +605,7 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         for (const Neighbor& n : neighbors_[a])
             if (a < n.v) items.push_back({{0.0, a, n.v}, n.edge});
     parallel_ranges(items.size(), opt_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b).cost;
+        for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b, items[i].key).cost;
     });
     heap_.assign(std::move(items));
     stats_.time_queue = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -533,8 +624,8 @@ void CollapseEngine::run(std::size_t face_target, std::size_t vertex_target) {
         if (heap_.empty()) break;
         // The cheapest edge leaves the queue; if vetoed, it returns only when a collapse next
         // to it changes its cost.
-        const Entry e = heap_.pop().second;
-        const Candidate c = evaluate(e.a, e.b);
+        const auto [edge, e] = heap_.pop();
+        const Candidate c = evaluate(e.a, e.b, edge);
         switch (check(e.a, e.b, c)) {
             case Veto::None: break;
             case Veto::Link: ++stats_.rejected_link; continue;

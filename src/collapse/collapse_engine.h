@@ -44,6 +44,18 @@ public:
         std::uint32_t keep, gone;
         Vec3 position, normal;
     };
+    /// PN: keep each edge's midpoint sum Q_w between evaluations and update it, after a
+    /// collapse, by the terms of the two vertices that changed (on by default; set before run()).
+    /// Off, every evaluation sums all its terms again; tests compare the two.
+    void cache_midpoint_terms(bool on) { cache_midpoint_terms_ = on; }
+    /// PN, for tests: the number of edges whose Q_w is cached, and the largest difference of a
+    /// cached Q_w's coefficients from its sum computed again, relative to that sum's trace.
+    struct CacheCheck {
+        std::size_t cached = 0;
+        double max_relative_error = 0;
+    };
+    CacheCheck check_midpoint_cache() const;
+
     /// Record every collapse of run() in log() (off by default: a record per collapse is ~56
     /// bytes, a fifth of the engine's memory on a large mesh, and only replays need it).
     void record_log(bool on) { record_log_ = on; }
@@ -82,8 +94,13 @@ private:
     void build_adjacency(const TriangleMesh& mesh);
     void build_quadrics();
     std::uint32_t edge_id(std::uint32_t a, std::uint32_t b) const;
-    Candidate evaluate(std::uint32_t a, std::uint32_t b) const;
-    Quadric collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal) const;
+    // `edge`: the id of (a, b), to use and fill its cached Q_w (UINT32_MAX: sum it, cache nothing).
+    Candidate evaluate(std::uint32_t a, std::uint32_t b, std::uint32_t edge = UINT32_MAX) const;
+    Quadric collapse_quadric(std::uint32_t a, std::uint32_t b, const Vec3& normal,
+                             std::uint32_t edge = UINT32_MAX) const;
+    Quadric midpoint_terms(std::uint32_t a, std::uint32_t b, const Vec3& normal) const;
+    void uncache_terms_of(std::uint32_t keep, std::uint32_t gone);
+    void cache_terms_of(std::uint32_t keep);
     Veto check(std::uint32_t a, std::uint32_t b, const Candidate& c) const;
     void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
     void push_edges_of(const std::vector<std::uint32_t>& vertices);
@@ -101,6 +118,11 @@ private:
     BigVector<Vec3> region_normal_;  // Σ area·n of the input faces merged into each vertex
     BigVector<double> weight_;
     BigVector<Quadric> vertex_quadric_, edge_quadric_;
+    // PN: per edge id, its Q_w as last summed and updated since (c = NaN: not cached). Written
+    // by evaluate(), which the initial costs run in parallel, each on its own edges.
+    mutable BigVector<Quadric> midpoint_cache_;
+    bool cache_midpoint_terms_ = true;
+    std::vector<std::uint32_t> ring_;  // scratch of the cache update: the collapsed edge's ring
     BigVector<Triangle> tri_;
     BigVector<char> face_alive_, vertex_alive_, locked_, boundary_;
     BigVector<char> crease_edge_;             // per edge id
