@@ -293,7 +293,7 @@ bool CollapseEngine::pinned(std::uint32_t v) const {
 Vec3 CollapseEngine::merged_normal(std::uint32_t a, std::uint32_t b) const {
     // SPEC §3: n = normalize(n1 + n2); near zero, the area-weighted normal of the faces around.
     const Vec3 s = normal_[a] + normal_[b];
-    if (squared_norm(s) > 1e-8) return normalized(s);
+    if (plain_merge(s)) return normalized(s);
     Vec3 acc{};
     for (auto v : {a, b})
         for (auto f : vertex_faces_[v]) {
@@ -341,7 +341,7 @@ void CollapseEngine::uncache_terms_of(std::uint32_t keep, std::uint32_t gone) {
             Quadric& q = midpoint_cache_[e.edge];
             if (std::isnan(q.c)) continue;
             const double before = trace(q);
-            const Vec3 n = normalized(normal_[a] + normal_[e.v]);  // merged_normal's (cached only so)
+            const Vec3 n = merged_normal(a, e.v);  // its plain branch: sums are cached only then
             for (const Neighbor& p : neighbors_[a])
                 if (p.v == keep || p.v == gone)
                     q += -1.0 * pn_midpoint_transfer(edge_quadric_[p.edge], pos_[p.v], normal_[p.v], n);
@@ -354,14 +354,11 @@ void CollapseEngine::uncache_terms_of(std::uint32_t keep, std::uint32_t gone) {
 void CollapseEngine::cache_terms_of(std::uint32_t keep) {
     for (const Neighbor& e : neighbors_[keep]) midpoint_cache_[e.edge].c = kNotCached;
     for (auto a : ring_) {  // each is a neighbour of keep now
-        std::uint32_t ak = UINT32_MAX;
-        for (const Neighbor& p : neighbors_[a])
-            if (p.v == keep) ak = p.edge;
+        const Quadric& ak = edge_quadric_[edge_id(a, keep)];
         for (const Neighbor& e : neighbors_[a]) {
             if (e.v == keep) continue;
             Quadric& q = midpoint_cache_[e.edge];
-            if (std::isnan(q.c)) continue;
-            q += pn_midpoint_transfer(edge_quadric_[ak], pos_[keep], normal_[keep], normalized(normal_[a] + normal_[e.v]));
+            if (!std::isnan(q.c)) q += pn_midpoint_transfer(ak, pos_[keep], normal_[keep], merged_normal(a, e.v));
         }
     }
 }
@@ -396,7 +393,7 @@ Quadric CollapseEngine::collapse_quadric(std::uint32_t a, std::uint32_t b, const
     } else {
         qw = midpoint_terms(a, b, normal);
         // Cached only with the plain merged normal: the fallback's depends on the faces around.
-        if (cache && squared_norm(normal_[a] + normal_[b]) > 1e-8) midpoint_cache_[edge] = qw;
+        if (cache && plain_merge(normal_[a] + normal_[b])) midpoint_cache_[edge] = qw;
     }
     if (mix_.normalized) {
         // Each term over the trace of its 3×3 part — for Q_v the weighted number of its planes,

@@ -105,6 +105,8 @@ private:
     void collapse(std::uint32_t keep, std::uint32_t gone, const Candidate& c);
     void push_edges_of(const std::vector<std::uint32_t>& vertices);
     Vec3 merged_normal(std::uint32_t a, std::uint32_t b) const;
+    // Whether n1 + n2 = s is long enough for merged_normal to normalize it (else its fallback).
+    static bool plain_merge(const Vec3& s) { return squared_norm(s) > 1e-8; }
     bool is_crease(std::uint32_t a, std::uint32_t b) const;
     bool removable(std::uint32_t v, bool along_crease) const;
     bool pinned(std::uint32_t v) const;  // its position may not change
