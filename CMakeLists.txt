@@ -51,7 +51,8 @@ add_library(pnsimp
   src/mesh/triangle_mesh.cpp
   src/mesh/mesh_info.cpp
   src/mesh/repair.cpp
-  src/mesh/split_creases.cpp
+  src/mesh/creases.cpp
+  src/mesh/topology.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/off.cpp
@@ -87,6 +88,7 @@ set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(pnsimp_render src/render/render.cpp src/render/png.cpp)
 add_library(pnsimp::render ALIAS pnsimp_render)
 target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> PkgConfig::OSMESA)
+target_include_directories(pnsimp_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(pnsimp_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
 if(PNSIMP_SANITIZE)
   target_compile_definitions(pnsimp_render PRIVATE PNSIMP_SANITIZE_BUILD)
@@ -97,6 +99,8 @@ add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pns
   apps/pnsimp/interrupt.cpp apps/pnsimp/lod_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# The CLI's plumbing (atomic files, the fit's constants its help quotes) is internal.
+target_include_directories(pnsimp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 
 namespace {
 

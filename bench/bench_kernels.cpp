@@ -8,10 +8,10 @@
 
 #include "collapse/collapse_engine.h"
 #include "math/quadric.h"
-#include "pnsimp/fit.h"
+#include "fit/fit_pn_surface.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/pn_triangle.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/pn_surface.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
 #include "quadric/pn_quadrics.h"
 

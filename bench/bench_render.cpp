@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "pnsimp/render.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/mesh.h"
 
 namespace {
 

@@ -1,8 +1,8 @@
 // Tessellation throughput: a 100k-face base mesh at N = 8 (6.4M output triangles).
 #include <benchmark/benchmark.h>
 
-#include "pnsimp/shapes.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/mesh.h"
+#include "pnsimp/pn_surface.h"
 
 namespace {
 

@@ -19,10 +19,10 @@
 
 #include "meshopt_reference.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 using namespace pnsimp;
 using Clock = std::chrono::steady_clock;

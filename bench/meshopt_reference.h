@@ -1,6 +1,6 @@
 // meshoptimizer 0.18's meshopt_simplify on a pnsimp mesh, for the benchmarks only.
 #pragma once
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp::bench {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp::fuzz {
 

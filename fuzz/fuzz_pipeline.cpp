@@ -11,7 +11,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace pnsimp;

@@ -7,7 +7,7 @@
 
 #include "check_mesh.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::string_view bytes(reinterpret_cast<const char*>(data), size);

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/shapes.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
+#include "pnsimp/pn_surface.h"
 #include "test_util.h"
 
 using namespace pnsimp;

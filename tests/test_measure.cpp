@@ -5,8 +5,8 @@
 #include <random>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/shapes.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/mesh.h"
+#include "pnsimp/pn_surface.h"
 
 using namespace pnsimp;
 

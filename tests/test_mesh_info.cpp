@@ -4,8 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "test_util.h"
 
 using namespace pnsimp;

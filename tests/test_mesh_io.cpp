@@ -5,8 +5,8 @@
 #include <cstring>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "test_util.h"
 
 using namespace pnsimp;

@@ -10,11 +10,10 @@
 
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/pn_export.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 #include "test_util.h"
 
 namespace pnsimp {

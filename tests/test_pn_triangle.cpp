@@ -4,7 +4,7 @@
 #include <random>
 #include <utility>
 
-#include "pnsimp/pn_triangle.h"
+#include "pnsimp/pn_surface.h"
 
 using namespace pnsimp;
 

@@ -6,10 +6,11 @@
 #include <set>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
 #include "pnsimp/render.h"
-#include "pnsimp/shapes.h"
-#include "pnsimp/tessellate.h"
+#include "render/png.h"
+#include "pnsimp/mesh.h"
+#include "pnsimp/pn_surface.h"
 #include "test_util.h"
 
 namespace pnsimp {

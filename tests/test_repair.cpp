@@ -3,9 +3,8 @@
 
 #include <random>
 
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/repair.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "test_util.h"
 
 namespace pnsimp {

@@ -14,11 +14,10 @@
 #include <thread>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/repair.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 #include "test_util.h"
 
 extern char** environ;

@@ -11,12 +11,10 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/pn_triangle.h"
-#include "pnsimp/repair.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/io.h"
+#include "pnsimp/pn_surface.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
 #include "test_util.h"
 
 using namespace pnsimp;

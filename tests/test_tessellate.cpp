@@ -8,8 +8,8 @@
 #include <utility>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/shapes.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/mesh.h"
+#include "pnsimp/pn_surface.h"
 #include "tessellation/pn_layout.h"
 #include "test_util.h"
 
@@ -229,7 +229,7 @@ TEST(PnLayout, EnumeratesEachUndirectedEdgeOnceInOrder) {
     const std::size_t nf = m.triangles.size();
     m.triangles.push_back({3, 3, 8});  // degenerate
     PNLayout L;
-    enumerate_edges(m, L);
+    enumerate_edges(m.triangles, L);
     ASSERT_EQ(L.faces.size(), nf);
     EXPECT_EQ(L.faces.back(), nf - 1);
     ASSERT_EQ(L.edges.size(), 3 * nf / 2);
@@ -248,7 +248,7 @@ TEST(PnLayout, EnumeratesEachUndirectedEdgeOnceInOrder) {
     TriangleMesh bare;  // connectivity only, as the fit passes its welded copy
     bare.triangles = m.triangles;
     PNLayout B;
-    enumerate_edges(bare, B);
+    enumerate_edges(bare.triangles, B);
     EXPECT_EQ(B.edges, L.edges);
     EXPECT_EQ(B.edge_of, L.edge_of);
 }

@@ -13,8 +13,7 @@
 #include <string>
 #include <sys/wait.h>
 
-#include "pnsimp/repair.h"
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp::test {
 

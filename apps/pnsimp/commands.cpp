@@ -7,12 +7,11 @@
 
 #include "commands.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/repair.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp::cli {
 namespace {

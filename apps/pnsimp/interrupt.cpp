@@ -12,7 +12,8 @@
 #include <thread>
 #include <vector>
 
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
+#include "io/atomic_file.h"
 
 namespace pnsimp::cli {
 namespace {

@@ -9,10 +9,11 @@
 #include <sstream>
 
 #include "commands.h"
+#include "io/atomic_file.h"
 #include "interrupt.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/repair.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
 #include "report.h"
 

@@ -7,8 +7,8 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/io.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp::cli {
 namespace {

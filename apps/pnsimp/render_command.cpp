@@ -10,10 +10,10 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
 #include "pnsimp/measure.h"
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
 #include "pnsimp/render.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp::cli {
 namespace {

@@ -1,6 +1,6 @@
 #include "report.h"
 
-#include "pnsimp/fit.h"
+#include "fit/fit_pn_surface.h"
 #include "pnsimp/simplify.h"
 
 #include <fmt/core.h>

@@ -6,14 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "io/atomic_file.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/features.h"
-#include "pnsimp/fit.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/pn_export.h"
-#include "pnsimp/repair.h"
+#include "fit/fit_pn_surface.h"
+#include "pnsimp/io.h"
+#include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 #include "report.h"
 
 namespace pnsimp::cli {

@@ -2,7 +2,7 @@
 #pragma once
 #include <vector>
 
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

@@ -4,7 +4,7 @@
 #include <memory>
 #include <vector>
 
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

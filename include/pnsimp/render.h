@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 
@@ -94,7 +94,5 @@ Image compose_grid(const std::vector<Image>& images, int columns, std::array<std
 /// Writes a PNG (through a temporary file and rename; an existing file is kept on failure).
 /// Deterministic bytes for the same image. Throws Error(Io).
 void write_png(const std::string& path, const Image& image);
-/// Reads a PNG written by write_png (used by tests). Throws Error(Io/Parse).
-Image read_png(const std::string& path);
 
 }  // namespace pnsimp

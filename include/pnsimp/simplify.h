@@ -18,7 +18,7 @@
 #include <string>
 
 #include "pnsimp/features.h"
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

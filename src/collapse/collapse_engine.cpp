@@ -9,6 +9,7 @@
 #include <numbers>
 #include <utility>
 
+#include "mesh/creases.h"
 #include "mesh/topology.h"
 #include "pnsimp/errors.h"
 #include "quadric/pn_quadrics.h"
@@ -46,33 +47,23 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
     faces_ = tri_.size();
     face_alive_.assign(faces_, 1);
     // Lists sized exactly (not grown by doubling): the adjacency is the engine's largest part.
-    vertex_faces_.assign(nv, {});
     {
-        std::vector<std::uint32_t> count(nv, 0);
-        for (const Triangle& t : tri_)
-            for (auto v : t) ++count[v];
-        for (std::size_t v = 0; v < nv; ++v) vertex_faces_[v].reserve(count[v]);
+        const VertexFaces vf = vertex_faces(mesh.triangles, nv, /*skip_degenerate=*/false);
+        vertex_faces_.assign(nv, {});
+        for (std::size_t v = 0; v < nv; ++v)
+            vertex_faces_[v].assign(vf.faces.begin() + vf.begin(v), vf.faces.begin() + vf.end(v));
     }
-    for (std::size_t f = 0; f < faces_; ++f)
-        for (auto v : tri_[f]) vertex_faces_[v].push_back(std::uint32_t(f));
     vertex_alive_.assign(nv, 0);
     for (std::size_t v = 0; v < nv; ++v) vertex_alive_[v] = !vertex_faces_[v].empty();
     vertices_ = std::size_t(std::count(vertex_alive_.begin(), vertex_alive_.end(), 1));
 
-    // Undirected edges with their face counts.
-    BigVector<std::uint64_t> keys;
-    keys.reserve(3 * faces_);
-    for (const Triangle& t : tri_)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-            keys.push_back(std::min(a, b) << 32 | std::max(a, b));
-        }
-    std::sort(keys.begin(), keys.end());
+    // Undirected edges with their face counts; an edge's id is its index in (lo, hi) order.
+    const MeshEdges E = mesh_edges(mesh.triangles);
+    const auto edges = std::uint32_t(E.num_edges());
     neighbors_.assign(nv, {});
     {
         std::vector<std::uint32_t> count(nv, 0);
-        for (std::size_t i = 0; i < keys.size(); ++i)
-            if (i == 0 || keys[i] != keys[i - 1]) ++count[keys[i] >> 32], ++count[std::uint32_t(keys[i])];
+        for (std::uint64_t k : E.edges) ++count[MeshEdges::lo(k)], ++count[MeshEdges::hi(k)];
         for (std::size_t v = 0; v < nv; ++v) neighbors_[v].reserve(count[v]);
     }
     {
@@ -80,45 +71,27 @@ void CollapseEngine::build_adjacency(const TriangleMesh& mesh) {
         locked_.assign(nm.begin(), nm.end());
     }
     boundary_.assign(nv, 0);
-    std::uint32_t edges = 0;
-    for (std::size_t i = 0; i < keys.size();) {
-        std::size_t j = i;
-        while (j < keys.size() && keys[j] == keys[i]) ++j;
-        const auto a = std::uint32_t(keys[i] >> 32), b = std::uint32_t(keys[i]);
-        neighbors_[a].push_back({b, edges});
-        neighbors_[b].push_back({a, edges});
-        ++edges;
-        if (j - i == 1) boundary_[a] = boundary_[b] = 1;
-        if (j - i > 2) locked_[a] = locked_[b] = 1;
-        i = j;
+    for (std::uint32_t e = 0; e < edges; ++e) {
+        const std::uint32_t a = MeshEdges::lo(E.edges[e]), b = MeshEdges::hi(E.edges[e]);
+        neighbors_[a].push_back({b, e});
+        neighbors_[b].push_back({a, e});
+        if (E.edge_uses[e] == 1) boundary_[a] = boundary_[b] = 1;
+        if (E.edge_uses[e] > 2) locked_[a] = locked_[b] = 1;
     }
     stats_.locked_vertices = std::size_t(std::count(locked_.begin(), locked_.end(), 1));
-    // Creases (SPEC §7): interior edges whose two faces turn by more than the angle.
-    crease_edge_.assign(edges, 0);
+    // Creases (docs/method.md#creases): the dihedral rule on the input, then short lines pruned.
     crease_degree_.assign(nv, 0);
     if (opt_.crease_angle_deg > 0) {
-        const double cos_max = std::cos(opt_.crease_angle_deg * std::numbers::pi / 180.0);
-        std::vector<Vec3> fn(faces_);
-        std::vector<std::uint32_t> first(edges, UINT32_MAX), uses(edges, 0);
-        for (std::size_t f = 0; f < faces_; ++f) {
-            const Triangle& t = tri_[f];
-            fn[f] = normalized(cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]));
-        }
-        std::vector<std::uint32_t> second(edges, UINT32_MAX);
-        for (std::size_t f = 0; f < faces_; ++f)
-            for (int k = 0; k < 3; ++k) {
-                const std::uint32_t e = edge_id(tri_[f][std::size_t(k)], tri_[f][std::size_t((k + 1) % 3)]);
-                (uses[e]++ == 0 ? first[e] : second[e]) = std::uint32_t(f);
-            }
-        for (std::uint32_t a = 0; a < nv; ++a)
-            for (const Neighbor& n : neighbors_[a])
-                if (a < n.v && uses[n.edge] == 2 && dot(fn[first[n.edge]], fn[second[n.edge]]) < cos_max) crease_edge_[n.edge] = 1;
+        const std::vector<char> dihedral = dihedral_creases(mesh.positions, mesh.triangles, E, opt_.crease_angle_deg);
+        crease_edge_.assign(dihedral.begin(), dihedral.end());
         for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
         prune_short_creases();
         for (std::uint32_t a = 0; a < nv; ++a)
             for (const Neighbor& n : neighbors_[a])
                 if (a < n.v && crease_edge_[n.edge]) input_creases_.push_back({a, n.v});
         stats_.crease_edges = input_creases_.size();
+    } else {
+        crease_edge_.assign(edges, 0);
     }
     edge_quadric_.assign(opt_.metric == Metric::PN ? edges : 0, Quadric{});
     mark_.assign(nv, 0);

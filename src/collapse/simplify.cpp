@@ -9,12 +9,12 @@
 #include "collapse/collapse_engine.h"
 #include "fit/flat_patches.h"
 #include "fit/surface_check.h"
-#include "mesh/split_creases.h"
+#include "mesh/creases.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/fit.h"
+#include "fit/fit_pn_surface.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp {
 namespace {

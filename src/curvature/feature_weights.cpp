@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pnsimp/errors.h"
+#include "mesh/topology.h"
 #include "pnsimp/features.h"
 
 namespace pnsimp {
@@ -17,17 +18,8 @@ FeatureField compute_features(const TriangleMesh& mesh, const std::vector<Vec3>&
     // SPEC §4: F(i) = (1/|N(i)|) Σ_j ‖H_i n_i − H_j n_j‖² over the edge neighbours j.
     std::vector<double> sum(nv, 0.0);
     std::vector<std::uint32_t> count(nv, 0);
-    std::vector<std::uint64_t> edges;
-    edges.reserve(3 * mesh.triangles.size());
-    for (const Triangle& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint64_t a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-            if (a != b) edges.push_back(std::min(a, b) << 32 | std::max(a, b));
-        }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (std::uint64_t e : edges) {
-        const auto a = std::uint32_t(e >> 32), b = std::uint32_t(e);
+    for (std::uint64_t e : mesh_edges(mesh.triangles).edges) {
+        const std::uint32_t a = MeshEdges::lo(e), b = MeshEdges::hi(e);
         const double d = squared_norm(f.mean_curvature[a] * normals[a] - f.mean_curvature[b] * normals[b]);
         sum[a] += d;
         sum[b] += d;

@@ -20,9 +20,8 @@
 #include "fit/sparse_cholesky.h"
 #include "fit/surface_check.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/fit.h"
-#include "pnsimp/pn_triangle.h"
-#include "pnsimp/tessellate.h"
+#include "fit/fit_pn_surface.h"
+#include "pnsimp/pn_surface.h"
 #include "tessellation/patch_grid.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
@@ -75,7 +74,7 @@ public:
             if (!is_degenerate(base.triangles[f]))
                 for (auto v : base.triangles[f]) vertex_faces_[fill[v]++] = std::uint32_t(f);
         // Boundary vertices: an edge used once.
-        enumerate_edges(base, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
+        enumerate_edges(base.triangles, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
         mark_boundary(layout_);
         if (o.positions && o.crease_positions) group_copies();
         // The normal prior: k_v |n_v − n0_v|², n0 the starting normal, k_v = β A_v ℓ_v² (A_v a
@@ -173,7 +172,7 @@ private:
         for (Triangle& t : welded.triangles)
             for (auto& v : t) v = group_[v];
         PNLayout edges;
-        enumerate_edges(welded, edges);
+        enumerate_edges(welded.triangles, edges);
         mark_boundary(edges);
         for (std::size_t v = 0; v < nv; ++v) boundary_[v] = boundary_[group_[v]];
     }

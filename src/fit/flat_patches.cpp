@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "fit/surface_check.h"
-#include "mesh/split_creases.h"
+#include "mesh/creases.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/pn_triangle.h"
+#include "pnsimp/pn_surface.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
 

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

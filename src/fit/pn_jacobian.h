@@ -7,7 +7,7 @@
 #pragma once
 #include <array>
 
-#include "pnsimp/vec3.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "pnsimp/mesh_io.h"
+#include "pnsimp/io.h"
 
 namespace pnsimp::io {
 

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/formats.h"
+#include "io/atomic_file.h"
 #include "pnsimp/errors.h"
 
 namespace pnsimp {

@@ -1,5 +1,5 @@
 // GPU-ready PN data (docs/pn-export.md): the patches the tessellator evaluates, as a binary file.
-#include "pnsimp/pn_export.h"
+#include "pnsimp/io.h"
 
 #include <bit>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
-#include "pnsimp/pn_triangle.h"
+#include "io/atomic_file.h"
+#include "pnsimp/pn_surface.h"
 #include "tessellation/pn_layout.h"
 
 namespace pnsimp {

@@ -3,7 +3,7 @@
 #pragma once
 #include <Eigen/Dense>
 
-#include "pnsimp/vec3.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

@@ -1,13 +1,14 @@
 // Topology and hygiene figures of a triangle mesh (`pnsimp info`); definitions in triangle_mesh.h.
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
 #include "mesh/topology.h"
 #include "mesh/union_find.h"
-#include "tessellation/pn_layout.h"
-#include "pnsimp/triangle_mesh.h"
+#include "mesh/creases.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 namespace {
@@ -26,59 +27,6 @@ struct PositionHash {
 };
 
 }  // namespace
-
-std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh) {
-    const std::size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
-    std::vector<char> flags(nv, 0);
-    // Non-manifold vertices: the link of v (opposite edges of its triangles) is one
-    // edge-connected piece iff the triangles around v form one fan.
-    std::vector<std::uint32_t> start(nv + 1, 0), incident(3 * nf);
-    for (const Triangle& t : mesh.triangles)
-        if (!is_degenerate(t))
-            for (auto v : t) ++start[v + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    {
-        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t f = 0; f < nf; ++f)
-            if (!is_degenerate(mesh.triangles[f]))
-                for (auto v : mesh.triangles[f]) incident[fill[v]++] = std::uint32_t(f);
-    }
-    std::vector<std::uint32_t> link;
-    std::vector<std::uint32_t> parent;
-    for (std::size_t v = 0; v < nv; ++v) {
-        const std::uint32_t b = start[v], e = start[v + 1];
-        if (e - b < 2) continue;
-        link.clear();
-        for (std::uint32_t i = b; i < e; ++i)
-            for (auto w : mesh.triangles[incident[i]])
-                if (w != v) link.push_back(w);
-        std::sort(link.begin(), link.end());
-        link.erase(std::unique(link.begin(), link.end()), link.end());
-        parent.resize(link.size());
-        std::iota(parent.begin(), parent.end(), 0u);
-        auto find = [&](std::uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
-            return x;
-        };
-        auto local = [&](std::uint32_t w) {
-            return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
-        };
-        std::size_t pieces = link.size();
-        for (std::uint32_t i = b; i < e; ++i) {
-            std::uint32_t other[2], n = 0;
-            for (auto w : mesh.triangles[incident[i]])
-                if (w != v) other[n++] = w;
-            const auto x = find(local(other[0])), y = find(local(other[1]));
-            if (x != y) {
-                parent[x] = y;
-                --pieces;
-            }
-        }
-        if (pieces > 1) flags[v] = 1;
-    }
-
-    return flags;
-}
 
 MeshInfo compute_info(const TriangleMesh& mesh) {
     MeshInfo info;
@@ -100,9 +48,10 @@ MeshInfo compute_info(const TriangleMesh& mesh) {
             if (!seen.emplace(mesh.positions[i], std::uint32_t(i)).second) ++info.duplicate_positions;
     }
 
+    const MeshEdges E = mesh_edges(mesh.triangles);
     if (mesh.has_normals()) {
-        const PNLayout layout = pn_layout(mesh, 0.0);
-        info.split_crease_edges = std::size_t(std::count_if(layout.twin.begin(), layout.twin.end(),
+        const std::vector<std::uint32_t> twin = split_crease_twins(mesh.positions, mesh.normals, E);
+        info.split_crease_edges = std::size_t(std::count_if(twin.begin(), twin.end(),
                                                             [](std::uint32_t t) { return t != UINT32_MAX; })) / 2;
     }
 
@@ -113,37 +62,34 @@ MeshInfo compute_info(const TriangleMesh& mesh) {
             ++info.zero_area_faces;
     }
 
-    // Directed edges as sortable keys: (min, max) << 1 | (direction a > b).
-    std::vector<std::uint64_t> keys;
-    keys.reserve(3 * nf);
+    // A face with a repeated index, (a, a, b), still names the edge (a, b), once each way: these
+    // figures count it (as an independent reader of the file does), on top of the edges of the
+    // non-degenerate faces; an edge that only such faces name is one more edge.
+    std::vector<std::uint32_t> extra(E.num_edges(), 0);
+    std::map<std::uint64_t, std::uint32_t> degenerate_only;
     for (const Triangle& t : mesh.triangles) {
-        for (int k = 0; k < 3; ++k) {
-            const std::uint64_t a = t[k], b = t[(k + 1) % 3];
-            if (a == b) continue;
-            const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
-            keys.push_back(((lo << 32 | hi) << 1) | (a > b ? 1u : 0u));
-        }
+        if (!is_degenerate(t) || (t[0] == t[1] && t[1] == t[2])) continue;
+        const std::uint32_t a = t[0], b = t[0] == t[1] ? t[2] : t[1];
+        if (const std::uint32_t e = E.find(a, b); e != UINT32_MAX) extra[e] += 2;
+        else degenerate_only[MeshEdges::key(a, b)] += 2;
     }
-    std::sort(keys.begin(), keys.end());
     UnionFind boundary(nv);
     std::vector<char> on_boundary(nv, 0);
-    for (std::size_t i = 0; i < keys.size();) {
-        std::size_t j = i;
-        const std::uint64_t e = keys[i] >> 1;
-        while (j < keys.size() && (keys[j] >> 1) == e) ++j;
-        const std::size_t uses = j - i;
-        ++info.edges;
-        const auto lo = std::uint32_t(e >> 32), hi = std::uint32_t(e & 0xffffffffu);
+    info.edges = E.num_edges() + degenerate_only.size();
+    for (const auto& [key, uses] : degenerate_only) info.non_manifold_edges += uses > 2;
+    for (std::size_t e = 0; e < E.num_edges(); ++e) {
+        const std::uint32_t lo = MeshEdges::lo(E.edges[e]), hi = MeshEdges::hi(E.edges[e]);
+        const std::uint32_t uses = E.edge_uses[e] + extra[e];
         if (uses == 1) {
             ++info.boundary_edges;
             boundary.unite(lo, hi);
             on_boundary[lo] = on_boundary[hi] = 1;
         } else if (uses > 2) {
             ++info.non_manifold_edges;
-        } else if ((keys[i] & 1) == (keys[i + 1] & 1)) {
+        } else if (extra[e] == 0 &&
+                   E.slot_forward(mesh.triangles, E.edge_slot_a[e]) == E.slot_forward(mesh.triangles, E.edge_slot_b[e])) {
             ++info.misoriented_edges;
         }
-        i = j;
     }
     for (std::size_t v = 0; v < nv; ++v)
         if (on_boundary[v] && boundary.find(std::uint32_t(v)) == v) ++info.boundary_loops;

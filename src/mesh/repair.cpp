@@ -1,12 +1,13 @@
 // The repair front end: weld, drop degenerate and duplicate faces, split non-manifold vertices,
 // orient components, drop unreferenced vertices. Index-based throughout (sorts, CSR adjacency).
-#include "pnsimp/repair.h"
+#include "pnsimp/mesh.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
 
+#include "mesh/topology.h"
 #include "mesh/union_find.h"
 
 namespace pnsimp {
@@ -62,22 +63,9 @@ std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance
     return rep;
 }
 
-// Faces around each vertex, CSR.
-void vertex_faces(const TriangleMesh& m, std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& faces) {
-    const std::size_t nv = m.positions.size();
-    start.assign(nv + 1, 0);
-    for (const Triangle& t : m.triangles)
-        for (auto v : t) ++start[v + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    faces.resize(start[nv]);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t f = 0; f < m.triangles.size(); ++f)
-        for (auto v : m.triangles[f]) faces[fill[v]++] = std::uint32_t(f);
-}
-
 std::size_t split_non_manifold(TriangleMesh& m) {
-    std::vector<std::uint32_t> start, inc;
-    vertex_faces(m, start, inc);
+    const VertexFaces vf = vertex_faces(m.triangles, m.positions.size(), /*skip_degenerate=*/false);
+    const std::vector<std::uint32_t>&start = vf.start, &inc = vf.faces;
     const std::size_t nv = m.positions.size();
     std::size_t added = 0;
     std::vector<std::uint32_t> parent;
@@ -120,32 +108,18 @@ std::size_t split_non_manifold(TriangleMesh& m) {
 
 void orient(TriangleMesh& m, RepairReport& report) {
     const std::size_t nf = m.triangles.size();
-    // Directed half-edges sorted by undirected key: manifold edges are keys with exactly two.
-    struct Half {
-        std::uint64_t key;
-        std::uint32_t face;
-        bool forward;  // lo → hi in this face
-    };
-    std::vector<Half> h;
-    h.reserve(3 * nf);
-    for (std::uint32_t f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = m.triangles[f][std::size_t(k)], b = m.triangles[f][std::size_t((k + 1) % 3)];
-            h.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b), f, a < b});
-        }
-    std::sort(h.begin(), h.end(), [](const Half& x, const Half& y) { return x.key < y.key || (x.key == y.key && x.face < y.face); });
-    // Adjacency across manifold edges: (face, other face, same_direction).
+    // Adjacency across manifold edges (two faces): (face, other face, same_direction).
+    const MeshEdges E = mesh_edges(m.triangles);
     std::vector<std::uint32_t> start(nf + 1, 0);
     std::vector<std::array<std::uint32_t, 3>> pairs;
-    for (std::size_t i = 0; i < h.size();) {
-        std::size_t j = i;
-        while (j < h.size() && h[j].key == h[i].key) ++j;
-        if (j - i == 2 && h[i].face != h[i + 1].face) {
-            const std::uint32_t same = h[i].forward == h[i + 1].forward;  // same direction: inconsistent
-            pairs.push_back({h[i].face, h[i + 1].face, same});
-            pairs.push_back({h[i + 1].face, h[i].face, same});
-        }
-        i = j;
+    for (std::size_t e = 0; e < E.num_edges(); ++e) {
+        if (E.edge_uses[e] != 2) continue;
+        const std::uint32_t sa = E.edge_slot_a[e], sb = E.edge_slot_b[e];
+        const std::uint32_t fa = E.faces[sa / 3], fb = E.faces[sb / 3];
+        // The same direction in both faces: inconsistent.
+        const std::uint32_t same = E.slot_forward(m.triangles, sa) == E.slot_forward(m.triangles, sb);
+        pairs.push_back({fa, fb, same});
+        pairs.push_back({fb, fa, same});
     }
     std::sort(pairs.begin(), pairs.end());
     for (const auto& p : pairs) ++start[p[0] + 1];

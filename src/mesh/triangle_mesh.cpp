@@ -5,7 +5,7 @@
 #include <string>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

@@ -1,6 +1,6 @@
 // Curved PN triangles: Vlachos, Peters, Boyd, Mitchell, "Curved PN Triangles", I3D 2001.
 // Formulas as restated in SPEC §1; the four-way split of SPEC §2.
-#include "pnsimp/pn_triangle.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp {
 namespace {

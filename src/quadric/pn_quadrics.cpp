@@ -1,7 +1,7 @@
 // The paper's PN quadrics: Wu, Zheng, Yang, Cai, APSIPA 2010, eq. 1–5, as restated in SPEC §3.
 #include "quadric/pn_quadrics.h"
 
-#include "pnsimp/pn_triangle.h"
+#include "pnsimp/pn_surface.h"
 
 namespace pnsimp {
 

@@ -13,8 +13,10 @@
 #include <string>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/mesh_io.h"
+#include "io/atomic_file.h"
+#include "pnsimp/io.h"
 #include "pnsimp/render.h"
+#include "render/png.h"
 
 namespace pnsimp {
 

@@ -15,7 +15,7 @@
 
 #include "pnsimp/errors.h"
 #include "pnsimp/render.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 
 #ifdef PNSIMP_SANITIZE_BUILD
 // Mesa's OSMesa keeps the framebuffer objects it makes in OSMesaMakeCurrent (about 100 bytes a

@@ -6,7 +6,7 @@
 #include <tuple>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/shapes.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp::shapes {
 

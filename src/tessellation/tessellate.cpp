@@ -6,9 +6,9 @@
 #include <numeric>
 
 #include "pnsimp/errors.h"
-#include "pnsimp/pn_triangle.h"
-#include "pnsimp/tessellate.h"
+#include "pnsimp/pn_surface.h"
 #include "tessellation/patch_grid.h"
+#include "mesh/creases.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
 
@@ -18,7 +18,7 @@ std::vector<std::uint32_t> tessellation_edge_paths(const TriangleMesh& base, int
     if (factor < 1 || factor > 1024)
         throw Error(ErrorKind::InvalidArgument, "tessellation factor must be between 1 and 1024, got " + std::to_string(factor));
     PNLayout layout;
-    enumerate_edges(base, layout);
+    enumerate_edges(base.triangles, layout);
     const auto& edges = layout.edges;
     const std::size_t N = std::size_t(factor), nv = base.positions.size();
     std::vector<std::uint32_t> paths;

@@ -14,7 +14,7 @@
 #include <optional>
 
 #include "pnsimp/measure.h"
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 

@@ -1,4 +1,5 @@
-// pnsimp — reading and writing meshes: OBJ, PLY, OFF, STL, glTF 2.0 (.gltf/.glb), and *.gz of each.
+// pnsimp — reading and writing meshes (OBJ, PLY, OFF, STL, glTF 2.0 .gltf/.glb, and *.gz of each),
+// and the GPU-ready PN patch file of a base mesh (layout: docs/pn-export.md).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -7,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "pnsimp/triangle_mesh.h"
+#include "pnsimp/mesh.h"
 
 namespace pnsimp {
 
@@ -64,11 +65,27 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
 void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
                        const WriteOptions& options = {});
 
-/// Writes bytes to `path` through a temporary file and rename (used by every writer).
-void write_file_atomically(const std::string& path, const std::string& bytes);
 
-/// Every temporary file this process makes for `path` starts with this (same folder, hidden,
-/// with the process id): an interrupted program removes them by this prefix.
-std::string temporary_path_prefix(const std::string& path);
+struct PNExportOptions {
+    /// The crease rule of the tessellation the data is for (`tessellate --crease-angle`); 0 = off.
+    double crease_angle_deg = 0;
+    /// Scalars as float64 instead of float32. With float64 data, the evaluation rule of
+    /// docs/pn-export.md reproduces `tessellate` exactly (every bit of its doubles).
+    bool float64 = false;
+};
+
+/// The file's bytes: the 8-byte magic "PNSIMPPN", a uint32 JSON header length, the JSON header
+/// (padded with spaces to a multiple of 8 bytes from the file start), then the binary body:
+/// V vertex records (position, normal) and F face records (3 uint32 vertex indices, uint32 flags —
+/// bit k: edge k, corner k → k+1, is a crease with a straight boundary curve —, then the control
+/// points b300 b030 b003 b210 b120 b021 b012 b102 b201 b111 and the normal coefficients
+/// n200 n020 n002 n110 n011 n101 as 3 scalars each), all little-endian. Degenerate base faces
+/// (a repeated index) are left out, as `tessellate` leaves them out.
+/// Throws Error(InvalidArgument) if the mesh has no normals or no non-degenerate face.
+std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& options = {});
+
+/// pn_export_bytes written to `path` as write_mesh writes (temporary file, then rename).
+/// Throws Error: InvalidArgument, Io.
+void write_pn_export(const std::string& path, const TriangleMesh& base, const PNExportOptions& options = {});
 
 }  // namespace pnsimp

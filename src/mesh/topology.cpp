@@ -1,0 +1,118 @@
+// The shared mesh topology: unique edges, faces around vertices, non-manifold vertices.
+#include "mesh/topology.h"
+
+#include <algorithm>
+#include <numeric>
+#include <utility>
+
+namespace pnsimp {
+
+std::uint32_t MeshEdges::find(std::uint32_t a, std::uint32_t b) const {
+    const std::uint64_t k = key(a, b);
+    const auto it = std::lower_bound(edges.begin(), edges.end(), k);
+    return it != edges.end() && *it == k ? std::uint32_t(it - edges.begin()) : UINT32_MAX;
+}
+
+void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
+    L.faces.clear();
+    L.faces.reserve(triangles.size());
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        if (!is_degenerate(triangles[f])) L.faces.push_back(std::uint32_t(f));
+    const std::size_t nf = L.faces.size();
+    std::size_t nv = 0;  // from the indices: callers may pass connectivity alone (no positions)
+    for (std::uint32_t f : L.faces)
+        for (std::uint32_t v : triangles[f]) nv = std::max<std::size_t>(nv, v + std::size_t(1));
+    // The unique edges in (lo, hi) order, by a counting sort on lo and a sort on hi within each
+    // lo's few slots: linear, where sorting the keys and searching each slot's was not.
+    const auto ends = [&](std::size_t s) {
+        const Triangle& t = triangles[L.faces[s / 3]];
+        const std::uint32_t a = t[s % 3], b = t[(s % 3 + 1) % 3];
+        return std::pair{std::min(a, b), std::max(a, b)};
+    };
+    std::vector<std::uint32_t> start(nv + 1, 0), by_lo(3 * nf);
+    for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+        for (std::size_t s = 0; s < 3 * nf; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
+    }
+    L.edges.clear();
+    L.edge_of.resize(3 * nf);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
+    for (std::size_t v = 0; v < nv; ++v) {
+        run.clear();
+        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
+        std::sort(run.begin(), run.end());
+        for (std::size_t k = 0; k < run.size(); ++k) {
+            if (k == 0 || run[k].first != run[k - 1].first) L.edges.push_back(std::uint64_t(v) << 32 | run[k].first);
+            L.edge_of[run[k].second] = std::uint32_t(L.edges.size() - 1);
+        }
+    }
+    const std::size_t ne = L.edges.size();
+    L.edge_uses.assign(ne, 0);
+    L.edge_slot_a.assign(ne, UINT32_MAX);
+    L.edge_slot_b.assign(ne, UINT32_MAX);
+    for (std::size_t s = 0; s < 3 * nf; ++s) {
+        const std::uint32_t e = L.edge_of[s];
+        (L.edge_uses[e]++ == 0 ? L.edge_slot_a[e] : L.edge_slot_b[e]) = std::uint32_t(s);
+    }
+}
+
+VertexFaces vertex_faces(const std::vector<Triangle>& triangles, std::size_t nv, bool skip_degenerate) {
+    VertexFaces r;
+    r.start.assign(nv + 1, 0);
+    for (const Triangle& t : triangles)
+        if (!skip_degenerate || !is_degenerate(t))
+            for (auto v : t) ++r.start[v + 1];
+    std::partial_sum(r.start.begin(), r.start.end(), r.start.begin());
+    r.faces.resize(r.start[nv]);
+    std::vector<std::uint32_t> fill(r.start.begin(), r.start.end() - 1);
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        if (!skip_degenerate || !is_degenerate(triangles[f]))
+            for (auto v : triangles[f]) r.faces[fill[v]++] = std::uint32_t(f);
+    return r;
+}
+
+std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh) {
+    const std::size_t nv = mesh.positions.size();
+    std::vector<char> flags(nv, 0);
+    // The link of v (the opposite edges of its triangles) is one edge-connected piece iff the
+    // triangles around v form one fan.
+    const VertexFaces vf = vertex_faces(mesh.triangles, nv, /*skip_degenerate=*/true);
+    std::vector<std::uint32_t> link;
+    std::vector<std::uint32_t> parent;
+    for (std::size_t v = 0; v < nv; ++v) {
+        const std::uint32_t b = vf.begin(v), e = vf.end(v);
+        if (e - b < 2) continue;
+        link.clear();
+        for (std::uint32_t i = b; i < e; ++i)
+            for (auto w : mesh.triangles[vf.faces[i]])
+                if (w != v) link.push_back(w);
+        std::sort(link.begin(), link.end());
+        link.erase(std::unique(link.begin(), link.end()), link.end());
+        parent.resize(link.size());
+        std::iota(parent.begin(), parent.end(), 0u);
+        auto find = [&](std::uint32_t x) {
+            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            return x;
+        };
+        auto local = [&](std::uint32_t w) {
+            return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+        };
+        std::size_t pieces = link.size();
+        for (std::uint32_t i = b; i < e; ++i) {
+            std::uint32_t other[2], n = 0;
+            for (auto w : mesh.triangles[vf.faces[i]])
+                if (w != v) other[n++] = w;
+            const auto x = find(local(other[0])), y = find(local(other[1]));
+            if (x != y) {
+                parent[x] = y;
+                --pieces;
+            }
+        }
+        if (pieces > 1) flags[v] = 1;
+    }
+    return flags;
+}
+
+}  // namespace pnsimp
