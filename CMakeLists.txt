@@ -51,8 +51,9 @@ add_library(pnsimp
   src/mesh/triangle_mesh.cpp
   src/mesh/mesh_info.cpp
   src/mesh/repair.cpp
-  src/mesh/creases.cpp
   src/mesh/topology.cpp
+  src/mesh/creases.cpp
+  src/mesh/shapes.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/off.cpp
@@ -63,18 +64,29 @@ add_library(pnsimp
   src/pn/pn_triangle.cpp
   src/tessellation/tessellate.cpp
   src/tessellation/pn_layout.cpp
-  src/fit/fit_pn_surface.cpp
-  src/fit/flat_patches.cpp
-  src/fit/sparse_cholesky.cpp
-  src/shapes/shapes.cpp
-  src/math/quadric.cpp
+  src/quadric/quadric.cpp
   src/quadric/pn_quadrics.cpp
   src/curvature/mean_curvature.cpp
   src/curvature/feature_weights.cpp
-  src/collapse/collapse_engine.cpp
-  src/collapse/simplify.cpp
+  src/collapse/collapse_mesh.cpp
+  src/collapse/qem_cost.cpp
+  src/collapse/pn_cost.cpp
+  src/collapse/vetoes.cpp
+  src/collapse/engine.cpp
+  src/collapse/collapse_log.cpp
   src/measure/surface_index.cpp
   src/measure/measure_distance.cpp
+  src/fit/move_to_surface.cpp
+  src/fit/fit_pn_surface.cpp
+  src/fit/flat_patches.cpp
+  src/fit/sparse_cholesky.cpp
+  src/pipeline/config.cpp
+  src/pipeline/stages.cpp
+  src/pipeline/candidates.cpp
+  src/pipeline/error_bound.cpp
+  src/pipeline/simplify.cpp
+  src/pipeline/lod.cpp
+  src/pipeline/report_json.cpp
 )
 add_library(pnsimp::pnsimp ALIAS pnsimp)
 target_include_directories(pnsimp
@@ -94,9 +106,10 @@ if(PNSIMP_SANITIZE)
   target_compile_definitions(pnsimp_render PRIVATE PNSIMP_SANITIZE_BUILD)
 endif()
 
-add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/commands.cpp apps/pnsimp/simplify_command.cpp
-  apps/pnsimp/report.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/render_command.cpp
-  apps/pnsimp/interrupt.cpp apps/pnsimp/lod_command.cpp)
+add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/cli_util.cpp apps/pnsimp/report.cpp apps/pnsimp/interrupt.cpp
+  apps/pnsimp/info_command.cpp apps/pnsimp/simplify_command.cpp apps/pnsimp/lod_command.cpp
+  apps/pnsimp/tessellate_command.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/features_command.cpp
+  apps/pnsimp/render_util.cpp apps/pnsimp/render_command.cpp apps/pnsimp/figure_command.cpp apps/pnsimp/demo_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 # The CLI's plumbing (atomic files, the fit's constants its help quotes) is internal.

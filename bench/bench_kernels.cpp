@@ -6,12 +6,14 @@
 
 #include <random>
 
-#include "collapse/collapse_engine.h"
-#include "math/quadric.h"
+#include "collapse/collapse_mesh.h"
+#include "collapse/pn_cost.h"
+#include "quadric/quadric.h"
 #include "fit/fit_pn_surface.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/pn_surface.h"
 #include "pnsimp/mesh.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/simplify.h"
 #include "quadric/pn_quadrics.h"
 
@@ -77,12 +79,8 @@ void BM_PNCostEvaluation(benchmark::State& state) {
     TriangleMesh m = torus100k();
     const double s = 1.0 / bounding_box(m.positions).diagonal();
     for (Vec3& p : m.positions) p *= s;
-    SimplifyOptions o;
-    o.metric = Metric::PN;
-    o.target_faces = 1000;
-    o.threads = 1;
-    SimplifyStats stats;
-    const CollapseEngine engine(m, m.normals, {}, o, stats);
+    CollapseMesh mesh(m, m.normals, {});
+    const PnCost engine(mesh, {}, PnCostConfig{});
     std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
     for (std::size_t f = 0; f < 2000; ++f) edges.push_back({m.triangles[f][0], m.triangles[f][1]});
     for (auto _ : state)
@@ -98,10 +96,12 @@ void BM_CollapseStep(benchmark::State& state) {
     o.metric = state.range(0) ? Metric::PN : Metric::QEM;
     o.target_faces = 1000;
     o.threads = 1;
+    o.repair.reset();
+    o.measure = false;
     std::size_t collapses = 0;
     for (auto _ : state) {
         const SimplifyResult r = simplify(m, o);
-        collapses = r.stats.collapses;
+        collapses = r.report.collapses;
         benchmark::DoNotOptimize(r.mesh.positions.data());
     }
     state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(collapses));
@@ -170,8 +170,10 @@ void BM_Fit5000FaceBaseTo100kOriginal(benchmark::State& state) {
     static const TriangleMesh base = [&] {
         SimplifyOptions o;
         o.target_faces = 5000;
-        o.base_normals = BaseNormals::Surface;
-        return simplify(m, o).mesh;
+        o.measure = false;
+        ExpertOptions x;
+        x.base_normals = BaseNormals::Surface;
+        return simplify(m, o, x).mesh;
     }();
     static const SurfaceIndex index(m);
     FitOptions fo;

@@ -21,6 +21,7 @@
 #include "pnsimp/measure.h"
 #include "pnsimp/io.h"
 #include "pnsimp/mesh.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/pn_surface.h"
 
@@ -96,13 +97,16 @@ int run(int argc, char** argv) {
                 SimplifyOptions o;
                 o.target_faces = target;
                 o.metric = Metric::QEM;
+                o.repair.reset();  // the same in-memory input for all three
+                o.measure = false;  // measured below, the same way for all three
                 auto t0 = Clock::now();
                 oq = simplify(in, o).mesh;
                 tq.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                 o.metric = Metric::PN;
-                o.features = pn_features;
+                ExpertOptions x;
+                x.features = pn_features;
                 t0 = Clock::now();
-                op = simplify(in, o).mesh;
+                op = simplify(in, o, x).mesh;
                 tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                 t0 = Clock::now();
                 om = bench::meshopt_simplify_to(in, target);

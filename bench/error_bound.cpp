@@ -72,11 +72,12 @@ int run(int argc, char** argv) {
                 o.metric = m;
                 o.max_error = e * diag;
                 o.error_samples = samples;
+                o.repair.reset();  // the input as read, as meshoptimizer gets it
                 const auto t0 = std::chrono::steady_clock::now();
                 const SimplifyResult r = simplify(in, o);
                 row[m == Metric::QEM ? "pnsimp_qem" : "pnsimp_pn4"] = {
-                    {"faces", r.mesh.num_faces()}, {"hausdorff_rel", r.stats.measured_max / diag},
-                    {"rms_rel", r.stats.measured_rms / diag}, {"met", r.stats.max_error_met}, {"probes", r.stats.error_probes},
+                    {"faces", r.mesh.num_faces()}, {"hausdorff_rel", r.report.measured_max / diag},
+                    {"rms_rel", r.report.measured_rms / diag}, {"met", r.report.max_error_met}, {"probes", r.report.error_probes},
                     {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
             }
             const auto t0 = std::chrono::steady_clock::now();

@@ -44,7 +44,7 @@
 
 #include "meshopt_reference.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/features.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/io.h"
 #include "pnsimp/mesh.h"
@@ -58,6 +58,18 @@ using K = CGAL::Simple_cartesian<double>;
 using SM = CGAL::Surface_mesh<K::Point_3>;
 
 namespace {
+
+// One variant of the experiment: the options and the research knobs it sets. The experiment
+// repairs and measures each input itself, so simplify() does neither.
+struct Variant {
+    Variant() {
+        o.repair.reset();
+        o.measure = false;
+    }
+    SimplifyOptions o;
+    ExpertOptions x;
+};
+
 
 double seconds(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -231,110 +243,111 @@ int main(int argc, char** argv) {
                 v["bytes"] = (pn_base ? 24 : 12) * referenced_vertices(m) + 12 * m.num_faces();  // SPEC §6 storage
                 cell["variants"][key] = v;
             };
-            auto simplify_timed = [&](SimplifyOptions o, double& secs) {
-                o.target_faces = target;
+            auto simplify_timed = [&](Variant v, double& secs) {
+                v.o.target_faces = target;
                 const auto t0 = Clock::now();
-                SimplifyResult r = simplify(in, o);
+                SimplifyResult r = simplify(in, v.o, v.x);
                 secs = seconds(t0);
                 return r.mesh;
             };
             double s = 0;
             // The variants measured before the λ mix became normalized keep the paper's raw mix,
             // stated here, so that their stored cells stay valid; (x) is today's default.
-            SimplifyOptions raw;
-            use_paper_lambda_mix(raw);
-            SimplifyOptions qem;
-            qem.metric = Metric::QEM;
+            Variant raw;
+            raw.x.lambda = {0.5, 0.25, 0.25};
+            raw.x.lambda_mix = LambdaMix::Raw;
+            Variant qem;
+            qem.o.metric = Metric::QEM;
             if (want({"a_qem_flat", "b_qem_pn2", "b_qem_pn4", "b_qem_pn8"})) {
                 const TriangleMesh a = simplify_timed(qem, s);
                 record("a_qem_flat", a, s, false, true);
                 for (int n : {2, 4, 8}) record("b_qem_pn" + std::to_string(n), tessellate(a, n, 0), s, true, false);
             }
             if (want({"c_pn_flat", "c_pn_pn2", "c_pn_pn4", "c_pn_pn8"})) {
-                SimplifyOptions pn = raw;
-                pn.base_normals = BaseNormals::Carried;  // (c): the paper's metric, λ and normals, no features
+                Variant pn = raw;
+                pn.x.base_normals = BaseNormals::Carried;  // (c): the paper's metric, λ and normals, no features
                 const TriangleMesh c = simplify_timed(pn, s);
                 record("c_pn_flat", c, s, true, false);
                 for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
             }
             // Beyond the paper (SPEC §7): base vertices on the input surface with its normals.
             if (want({"s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8"})) {
-                SimplifyOptions pns = raw;
-                pns.base_normals = BaseNormals::Surface;
+                Variant pns = raw;
+                pns.x.base_normals = BaseNormals::Surface;
                 const TriangleMesh cs = simplify_timed(pns, s);
                 for (int n : {2, 4, 8}) record("s_pn_surface_pn" + std::to_string(n), tessellate(cs, n, 0), s, true, false);
             }
             // Beyond the paper (issue 5): the least-squares fit of the normals, and of normals and
             // positions (the default for --metric pn); the crease rule at 40° on CAD parts.
             if (want({"u_pn_fit_pn4"})) {
-                SimplifyOptions pnf = raw;
-                pnf.base_normals = BaseNormals::Fit;
+                Variant pnf = raw;
+                pnf.x.base_normals = BaseNormals::Fit;
                 const TriangleMesh cf = simplify_timed(pnf, s);
                 record("u_pn_fit_pn4", tessellate(cf, 4, 0), s, true, false);
             }
             if (want({"v_pn_fitpos_pn2", "v_pn_fitpos_pn4", "v_pn_fitpos_pn8"})) {
-                SimplifyOptions pnd = raw;  // BaseNormals::Auto: fit with positions
+                Variant pnd = raw;  // BaseNormals::Auto: fit with positions
                 const TriangleMesh cd = simplify_timed(pnd, s);
                 for (int n : {2, 4, 8}) record("v_pn_fitpos_pn" + std::to_string(n), tessellate(cd, n, 0), s, true, n == 4);
             }
             // Issue 5 item 2: the default — the λ mix over plane counts (lambda_normalized) at the
             // λ a trial on 11 cells chose, with the fit of normals and positions.
             if (want({"x_pn_fitpos_lnorm_pn4"})) {
-                SimplifyOptions pnl;
+                Variant pnl;
                 const TriangleMesh cl = simplify_timed(pnl, s);
                 record("x_pn_fitpos_lnorm_pn4", tessellate(cl, 4, 0), s, true, false);
             }
             // The default with flat patches (`--flat-patches`, on by default only with creases):
             // what they buy where the base may be split.
             if (want({"z_pn_default_flat_pn4"})) {
-                SimplifyOptions pnz;
-                pnz.flat_patches = true;
+                Variant pnz;
+                pnz.x.flat_patches = true;
                 const TriangleMesh cz = simplify_timed(pnz, s);
                 record("z_pn_default_flat_pn4", tessellate(cz, 4, 0, 0.0), s, true, false);  // split edges
             }
             // The default with creases at 40° (split vertices, crease lines of under 5 edges
             // dropped), on every mesh: what --crease-angle 40 costs on scans and buys on CAD.
             if (want({"y_pn_default_crease40_pn4"})) {
-                SimplifyOptions pny;
-                pny.crease_angle_deg = 40;
+                Variant pny;
+                pny.o.crease_angle_deg = 40;
                 const TriangleMesh cy = simplify_timed(pny, s);
                 record("y_pn_default_crease40_pn4", tessellate(cy, 4, 0, 0.0), s, true, false);
             }
             // The QEM trial (`--qem-trial`): flat QEM's collapses placed and fitted the same way,
             // the base with the lower measured RMS kept; with the default and with creases at 40°.
             if (want({"q_pn_default_qemtrial_pn4"})) {
-                SimplifyOptions pnq;
-                pnq.qem_trial = true;
+                Variant pnq;
+                pnq.x.qem_trial = true;
                 const TriangleMesh cq = simplify_timed(pnq, s);
                 record("q_pn_default_qemtrial_pn4", tessellate(cq, 4, 0), s, true, false);
             }
             if (want({"r_pn_crease40_qemtrial_pn4"})) {
-                SimplifyOptions pnr;
-                pnr.crease_angle_deg = 40;
-                pnr.qem_trial = true;
+                Variant pnr;
+                pnr.o.crease_angle_deg = 40;
+                pnr.x.qem_trial = true;
                 const TriangleMesh cr = simplify_timed(pnr, s);
                 record("r_pn_crease40_qemtrial_pn4", tessellate(cr, 4, 0, 0.0), s, true, false);  // split edges
             }
             // The same with the Hausdorff pass (`--hausdorff-pass`): a last fit weighing the
             // furthest points, and a base within flat QEM's maximum preferred where the trial has one.
             if (want({"t_pn_crease40_qemtrial_hausdorff_pn4"})) {
-                SimplifyOptions pnt;
-                pnt.crease_angle_deg = 40;
-                pnt.qem_trial = true;
-                pnt.hausdorff_pass = true;
+                Variant pnt;
+                pnt.o.crease_angle_deg = 40;
+                pnt.x.qem_trial = true;
+                pnt.x.hausdorff_pass = true;
                 const TriangleMesh ct = simplify_timed(pnt, s);
                 record("t_pn_crease40_qemtrial_hausdorff_pn4", tessellate(ct, 4, 0, 0.0), s, true, false);  // split edges
             }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
-                SimplifyOptions pnc = raw;
-                pnc.crease_angle_deg = 40;
+                Variant pnc = raw;
+                pnc.o.crease_angle_deg = 40;
                 const TriangleMesh cc = simplify_timed(pnc, s);
                 record("w_pn_fitpos_crease40_pn4", tessellate(cc, 4, 0, 0.0), s, true, false);  // split creases
             }
             if (want({"d_paper_flat", "e_paper_pn2", "e_paper_pn4", "e_paper_pn8"})) {
-                SimplifyOptions paper = raw;  // --preset paper: λ = (0.5, 0.25, 0.25) raw, features on, max inheritance
-                paper.features = true;
-                paper.base_normals = BaseNormals::Carried;
+                Variant paper = raw;  // --preset paper: λ = (0.5, 0.25, 0.25) raw, features on, max inheritance
+                paper.x.features = true;
+                paper.x.base_normals = BaseNormals::Carried;
                 const TriangleMesh d = simplify_timed(paper, s);
                 record("d_paper_flat", d, s, true, true);
                 for (int n : {2, 4, 8}) record("e_paper_pn" + std::to_string(n), tessellate(d, n, 0), s, true, n == 2);
@@ -353,7 +366,7 @@ int main(int argc, char** argv) {
                 else cell["variants"][lt ? "g_cgal_lt" : "h_cgal_gh"] = {{"error", "not a valid CGAL surface mesh (non-manifold input)"}};
             }
             for (double k : {2.0, 4.0 / 3.0}) {
-                SimplifyOptions q2 = qem;
+                SimplifyOptions q2 = qem.o;
                 q2.target_faces = std::size_t(std::llround(k * double(target)));
                 if (q2.target_faces >= in.num_faces() || !want({k == 2.0 ? "qem_flat_2x" : "qem_flat_1.33x"})) continue;
                 t0 = Clock::now();

@@ -1,14 +1,20 @@
 // libFuzzer target for the pipeline on small meshes decoded from the bytes: simplify (either
-// metric, a target from the bytes, creases on or off), tessellate the result and measure it
-// against the input. Coordinates are coarse integers so that duplicates, degenerate and
-// non-manifold faces are common. Everything must end in a valid mesh or a pnsimp::Error.
+// metric, a target from the bytes, creases on or off, repaired or not, each way of placing the
+// base), tessellate the result and measure it against the input. Coordinates are coarse integers
+// so that duplicates, degenerate and non-manifold faces are common. Everything must end in a
+// valid mesh or a pnsimp::Error.
 //
 // Layout: [flags][target][nv] then nv × 3 signed bytes (coordinates), then faces as 3 bytes each
-// (indices modulo nv) to the end.
+// (indices modulo nv) to the end. Flags: bit 0 flat QEM, bit 1 feature weights, bit 2 creases at
+// 40°, bit 3 repair, bits 4–5 the placement (carried, on the surface, fast, or the fit), bits 6–7
+// the tessellation factor. The fit measures its result at tens of thousands of points however
+// small the base, so it runs for a quarter of the inputs only: the rest explore the other paths
+// a hundred times faster.
 #include <cstdint>
 
 #include "check_mesh.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/simplify.h"
 #include "pnsimp/pn_surface.h"
@@ -28,18 +34,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (mesh.triangles.empty()) return 0;
     SimplifyOptions o;
     o.metric = flags & 1 ? Metric::QEM : Metric::PN;
-    o.features = flags & 2;
     o.crease_angle_deg = flags & 4 ? 40 : 0;
-    o.base_normals = flags & 8 ? BaseNormals::Carried : BaseNormals::Auto;
+    if (!(flags & 8)) o.repair.reset();
+    o.measure = false;
     o.target_faces = std::size_t(target) % (mesh.triangles.size() + 2);  // 0, in range, or above the input
     o.threads = 1;
+    const int placement = (flags >> 4) & 3;
+    if (placement == 2) o.quality = Quality::Fast;
+    ExpertOptions x = expert_options(o);
+    x.features = flags & 2;
+    if (placement == 0) x.base_normals = BaseNormals::Carried;
+    if (placement == 1) x.base_normals = BaseNormals::Surface;
     try {
-        const SimplifyResult r = simplify(mesh, o);
+        const SimplifyResult r = simplify(mesh, o, x);
         fuzz::check_mesh(r.mesh, true);
         fuzz::require(r.mesh.has_normals());
         fuzz::require(r.mesh.triangles.size() <= mesh.triangles.size());
         if (r.mesh.triangles.empty()) return 0;
-        const TriangleMesh t = tessellate(r.mesh, 1 + (flags >> 4) % 3, 1, o.crease_angle_deg);
+        const TriangleMesh t = tessellate(r.mesh, 1 + (flags >> 6), 1);  // the base carries its creases
         fuzz::check_mesh(t, false);
         MeasureOptions mo;
         mo.samples = 64;

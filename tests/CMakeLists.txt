@@ -18,6 +18,7 @@ add_executable(pnsimp_tests
   test_huge_page_allocator.cpp
   test_indexed_heap.cpp
   test_sparse_cholesky.cpp
+  test_collapse.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
 target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})

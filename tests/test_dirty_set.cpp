@@ -72,7 +72,7 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
     for (Metric metric : {Metric::QEM, Metric::PN})
         for (double ratio : {0.5, 0.1}) {
             const std::string what = e.path + (metric == Metric::PN ? " pn " : " qem ") + std::to_string(ratio);
-            SimplifyOptions o;
+            test::TestOptions o;
             o.metric = metric;
             o.target_ratio = ratio;
             SimplifyResult s;
@@ -85,7 +85,7 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
             expect_valid(s.mesh, what);
             ASSERT_TRUE(s.mesh.has_normals()) << what;
             EXPECT_LE(s.mesh.num_faces(), input.num_faces()) << what;
-            if (s.stats.stop == StopReason::Target) {
+            if (s.report.stop == StopReason::Target) {
                 EXPECT_LE(double(s.mesh.num_faces()), ratio * double(input.num_faces()) + 1) << what;
             }
             // Manifold wherever the input was: no non-manifold edge or vertex that the repaired

@@ -53,33 +53,33 @@ TEST_P(QualitySplit, MaxErrorHoldsIsMeasuredAndIsTight) {
         if (m == Metric::PN && e.faces > kPNMaxFaces) continue;
         for (double rel : {1e-3, 3e-3, 1e-2}) {
             SCOPED_TRACE(e.path + (m == Metric::QEM ? " qem " : " pn ") + std::to_string(rel));
-            SimplifyOptions o;
+            test::TestOptions o;
             o.metric = m;
             o.max_error = rel * diag;
             o.error_samples = 20000;
             const SimplifyResult r = simplify(in, o);
-            ASSERT_TRUE(r.stats.measured);
-            if (!r.stats.max_error_met) {
+            ASSERT_TRUE(r.report.measured);
+            if (!r.report.max_error_met) {
                 // Only possible when the input itself, used as a PN surface, is off by more.
                 EXPECT_EQ(m, Metric::PN);
-                EXPECT_EQ(r.stats.collapses, 0u);
-                EXPECT_GT(r.stats.measured_max, o.max_error);
+                EXPECT_EQ(r.report.collapses, 0u);
+                EXPECT_GT(r.report.measured_max, o.max_error);
                 continue;
             }
-            EXPECT_LE(r.stats.measured_max, o.max_error);
+            EXPECT_LE(r.report.measured_max, o.max_error);
             // The reported error is what pnsimp measure reports for the output as used.
             MeasureOptions mo;
             mo.samples = o.error_samples;
             const TriangleMesh used = m == Metric::QEM ? r.mesh : tessellate(r.mesh, o.error_factor, 0);
             const DistanceReport d = measure_distance(in, index, used, mo);
-            EXPECT_NEAR(d.max, r.stats.measured_max, 1e-9 * diag);
-            EXPECT_NEAR(d.rms, r.stats.measured_rms, 1e-9 * diag);
+            EXPECT_NEAR(d.max, r.report.measured_max, 1e-9 * diag);
+            EXPECT_NEAR(d.rms, r.report.measured_rms, 1e-9 * diag);
             // Tight: the next collapse measured above the bound, or the report says why not.
-            if (r.stats.stop == StopReason::ErrorBound) {
-                EXPECT_EQ(r.stats.error_bound_stop, "one more collapse breaks the bound");
-                EXPECT_GT(r.stats.next_collapse_error, o.max_error);
+            if (r.report.stop == StopReason::ErrorBound) {
+                EXPECT_EQ(r.report.error_bound_stop, "one more collapse breaks the bound");
+                EXPECT_GT(r.report.next_collapse_error, o.max_error);
             } else {
-                EXPECT_EQ(r.stats.error_bound_stop, "the face target or the last legal collapse came first");
+                EXPECT_EQ(r.report.error_bound_stop, "the face target or the last legal collapse came first");
             }
         }
     }

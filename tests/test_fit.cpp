@@ -31,10 +31,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 SimplifyResult simplify_with(const TriangleMesh& in, std::size_t faces, BaseNormals normals, double crease = 0,
                              bool positions = false) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = faces;
-    o.base_normals = normals;
-    o.fit_positions = positions;
+    o.x().base_normals = normals;
+    o.x().fit_positions = positions;
     o.crease_angle_deg = crease;
     o.threads = 1;
     return simplify(in, o);
@@ -61,12 +61,12 @@ double symmetric_rms(const TriangleMesh& original, const TriangleMesh& base, con
 
 // The default simplification to 200 faces, with flat patches and without.
 std::array<SimplifyResult, 2> with_and_without_flat_patches(const TriangleMesh& in) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 200;
     o.threads = 1;
-    o.flat_patches = true;
+    o.x().flat_patches = true;
     SimplifyResult with = simplify(in, o);
-    o.flat_patches = false;
+    o.x().flat_patches = false;
     return {std::move(with), simplify(in, o)};
 }
 
@@ -115,7 +115,7 @@ TEST(Fit, IcosphereNormalsWithinOneDegreeAndCloserThanCarried) {
     const SimplifyResult fit = simplify_with(sphere, 200, BaseNormals::Fit);
     ASSERT_EQ(surface.mesh.num_faces(), 200u);
     ASSERT_EQ(fit.mesh.num_faces(), 200u);
-    EXPECT_EQ(fit.stats.base_normals, "fit");
+    EXPECT_EQ(fit.report.base_normals, "fit");
     EXPECT_LT(max_angle_to_radial_deg(surface.mesh), 1.0);
     // The distance-optimal normals tilt a little from the exact ones (3.6° here): the fit makes
     // the chords of the N = 4 tessellation meet the faceted input; the prior holds them (below).
@@ -143,7 +143,7 @@ TEST(Fit, NeverIncreasesTheMeasuredRms) {
         {"torus", shapes::torus(120, 60)}, {"dome_cylinder", shapes::dome_cylinder(64)}, {"icosphere", shapes::icosphere(4)}};
     for (auto& [name, in] : meshes) {
         for (bool positions : {false, true}) {
-            SimplifyOptions q;
+            test::TestOptions q;
             q.metric = Metric::QEM;
             q.target_faces = 400;
             q.threads = 1;
@@ -210,12 +210,12 @@ TEST(Fit, ReverseSamplesBringTheOriginalCloser) {
 // from the creases, through simplification, the default fit and the crease-rule tessellation.
 TEST(Fit, CubeFacesStayFlatAwayFromCreases) {
     const TriangleMesh cube = shapes::cube_grid(12, 2.0);  // [-1, 1]^3
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 200;
     o.crease_angle_deg = 40;
     o.threads = 1;
     const SimplifyResult r = simplify(cube, o);  // BaseNormals::Auto: fit with positions
-    EXPECT_EQ(r.stats.base_normals, "fit");
+    EXPECT_EQ(r.report.base_normals, "fit");
     EXPECT_LE(r.mesh.num_faces(), 200u);
     const TriangleMesh tess = tessellate(r.mesh, 4, 1, 40);
     const double diag = std::sqrt(12.0);
@@ -243,7 +243,7 @@ TEST(Fit, CubeFacesStayFlatAwayFromCreases) {
 
 TEST(Fit, ResultDoesNotDependOnThreads) {
     const TriangleMesh in = shapes::torus(80, 40);
-    SimplifyOptions q;
+    test::TestOptions q;
     q.metric = Metric::QEM;
     q.target_faces = 300;
     TriangleMesh a = simplify(in, q).mesh, b = a;
@@ -293,7 +293,7 @@ TEST(Fit, RefusesBadArguments) {
 TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh in = read_mesh(std::string(PNSIMP_SHARED_DATA) + "/scan/bunny_closed_pmp.off").mesh;
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 1000;
     const SimplifyResult def = simplify(in, o);
     const SimplifyResult surf = simplify_with(in, 1000, BaseNormals::Surface);
@@ -309,11 +309,11 @@ TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
 TEST(Fit, FlatPatchesFollowACubesFacesAndStayWatertight) {
     const TriangleMesh cube = shapes::cube_grid(12, 2.0);
     const auto [with, without] = with_and_without_flat_patches(cube);
-    EXPECT_GT(with.stats.flat_faces, 0u);
-    EXPECT_GT(with.stats.flat_copies, 0u);
+    EXPECT_GT(with.report.flat_faces, 0u);
+    EXPECT_GT(with.report.flat_copies, 0u);
     EXPECT_EQ(with.mesh.num_faces(), without.mesh.num_faces());
-    EXPECT_EQ(with.mesh.num_vertices(), without.mesh.num_vertices() + with.stats.flat_copies);
-    EXPECT_EQ(without.stats.flat_faces, 0u);
+    EXPECT_EQ(with.mesh.num_vertices(), without.mesh.num_vertices() + with.report.flat_copies);
+    EXPECT_EQ(without.report.flat_faces, 0u);
     const TriangleMesh tess = tessellate(with.mesh, 4, 1, 0);
     EXPECT_EQ(test::welded_boundary_edges(tess), 0u);
     MeasureOptions mo;
@@ -334,7 +334,7 @@ TEST(Fit, FlatPatchesFollowACubesFacesAndStayWatertight) {
 // On a smooth shape no flat triangle is closer than its patch: nothing changes.
 TEST(Fit, FlatPatchesLeaveASphereCurved) {
     const auto [with, without] = with_and_without_flat_patches(shapes::icosphere(4));
-    EXPECT_EQ(with.stats.flat_faces, 0u);
+    EXPECT_EQ(with.report.flat_faces, 0u);
     EXPECT_EQ(with.mesh.positions, without.mesh.positions);
     EXPECT_EQ(with.mesh.normals, without.mesh.normals);
 }
@@ -344,7 +344,7 @@ TEST(Fit, FlatPatchesLeaveASphereCurved) {
 // copy per cube face (3), 16 copies in all, and the surface is the cube exactly.
 TEST(Fit, FlatPatchesTurnARoundedBoxBackIntoTheCube) {
     const TriangleMesh cube = shapes::cube_grid(8, 2.0);
-    SimplifyOptions q;
+    test::TestOptions q;
     q.metric = Metric::QEM;
     q.target_faces = 12;
     q.threads = 1;
@@ -418,37 +418,37 @@ TEST(Fit, FlatPatchesBeforeTheFitWhereTheInputIsFaceted) {
     const MeshInfo info = compute_info(prism);
     ASSERT_TRUE(info.closed() && info.manifold());
     ASSERT_EQ(info.misoriented_edges, 0u);
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 300;
     o.crease_angle_deg = 40;
     o.threads = 1;
     const SimplifyResult r = simplify(prism, o);
-    EXPECT_TRUE(r.stats.flat_first);
-    EXPECT_GT(r.stats.flat_rms_flat_first, 0.0);
-    EXPECT_LT(r.stats.flat_rms_flat_first, 0.8 * r.stats.flat_rms_fit_first);
-    EXPECT_EQ(r.stats.flat_rms_after, r.stats.flat_rms_flat_first);
+    EXPECT_TRUE(r.report.flat_first);
+    EXPECT_GT(r.report.flat_rms_flat_first, 0.0);
+    EXPECT_LT(r.report.flat_rms_flat_first, 0.8 * r.report.flat_rms_fit_first);
+    EXPECT_EQ(r.report.flat_rms_after, r.report.flat_rms_flat_first);
     MeasureOptions mo;
     mo.samples = 200000;
     const double measured = measure_distance(prism, tessellate(r.mesh, 4, 1, 0), mo).rms;
-    EXPECT_NEAR(measured, r.stats.flat_rms_after, 0.05 * r.stats.flat_rms_after);
+    EXPECT_NEAR(measured, r.report.flat_rms_after, 0.05 * r.report.flat_rms_after);
     EXPECT_EQ(test::welded_boundary_edges(tessellate(r.mesh, 4, 1, 0)), 0u);
 
     const SimplifyResult t = simplify(shapes::torus(48, 24), o);
-    EXPECT_FALSE(t.stats.flat_first);
-    EXPECT_EQ(t.stats.flat_rms_flat_first, 0.0);
+    EXPECT_FALSE(t.report.flat_first);
+    EXPECT_EQ(t.report.flat_rms_flat_first, 0.0);
 
     // Under an error bound the search places its probes fit first; the base it ends on tries
     // flat patches before the fit as well, and reports them. A loose bound: the face target
     // comes first, so it is the base above, in the order it took.
-    SimplifyOptions b = o;
+    test::TestOptions b = o;
     b.max_error = 0.05 * bounding_box(prism.positions).diagonal();
     const SimplifyResult e = simplify(prism, b);
-    EXPECT_TRUE(e.stats.max_error_met);
-    EXPECT_EQ(e.stats.output_faces, r.stats.output_faces);
-    EXPECT_TRUE(e.stats.flat_first);
-    EXPECT_GT(e.stats.flat_faces, 0u);
-    EXPECT_EQ(e.stats.flat_rms_after, r.stats.flat_rms_after);
-    EXPECT_LE(e.stats.measured_max, b.max_error);
+    EXPECT_TRUE(e.report.max_error_met);
+    EXPECT_EQ(e.report.output_faces, r.report.output_faces);
+    EXPECT_TRUE(e.report.flat_first);
+    EXPECT_GT(e.report.flat_faces, 0u);
+    EXPECT_EQ(e.report.flat_rms_after, r.report.flat_rms_after);
+    EXPECT_LE(e.report.measured_max, b.max_error);
 }
 
 TEST(Fit, FlatPatchesRefuseBadArguments) {
@@ -471,40 +471,40 @@ namespace {
 // bit for bit, the one with the lower RMS it reports (or, in a near tie, the lower maximum), and
 // that RMS the one its pipeline reports.
 std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = faces;
     o.threads = 1;
     const SimplifyResult pn = simplify(in, o);
-    SimplifyOptions q = o;
+    test::TestOptions q = o;
     q.metric = Metric::QEM;
-    q.base_normals = BaseNormals::Fit;
-    q.fit_positions = true;
+    q.x().base_normals = BaseNormals::Fit;
+    q.x().fit_positions = true;
     const SimplifyResult qem = simplify(in, q);
-    o.qem_trial = true;
+    o.x().qem_trial = true;
     const SimplifyResult t = simplify(in, o);
-    const auto rms = [](const SimplifyStats& s) { return s.fit_kept ? s.fit_rms_after : s.fit_rms_before; };
-    EXPECT_EQ(t.stats.trial_rms_pn, rms(pn.stats));
-    EXPECT_EQ(t.stats.trial_rms_qem, rms(qem.stats));
-    EXPECT_TRUE(pn.stats.trial_kept.empty());
+    const auto rms = [](const SimplifyReport& s) { return s.fit_kept ? s.fit_rms_after : s.fit_rms_before; };
+    EXPECT_EQ(t.report.trial_rms_pn, rms(pn.report));
+    EXPECT_EQ(t.report.trial_rms_qem, rms(qem.report));
+    EXPECT_TRUE(pn.report.trial_kept.empty());
     // Lower RMS wins, but a near tie (within 5 %) goes to the lower maximum of the same check.
-    const double lo = std::min(rms(qem.stats), rms(pn.stats)), hi = std::max(rms(qem.stats), rms(pn.stats));
-    EXPECT_EQ(t.stats.trial_tie, hi <= 1.05 * lo);
-    const bool take_qem = t.stats.trial_tie ? t.stats.trial_max_qem < t.stats.trial_max_pn : rms(qem.stats) < rms(pn.stats);
-    if (t.stats.trial_tie) {
-        EXPECT_GT(t.stats.trial_max_pn, 0.0);
-        EXPECT_GT(t.stats.trial_max_qem, 0.0);
+    const double lo = std::min(rms(qem.report), rms(pn.report)), hi = std::max(rms(qem.report), rms(pn.report));
+    EXPECT_EQ(t.report.trial_tie, hi <= 1.05 * lo);
+    const bool take_qem = t.report.trial_tie ? t.report.trial_max_qem < t.report.trial_max_pn : rms(qem.report) < rms(pn.report);
+    if (t.report.trial_tie) {
+        EXPECT_GT(t.report.trial_max_pn, 0.0);
+        EXPECT_GT(t.report.trial_max_qem, 0.0);
     } else {
-        EXPECT_EQ(t.stats.trial_max_pn, 0.0);
-        EXPECT_EQ(t.stats.trial_max_qem, 0.0);
+        EXPECT_EQ(t.report.trial_max_pn, 0.0);
+        EXPECT_EQ(t.report.trial_max_qem, 0.0);
     }
-    EXPECT_EQ(t.stats.trial_kept, take_qem ? "qem" : "pn");
+    EXPECT_EQ(t.report.trial_kept, take_qem ? "qem" : "pn");
     const SimplifyResult& kept = take_qem ? qem : pn;
     EXPECT_EQ(t.mesh.triangles, kept.mesh.triangles);
     EXPECT_EQ(t.mesh.positions, kept.mesh.positions);
     EXPECT_EQ(t.mesh.normals, kept.mesh.normals);
-    EXPECT_EQ(t.stats.collapses, kept.stats.collapses);
-    EXPECT_EQ(t.stats.output_faces, kept.stats.output_faces);
-    return t.stats.trial_kept;
+    EXPECT_EQ(t.report.collapses, kept.report.collapses);
+    EXPECT_EQ(t.report.output_faces, kept.report.output_faces);
+    return t.report.trial_kept;
 }
 
 }  // namespace
@@ -528,13 +528,13 @@ TEST(Fit, QemTrialTakesQemsBaseWhereItFitsBetter) {
 
 namespace {
 
-using OptionChange = std::function<void(SimplifyOptions&)>;
+using OptionChange = std::function<void(test::TestOptions&)>;
 
 // Each change of `o` makes simplify() refuse with an InvalidArgument error naming `what`.
-void expect_refused(const TriangleMesh& in, const SimplifyOptions& o, std::initializer_list<OptionChange> changes,
+void expect_refused(const TriangleMesh& in, const test::TestOptions& o, std::initializer_list<OptionChange> changes,
                     const std::string& what) {
     for (const auto& change : changes) {
-        SimplifyOptions bad = o;
+        test::TestOptions bad = o;
         change(bad);
         try {
             simplify(in, bad);
@@ -550,14 +550,14 @@ void expect_refused(const TriangleMesh& in, const SimplifyOptions& o, std::initi
 
 TEST(Fit, QemTrialRefusesWhatItCannotCompare) {
     const TriangleMesh sphere = shapes::icosphere(3);
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 100;
-    o.qem_trial = true;
+    o.x().qem_trial = true;
     expect_refused(sphere, o,
-                   {[](SimplifyOptions& s) { s.metric = Metric::QEM; },
-                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
-                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
-                    [](SimplifyOptions& s) { s.max_error = 0.01; }, [&](SimplifyOptions& s) { s.reference = &sphere; }},
+                   {[](test::TestOptions& s) { s.metric = Metric::QEM; },
+                    [](test::TestOptions& s) { s.x().base_normals = BaseNormals::Carried; },
+                    [](test::TestOptions& s) { s.x().base_normals = BaseNormals::Surface; },
+                    [](test::TestOptions& s) { s.max_error = 0.01; }, [&](test::TestOptions& s) { s.x().reference = &sphere; }},
                    "QEM trial");
 }
 
@@ -575,18 +575,18 @@ double pn4_hausdorff(const TriangleMesh& original, const TriangleMesh& base) {
 // The Hausdorff pass against the same run without it: its starting figures are that run's,
 // kept means a lower maximum for at most 1 % more RMS (in its check, and in a measurement of
 // its own), undone means the output of the run without it, bit for bit. Returns whether kept.
-bool check_hausdorff_pass(const TriangleMesh& in, SimplifyOptions o) {
+bool check_hausdorff_pass(const TriangleMesh& in, test::TestOptions o) {
     o.threads = 1;
-    o.hausdorff_pass = false;
+    o.x().hausdorff_pass = false;
     const SimplifyResult without = simplify(in, o);
-    o.hausdorff_pass = true;
+    o.x().hausdorff_pass = true;
     const SimplifyResult with = simplify(in, o);
-    const SimplifyStats& s = with.stats;
+    const SimplifyReport& s = with.report;
     EXPECT_TRUE(s.hausdorff_ran);
-    EXPECT_FALSE(without.stats.hausdorff_ran);
-    const double rms_without = without.stats.flat_faces > 0 ? without.stats.flat_rms_after
-                               : without.stats.fit_kept     ? without.stats.fit_rms_after
-                                                            : without.stats.fit_rms_before;
+    EXPECT_FALSE(without.report.hausdorff_ran);
+    const double rms_without = without.report.flat_faces > 0 ? without.report.flat_rms_after
+                               : without.report.fit_kept     ? without.report.fit_rms_after
+                                                            : without.report.fit_rms_before;
     EXPECT_NEAR(s.hausdorff_rms_before, rms_without, 1e-9 * rms_without);
     EXPECT_GT(s.hausdorff_max_before, 0.0);
     if (s.hausdorff_kept) {
@@ -626,20 +626,20 @@ std::size_t normals_against_faces(const TriangleMesh& base) {
 }  // namespace
 
 TEST(Fit, HausdorffPassLowersTheMaximumOrLeavesTheBase) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 200;
     for (const TriangleMesh& in : {shapes::torus(60, 30), shapes::dome_cylinder(48)}) check_hausdorff_pass(in, o);
 }
 
 TEST(Fit, HausdorffPassRefusesWhatItCannotDo) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 100;
-    o.hausdorff_pass = true;
+    o.x().hausdorff_pass = true;
     expect_refused(shapes::icosphere(3), o,
-                   {[](SimplifyOptions& s) { s.metric = Metric::QEM; },
-                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Carried; },
-                    [](SimplifyOptions& s) { s.base_normals = BaseNormals::Surface; },
-                    [](SimplifyOptions& s) { s.max_error = 0.01; }},
+                   {[](test::TestOptions& s) { s.metric = Metric::QEM; },
+                    [](test::TestOptions& s) { s.x().base_normals = BaseNormals::Carried; },
+                    [](test::TestOptions& s) { s.x().base_normals = BaseNormals::Surface; },
+                    [](test::TestOptions& s) { s.max_error = 0.01; }},
                    "Hausdorff pass");
 }
 
@@ -648,7 +648,7 @@ TEST(Fit, HausdorffPassRefusesWhatItCannotDo) {
 TEST(Fit, HausdorffPassLowersTheMaximumOfASmallScan) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 200;
     EXPECT_TRUE(check_hausdorff_pass(suzanne, o));
 }
@@ -661,7 +661,7 @@ TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
     PNSIMP_REQUIRE_SHARED_DATA();
     TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
     repair(suzanne);
-    SimplifyOptions so;
+    test::TestOptions so;
     so.target_faces = 200;
     so.threads = 1;
     const TriangleMesh start = simplify(suzanne, so).mesh;
@@ -696,7 +696,7 @@ TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
 TEST(Fit, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh fandisk = read_mesh(test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
-    SimplifyOptions so;
+    test::TestOptions so;
     so.target_faces = 1000;
     so.crease_angle_deg = 40;
     so.threads = 1;
@@ -759,7 +759,7 @@ TEST(Fit, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
 TEST(Fit, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh kitten = read_mesh(test::shared_data() + "/scan/kitten_ddg.obj").mesh;
-    SimplifyOptions so;
+    test::TestOptions so;
     so.target_faces = 500;
     so.threads = 1;
     const TriangleMesh start = simplify(kitten, so).mesh;
@@ -802,13 +802,13 @@ TEST(Fit, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCan) {
     PNSIMP_REQUIRE_SHARED_DATA();
     TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
     repair(suzanne);  // as pnsimp simplify does (the figures above are the CLI's)
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = 300;
     o.crease_angle_deg = 40;
-    o.qem_trial = true;
-    o.hausdorff_pass = true;
+    o.x().qem_trial = true;
+    o.x().hausdorff_pass = true;
     o.threads = 1;
-    const SimplifyStats s = simplify(suzanne, o).stats;
+    const SimplifyReport s = simplify(suzanne, o).report;
     ASSERT_TRUE(s.hausdorff_ran);
     ASSERT_GT(s.hausdorff_flat_max, 0.0);
     const std::map<std::string, double> maxima = {{"pn", s.trial_max_pn}, {"qem", s.trial_max_qem}, {"qem-flat", s.trial_max_qem_flat}};

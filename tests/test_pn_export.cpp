@@ -221,10 +221,10 @@ std::vector<std::vector<std::uint32_t>> tessellation_grid(const TriangleMesh& te
 }
 
 TriangleMesh base_with_normals(const TriangleMesh& in, std::size_t faces, double crease) {
-    SimplifyOptions o;
+    test::TestOptions o;
     o.target_faces = faces;
     o.crease_angle_deg = crease;
-    o.measure_output = false;
+    o.measure = false;
     return simplify(in, o).mesh;
 }
 

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "math/quadric.h"
+#include "quadric/quadric.h"
 #include "quadric/pn_quadrics.h"
 
 using namespace pnsimp;

@@ -219,14 +219,14 @@ TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
         double rms = 0;
     };
     auto job = [&](std::size_t i) {
-        SimplifyOptions o;
+        test::TestOptions o;
         o.metric = i % 2 ? Metric::QEM : Metric::PN;
         o.target_faces = inputs[i].num_faces() / 8;
         o.crease_angle_deg = i == 2 ? 40 : 0;
         o.threads = 1;
         Out out;
         out.base = simplify(inputs[i], o).mesh;
-        out.tess = tessellate(out.base, 3, 1, o.crease_angle_deg);
+        out.tess = tessellate(out.base, 3, 1);  // the base carries its creases
         MeasureOptions mo;
         mo.samples = 20000;
         mo.threads = 1;

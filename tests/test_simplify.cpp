@@ -7,9 +7,9 @@
 #include <random>
 #include <set>
 
-#include "collapse/collapse_engine.h"
+#include "pipeline/config.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/features.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/io.h"
 #include "pnsimp/pn_surface.h"
@@ -21,18 +21,12 @@ using namespace pnsimp;
 
 namespace {
 
-SimplifyOptions options(Metric m, std::size_t faces) {
-    SimplifyOptions o;
+test::TestOptions options(Metric m, std::size_t faces) {
+    test::TestOptions o;
     o.metric = m;
     o.target_faces = faces;
     o.threads = 1;
     return o;
-}
-
-double plane_distance2(const std::array<Vec3, 3>& t, const Vec3& p) {
-    const Vec3 n = normalized(cross(t[1] - t[0], t[2] - t[0]));
-    const double d = dot(n, p - t[0]);
-    return d * d;
 }
 
 }  // namespace
@@ -58,7 +52,7 @@ TEST(Simplify, QemSimplifiesAThinPlateToItsTwelveCornerTriangles) {
     TriangleMesh plate = shapes::cube_grid(8, 2.0);
     for (Vec3& p : plate.positions) p.z *= 0.025;
     const SimplifyResult r = simplify(plate, options(Metric::QEM, 12));
-    EXPECT_EQ(r.stats.stop, StopReason::Target);
+    EXPECT_EQ(r.report.stop, StopReason::Target);
     ASSERT_EQ(r.mesh.num_faces(), 12u);
     ASSERT_EQ(r.mesh.num_vertices(), 8u);
     const double diag = bounding_box(plate.positions).diagonal();
@@ -107,112 +101,17 @@ TEST(Simplify, BoundaryWeightDefaultsToTheMetricsOwn) {
     ASSERT_GT(compute_info(cap).boundary_edges, 20u);
     for (Metric m : {Metric::QEM, Metric::PN}) {
         SCOPED_TRACE(m == Metric::QEM ? "qem" : "pn");
-        SimplifyOptions o = options(m, 120);
-        EXPECT_EQ(resolved_boundary_weight(o), m == Metric::PN ? 30.0 : 10.0);
+        test::TestOptions o = options(m, 120);
+        EXPECT_EQ(resolve_config(o, nullptr).boundary_weight_for(m), m == Metric::PN ? 30.0 : 10.0);
         const TriangleMesh by_default = simplify(cap, o).mesh;
-        o.boundary_weight = m == Metric::PN ? 30.0 : 10.0;
+        o.x().boundary_weight = m == Metric::PN ? 30.0 : 10.0;
         const TriangleMesh stated = simplify(cap, o).mesh;
         EXPECT_EQ(by_default.positions, stated.positions);
         EXPECT_EQ(by_default.triangles, stated.triangles);
-        o.boundary_weight = 0.0;  // the weight matters on this shape: without the planes, another mesh
+        o.x().boundary_weight = 0.0;  // the weight matters on this shape: without the planes, another mesh
         EXPECT_NE(simplify(cap, o).mesh.positions, by_default.positions);
-        o.boundary_weight = -1.0;
+        o.x().boundary_weight = -1.0;
         EXPECT_THROW(simplify(cap, o), Error);
-    }
-}
-
-TEST(Simplify, PnCostEqualsAnIndependentEvaluation) {
-    // A bumpy hexagonal patch around the edge (0, 1): vertex 0 at the origin, 1 beside it.
-    TriangleMesh m;
-    std::mt19937 g(42);
-    std::uniform_real_distribution<double> bump(-0.05, 0.05);
-    m.positions = {{0, 0, 0.02}, {0.5, 0.1, -0.03}};
-    for (int k = 0; k < 8; ++k) {
-        const double a = 2 * 3.14159265358979 * k / 8;
-        m.positions.push_back({0.25 + std::cos(a), 0.05 + 0.8 * std::sin(a), bump(g)});
-    }
-    // Fan around 0 and 1: ring 2..9; vertex 0 joins ring 2..5 (+1), vertex 1 joins ring 5..9, 2 (+0).
-    m.triangles = {{0, 1, 2}, {0, 2, 9}, {0, 9, 8}, {0, 8, 7}, {0, 7, 6}, {0, 6, 1},
-                   {1, 6, 5}, {1, 5, 4}, {1, 4, 3}, {1, 3, 2}};
-    const std::vector<Vec3> n = angle_weighted_normals(m);
-    SimplifyOptions o = options(Metric::PN, 2);
-    o.lambda = {0.3, 0.5, 0.2};
-    o.lambda_mix = LambdaMix::Raw;  // the paper's raw mix first
-    SimplifyStats stats;
-    CollapseEngine engine(m, n, {}, o, stats);
-
-    // Independent evaluation from the definitions (SPEC §1–§3).
-    auto midpoint = [](const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {  // de Casteljau
-        const Vec3 bi = (2.0 * pi + pj - dot(pj - pi, ni) * ni) / 3.0;
-        const Vec3 bj = (2.0 * pj + pi - dot(pi - pj, nj) * nj) / 3.0;
-        const Vec3 a1 = 0.5 * (pi + bi), a2 = 0.5 * (bi + bj), a3 = 0.5 * (bj + pj);
-        return 0.5 * (0.5 * (a1 + a2) + 0.5 * (a2 + a3));
-    };
-    auto corner = [&](const Triangle& t, int k) {  // corner sub-triangle at corner k
-        const auto i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)], l = t[std::size_t((k + 2) % 3)];
-        const auto& P = m.positions;
-        return std::array<Vec3, 3>{P[i], midpoint(P[i], P[j], n[i], n[j]), midpoint(P[l], P[i], n[l], n[i])};
-    };
-    auto centre = [&](const Triangle& t) {
-        const auto& P = m.positions;
-        return std::array<Vec3, 3>{midpoint(P[t[0]], P[t[1]], n[t[0]], n[t[1]]), midpoint(P[t[1]], P[t[2]], n[t[1]], n[t[2]]),
-                                   midpoint(P[t[2]], P[t[0]], n[t[2]], n[t[0]])};
-    };
-    const Vec3 nv = normalized(n[0] + n[1]);
-    struct Terms {
-        double qv, qw, qe;
-    };
-    auto terms = [&](const Vec3& v) {
-        double qv = 0, qw = 0;
-        for (const Triangle& t : m.triangles)
-            for (int k = 0; k < 3; ++k)
-                if (t[std::size_t(k)] == 0 || t[std::size_t(k)] == 1) qv += plane_distance2(corner(t, k), v);
-        // Every edge (e, p) with e ∈ {0, 1}, p ≠ the other: distance of the new midpoint of (p, v)
-        // to the sub-triangles touching the old midpoint of (e, p).
-        for (std::uint32_t e : {0u, 1u})
-            for (std::uint32_t p = 2; p < m.positions.size(); ++p) {
-                const Vec3 u = midpoint(m.positions[p], v, n[p], nv);
-                for (const Triangle& t : m.triangles)
-                    for (int k = 0; k < 3; ++k) {
-                        const auto i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
-                        if (!((i == e && j == p) || (i == p && j == e))) continue;
-                        qw += plane_distance2(corner(t, k), u) + plane_distance2(corner(t, (k + 1) % 3), u) +
-                              plane_distance2(centre(t), u);
-                    }
-            }
-        const double qe = squared_norm(v - m.positions[0]) + squared_norm(v - m.positions[1]);
-        return Terms{qv, qw, qe};
-    };
-    auto direct = [&](const Vec3& v) {
-        const Terms t = terms(v);
-        return o.lambda[0] * t.qv + o.lambda[1] * t.qw + o.lambda[2] * t.qe;
-    };
-    for (const Vec3& v : {Vec3{0.2, 0.05, 0.0}, Vec3{0.3, -0.1, 0.1}, Vec3{-0.4, 0.3, -0.2}}) {
-        const double expected = direct(v);
-        EXPECT_NEAR(engine.cost_at(0, 1, v), expected, 1e-12 * std::max(1.0, expected));
-    }
-
-    // lambda_normalized: each term over the trace of its quadratic part, which for a quadratic f
-    // is ½ Σ_i ∂²f/∂x_i², exact from central second differences (step 1).
-    SimplifyOptions on = o;
-    on.lambda_mix = LambdaMix::Normalized;
-    SimplifyStats stats_n;
-    CollapseEngine normalized_engine(m, n, {}, on, stats_n);
-    const Vec3 o0{0, 0, 0};
-    Terms trace{0, 0, 0};
-    for (const Vec3& e : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
-        const Terms p = terms(o0 + e), z = terms(o0), q = terms(o0 - e);
-        trace.qv += 0.5 * (p.qv - 2 * z.qv + q.qv);
-        trace.qw += 0.5 * (p.qw - 2 * z.qw + q.qw);
-        trace.qe += 0.5 * (p.qe - 2 * z.qe + q.qe);
-    }
-    EXPECT_NEAR(trace.qe, 6.0, 1e-12);
-    EXPECT_GT(trace.qv, 1.0);  // several planes of weight 1
-    for (const Vec3& v : {Vec3{0.2, 0.05, 0.0}, Vec3{0.3, -0.1, 0.1}, Vec3{-0.4, 0.3, -0.2}}) {
-        const Terms t = terms(v);
-        const double expected = o.lambda[0] * t.qv / trace.qv + o.lambda[1] * t.qw / trace.qw + o.lambda[2] * t.qe / 6.0;
-        EXPECT_NEAR(normalized_engine.cost_at(0, 1, v), expected, 1e-11 * std::max(1.0, expected));
-        EXPECT_GT(std::abs(normalized_engine.cost_at(0, 1, v) - engine.cost_at(0, 1, v)), 1e-6);  // it does change the cost
     }
 }
 
@@ -238,14 +137,14 @@ TEST(Simplify, FeatureWeightsOnASphereAndATorus) {
 
 TEST(Simplify, RefusesImpossibleTargetsAndBadOptions) {
     const TriangleMesh s = shapes::icosphere(2);
-    SimplifyOptions o = options(Metric::PN, 0);
+    test::TestOptions o = options(Metric::PN, 0);
     EXPECT_THROW(simplify(s, o), Error);
     o.target_faces = s.num_faces() + 1;
     EXPECT_THROW(simplify(s, o), Error);
     o.target_faces = 100;
-    o.lambda = {0.5, 0.5, 0.5};
+    o.x().lambda = {0.5, 0.5, 0.5};
     EXPECT_THROW(simplify(s, o), Error);
-    o.lambda = {0.5, 0.25, 0.25};
+    o.x().lambda = {0.5, 0.25, 0.25};
     o.target_ratio = 1.5;
     o.target_faces = 0;
     EXPECT_THROW(simplify(s, o), Error);
@@ -260,7 +159,7 @@ TEST(Simplify, StopsWhenNothingLegalIsLeft) {
     }();
     for (Metric m : {Metric::QEM, Metric::PN}) {
         const SimplifyResult r = simplify(tet, options(m, 2));
-        EXPECT_EQ(r.stats.stop, StopReason::NoLegalCollapse);
+        EXPECT_EQ(r.report.stop, StopReason::NoLegalCollapse);
         EXPECT_EQ(r.mesh.num_faces(), 4u);
     }
 }
@@ -274,12 +173,12 @@ TEST(Simplify, FeaturesAndFitBitIdenticalOnOneAndTwoThreads) {
     for (Vec3& p : base.positions) p += Vec3{bump(g), bump(g), bump(g)};
     const auto normals = angle_weighted_normals(base);
     EXPECT_EQ(mean_curvature(base, normals, 1), mean_curvature(base, normals, 2));
-    SimplifyOptions o = options(Metric::PN, 500);
-    o.features = true;
+    test::TestOptions o = options(Metric::PN, 500);
+    o.x().features = true;
     const SimplifyResult one = simplify(base, o);
     o.threads = 2;
     const SimplifyResult two = simplify(base, o);
-    EXPECT_EQ(one.stats.base_normals, "fit");
+    EXPECT_EQ(one.report.base_normals, "fit");
     EXPECT_EQ(one.mesh.triangles, two.mesh.triangles);
     EXPECT_EQ(one.mesh.positions, two.mesh.positions);
     EXPECT_EQ(one.mesh.normals, two.mesh.normals);
@@ -298,7 +197,7 @@ TEST(Simplify, DeterministicAndScaleInvariant) {
         EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
         EXPECT_EQ(a.mesh.normals, b.mesh.normals);
         for (int threads : {1, 2, 0}) {  // bit-identical whatever the thread count
-            SimplifyOptions t = options(m, 200);
+            test::TestOptions t = options(m, 200);
             t.threads = threads;
             const SimplifyResult r = simplify(base, t);
             EXPECT_EQ(r.mesh.triangles, a.mesh.triangles) << threads << " threads";
@@ -360,7 +259,7 @@ TEST(SimplifyRealMeshes, ClosedQualityMeshesReachTheTargetClosedManifoldAndUnfli
         const std::vector<Vec3> in_normals = angle_weighted_normals(in);
         for (Metric m : {Metric::QEM, Metric::PN}) {
             SCOPED_TRACE(path + (m == Metric::QEM ? " qem" : " pn"));
-            SimplifyOptions o = options(m, 1000);
+            test::TestOptions o = options(m, 1000);
             o.threads = 0;
             const SimplifyResult r = simplify(in, o);
             EXPECT_GE(r.mesh.num_faces(), 999u);
@@ -404,10 +303,10 @@ TEST(SimplifyRealMeshes, QemReachesTheTargetOnThinWalledCadParts) {
     for (const char* name : {"cad/featuretype_trimesh.stl", "dirty/boeing_cgal.off"}) {
         SCOPED_TRACE(name);
         const TriangleMesh in = read_mesh(pnsimp::test::shared_data() + "/" + name).mesh;
-        SimplifyOptions o = options(Metric::QEM, 1000);
+        test::TestOptions o = options(Metric::QEM, 1000);
         o.threads = 0;
         const SimplifyResult r = simplify(in, o);
-        EXPECT_EQ(r.stats.stop, StopReason::Target);
+        EXPECT_EQ(r.report.stop, StopReason::Target);
         EXPECT_GE(r.mesh.num_faces(), 999u);
         EXPECT_LE(r.mesh.num_faces(), 1000u);
         MeasureOptions mo;
@@ -423,33 +322,33 @@ TEST(SimplifyRealMeshes, QemReachesTheTargetOnThinWalledCadParts) {
 // keeps them (RMS 0.000185 against 0.000217 fit first, measured).
 TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
     PNSIMP_REQUIRE_SHARED_DATA();
-    SimplifyOptions o;
+    test::TestOptions o;
     o.crease_angle_deg = 40;
     o.threads = 0;
     o.target_faces = 1000;
     const SimplifyResult smooth = simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, o);
-    EXPECT_EQ(smooth.stats.output_faces, 1000u);
-    EXPECT_GT(smooth.stats.flat_rms_fit_first, 0.0);
-    EXPECT_EQ(smooth.stats.flat_rms_flat_first, 0.0);
-    EXPECT_FALSE(smooth.stats.flat_first);
+    EXPECT_EQ(smooth.report.output_faces, 1000u);
+    EXPECT_GT(smooth.report.flat_rms_fit_first, 0.0);
+    EXPECT_EQ(smooth.report.flat_rms_flat_first, 0.0);
+    EXPECT_FALSE(smooth.report.flat_first);
     o.target_faces = 5000;
     const SimplifyResult cad = simplify(read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh, o);
-    EXPECT_TRUE(cad.stats.flat_first);
-    EXPECT_GT(cad.stats.flat_rms_flat_first, 0.0);
-    EXPECT_LT(cad.stats.flat_rms_flat_first, cad.stats.flat_rms_fit_first);
+    EXPECT_TRUE(cad.report.flat_first);
+    EXPECT_GT(cad.report.flat_rms_flat_first, 0.0);
+    EXPECT_LT(cad.report.flat_rms_flat_first, cad.report.flat_rms_fit_first);
 }
 
 namespace {
 
 // The options of the QEM trial tests: flat QEM (`trial` false) or the PN metric with creases at
 // 40° and the QEM trial, at `faces`, the output measured.
-SimplifyOptions trial_test_options(std::size_t faces, bool trial) {
-    SimplifyOptions o = options(trial ? Metric::PN : Metric::QEM, faces);
+test::TestOptions trial_test_options(std::size_t faces, bool trial) {
+    test::TestOptions o = options(trial ? Metric::PN : Metric::QEM, faces);
     o.threads = 0;
-    o.measure_output = true;
+    o.measure = true;
     if (trial) {
         o.crease_angle_deg = 40;
-        o.qem_trial = true;
+        o.x().qem_trial = true;
     }
     return o;
 }
@@ -467,21 +366,21 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     const TriangleMesh fandisk = read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
     const SimplifyResult flat = simplify(fandisk, trial_test_options(2000, false));
     const SimplifyResult r = simplify(fandisk, trial_test_options(2000, true));
-    EXPECT_EQ(r.stats.output_faces, 2000u);
-    EXPECT_EQ(r.stats.trial_kept, "qem-flat");
-    EXPECT_GT(r.stats.trial_rms_qem_flat, 0.0);
-    EXPECT_LT(r.stats.trial_rms_qem_flat, std::min(r.stats.trial_rms_pn, r.stats.trial_rms_qem));
-    EXPECT_EQ(r.stats.flat_rms_after, r.stats.trial_rms_qem_flat);
-    EXPECT_TRUE(r.stats.flat_first);
-    EXPECT_GT(r.stats.flat_faces, 1000u);
-    ASSERT_TRUE(r.stats.measured && flat.stats.measured);
-    EXPECT_LT(r.stats.measured_mean, flat.stats.measured_mean);
+    EXPECT_EQ(r.report.output_faces, 2000u);
+    EXPECT_EQ(r.report.trial_kept, "qem-flat");
+    EXPECT_GT(r.report.trial_rms_qem_flat, 0.0);
+    EXPECT_LT(r.report.trial_rms_qem_flat, std::min(r.report.trial_rms_pn, r.report.trial_rms_qem));
+    EXPECT_EQ(r.report.flat_rms_after, r.report.trial_rms_qem_flat);
+    EXPECT_TRUE(r.report.flat_first);
+    EXPECT_GT(r.report.flat_faces, 1000u);
+    ASSERT_TRUE(r.report.measured && flat.report.measured);
+    EXPECT_LT(r.report.measured_mean, flat.report.measured_mean);
     EXPECT_EQ(pnsimp::test::welded_boundary_edges(tessellate(r.mesh, 4, 0, 0)), 0u);
 
     const SimplifyResult smooth =
         simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, trial_test_options(1000, true));
-    EXPECT_NE(smooth.stats.trial_kept, "qem-flat");
-    EXPECT_EQ(smooth.stats.trial_rms_qem_flat, 0.0);
+    EXPECT_NE(smooth.report.trial_kept, "qem-flat");
+    EXPECT_EQ(smooth.report.trial_rms_qem_flat, 0.0);
 }
 
 // A near tie in the QEM trial goes to the lower maximum: on man at 3000 faces flat QEM's base
@@ -493,14 +392,14 @@ TEST(SimplifyRealMeshes, QemTrialNearTieGoesToTheLowerMaximum) {
     const TriangleMesh man = read_mesh(pnsimp::test::shared_data() + "/scan/man_cgal.off").mesh;
     const SimplifyResult flat = simplify(man, trial_test_options(3000, false));
     const SimplifyResult r = simplify(man, trial_test_options(3000, true));
-    EXPECT_TRUE(r.stats.trial_tie);
-    EXPECT_LT(r.stats.trial_rms_qem, r.stats.trial_rms_pn);
-    EXPECT_LE(r.stats.trial_rms_pn, 1.05 * r.stats.trial_rms_qem);
-    EXPECT_EQ(r.stats.trial_kept, "pn");
-    EXPECT_LT(r.stats.trial_max_pn, r.stats.trial_max_qem);
-    ASSERT_TRUE(r.stats.measured && flat.stats.measured);
-    EXPECT_LT(r.stats.measured_max, flat.stats.measured_max);
-    EXPECT_LT(r.stats.measured_mean, flat.stats.measured_mean);
+    EXPECT_TRUE(r.report.trial_tie);
+    EXPECT_LT(r.report.trial_rms_qem, r.report.trial_rms_pn);
+    EXPECT_LE(r.report.trial_rms_pn, 1.05 * r.report.trial_rms_qem);
+    EXPECT_EQ(r.report.trial_kept, "pn");
+    EXPECT_LT(r.report.trial_max_pn, r.report.trial_max_qem);
+    ASSERT_TRUE(r.report.measured && flat.report.measured);
+    EXPECT_LT(r.report.measured_max, flat.report.measured_max);
+    EXPECT_LT(r.report.measured_mean, flat.report.measured_mean);
 }
 
 TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
@@ -510,7 +409,7 @@ TEST(SimplifyRealMeshes, OpenMeshesKeepTheirBoundaryLoops) {
         const MeshInfo before = compute_info(in);
         for (Metric m : {Metric::QEM, Metric::PN}) {
             SCOPED_TRACE(std::string(name) + (m == Metric::QEM ? " qem" : " pn"));
-            SimplifyOptions o = options(m, 2000);
+            test::TestOptions o = options(m, 2000);
             o.threads = 0;
             const SimplifyResult r = simplify(in, o);
             const MeshInfo after = compute_info(r.mesh);
@@ -548,23 +447,25 @@ TEST(Simplify, CliMeasureFeaturesAndPerVertexOutputs) {
 // raw one with them, bit for bit the same output as asking for that mix; a λ of zeros is the
 // mix's own.
 TEST(Simplify, AutoLambdaMixFollowsFeatureWeights) {
-    SimplifyOptions o;
-    EXPECT_TRUE(resolved_lambda(o).normalized);
-    EXPECT_EQ(resolved_lambda(o).lambda, (std::array<double, 3>{0.6, 0.39, 0.01}));
-    o.features = true;
-    EXPECT_FALSE(resolved_lambda(o).normalized);
-    EXPECT_EQ(resolved_lambda(o).lambda, (std::array<double, 3>{0.5, 0.25, 0.25}));
-    o.lambda = {0.4, 0.4, 0.2};
-    EXPECT_EQ(resolved_lambda(o).lambda, o.lambda);  // a λ of one's own is kept
-    o.lambda_mix = LambdaMix::Normalized;
-    EXPECT_TRUE(resolved_lambda(o).normalized);
+    test::TestOptions o;
+    o.target_faces = 1;
+    const auto resolved = [&] { return resolve_config(o, &o.x()); };
+    EXPECT_TRUE(resolved().lambda_normalized);
+    EXPECT_EQ(resolved().lambda, (std::array<double, 3>{0.6, 0.39, 0.01}));
+    o.x().features = true;
+    EXPECT_FALSE(resolved().lambda_normalized);
+    EXPECT_EQ(resolved().lambda, (std::array<double, 3>{0.5, 0.25, 0.25}));
+    o.x().lambda = {0.4, 0.4, 0.2};
+    EXPECT_EQ(resolved().lambda, o.x().lambda);  // a λ of one's own is kept
+    o.x().lambda_mix = LambdaMix::Normalized;
+    EXPECT_TRUE(resolved().lambda_normalized);
 
     const TriangleMesh m = shapes::torus(40, 24);
     auto run = [&](bool features, LambdaMix mix) {
-        SimplifyOptions s = options(Metric::PN, 300);
-        s.base_normals = BaseNormals::Carried;  // the engine's output alone
-        s.features = features;
-        s.lambda_mix = mix;
+        test::TestOptions s = options(Metric::PN, 300);
+        s.x().base_normals = BaseNormals::Carried;  // the engine's output alone
+        s.x().features = features;
+        s.x().lambda_mix = mix;
         return simplify(m, s).mesh;
     };
     const TriangleMesh auto_features = run(true, LambdaMix::Auto);
@@ -609,8 +510,8 @@ TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {
     const TriangleMesh sphere = shapes::icosphere(5, 1.0);  // 20,480 faces
     double carried_err = 0, surface_err = 0;
     for (BaseNormals mode : {BaseNormals::Carried, BaseNormals::Surface}) {
-        SimplifyOptions o = options(Metric::PN, 200);
-        o.base_normals = mode;
+        test::TestOptions o = options(Metric::PN, 200);
+        o.x().base_normals = mode;
         const SimplifyResult r = simplify(sphere, o);
         ASSERT_EQ(r.mesh.num_faces(), 200u);
         if (mode == BaseNormals::Surface) {
@@ -637,10 +538,10 @@ MeshInfo welded_info(TriangleMesh m) {
 
 TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
     const TriangleMesh cube = shapes::cube_grid(8, 2.0);  // 768 faces
-    SimplifyOptions o = options(Metric::PN, 60);
+    test::TestOptions o = options(Metric::PN, 60);
     o.crease_angle_deg = 40;
     const SimplifyResult r = simplify(cube, o);
-    EXPECT_EQ(r.stats.crease_edges, 12u * 8u);
+    EXPECT_EQ(r.report.crease_edges, 12u * 8u);
     EXPECT_LE(r.mesh.num_faces(), 60u);
     auto off_cube = [](const TriangleMesh& m) {
         double worst = 0;
@@ -666,9 +567,9 @@ TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
         }
     }
     EXPECT_EQ(corners, 8) << "corners where three creases meet stay";
-    EXPECT_EQ(r.stats.crease_copies, copies);
-    EXPECT_GT(r.stats.base_crease_edges, 0u);
-    EXPECT_EQ(compute_info(r.mesh).split_crease_edges, r.stats.base_crease_edges) << "every crease edge is a split pair";
+    EXPECT_EQ(r.report.crease_copies, copies);
+    EXPECT_GT(r.report.base_crease_edges, 0u);
+    EXPECT_EQ(compute_info(r.mesh).split_crease_edges, r.report.base_crease_edges) << "every crease edge is a split pair";
     // With no angle given, the split is read as creases: flat faces stay flat.
     const TriangleMesh tess = tessellate(r.mesh, 4, 1, 0.0);
     EXPECT_LT(off_cube(tess), 1e-6 * diag) << "flat faces stay flat through the PN surface";
@@ -685,15 +586,15 @@ TEST(Simplify, CreasesSurviveSimplificationAndTessellation) {
 TEST(Simplify, CreaseLinesTooShortForTheBaseAreDropped) {
     const TriangleMesh cube = shapes::cube_grid(8, 2.0);  // 768 faces, 8 crease edges per cube edge
     auto creases = [&](std::size_t faces, double base_edges, std::size_t vertices = 0, double ratio = 0) {
-        SimplifyOptions o = options(Metric::PN, faces);
+        test::TestOptions o = options(Metric::PN, faces);
         o.target_vertices = vertices;
         o.target_ratio = ratio;
         o.crease_angle_deg = 40;
-        o.crease_min_base_edges = base_edges;
-        o.base_normals = BaseNormals::Carried;
-        return simplify(cube, o).stats.crease_edges;
+        o.x().crease_min_base_edges = base_edges;
+        o.x().base_normals = BaseNormals::Carried;
+        return simplify(cube, o).report.crease_edges;
     };
-    EXPECT_EQ(SimplifyOptions{}.crease_min_base_edges, 2.0);
+    EXPECT_EQ(ExpertOptions{}.crease_min_base_edges, 2.0);
     EXPECT_EQ(creases(60, 2), 96u) << "2L = 0.96 s: every cube edge is long enough";
     EXPECT_EQ(creases(50, 2), 0u) << "2L = 1.05 s: no cube edge is";
     EXPECT_EQ(creases(50, 1), 96u);
@@ -704,99 +605,6 @@ TEST(Simplify, CreaseLinesTooShortForTheBaseAreDropped) {
     EXPECT_EQ(creases(0, 2, 0, 60.0 / 768), 96u);
     EXPECT_THROW(creases(60, -1), Error);
     EXPECT_THROW(creases(60, std::nan("")), Error);
-}
-
-// The input's creases mapped through the collapse log are the engine's creases at the end.
-TEST(Simplify, CollapseLogReplaysToTheEnginesCreases) {
-    TriangleMesh base = shapes::cube_grid(6, 2.0);
-    for (Vec3& p : base.positions) p = p / std::sqrt(12.0);  // unit diagonal, like simplify's frame
-    SimplifyOptions o = options(Metric::PN, 80);
-    o.crease_angle_deg = 40;
-    SimplifyStats st;
-    CollapseEngine engine(base, angle_weighted_normals(base), {}, o, st);
-    engine.record_log(true);
-    engine.run(80, 0);
-    EXPECT_EQ(engine.input_creases().size(), 12u * 6u);
-    TriangleMesh start = base;
-    start.normals = angle_weighted_normals(base);
-    std::vector<CollapseEngine::EdgePair> replayed;
-    CollapseEngine::replay(start, engine.log(), engine.log().size(), &engine.input_creases(), &replayed);
-    auto sorted = [](std::vector<CollapseEngine::EdgePair> e) {
-        for (auto& x : e) x = {std::min(x[0], x[1]), std::max(x[0], x[1])};
-        std::sort(e.begin(), e.end());
-        return e;
-    };
-    const auto engines = sorted(engine.extract_creases());
-    EXPECT_EQ(sorted(replayed), engines);
-    EXPECT_GE(engines.size(), 12u) << "every cube edge keeps at least one crease edge";
-    EXPECT_LT(engines.size(), 12u * 6u) << "crease vertices slid along their creases";
-}
-
-// The collapse log replays to exactly the engine's mesh (the error-bounded search relies on it).
-TEST(Simplify, CollapseLogReplaysToTheEnginesMesh) {
-    TriangleMesh base = shapes::torus(40, 20);
-    for (Vec3& p : base.positions) p = p / 3.0;  // within the unit-diagonal frame, like simplify's
-    SimplifyOptions o = options(Metric::PN, 300);
-    SimplifyStats st;
-    CollapseEngine engine(base, angle_weighted_normals(base), {}, o, st);
-    engine.record_log(true);
-    engine.run(300, 0);
-    TriangleMesh start = base;
-    start.normals = angle_weighted_normals(base);
-    const TriangleMesh replayed = CollapseEngine::replay(start, engine.log(), engine.log().size());
-    const TriangleMesh extracted = engine.extract();
-    EXPECT_EQ(engine.log().size(), st.collapses);
-    EXPECT_EQ(replayed.triangles, extracted.triangles);
-    EXPECT_EQ(replayed.positions, extracted.positions);
-    EXPECT_EQ(replayed.normals, extracted.normals);
-    EXPECT_EQ(CollapseEngine::replay(start, engine.log(), 0).triangles, base.triangles);
-}
-
-// PN's midpoint cache (#7): after many collapses every cached Q_w equals its sum computed again,
-// and the engine with the cache ends where the one without it does, to rounding.
-TEST(Simplify, PnMidpointCacheMatchesSumsComputedAgain) {
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> jitter(-0.004, 0.004);
-    TriangleMesh torus = shapes::torus(60, 30), plate = shapes::plane_grid(40, 1.0), cube = shapes::cube_grid(10, 0.6);
-    for (Vec3& p : torus.positions) p = p / 3.0 + Vec3{jitter(rng), jitter(rng), jitter(rng)};
-    for (Vec3& p : plate.positions) p = p - Vec3{0.5, 0.5, 0} + Vec3{0, 0, 0.05 * std::sin(9 * p.x) * std::cos(7 * p.y)};
-    // Jittered: a symmetric shape's equal costs would order its collapses by rounding.
-    for (Vec3& p : cube.positions) p = p + 0.25 * Vec3{jitter(rng), jitter(rng), jitter(rng)};
-    struct Case {
-        const char* name;
-        TriangleMesh mesh;
-        double crease;
-    };
-    for (const Case& k : {Case{"jittered torus", torus, 0}, Case{"bumpy plate (boundary)", plate, 0},
-                          Case{"cube (creases)", cube, 40}}) {
-        const std::size_t target = k.mesh.num_faces() / 10;
-        SimplifyOptions o = options(Metric::PN, target);
-        o.crease_angle_deg = k.crease;
-        o.threads = 2;  // the initial costs fill the cache in parallel
-        auto run = [&](bool cached, CollapseEngine::CacheCheck* check) {
-            SimplifyStats st;
-            CollapseEngine engine(k.mesh, angle_weighted_normals(k.mesh), {}, o, st);
-            engine.cache_midpoint_terms(cached);
-            engine.run(target, 0);
-            if (check) *check = engine.check_midpoint_cache();
-            EXPECT_EQ(st.stop, StopReason::Target) << k.name;
-            return engine.extract();
-        };
-        CollapseEngine::CacheCheck on, off;
-        const TriangleMesh with = run(true, &on), without = run(false, &off);
-        std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
-        for (const Triangle& t : with.triangles)
-            for (int i = 0; i < 3; ++i) edges.insert(std::minmax(t[std::size_t(i)], t[std::size_t((i + 1) % 3)]));
-        EXPECT_GE(on.cached, 9 * edges.size() / 10) << k.name << ": nearly every edge has its sum cached";
-        EXPECT_LT(on.max_relative_error, 1e-10) << k.name;
-        EXPECT_EQ(off.cached, 0u) << k.name;
-        EXPECT_EQ(with.num_faces(), without.num_faces()) << k.name;
-        MeasureOptions mo;
-        mo.samples = 40000;
-        mo.threads = 1;
-        const double rms_with = measure_distance(k.mesh, with, mo).rms, rms_without = measure_distance(k.mesh, without, mo).rms;
-        EXPECT_NEAR(rms_with, rms_without, 0.05 * rms_without) << k.name;
-    }
 }
 
 // --max-error: the measured symmetric Hausdorff of the output as used is within the bound, the
@@ -810,30 +618,30 @@ TEST(Simplify, MaxErrorBoundIsMeasuredAndTight) {
     for (Metric m : {Metric::QEM, Metric::PN}) {
         for (double rel : {0.004, 0.01}) {
             SCOPED_TRACE(std::string(m == Metric::QEM ? "qem " : "pn ") + std::to_string(rel));
-            SimplifyOptions o;
+            test::TestOptions o;
             o.metric = m;
             o.max_error = rel * diag;
             o.error_samples = mo.samples;
             const SimplifyResult r = simplify(shape, o);
-            ASSERT_TRUE(r.stats.measured);
-            EXPECT_TRUE(r.stats.max_error_met);
-            EXPECT_LE(r.stats.measured_max, o.max_error);
+            ASSERT_TRUE(r.report.measured);
+            EXPECT_TRUE(r.report.max_error_met);
+            EXPECT_LE(r.report.measured_max, o.max_error);
             EXPECT_LT(r.mesh.num_faces(), shape.num_faces());
-            EXPECT_EQ(r.stats.stop, StopReason::ErrorBound);
+            EXPECT_EQ(r.report.stop, StopReason::ErrorBound);
             auto as_used = [&](const TriangleMesh& base) { return m == Metric::QEM ? base : tessellate(base, 4, 1); };
             const DistanceReport d = measure_distance(shape, as_used(r.mesh), mo);
-            EXPECT_NEAR(d.max, r.stats.measured_max, 1e-9 * diag);
-            EXPECT_NEAR(d.rms, r.stats.measured_rms, 1e-9 * diag);
-            SimplifyOptions one_more;
+            EXPECT_NEAR(d.max, r.report.measured_max, 1e-9 * diag);
+            EXPECT_NEAR(d.rms, r.report.measured_rms, 1e-9 * diag);
+            test::TestOptions one_more;
             one_more.metric = m;
             one_more.target_faces = r.mesh.num_faces() - 2;
             const SimplifyResult n = simplify(shape, one_more);
             const double next = measure_distance(shape, as_used(n.mesh), mo).max;
             EXPECT_GT(next, o.max_error);
-            EXPECT_NEAR(next, r.stats.next_collapse_error, 1e-9 * diag);
+            EXPECT_NEAR(next, r.report.next_collapse_error, 1e-9 * diag);
         }
     }
-    SimplifyOptions none;
+    test::TestOptions none;
     none.max_error = -1;
     EXPECT_THROW(simplify(shape, none), Error);
 }

@@ -13,7 +13,11 @@
 #include <string>
 #include <sys/wait.h>
 
+#include <optional>
+
+#include "pnsimp/expert.h"
 #include "pnsimp/mesh.h"
+#include "pnsimp/simplify.h"
 
 namespace pnsimp::test {
 
@@ -26,6 +30,28 @@ constexpr std::size_t kSanitizerMaxFaces = 60000;
 #else
 constexpr std::size_t kSanitizerMaxFaces = SIZE_MAX;
 #endif
+
+/// SimplifyOptions with the research knobs beside them, and the library's defaults of before
+/// repair and the measurement moved into simplify(): no repair, no measurement (tests that want
+/// them set them). x() starts the knobs from the quality's own.
+struct TestOptions : SimplifyOptions {
+    TestOptions() {
+        repair.reset();
+        measure = false;
+    }
+    ExpertOptions& x() {
+        if (!expert) expert = expert_options(*this);
+        return *expert;
+    }
+    std::optional<ExpertOptions> expert;
+};
+inline SimplifyResult simplify(const TriangleMesh& m, const TestOptions& o) {
+    return o.expert ? pnsimp::simplify(m, o, *o.expert) : pnsimp::simplify(m, static_cast<const SimplifyOptions&>(o));
+}
+inline SimplifyResult simplify(TriangleMesh&& m, const TestOptions& o) {
+    return o.expert ? pnsimp::simplify(std::move(m), o, *o.expert)
+                    : pnsimp::simplify(std::move(m), static_cast<const SimplifyOptions&>(o));
+}
 
 /// Boundary edges left after welding equal positions: 0 for a watertight tessellation of a
 /// closed base (split creases included).

@@ -6,6 +6,11 @@
 #include <functional>
 #include <string>
 
+namespace pnsimp {
+struct MeshInfo;
+struct ReadReport;
+}  // namespace pnsimp
+
 namespace pnsimp::cli {
 
 using Command = std::function<int()>;
@@ -30,14 +35,22 @@ inline CLI::Validator number_at_least(double low, bool strict) {
 inline CLI::Validator non_negative_number() { return number_at_least(0, false); }
 inline CLI::Validator positive_number() { return number_at_least(0, true); }
 
-Command add_info(CLI::App& app);
-Command add_tessellate(CLI::App& app);
-Command add_demo(CLI::App& app);
-Command add_simplify(CLI::App& app);
-Command add_features(CLI::App& app);
-Command add_measure(CLI::App& app);
-Command add_render(CLI::App& app);
-Command add_figure(CLI::App& app);
-Command add_lod(CLI::App& app);
+/// Each adds its subcommand to `app`. With `all` (--help-all), the research options are listed
+/// in their own group; otherwise they are accepted but not shown by --help.
+Command add_info(CLI::App& app, bool all);
+Command add_simplify(CLI::App& app, bool all);
+Command add_lod(CLI::App& app, bool all);
+Command add_tessellate(CLI::App& app, bool all);
+Command add_measure(CLI::App& app, bool all);
+Command add_features(CLI::App& app, bool all);
+Command add_render(CLI::App& app, bool all);
+Command add_figure(CLI::App& app, bool all);
+Command add_demo(CLI::App& app, bool all);
+
+/// The group of an option shown only by --help-all.
+inline std::string research_group(bool all) { return all ? "Research options" : ""; }
+
+/// What `pnsimp info` prints of a mesh (and of its file, if `report` is given).
+void print_info(const std::string& name, const MeshInfo& info, const ReadReport* report);
 
 }  // namespace pnsimp::cli

@@ -44,7 +44,7 @@ std::vector<double> parse_list(const std::string& text, const std::string& what,
 
 }  // namespace
 
-Command add_lod(CLI::App& app) {
+Command add_lod(CLI::App& app, bool all) {
     auto* cmd = app.add_subcommand(
         "lod", "Levels of detail: a chain of simplifications, each from the previous level, each measured against the input");
     struct Opts {
@@ -70,9 +70,10 @@ Command add_lod(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--error-factor", o->error_factor, "pn: tessellation factor at which each level's error is measured")
         ->check(CLI::Range(1, 64))
-        ->capture_default_str();
+        ->capture_default_str()
+        ->group(research_group(all));
     cmd->add_option("--error-samples", o->error_samples, "Area samples per direction of each measurement (0 = measure's default)");
-    cmd->add_option("--crease-angle", o->crease, "Creases (SPEC §7), degrees; 0 = off")->check(CLI::Range(0.0, 180.0))->capture_default_str();
+    cmd->add_option("--crease-angle", o->crease, "Sharp features, as for simplify: degrees, 0 = none")->check(CLI::Range(0.0, 180.0))->capture_default_str();
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the manifest on stdout");
     cmd->add_flag("-q,--quiet", o->quiet, "No report");
@@ -91,57 +92,33 @@ Command add_lod(CLI::App& app) {
 
         require_output_folder(o->prefix);
         ReadResult r = read_mesh(o->in);
-        const RepairReport repaired = repair(r.mesh, RepairOptions{});
-        const TriangleMesh& input = r.mesh;
-        const double diagonal = bounding_box(input.positions).diagonal();
+        LodOptions lo;
+        (by_error ? lo.error_bounds : lo.face_fractions) = steps;
+        lo.simplify.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
+        lo.simplify.crease_angle_deg = o->crease;
+        lo.simplify.threads = o->threads;
+        lo.simplify.error_factor = o->error_factor;
+        lo.simplify.error_samples = o->error_samples;
+        const std::vector<LodLevel> chain = lod(r.mesh, lo);
+        const double diagonal = chain.front().report.measured_diagonal;
         const std::string ext = "." + o->format;
-        std::vector<TriangleMesh> levels;
-        nlohmann::json manifest = {{"input", o->in}, {"input_faces", input.num_faces()}, {"metric", o->metric},
-                                   {"diagonal", diagonal}, {"repair", repaired.summary()},
+        nlohmann::json manifest = {{"input", o->in}, {"input_faces", chain.front().report.input_faces}, {"metric", o->metric},
+                                   {"diagonal", diagonal}, {"repair", chain.front().report.repair.summary()},
                                    {"error_as_used", o->metric == "pn" ? fmt::format("PN surface, N = {}", o->error_factor) : "flat"},
                                    {"glb", o->prefix + ".glb"}, {"levels", nlohmann::json::array()}};
-        for (std::size_t i = 0; i < steps.size(); ++i) {
-            // A pn level stores its creases as split vertices; the next level is simplified from
-            // it welded (its creases found again by angle), not from a mesh open along them.
-            TriangleMesh welded;
-            if (!levels.empty() && o->metric == "pn" && o->crease > 0) {
-                welded = levels.back();
-                RepairOptions weld_only;
-                weld_only.remove_degenerate_faces = weld_only.remove_duplicate_faces = false;
-                weld_only.split_non_manifold_vertices = weld_only.orient = false;
-                repair(welded, weld_only);
-            }
-            const TriangleMesh& from = levels.empty() ? input : welded.triangles.empty() ? levels.back() : welded;
-            SimplifyOptions s;
-            s.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
-            s.crease_angle_deg = o->crease;
-            s.threads = o->threads;
-            s.error_factor = o->error_factor;
-            s.error_samples = o->error_samples;
-            s.measure_output = true;
-            s.reference = levels.empty() ? nullptr : &input;  // every level is measured against the input
-            if (by_error) {
-                s.max_error = steps[i] * diagonal;
-            } else {
-                s.target_faces = std::max<std::size_t>(4, std::size_t(std::llround(steps[i] * double(input.num_faces()))));
-                if (s.target_faces >= from.num_faces()) s.target_faces = from.num_faces();
-            }
-            SimplifyResult res = simplify(from, s);
-            if (by_error && !res.stats.max_error_met)
-                throw Error(ErrorKind::InvalidArgument,
-                            fmt::format("{}: no level is within --errors {}: the finest possible measures {:.6g} of the diagonal; nothing written",
-                                        o->in, steps[i], res.stats.measured_max / diagonal));
-            const SimplifyStats& st = res.stats;
-            manifest["levels"].push_back({{"level", i}, {"faces", res.mesh.num_faces()}, {"vertices", res.mesh.num_vertices()},
+        std::vector<TriangleMesh> levels;
+        for (std::size_t i = 0; i < chain.size(); ++i) {
+            const SimplifyReport& st = chain[i].report;
+            manifest["levels"].push_back({{"level", i}, {"faces", st.output_faces}, {"vertices", st.output_vertices},
                                           {"file", fmt::format("{}_lod{}{}", o->prefix, i, ext)}, {"glb_mesh", i},
-                                          {by_error ? "max_error_rel" : "target_fraction", steps[i]},
+                                          {by_error ? "max_error_rel" : "target_fraction", chain[i].requested},
                                           {"error", {{"max", st.measured_max}, {"mean", st.measured_mean}, {"rms", st.measured_rms},
                                                      {"max_rel", st.measured_max / diagonal}, {"mean_rel", st.measured_mean / diagonal},
                                                      {"rms_rel", st.measured_rms / diagonal}}}});
             if (!o->quiet && !o->json)
-                fmt::print(stderr, "  level {}  {:>8} faces  Hausdorff {:.4f} %  mean {:.4f} %  RMS {:.4f} %\n", i, res.mesh.num_faces(),
+                fmt::print(stderr, "  level {}  {:>8} faces  Hausdorff {:.4f} %  mean {:.4f} %  RMS {:.4f} %\n", i, st.output_faces,
                            100 * st.measured_max / diagonal, 100 * st.measured_mean / diagonal, 100 * st.measured_rms / diagonal);
-            levels.push_back(std::move(res.mesh));
+            levels.push_back(chain[i].mesh);
         }
         // Everything computed: now write (each file atomically; nothing is written on failure above).
         std::vector<std::pair<std::string, const TriangleMesh*>> named;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <malloc.h>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "interrupt.h"
@@ -17,27 +19,41 @@ int main(int argc, char** argv) {
     // the simplification (dragon, 871k faces, qem --no-measure: peak 269 -> 227 MB resident).
     mallopt(M_MMAP_THRESHOLD, 128 * 1024);
     pnsimp::cli::install_interrupt_handler();  // before any thread starts, so all inherit the mask
+    // --help-all is --help with the research options listed too.
+    std::vector<std::string> args(argv, argv + argc);
+    bool all = false;
+    for (std::string& a : args)
+        if (a == "--help-all") {
+            a = "--help";
+            all = true;
+        }
     CLI::App app{"pnsimp — simplify dense triangle meshes into curved PN triangles, and tessellate them back.\n"
-                 "Method: Wu, Zheng, Yang, Cai, 'Simplification of Meshes into Curved PN Triangles', APSIPA 2010."};
+                 "Method: Wu, Zheng, Yang, Cai, 'Simplification of Meshes into Curved PN Triangles', APSIPA 2010.\n"
+                 "'pnsimp CMD --help' lists a command's options, '--help-all' its research options too."};
     app.require_subcommand(1);
     app.set_version_flag("--version", "pnsimp 0.1.0");
     std::map<const CLI::App*, pnsimp::cli::Command> commands;
-    auto reg = [&](pnsimp::cli::Command (*add)(CLI::App&)) {
+    auto reg = [&](pnsimp::cli::Command (*add)(CLI::App&, bool)) {
         const std::size_t before = app.get_subcommands({}).size();
-        pnsimp::cli::Command run = add(app);
-        commands[app.get_subcommands({})[before]] = std::move(run);
+        pnsimp::cli::Command run = add(app, all);
+        CLI::App* sub = app.get_subcommands({})[before];
+        static const std::string help_all = "Print every option, the research ones too, and exit";
+        sub->add_flag("--help-all", help_all);
+        commands[sub] = std::move(run);
     };
     reg(pnsimp::cli::add_info);
     reg(pnsimp::cli::add_simplify);
-    reg(pnsimp::cli::add_features);
-    reg(pnsimp::cli::add_measure);
     reg(pnsimp::cli::add_lod);
     reg(pnsimp::cli::add_tessellate);
+    reg(pnsimp::cli::add_measure);
+    reg(pnsimp::cli::add_features);
     reg(pnsimp::cli::add_render);
     reg(pnsimp::cli::add_figure);
     reg(pnsimp::cli::add_demo);
+    std::vector<const char*> cargs;
+    for (const std::string& a : args) cargs.push_back(a.c_str());
     try {
-        app.parse(argc, argv);
+        app.parse(int(cargs.size()), cargs.data());
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;

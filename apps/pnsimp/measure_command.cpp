@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "pnsimp/errors.h"
-#include "pnsimp/features.h"
+#include "pnsimp/expert.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/io.h"
 #include "pnsimp/pn_surface.h"
@@ -31,7 +31,7 @@ TriangleMesh load_for_measure(const std::string& path, int pn_factor, double cre
 
 }  // namespace
 
-Command add_measure(CLI::App& app) {
+Command add_measure(CLI::App& app, bool all) {
     auto* cmd = app.add_subcommand("measure", "Metro-style Hausdorff, mean and RMS distance between two meshes");
     struct Opts {
         std::string a, b;
@@ -47,7 +47,9 @@ Command add_measure(CLI::App& app) {
     cmd->add_option("B", o->b, "Mesh to compare")->required();
     cmd->add_option("--samples", o->samples, "Area samples per direction (0 = max(1e6, 10 × the larger face count))")
         ->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Sampling seed: the same seed gives the same report")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Sampling seed: the same seed gives the same report")
+        ->capture_default_str()
+        ->group(research_group(all));
     cmd->add_option("--pn-factor-a", o->fa, "Measure A through its PN surface tessellated at this factor (needs normals)")
         ->check(CLI::Range(1, 64));
     cmd->add_option("--pn-factor-b", o->fb, "Measure B through its PN surface tessellated at this factor (needs normals)")
@@ -59,7 +61,8 @@ Command add_measure(CLI::App& app) {
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--feature-region", o->feature_region,
                   "Also report the figures restricted to samples whose nearest vertex of A is in the top 30 % of the "
-                  "feature metric F (SPEC §4)");
+                  "feature metric F (SPEC §4)")
+        ->group(research_group(all));
     cmd->add_option("--per-vertex", o->per_vertex, "Write B as PLY with each vertex's distance to A and a heat-map colour");
     return [=] {
         const TriangleMesh A = load_for_measure(o->a, o->fa, o->crease);

@@ -1,6 +1,7 @@
 #include "report.h"
 
 #include "fit/fit_pn_surface.h"
+#include "pipeline/config.h"
 #include "pnsimp/simplify.h"
 
 #include <fmt/core.h>
@@ -24,95 +25,22 @@ void ProgressLine::finish() {
     if (shown_) fmt::print(stderr, "\r{}: done  \n", what_);
 }
 
-namespace {
-
-nlohmann::json measured_json(const SimplifyStats& s, const SimplifyOptions& o) {
-    if (!s.measured) return nullptr;
-    const double d = s.measured_diagonal > 0 ? s.measured_diagonal : 1;
-    nlohmann::json j = {{"as_used", o.metric == Metric::PN ? "PN surface, N = " + std::to_string(o.error_factor) : "flat"},
-                        {"max", s.measured_max}, {"mean", s.measured_mean}, {"rms", s.measured_rms},
-                        {"max_rel", s.measured_max / d}, {"mean_rel", s.measured_mean / d}, {"rms_rel", s.measured_rms / d},
-                        {"diagonal", s.measured_diagonal}};
-    if (o.max_error > 0)
-        j["bound"] = {{"max_error", o.max_error}, {"max_error_rel", o.max_error / d}, {"met", s.max_error_met},
-                      {"probes", s.error_probes}, {"stopped", s.error_bound_stop},
-                      {"next_collapse_error", s.next_collapse_error}};
-    return j;
-}
-
-}  // namespace
-
-nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o) {
-    const ResolvedLambda mix = resolved_lambda(o);
-    const char* inherit = o.inheritance == WeightInheritance::Max ? "max" : o.inheritance == WeightInheritance::Sum ? "sum" : "mean";
-    return {
-        {"metric", o.metric == Metric::PN ? "pn" : "qem"},
-        {"lambda", mix.lambda},
-        {"lambda_normalized", mix.normalized && o.metric == Metric::PN},
-        {"features", o.features && o.metric == Metric::PN},
-        {"feature_rule", o.feature.rule == WeightRule::Step ? "step" : "ramp"},
-        {"feature_inheritance", inherit},
-        {"normals", s.normals_source},
-        {"base_normals", s.base_normals},
-        {"surface_moves_refused", s.surface_moves_refused},
-        {"fit", {{"positions", s.fit_positions}, {"rms_before", s.fit_rms_before}, {"rms_after", s.fit_rms_after},
-                 {"kept", s.fit_kept}, {"skipped", s.fit_skipped}}},
-        {"flat_patches", {{"faces", s.flat_faces}, {"copies", s.flat_copies}, {"rms_before", s.flat_rms_before},
-                          {"rms_after", s.flat_rms_after}, {"before_fit", s.flat_first},
-                          {"rms_fit_first", s.flat_rms_fit_first}, {"rms_flat_first", s.flat_rms_flat_first}}},
-        {"qem_trial", s.trial_kept.empty() ? nlohmann::json(nullptr)
-                                           : nlohmann::json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem},
-                                                            {"rms_qem_flat", s.trial_rms_qem_flat}, {"kept", s.trial_kept},
-                                                            {"near_tie", s.trial_tie},
-                                                            {"max_pn", s.trial_max_pn}, {"max_qem", s.trial_max_qem},
-                                                            {"max_qem_flat", s.trial_max_qem_flat}}},
-        {"hausdorff_pass", !s.hausdorff_ran ? nlohmann::json(nullptr)
-                                            : nlohmann::json{{"kept", s.hausdorff_kept}, {"max_before", s.hausdorff_max_before},
-                                                             {"max_after", s.hausdorff_max_after},
-                                                             {"max_plain", s.hausdorff_max_plain},
-                                                             {"max_mended", s.hausdorff_max_mended},
-                                                             {"mended", s.hausdorff_mended},
-                                                             {"rms_before", s.hausdorff_rms_before},
-                                                             {"rms_after", s.hausdorff_rms_after},
-                                                             {"trial_flat_max", s.hausdorff_flat_max},
-                                                             {"trial_switched_from", s.hausdorff_switched_from}}},
-        {"input_vertices", s.input_vertices}, {"input_faces", s.input_faces},
-        {"output_vertices", s.output_vertices}, {"output_faces", s.output_faces},
-        {"collapses", s.collapses},
-        {"stop_reason", s.stop == StopReason::Target ? "target reached"
-                        : s.stop == StopReason::ErrorBound ? "error bound reached" : "no legal collapse left"},
-        {"degenerate_input_faces_dropped", s.degenerate_input_faces},
-        {"locked_vertices", s.locked_vertices},
-        {"crease_angle", o.crease_angle_deg},
-        {"crease_edges", s.crease_edges},
-        {"crease_min_edges", o.crease_min_edges},
-        {"crease_min_base_edges", o.crease_min_base_edges},
-        {"base_crease_edges", s.base_crease_edges},
-        {"crease_copies", s.crease_copies},
-        {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
-                      {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
-        {"max_cost", s.max_cost},
-        {"measured", measured_json(s, o)},
-        {"seconds", {{"setup", s.time_setup}, {"curvature", s.time_curvature}, {"queue", s.time_queue},
-                     {"collapses", s.time_collapse}, {"output", s.time_output}, {"fit", s.time_fit},
-                     {"total", s.time_setup + s.time_curvature + s.time_queue + s.time_collapse + s.time_output + s.time_fit}}},
-    };
-}
-
 void print_report(std::FILE* out, const nlohmann::json& j) {
     const auto& t = j["seconds"];
     const auto& r = j["rejected"];
     fmt::print(out, "{} -> {}\n", j.value("input", ""), j.value("output", ""));
-    if (j.contains("repair") && j["repair"]["summary"].get<std::string>() != "nothing to repair")
+    if (!j["repair"].is_null() && j["repair"]["summary"].get<std::string>() != "nothing to repair")
         fmt::print(out, "  repaired      {}\n", j["repair"]["summary"].get<std::string>());
     std::string mix;
-    if (j["metric"] == "pn") {
+    if (j["collapse_metric"] == "pn") {
         const auto L = j["lambda"].get<std::vector<double>>();
         mix = fmt::format(", {} lambda {:g},{:g},{:g}", j["lambda_normalized"].get<bool>() ? "normalized" : "raw", L[0], L[1], L[2]);
     }
-    fmt::print(out, "  metric        {}{}{} (input normals: {}; base: {})\n", j["metric"].get<std::string>(), mix,
-               j["features"].get<bool>() ? " + feature weights" : "", j["normals"].get<std::string>(),
-               j["base_normals"].get<std::string>());
+    const bool pn = j["metric"] == "pn";
+    fmt::print(out, "  method        {}{} (collapses: {}{}{}; input normals: {}; base: {})\n",
+               pn ? "PN base, quality " : "flat QEM", pn ? j["quality"].get<std::string>() : "",
+               j["collapse_metric"].get<std::string>(), mix, j["features"].get<bool>() ? " + feature weights" : "",
+               j["normals"].get<std::string>(), j["base_normals"].get<std::string>());
     fmt::print(out, "  vertices      {} -> {}\n  faces         {} -> {}\n", j["input_vertices"].get<std::size_t>(),
                j["output_vertices"].get<std::size_t>(), j["input_faces"].get<std::size_t>(), j["output_faces"].get<std::size_t>());
     fmt::print(out, "  stopped       {} after {} collapses\n", j["stop_reason"].get<std::string>(), j["collapses"].get<std::size_t>());
@@ -190,9 +118,13 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                        m["bound"]["next_collapse_error"].get<double>());
     }
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
-    fmt::print(out, "  time          {:.3f} s (setup {:.3f}, curvature {:.3f}, queue {:.3f}, collapses {:.3f}, output {:.3f}, fit {:.3f})\n",
-               t["total"].get<double>(), t["setup"].get<double>(), t["curvature"].get<double>(), t["queue"].get<double>(),
-               t["collapses"].get<double>(), t["output"].get<double>(), t["fit"].get<double>());
+    {
+        std::string parts;
+        for (const auto& [name, secs] : t.items())
+            if (name != "total" && secs.get<double>() >= 0.0005)
+                parts += fmt::format("{}{} {:.3f}", parts.empty() ? "" : ", ", name, secs.get<double>());
+        fmt::print(out, "  time          {:.3f} s ({})\n", t["total"].get<double>(), parts);
+    }
     if (j.contains("tessellation"))
         fmt::print(out, "  tessellation  N = {}: {} faces -> {}\n", j["tessellation"]["factor"].get<int>(),
                    j["tessellation"]["faces"].get<std::size_t>(), j["tessellation"]["file"].get<std::string>());

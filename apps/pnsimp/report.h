@@ -23,7 +23,6 @@ private:
     std::chrono::steady_clock::time_point start_;
 };
 
-nlohmann::json report_json(const SimplifyStats& s, const SimplifyOptions& o);
 void print_report(std::FILE* out, const nlohmann::json& j);
 
 }  // namespace pnsimp::cli

@@ -4,7 +4,7 @@
 
 #include "pnsimp/errors.h"
 #include "mesh/topology.h"
-#include "pnsimp/features.h"
+#include "pnsimp/expert.h"
 
 namespace pnsimp {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "pnsimp/features.h"
+#include "pnsimp/expert.h"
 #include "util/parallel_ranges.h"
 
 namespace pnsimp {

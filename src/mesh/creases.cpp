@@ -26,6 +26,74 @@ std::vector<char> dihedral_creases(const std::vector<Vec3>& P, const std::vector
     return crease;
 }
 
+void prune_short_crease_lines(const std::vector<Vec3>& P, const MeshEdges& E, std::vector<char>& crease,
+                              std::size_t min_edges, double min_length) {
+    if (min_edges < 2 && min_length == 0) return;
+    // Each vertex's edges, in edge order.
+    std::size_t nv = 0;
+    for (std::uint64_t k : E.edges) nv = std::max<std::size_t>(nv, MeshEdges::hi(k) + std::size_t(1));
+    std::vector<std::uint32_t> start(nv + 1, 0), at(2 * E.num_edges());
+    for (std::uint64_t k : E.edges) ++start[MeshEdges::lo(k) + 1], ++start[MeshEdges::hi(k) + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::uint32_t e = 0; e < E.num_edges(); ++e)
+            at[fill[MeshEdges::lo(E.edges[e])]++] = at[fill[MeshEdges::hi(E.edges[e])]++] = e;
+    }
+    const auto other = [&](std::uint32_t e, std::uint32_t v) {
+        const std::uint32_t lo = MeshEdges::lo(E.edges[e]);
+        return lo == v ? MeshEdges::hi(E.edges[e]) : lo;
+    };
+    std::vector<std::uint32_t> degree(nv, 0);
+    const auto count_degrees = [&] {
+        for (std::uint32_t v = 0; v < nv; ++v) {
+            degree[v] = 0;
+            for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) degree[v] += crease[at[k]] ? 1u : 0u;
+        }
+    };
+    count_degrees();
+    std::vector<std::uint32_t> chain;
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::vector<char> seen(E.num_edges(), 0);
+        for (std::uint32_t a = 0; a < nv; ++a)
+            for (std::uint32_t k0 = start[a]; k0 < start[a + 1]; ++k0) {
+                const std::uint32_t e0 = at[k0];
+                if (!crease[e0] || seen[e0]) continue;
+                // The chain through e0: walk both ways through vertices with two crease edges.
+                chain.assign(1, e0);
+                seen[e0] = 1;
+                const std::uint32_t b = other(e0, a);
+                double length = norm(P[a] - P[b]);
+                for (auto [prev, cur] : {std::pair{a, b}, std::pair{b, a}}) {
+                    while (degree[cur] == 2) {
+                        std::uint32_t next = UINT32_MAX;
+                        for (std::uint32_t k = start[cur]; k < start[cur + 1]; ++k)
+                            if (crease[at[k]] && other(at[k], cur) != prev) next = at[k];
+                        if (next == UINT32_MAX || seen[next]) break;
+                        seen[next] = 1;
+                        chain.push_back(next);
+                        const std::uint32_t to = other(next, cur);
+                        length += norm(P[to] - P[cur]);
+                        prev = cur;
+                        cur = to;
+                    }
+                }
+                if (chain.size() >= min_edges && length >= min_length) continue;
+                for (auto e : chain) crease[e] = 0;
+                changed = true;
+            }
+        if (changed) count_degrees();
+    }
+}
+
+double equilateral_edge_length(const std::vector<Vec3>& P, const std::vector<Triangle>& T, double faces) {
+    if (!(faces > 0)) return 0;
+    double area = 0;
+    for (const Triangle& t : T) area += 0.5 * norm(cross(P[t[1]] - P[t[0]], P[t[2]] - P[t[0]]));
+    return std::sqrt(4 * area / (std::sqrt(3.0) * faces));
+}
+
 std::vector<Vec3> sector_normal_sums(const std::vector<Vec3>& P, const std::vector<Triangle>& T, const MeshEdges& L,
                                      const std::vector<char>& crease, std::vector<std::uint32_t>* root) {
     const std::size_t nf = L.faces.size(), ne = L.edges.size();

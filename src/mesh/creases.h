@@ -16,6 +16,20 @@ namespace pnsimp {
 std::vector<char> dihedral_creases(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
                                    const MeshEdges& edges, double angle_deg);
 
+/// Crease lines (chains of crease edges through vertices with exactly two, between loose ends
+/// and corners) of fewer than `min_edges` edges or shorter than `min_length` are unflagged in
+/// `crease` (per edge of `edges`), repeatedly, as dropping a line can join the ones it met into
+/// one: a scan's sharp folds and a fillet's badly shaped triangles make short lines, features
+/// make long ones (docs/method.md#creases). Nothing is pruned with min_edges < 2 and min_length 0.
+void prune_short_crease_lines(const std::vector<Vec3>& positions, const MeshEdges& edges, std::vector<char>& crease,
+                              std::size_t min_edges, double min_length);
+
+/// The side of an equilateral triangle whose area is the mesh's total area over `faces`: the
+/// edge length of a base of that many faces (crease lines shorter than a few of them are
+/// features the base cannot draw). 0 for faces = 0.
+double equilateral_edge_length(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
+                               double faces);
+
 /// Sectors: the corner slots 3i + k of `edges`' faces joined across interior edges (two faces)
 /// whose `crease` flag (per edge) is 0, at both of the edge's ends. Returns per slot the angle-
 /// weighted sum of the unit face normals of its sector (summed in slot order); `root`, if given,

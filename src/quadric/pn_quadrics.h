@@ -2,7 +2,7 @@
 #pragma once
 #include <array>
 
-#include "math/quadric.h"
+#include "quadric/quadric.h"
 
 namespace pnsimp {
 

@@ -1,5 +1,5 @@
 // Robust quadric minimisation (see quadric.h).
-#include "math/quadric.h"
+#include "quadric/quadric.h"
 
 #include <cmath>
 

@@ -1,0 +1,258 @@
+// simplify(): the pipeline from top to bottom (docs/method.md#the-pipeline) — repair, the
+// unit-diagonal frame, normals and feature weights, the collapses, the placement with its fit and
+// flat patches, Quality::Best's candidates and the choice or the error-bounded search, the
+// Hausdorff pass, the measurement, and the output in the input's coordinates.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "pipeline/candidates.h"
+#include "pipeline/config.h"
+#include "pipeline/error_bound.h"
+#include "pipeline/run.h"
+#include "pipeline/stages.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/expert.h"
+#include "pnsimp/simplify.h"
+
+namespace pnsimp {
+namespace {
+
+// The input in a frame centred on its bounding box with unit diagonal: every tolerance of the
+// stages is then relative to the model's size, and scaling the input does not change the result.
+struct Prepared {
+    TriangleMesh work;                  ///< the input in the frame, degenerate faces dropped
+    std::vector<Vec3> normals;          ///< its vertex normals (none if unused)
+    std::vector<double> weights;        ///< feature weights (none without features)
+    TriangleMesh reference_work;        ///< Config::reference in the frame
+    std::vector<Vec3> target_normals;   ///< normals of the surface approximated
+    Vec3 centre;
+    double scale = 1;
+};
+
+void repair_stage(TriangleMesh& input, const Config& c, SimplifyReport& report) {
+    if (!c.repair) return;
+    const auto t = Clock::now();
+    report.repair = repair(input, *c.repair);
+    report.repaired = true;
+    StageReport s;
+    s.name = "repair";
+    s.kept = report.repair.changed();
+    s.seconds = seconds_since(t);
+    report.stages.push_back(s);
+}
+
+Prepared prepare(TriangleMesh&& input, const Config& c, SimplifyReport& report) {
+    auto t = Clock::now();
+    Prepared p;
+    const BoundingBox box = bounding_box(input.positions);
+    p.centre = 0.5 * (box.min + box.max);
+    p.scale = box.diagonal() > 0 ? box.diagonal() : 1.0;
+    // The input becomes the working copy, in place.
+    const bool file_normals = input.has_normals();
+    p.work = std::move(input);
+    std::vector<Vec3> input_file_normals = std::move(p.work.normals);
+    p.work.normals.clear();
+    for (Vec3& q : p.work.positions) q = (q - p.centre) / p.scale;
+    const auto kept = std::remove_if(p.work.triangles.begin(), p.work.triangles.end(), [](const Triangle& f) { return is_degenerate(f); });
+    report.degenerate_input_faces = std::size_t(p.work.triangles.end() - kept);
+    p.work.triangles.erase(kept, p.work.triangles.end());
+    if (p.work.triangles.empty()) throw Error(ErrorKind::InvalidMesh, "simplify: the mesh has no non-degenerate face");
+    if (c.normals_unused()) {
+        report.normals_source = "unused";
+    } else if (c.use_file_normals && file_normals) {
+        p.normals = std::move(input_file_normals);
+        report.normals_source = "file";
+    } else {
+        p.normals = angle_weighted_normals(p.work);
+        report.normals_source = "angle-weighted";
+    }
+    StageReport setup{"setup", "", 0, 0, true, seconds_since(t)};
+    report.stages.push_back(setup);
+    if (c.features) {
+        t = Clock::now();
+        FeatureOptions fo = c.feature;
+        fo.threads = c.threads;
+        p.weights = compute_features(p.work, p.normals, fo).weight;
+        report.stages.push_back({"features", "", 0, 0, true, seconds_since(t)});
+    }
+    // The surface to approximate: the input, or a reference given with it (a level of detail
+    // simplified from a finer level), in the same frame.
+    if (c.reference) {
+        validate(*c.reference, "simplify reference");
+        for (const Vec3& q : c.reference->positions) p.reference_work.positions.push_back((q - p.centre) / p.scale);
+        for (const Triangle& f : c.reference->triangles)
+            if (!is_degenerate(f)) p.reference_work.triangles.push_back(f);
+        if (p.reference_work.triangles.empty())
+            throw Error(ErrorKind::InvalidMesh, "simplify: the reference has no non-degenerate face");
+        p.target_normals = angle_weighted_normals(p.reference_work);
+    } else {
+        p.target_normals = p.normals;
+    }
+    return p;
+}
+
+void record_measurement(const DistanceReport& d, double scale, SimplifyReport& r) {
+    r.measured = true;
+    r.measured_max = d.max * scale;
+    r.measured_mean = d.mean * scale;
+    r.measured_rms = d.rms * scale;
+    r.measured_diagonal = d.diagonal * scale;
+    r.error_samples = d.a_to_b.area_samples;
+}
+
+// The kept candidate's figures in the report.
+void describe(const Candidate& k, SimplifyReport& r) {
+    r.collapses = k.engine.collapses;
+    r.rejected_link = k.engine.rejected_link;
+    r.rejected_flip = k.engine.rejected_flip;
+    r.rejected_boundary = k.engine.rejected_boundary;
+    r.rejected_locked = k.engine.rejected_locked;
+    r.max_cost = k.engine.max_cost;
+    r.locked_vertices = k.locked_vertices;
+    r.crease_edges = k.crease_edges;
+    const PlacementReport& p = k.placement;
+    r.surface_moves_refused = p.surface_moves_refused;
+    r.base_crease_edges = p.base_crease_edges;
+    r.crease_copies = p.crease_copies;
+    r.fit_rms_before = p.fit_rms_before;
+    r.fit_rms_after = p.fit_rms_after;
+    r.fit_kept = p.fit_kept;
+    r.fit_skipped = p.fit_skipped;
+    r.fit_positions = p.fit_positions;
+    r.flat_faces = p.flat_faces;
+    r.flat_copies = p.flat_copies;
+    r.flat_rms_before = p.flat_rms_before;
+    r.flat_rms_after = p.flat_rms_after;
+    r.flat_rms_fit_first = p.flat_rms_fit_first;
+    r.flat_rms_flat_first = p.flat_rms_flat_first;
+    r.flat_first = p.flat_first;
+}
+
+void describe_method(const Config& c, SimplifyReport& r) {
+    r.metric = c.output == Metric::PN ? "pn" : "qem";
+    r.collapse_metric = c.collapse == Metric::PN ? "pn" : "qem";
+    r.quality = c.quality;
+    r.lambda = c.lambda;
+    r.lambda_normalized = c.lambda_normalized && c.collapse == Metric::PN;
+    r.features = c.features;
+    r.feature_rule = c.feature.rule == WeightRule::Step ? "step" : "ramp";
+    r.feature_inheritance = c.inheritance == WeightInheritance::Max ? "max" : "sum";
+    r.crease_angle_deg = c.crease_angle_deg;
+    r.crease_min_edges = c.crease_min_edges;
+    r.crease_min_base_edges = c.crease_min_base_edges;
+    r.error_factor = c.error_factor;
+    r.max_error = c.max_error;
+}
+
+}  // namespace
+
+SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
+    const auto t_all = Clock::now();
+    validate(input, "simplify input");
+    SimplifyResult result;
+    SimplifyReport& rep = result.report;
+    describe_method(c, rep);
+    repair_stage(input, c, rep);
+    if (c.max_error_relative) {
+        c.max_error *= bounding_box(input.positions).diagonal();
+        c.max_error_relative = false;
+        rep.max_error = c.max_error;
+    }
+    rep.input_vertices = input.num_vertices();
+    rep.input_faces = input.num_faces();
+    check_targets(c, rep.input_faces, rep.input_vertices);
+    Prepared p = prepare(std::move(input), c, rep);
+    const TriangleMesh& target = c.reference ? p.reference_work : p.work;
+    RunContext ctx{c, target, p.target_normals};
+    ctx.scale = p.scale;
+    ctx.fit.positions = c.fit_positions;
+    ctx.fit.crease_angle_deg = 0;  // creases are split in the base
+    ctx.fit.threads = c.threads;
+    ctx.flat.threads = c.threads;
+    ctx.stages = &rep.stages;
+
+    // The input's normals outlive the move into the engine only where the error-bounded replay
+    // starts from them again (without a reference they are the target's).
+    const bool bounded = c.max_error > 0;
+    std::vector<Vec3> reference_replay_normals;
+    if (bounded && c.reference) reference_replay_normals = p.normals;
+    // Nothing reads the input's copy again without placement on the surface, a measurement or a
+    // replay: it goes once the engine has its own (a third of flat QEM's peak memory is copies).
+    const bool release = !c.reference && !c.surface && !bounded && !c.measure;
+    const Targets targets = resolved_targets(c, rep.input_faces);
+    CollapseResult run = collapse_stage(p.work, std::move(p.normals), std::move(p.weights), c.collapse, c.crease_angle_deg,
+                                        targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
+    rep.stop = run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
+    // The engine is gone: its mesh goes before the spatial index is built (the two would
+    // otherwise share the peak).
+    std::optional<SurfaceIndex> index;
+    if (c.surface || bounded || c.measure) index.emplace(target);
+    ctx.index = index ? &*index : nullptr;
+
+    Candidate kept;
+    std::optional<DistanceReport> error;
+    if (bounded) {
+        TriangleMesh start = p.work;
+        start.normals = c.reference ? std::move(reference_replay_normals) : p.target_normals;
+        error.emplace();
+        kept = error_bounded_search(start, run, ctx, rep, *error);
+    } else {
+        kept.name = c.collapse == Metric::PN ? "pn" : "qem";
+        kept.engine = run.stats;
+        kept.locked_vertices = run.locked_vertices;
+        kept.crease_edges = run.input_creases.size();
+        kept.mesh = place_base(std::move(run.mesh), run.creases, ctx, kept.name, kept.placement);
+        if (c.qem_trial) {
+            kept = choose_candidate(std::move(kept), p.work, targets, rep.input_faces, ctx, rep);
+            rep.stop = kept.engine.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
+        } else if (c.hausdorff_pass && !kept.placement.fit_skipped) {
+            const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name);
+            if (!hp.report.skipped) record_pass(hp, p.scale, rep);
+        }
+        if (c.measure) {
+            const auto t = Clock::now();
+            error = measure_as_used(kept.mesh, ctx, c.error_samples);
+            ctx.record("measure", "", seconds_since(t), true, 0, error->rms);
+        }
+    }
+    describe(kept, rep);
+    if (error) record_measurement(*error, p.scale, rep);
+    result.mesh = std::move(kept.mesh);
+    for (Vec3& q : result.mesh.positions) q = q * p.scale + p.centre;
+    rep.base_normals = c.fit && !rep.fit_skipped ? "fit" : c.surface ? "surface" : "carried";
+    rep.output_vertices = result.mesh.num_vertices();
+    rep.output_faces = result.mesh.num_faces();
+    rep.max_cost *= p.scale * p.scale;
+    rep.seconds = seconds_since(t_all);
+    return result;
+}
+
+namespace {
+
+TriangleMesh copy_for(const TriangleMesh& input, const Config& c) {
+    // The copy takes the file's normals only where they can be read.
+    return TriangleMesh{input.positions, input.triangles, c.use_file_normals ? input.normals : std::vector<Vec3>{}};
+}
+
+}  // namespace
+
+SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options) {
+    const Config c = resolve_config(options, nullptr);
+    return run_pipeline(copy_for(input, c), c);
+}
+
+SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options) {
+    return run_pipeline(std::move(input), resolve_config(options, nullptr));
+}
+
+SimplifyResult simplify(const TriangleMesh& input, const SimplifyOptions& options, const ExpertOptions& expert) {
+    const Config c = resolve_config(options, &expert);
+    return run_pipeline(copy_for(input, c), c);
+}
+
+SimplifyResult simplify(TriangleMesh&& input, const SimplifyOptions& options, const ExpertOptions& expert) {
+    return run_pipeline(std::move(input), resolve_config(options, &expert));
+}
+
+}  // namespace pnsimp
