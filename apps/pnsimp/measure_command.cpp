@@ -1,4 +1,4 @@
-// pnsimp measure: Metro-style distance between two meshes (SPEC §6).
+// pnsimp measure: Metro-style distance between two meshes.
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
@@ -45,7 +45,7 @@ Command add_measure(CLI::App& app, bool all) {
     auto o = std::make_shared<Opts>();
     cmd->add_option("A", o->a, "Reference mesh (relative figures use its bounding-box diagonal)")->required();
     cmd->add_option("B", o->b, "Mesh to compare")->required();
-    cmd->add_option("--samples", o->samples, "Area samples per direction (0 = max(1e6, 10 × the larger face count))")
+    cmd->add_option("--samples", o->samples, "Area samples per direction (0 = max(1e6, 10 × the larger face count), measure.h)")
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "Sampling seed: the same seed gives the same report")
         ->capture_default_str()
@@ -61,7 +61,7 @@ Command add_measure(CLI::App& app, bool all) {
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--feature-region", o->feature_region,
                   "Also report the figures restricted to samples whose nearest vertex of A is in the top 30 % of the "
-                  "feature metric F (SPEC §4)")
+                  "feature metric F")
         ->group(research_group(all));
     cmd->add_option("--per-vertex", o->per_vertex, "Write B as PLY with each vertex's distance to A and a heat-map colour");
     return [=] {
@@ -84,7 +84,7 @@ Command add_measure(CLI::App& app, bool all) {
             if (o->per_vertex.size() < 4 || o->per_vertex.substr(o->per_vertex.size() - 4) != ".ply")
                 throw Error(ErrorKind::InvalidArgument, o->per_vertex + ": --per-vertex writes PLY (use a .ply name)");
             std::vector<double> vd;
-            one_sided_distance(B, SurfaceIndex(A), mo, &vd);
+            vd = vertex_distances(B, SurfaceIndex(A), mo.threads);
             double mx = 0;
             for (double x : vd) mx = std::max(mx, x);
             WriteOptions w;

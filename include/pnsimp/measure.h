@@ -1,4 +1,4 @@
-// pnsimp — Metro-style distance between two surfaces (Cignoni, Rocchini, Scopigno 1998; SPEC §6).
+// pnsimp — Metro-style distance between two surfaces (Cignoni, Rocchini, Scopigno 1998; docs/method.md#measuring-the-output).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -30,6 +30,8 @@ public:
     /// point when queries come in surface order: faster then. (Two candidates whose computed
     /// distances differ only by rounding may come out the other way round.)
     Hit closest(const Vec3& query, const Vec3& near) const;
+    /// The number of triangles of the mesh given to the constructor (zero-area ones included).
+    std::size_t num_faces() const;
 
 private:
     struct Impl;
@@ -44,15 +46,21 @@ struct OneSidedDistance {
     std::size_t area_samples = 0, edge_samples = 0, vertex_samples = 0;
 };
 
+/// The default area samples per direction: max(1,000,000, 10 × the larger face count).
+inline std::size_t default_sample_count(std::size_t faces_a, std::size_t faces_b) {
+    const std::size_t larger = faces_a > faces_b ? faces_a : faces_b;
+    return larger > 100000 ? 10 * larger : 1000000;
+}
+
 struct DistanceReport {
     OneSidedDistance a_to_b, b_to_a;
-    /// SPEC §6: max of the maxima; average of the two means; root of the average mean square.
+    /// docs/method.md#measuring-the-output: max of the maxima; average of the two means; root of the average mean square.
     double max = 0, mean = 0, rms = 0;
     double diagonal = 0;  ///< bounding-box diagonal of A: relative figures are value / diagonal
 };
 
 struct MeasureOptions {
-    /// Area samples per direction; 0 = max(1,000,000, 10 × the larger face count).
+    /// Area samples per direction; 0 = default_sample_count() of the two meshes.
     std::size_t samples = 0;
     /// Edge samples per direction as a fraction of the area samples (they count for the max).
     double edge_sample_fraction = 0.1;
@@ -76,12 +84,16 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
                                     std::vector<double>* vertex_distances = nullptr);
 
 /// The same figures restricted to a region of A given per vertex of A (e.g. the top 30 % of the
-/// feature metric, SPEC §4): a sample counts when its nearest vertex of A is in the region: for
+/// feature metric, docs/method.md#feature-weights): a sample counts when its nearest vertex of A is in the region: for
 /// samples on A, the nearest corner of their face; for samples on B, the nearest corner of the
 /// face of A closest to them. Vertices of B count for the max when their closest point's
 /// nearest corner is in the region. Figures are 0 for a direction with no sample in the region.
 DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleMesh& b,
                                           const std::vector<char>& a_region, const MeasureOptions& options = {});
+
+/// The distance of each vertex of `from` to `to` (0 for unreferenced vertices): Metro's vertex
+/// samples, which count for the maximum.
+std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceIndex& to, int threads = 0);
 
 /// Both directions and the symmetric figures. Throws Error(InvalidMesh) if either mesh has no
 /// triangle with positive area.

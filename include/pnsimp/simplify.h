@@ -73,10 +73,13 @@ struct SimplifyOptions {
     /// edges and vertices are then locked, degenerate faces dropped).
     std::optional<RepairOptions> repair = RepairOptions{};
 
-    /// Measure the output's error against the input (report.measured_*): the RMS to about two
-    /// significant digits with the default sample count.
+    /// Measure the output's error against the input (report.measured_*), as pnsimp measure does:
+    /// area samples of both surfaces, edge samples and every vertex, both directions.
     bool measure = true;
-    /// Area samples per direction of that measurement (0: the default, see report.error_samples).
+    /// Area samples per direction of that measurement; 0: 50,000, which state the RMS to about two
+    /// significant digits (the Hausdorff distance is a lower bound; more samples can raise it).
+    /// With max_error the search measures every output at this count, 0 meaning
+    /// default_sample_count() (measure.h).
     std::size_t error_samples = 0;
     int error_factor = 4;  ///< PN: the tessellation factor at which the error is measured, [1, 64]
 

@@ -1,5 +1,5 @@
 // Metro-style sampled distance (Cignoni, Rocchini, Scopigno, "Metro: measuring error on
-// simplified surfaces", CGF 1998; SPEC §6).
+// simplified surfaces", CGF 1998; docs/method.md#measuring-the-output).
 #include <algorithm>
 #include <cmath>
 
@@ -124,9 +124,21 @@ SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std:
     return s;
 }
 
+std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceIndex& to, int threads) {
+    std::vector<char> used(from.num_vertices(), 0);
+    for (const Triangle& t : from.triangles)
+        for (auto v : t) used[v] = 1;
+    std::vector<double> vd(from.num_vertices(), 0.0);
+    parallel_ranges(from.num_vertices(), threads, 4096, [&](std::size_t b, std::size_t en) {
+        for (std::size_t i = b; i < en; ++i)
+            if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
+    });
+    return vd;
+}
+
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
-                                    std::vector<double>* vertex_distances) {
-    const std::size_t n_area = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * from.num_faces());
+                                    std::vector<double>* vertex_distances_out) {
+    const std::size_t n_area = o.samples ? o.samples : default_sample_count(from.num_faces(), to.num_faces());
     const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
     SampleStream stream(from, n_area, n_edge, o.seed);
     OneSidedDistance r;
@@ -148,21 +160,17 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
             for (std::size_t i = 0; i < n; ++i) r.max = std::max(r.max, d[i]);
         }
     }
+    std::vector<double> vd = vertex_distances(from, to, o.threads);
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
-    std::vector<double> vd(from.num_vertices(), 0.0);
-    parallel_ranges(from.num_vertices(), o.threads, 4096, [&](std::size_t b, std::size_t en) {
-        for (std::size_t i = b; i < en; ++i)
-            if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
-    });
     r.area_samples = n_area;
     r.edge_samples = n_edge;
     r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));
     for (double x : vd) r.max = std::max(r.max, x);
     r.mean = sum / double(n_area);
     r.rms = std::sqrt(sum2 / double(n_area));
-    if (vertex_distances) *vertex_distances = std::move(vd);
+    if (vertex_distances_out) *vertex_distances_out = std::move(vd);
     return r;
 }
 
@@ -190,7 +198,7 @@ struct Accumulator {
 };
 
 void combine(DistanceReport& r, const TriangleMesh& a) {
-    // SPEC §6: max of the maxima; average of the two means; root of the average mean square.
+    // docs/method.md#measuring-the-output: max of the maxima; average of the two means; root of the average mean square.
     r.max = std::max(r.a_to_b.max, r.b_to_a.max);
     r.mean = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
     r.rms = std::sqrt(0.5 * (r.a_to_b.rms * r.a_to_b.rms + r.b_to_a.rms * r.b_to_a.rms));
@@ -203,7 +211,7 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
                                           const MeasureOptions& o) {
     if (region.size() != a.num_vertices()) throw Error(ErrorKind::InvalidArgument, "measure: region needs one flag per vertex of A");
     const SurfaceIndex ia(a), ib(b);
-    const std::size_t n = o.samples ? o.samples : std::max<std::size_t>(1000000, 10 * std::max(a.num_faces(), b.num_faces()));
+    const std::size_t n = o.samples ? o.samples : default_sample_count(a.num_faces(), b.num_faces());
     DistanceReport r;
     {  // A → B: the nearest corner of the sample's own face decides.
         const SurfaceSamples s = sample_surface(a, n, 0, o.seed);
@@ -238,7 +246,7 @@ DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, co
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
     const SurfaceIndex ib(b);
     MeasureOptions oo = o;
-    if (!oo.samples) oo.samples = std::max<std::size_t>(1000000, 10 * std::max(a.num_faces(), b.num_faces()));
+    if (!oo.samples) oo.samples = default_sample_count(a.num_faces(), b.num_faces());
     DistanceReport r;
     r.a_to_b = one_sided_distance(a, ib, oo);
     MeasureOptions ob = oo;

@@ -131,6 +131,7 @@ private:
 struct SurfaceIndex::Impl {
     Surface surface;
     std::vector<std::uint32_t> face;  // triangle slot → mesh face
+    std::size_t faces = 0;            // of the mesh given
     Tree tree;
 
     // The closest point within squared distance `bound`; the whole tree if nothing lies that close.
@@ -147,6 +148,7 @@ struct SurfaceIndex::Impl {
 
 SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
+    I.faces = mesh.num_faces();
     I.surface.pos = mesh.positions;
     I.surface.tri.reserve(mesh.triangles.size());
     I.face.reserve(mesh.triangles.size());
@@ -169,6 +171,7 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Im
 }
 
 SurfaceIndex::~SurfaceIndex() = default;
+std::size_t SurfaceIndex::num_faces() const { return impl_->faces; }
 SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
 SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
 

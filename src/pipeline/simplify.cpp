@@ -212,7 +212,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
         }
         if (c.measure) {
             const auto t = Clock::now();
-            error = measure_as_used(kept.mesh, ctx, c.error_samples);
+            error = measure_as_used(kept.mesh, ctx, c.error_samples ? c.error_samples : kOutputSamples);
             ctx.record("measure", "", seconds_since(t), true, 0, error->rms);
         }
     }

@@ -77,9 +77,9 @@ TriangleMesh place_base(TriangleMesh m, const std::vector<EdgePair>& creases, co
 }
 
 FlatFirst flat_first_order(TriangleMesh& m, double gate, const RunContext& ctx, const std::string& who) {
-    // Its fits (two) run only where the flattened base is within 2× of the gate: measured, flat
-    // first won only below 1.8× (CAD parts), never above 2× (smooth scans), where it doubled the
-    // time for nothing (docs/method.md#flat-patches).
+    // Its fits (two) run only where the flattened base is within 2× of the gate: flat first never
+    // won above that (smooth scans), where it doubled the time for nothing
+    // (docs/method.md#flat-patches).
     FlatFirst r;
     const double scale = ctx.scale;
     const auto t = Clock::now();

@@ -93,4 +93,9 @@ void record_pass(const Pass& p, double scale, SimplifyReport& r);
 /// (0: measure's default).
 DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples);
 
+/// Area samples per direction of the output's measurement unless asked for more: enough for its
+/// RMS to about two significant digits, at a tenth of a default run or less
+/// (docs/method.md#measuring-the-output).
+inline constexpr std::size_t kOutputSamples = 50000;
+
 }  // namespace pnsimp
