@@ -87,16 +87,19 @@ private:
     const std::string& src_;
 };
 
-}  // namespace
+// The header: the format and the elements with their properties, the cursor left at the body.
+struct Header {
+    Format format = Format::Ascii;
+    std::vector<Element> elements;
+};
 
-ReadResult read_ply(std::string_view data, const std::string& source) {
-    ReadResult r;
-    TextCursor c(data, source);
+Header read_header(TextCursor& c) {
     if (c.token() != "ply") c.fail("not a PLY file (missing 'ply' magic)");
     c.skip_line();
-    Format format = Format::Ascii;
+    Header h;
+    Format& format = h.format;
     bool have_format = false;
-    std::vector<Element> elements;
+    std::vector<Element>& elements = h.elements;
     for (;;) {
         if (c.at_end()) c.fail("header has no end_header");
         const std::string_view kw = c.token();
@@ -138,6 +141,17 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
         c.skip_line();
     }
     if (!have_format) c.fail("header has no format line");
+    return h;
+}
+
+}  // namespace
+
+ReadResult read_ply(std::string_view data, const std::string& source) {
+    ReadResult r;
+    TextCursor c(data, source);
+    const Header header = read_header(c);
+    const Format format = header.format;
+    const std::vector<Element>& elements = header.elements;
     r.report.format = format == Format::Ascii ? "ply-ascii" : format == Format::BinaryLE ? "ply-binary-le" : "ply-binary-be";
 
     const std::size_t body = c.offset();

@@ -175,46 +175,12 @@ Camera frame_camera(const TriangleMesh& mesh, const RenderOptions& o) {
     return frame_view(mesh, o.width, o.height - l.bottom, o.view, l.top, l.right, 0.04);
 }
 
-RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
-    if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-        throw Error(ErrorKind::InvalidArgument,
-                    "render: image size must be between 16 and 8192 pixels a side, got " + std::to_string(o.width) + "x" +
-                        std::to_string(o.height));
-    if (o.color == ColorMode::Scalar && o.scalar.size() != mesh.positions.size())
-        throw Error(ErrorKind::InvalidArgument, "render: " + std::to_string(o.scalar.size()) + " scalar values for " +
-                                                    std::to_string(mesh.positions.size()) + " vertices");
+namespace {
+
+// The surface's vertices as drawn: positions projected, colours shaded on the CPU, and the
+// triangles' indices. Flat shading draws each face with its own three corners and its normal.
+void draw_surface(const TriangleMesh& mesh, const RenderOptions& o, const Camera& cam) {
     const bool bar = o.color == ColorMode::Scalar;
-    const int W = o.width, H = o.height;
-    const Layout lay = layout_of(o);
-    const int top = lay.top, bottom = lay.bottom;
-    RenderResult result;
-    result.camera = o.camera.valid ? o.camera : frame_camera(mesh, o);
-    const Camera& cam = result.camera;
-
-    std::unique_ptr<osmesa_context, ContextDeleter> ctx(OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
-    if (!ctx) throw Error(ErrorKind::InvalidArgument, "render: cannot create an OSMesa (off-screen OpenGL) context");
-    std::vector<std::uint8_t> fb(std::size_t(W) * std::size_t(H) * 4);
-    if (!OSMesaMakeCurrent(ctx.get(), fb.data(), GL_UNSIGNED_BYTE, W, H))
-        throw Error(ErrorKind::InvalidArgument, "render: cannot bind the OSMesa buffer");
-
-    glViewport(0, 0, W, H);
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glOrtho(0, W, H, 0, -cam.depth_max, -cam.depth_min);  // pixel coordinates, y down; z toward the viewer
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glClearColor(o.background[0] / 255.f, o.background[1] / 255.f, o.background[2] / 255.f, 1.f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_LIGHTING);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_DITHER);
-    glShadeModel(GL_SMOOTH);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_COLOR_ARRAY);
-
-    // Surface: per-vertex colour and shading on the CPU. Flat shading draws each face with its
-    // own three corners and the face normal.
     const std::size_t nv_in = mesh.positions.size();
     std::vector<Vec3> pos, nrm;
     std::vector<float> val;
@@ -277,51 +243,96 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
         glDrawElements(GL_TRIANGLES, GLsizei(idx.size()), GL_UNSIGNED_INT, idx.data());
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
+}
 
-    if (!o.wire.empty()) {
-        std::vector<GLVertex> lines(2 * o.wire.size());
-        for (std::size_t s = 0; s < o.wire.size(); ++s)
-            for (int k = 0; k < 2; ++k) {
-                GLVertex& g = lines[2 * s + std::size_t(k)];
-                place(g, cam, to_viewer, o.wire[s][std::size_t(k)]);
-                g.rgba[0] = o.wire_color[0], g.rgba[1] = o.wire_color[1], g.rgba[2] = o.wire_color[2], g.rgba[3] = 255;
-            }
-        glLineWidth(1.0f);
-        glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &lines[0].x);
-        glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), lines[0].rgba);
-        glDrawArrays(GL_LINES, 0, GLsizei(lines.size()));
-    }
+void draw_wire(const RenderOptions& o, const Camera& cam) {
+    if (o.wire.empty()) return;
+    const Vec3 to_viewer = cam.toward_viewer();
+    std::vector<GLVertex> lines(2 * o.wire.size());
+    for (std::size_t s = 0; s < o.wire.size(); ++s)
+        for (int k = 0; k < 2; ++k) {
+            GLVertex& g = lines[2 * s + std::size_t(k)];
+            place(g, cam, to_viewer, o.wire[s][std::size_t(k)]);
+            g.rgba[0] = o.wire_color[0], g.rgba[1] = o.wire_color[1], g.rgba[2] = o.wire_color[2], g.rgba[3] = 255;
+        }
+    glLineWidth(1.0f);
+    glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &lines[0].x);
+    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), lines[0].rgba);
+    glDrawArrays(GL_LINES, 0, GLsizei(lines.size()));
+}
 
-    // Overlays: caption, colour bar, its label.
+// Overlays: caption, colour bar, its label.
+void draw_overlays(const RenderOptions& o, const Layout& lay) {
+    const int W = o.width, H = o.height;
     glDisable(GL_DEPTH_TEST);
     const int ts = text_scale(W);
     const std::array<std::uint8_t, 3> ink =
         (o.background[0] + o.background[1] + o.background[2]) > 3 * 128 ? std::array<std::uint8_t, 3>{0, 0, 0}
                                                                          : std::array<std::uint8_t, 3>{255, 255, 255};
     for (std::size_t l = 0; l < o.caption.size(); ++l) draw_text(o.caption[l], 6, float(4 + l * std::size_t(line_height(W))), ts, ink);
-    if (bar) {
-        const float x1 = float(W - 12), x0 = x1 - 22;  // the bar at the right edge, its numbers to its left
-        const float y0 = float(top + 10 + 4 * ts), y1 = float(H - bottom - 10 - 4 * ts);
-        std::vector<GLVertex> q;
-        const int steps = 64;
-        for (int s = 0; s < steps; ++s) {
-            const auto c0 = heat_color(1 - double(s) / steps);
-            const float ya = y0 + (y1 - y0) * float(s) / steps, yb = y0 + (y1 - y0) * float(s + 1) / steps;
-            for (auto [x, y] : {std::pair{x0, ya}, std::pair{x1, ya}, std::pair{x1, yb}, std::pair{x0, yb}})
-                q.push_back({x, y, 0, {c0[0], c0[1], c0[2], 255}});
-        }
-        glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &q[0].x);
-        glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), q[0].rgba);
-        glDrawArrays(GL_QUADS, 0, GLsizei(q.size()));
-        for (const auto& [value, y] : {std::pair{o.scalar_max, y0}, std::pair{o.scalar_min, y1}}) {
-            const std::string t = short_number(value);
-            draw_text(t, x0 - 6 - float(text_width(t) * ts), y - 3 * float(ts), ts, ink);
-        }
-        if (!o.scalar_label.empty()) {
-            const float w = float(text_width(o.scalar_label) * ts);
-            draw_text(o.scalar_label, std::max(6.f, float(W) - w - 6), float(H - bottom + 2), ts, ink);
-        }
+    if (o.color != ColorMode::Scalar) return;
+    const float x1 = float(W - 12), x0 = x1 - 22;  // the bar at the right edge, its numbers to its left
+    const float y0 = float(lay.top + 10 + 4 * ts), y1 = float(H - lay.bottom - 10 - 4 * ts);
+    std::vector<GLVertex> q;
+    const int steps = 64;
+    for (int s = 0; s < steps; ++s) {
+        const auto c0 = heat_color(1 - double(s) / steps);
+        const float ya = y0 + (y1 - y0) * float(s) / steps, yb = y0 + (y1 - y0) * float(s + 1) / steps;
+        for (auto [x, y] : {std::pair{x0, ya}, std::pair{x1, ya}, std::pair{x1, yb}, std::pair{x0, yb}})
+            q.push_back({x, y, 0, {c0[0], c0[1], c0[2], 255}});
     }
+    glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &q[0].x);
+    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), q[0].rgba);
+    glDrawArrays(GL_QUADS, 0, GLsizei(q.size()));
+    for (const auto& [value, y] : {std::pair{o.scalar_max, y0}, std::pair{o.scalar_min, y1}}) {
+        const std::string t = short_number(value);
+        draw_text(t, x0 - 6 - float(text_width(t) * ts), y - 3 * float(ts), ts, ink);
+    }
+    if (!o.scalar_label.empty()) {
+        const float w = float(text_width(o.scalar_label) * ts);
+        draw_text(o.scalar_label, std::max(6.f, float(W) - w - 6), float(H - lay.bottom + 2), ts, ink);
+    }
+}
+
+}  // namespace
+
+RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
+    if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+        throw Error(ErrorKind::InvalidArgument,
+                    "render: image size must be between 16 and 8192 pixels a side, got " + std::to_string(o.width) + "x" +
+                        std::to_string(o.height));
+    if (o.color == ColorMode::Scalar && o.scalar.size() != mesh.positions.size())
+        throw Error(ErrorKind::InvalidArgument, "render: " + std::to_string(o.scalar.size()) + " scalar values for " +
+                                                    std::to_string(mesh.positions.size()) + " vertices");
+    const int W = o.width, H = o.height;
+    RenderResult result;
+    result.camera = o.camera.valid ? o.camera : frame_camera(mesh, o);
+    const Camera& cam = result.camera;
+
+    std::unique_ptr<osmesa_context, ContextDeleter> ctx(OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
+    if (!ctx) throw Error(ErrorKind::InvalidArgument, "render: cannot create an OSMesa (off-screen OpenGL) context");
+    std::vector<std::uint8_t> fb(std::size_t(W) * std::size_t(H) * 4);
+    if (!OSMesaMakeCurrent(ctx.get(), fb.data(), GL_UNSIGNED_BYTE, W, H))
+        throw Error(ErrorKind::InvalidArgument, "render: cannot bind the OSMesa buffer");
+
+    glViewport(0, 0, W, H);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, W, H, 0, -cam.depth_max, -cam.depth_min);  // pixel coordinates, y down; z toward the viewer
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glClearColor(o.background[0] / 255.f, o.background[1] / 255.f, o.background[2] / 255.f, 1.f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_DITHER);
+    glShadeModel(GL_SMOOTH);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    draw_surface(mesh, o, cam);
+    draw_wire(o, cam);
+    draw_overlays(o, layout_of(o));
     glFinish();
 
     // OSMesa's buffer has its bottom row first; the image has the top row first.
