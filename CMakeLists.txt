@@ -28,8 +28,11 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
+set(PNSIMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# For the tests, benchmarks and tools; the exported libraries take the flags privately instead,
+# so that their package does not name this build-only target.
 add_library(pnsimp_warnings INTERFACE)
-target_compile_options(pnsimp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+target_compile_options(pnsimp_warnings INTERFACE ${PNSIMP_WARNINGS})
 
 if(PNSIMP_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -41,6 +44,11 @@ endif()
 if(PNSIMP_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+if(PNSIMP_SANITIZE OR PNSIMP_TSAN OR PNSIMP_FUZZ)
+  # Line tables only: enough for the sanitizers' stack traces, at a fraction of full debug
+  # information's compile time.
+  add_compile_options(-g1)
 endif()
 if(PNSIMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -89,20 +97,24 @@ add_library(pnsimp
   src/pipeline/report_json.cpp
 )
 add_library(pnsimp::pnsimp ALIAS pnsimp)
+# The public headers need C++20 (Vec3's defaulted operator==): consumers get it from the target.
+target_compile_features(pnsimp PUBLIC cxx_std_20)
 target_include_directories(pnsimp
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
+target_compile_options(pnsimp PRIVATE ${PNSIMP_WARNINGS})
+target_link_libraries(pnsimp PRIVATE TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
   nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL ${CHOLMOD_LIBRARY})
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Pictures (OpenGL through OSMesa): a library of its own so the core does not depend on GL.
 add_library(pnsimp_render src/render/render.cpp src/render/png.cpp)
 add_library(pnsimp::render ALIAS pnsimp_render)
-target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE $<BUILD_INTERFACE:pnsimp_warnings> PkgConfig::OSMESA)
+target_compile_options(pnsimp_render PRIVATE ${PNSIMP_WARNINGS})
+target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE PkgConfig::OSMESA)
 target_include_directories(pnsimp_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(pnsimp_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
-if(PNSIMP_SANITIZE)
+if(PNSIMP_SANITIZE OR PNSIMP_FUZZ)
   target_compile_definitions(pnsimp_render PRIVATE PNSIMP_SANITIZE_BUILD)
 endif()
 
@@ -112,6 +124,8 @@ add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/cli_util.cpp apps/pns
   apps/pnsimp/render_util.cpp apps/pnsimp/render_command.cpp apps/pnsimp/figure_command.cpp apps/pnsimp/demo_command.cpp)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# CLI11, JSON and fmt are parsed once for the command files, not once each.
+target_precompile_headers(pnsimp_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/core.h>)
 # The CLI's plumbing (atomic files, the fit's constants its help quotes) is internal.
 target_include_directories(pnsimp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
@@ -121,6 +135,9 @@ install(TARGETS pnsimp pnsimp_render EXPORT pnsimpTargets ARCHIVE DESTINATION ${
 install(TARGETS pnsimp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/pnsimp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pnsimpTargets NAMESPACE pnsimp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
+# find_package(pnsimp) from the build tree too (-Dpnsimp_DIR=<build>): the same config file beside
+# an export of the targets as built.
+export(EXPORT pnsimpTargets NAMESPACE pnsimp:: FILE ${CMAKE_CURRENT_BINARY_DIR}/pnsimpTargets.cmake)
 configure_package_config_file(cmake/pnsimpConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -19,8 +19,10 @@ add_executable(pnsimp_tests
   test_indexed_heap.cpp
   test_sparse_cholesky.cpp
   test_collapse.cpp
+  test_thread_safety.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
+target_precompile_headers(pnsimp_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>)
 target_include_directories(pnsimp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(pnsimp_tests PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
@@ -29,4 +31,26 @@ target_compile_definitions(pnsimp_tests PRIVATE
   PNSIMP_CLI="$<TARGET_FILE:pnsimp_cli>")
 add_dependencies(pnsimp_tests pnsimp_cli)
 include(GoogleTest)
-gtest_discover_tests(pnsimp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Labels: "data" for the tests that read the real meshes of ../shared/data (suites named
+# *RealMeshes, and the SharedData/ parameterised ones), "fast" for the rest (each a few seconds at
+# most, built on generated shapes): the sanitizer builds run the fast ones.
+set(pnsimp_data_tests "*RealMeshes.*:SharedData/*")
+gtest_discover_tests(pnsimp_tests TEST_FILTER "${pnsimp_data_tests}" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 LABELS data)
+gtest_discover_tests(pnsimp_tests TEST_FILTER "-${pnsimp_data_tests}" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS fast)
+
+# The README's library example, built as a user would against the build tree and an install.
+add_test(NAME ReadmeExample.BuildsAgainstTheBuildTreeAndAnInstall
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DBUILD_TREE=${PROJECT_BINARY_DIR}
+          -DCLI=$<TARGET_FILE:pnsimp_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme_example
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/readme_example.cmake)
+set_tests_properties(ReadmeExample.BuildsAgainstTheBuildTreeAndAnInstall PROPERTIES TIMEOUT 600 LABELS consumer)
+
+# The calls from several threads at once, on their own for the ThreadSanitizer build (which need
+# not compile the rest).
+add_executable(pnsimp_thread_tests test_thread_safety.cpp test_sparse_cholesky.cpp)
+target_link_libraries(pnsimp_thread_tests PRIVATE pnsimp pnsimp_warnings GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_include_directories(pnsimp_thread_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
+target_compile_definitions(pnsimp_thread_tests PRIVATE PNSIMP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  PNSIMP_CLI="$<TARGET_FILE:pnsimp_cli>")

@@ -1,5 +1,6 @@
 // Every mesh of ../shared/data (the dirty and robustness splits among them) through what the
-// CLI does: info, repair + simplify with both metrics to 50 % and 10 %, tessellate, measure.
+// CLI does: info, repair + simplify with both metrics to 50 % and 10 % (10 % only above 60,000
+// faces), tessellate, measure.
 // Each run must end in a valid output or a pnsimp::Error naming the problem. One test per mesh,
 // so ctest spreads them over the cores. Under the sanitizers, meshes over 60,000 faces run in
 // the release suite only (the same code, 20× slower under ASan; all of the dirty and robustness
@@ -69,8 +70,12 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
     const MeshInfo repaired = compute_info(input);
     EXPECT_EQ(repaired.degenerate_faces, 0u);
     EXPECT_EQ(repaired.non_manifold_vertices, 0u);
+    // Both targets on the small meshes, where repair's corner cases live; the large scans take
+    // the 10 % target only (a PN base of half a large scan is a fit of 50,000 faces, minutes
+    // that test nothing the small ones do not).
+    const std::vector<double> ratios = e.faces > 60000 ? std::vector<double>{0.1} : std::vector<double>{0.5, 0.1};
     for (Metric metric : {Metric::QEM, Metric::PN})
-        for (double ratio : {0.5, 0.1}) {
+        for (double ratio : ratios) {
             const std::string what = e.path + (metric == Metric::PN ? " pn " : " qem ") + std::to_string(ratio);
             test::TestOptions o;
             o.metric = metric;

@@ -1,8 +1,8 @@
-// --max-error on every mesh of the quality split of ../shared/data (issue: error-bounded
-// simplification): at three bounds, the output as it will be used (flat for qem, the PN surface
-// at N = 4 for pn) measures within the bound, the reported error is the measurement's, and the
-// output is not needlessly large — one collapse further breaks the bound, or the report says why
-// the search stopped elsewhere. One test per mesh, so ctest spreads them over the cores.
+// --max-error on every mesh of the quality split of ../shared/data: at three bounds (PN: two),
+// the output as it will be used (flat for qem, the PN surface at N = 4 for pn) measures within
+// the bound, the reported error is the measurement's, and the output is not needlessly large —
+// one collapse further breaks the bound, or the report says why the search stopped elsewhere.
+// One test per mesh, so ctest spreads them over the cores.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +51,10 @@ TEST_P(QualitySplit, MaxErrorHoldsIsMeasuredAndIsTight) {
     const SurfaceIndex index(in);
     for (Metric m : {Metric::QEM, Metric::PN}) {
         if (m == Metric::PN && e.faces > kPNMaxFaces) continue;
-        for (double rel : {1e-3, 3e-3, 1e-2}) {
+        // Three bounds for flat QEM; the PN metric's search fits the base at every probe, so it
+        // takes the two looser ones (the tightest repeats what the others check, at most cost).
+        const std::vector<double> bounds = m == Metric::QEM ? std::vector<double>{1e-3, 3e-3, 1e-2} : std::vector<double>{3e-3, 1e-2};
+        for (double rel : bounds) {
             SCOPED_TRACE(e.path + (m == Metric::QEM ? " qem " : " pn ") + std::to_string(rel));
             test::TestOptions o;
             o.metric = m;

@@ -54,7 +54,7 @@ TEST(MeshInfo, DefectsAreCounted) {
     EXPECT_EQ(j.boundary_loops, 1u);
 }
 
-TEST(MeshInfo, EveryMeshOfSharedDataMatchesManifest) {
+TEST(MeshInfoRealMeshes, EveryMeshMatchesTheManifest) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const std::string root = pnsimp::test::shared_data();
     const auto manifest = nlohmann::json::parse(pnsimp::test::read_text(root + "/manifest.json"));

@@ -134,7 +134,7 @@ TEST(Repair, NothingToRepairOnACleanMesh) {
     EXPECT_EQ(m.positions, before.positions);
 }
 
-TEST(Repair, DirtyMeshesOfSharedDataComeOutClean) {
+TEST(RepairRealMeshes, DirtyMeshesComeOutClean) {
     PNSIMP_REQUIRE_SHARED_DATA();
     for (const char* name : {"dirty/boeing_cgal.off", "dirty/blobby_shuffled_cgal.off", "dirty/Wuson_assimp.ply",
                              "dirty/teapot_c3d.obj", "thingi10k/thingi10k_40921.stl", "thingi10k/thingi10k_74450.stl"}) {

@@ -1,5 +1,5 @@
 // Robustness of the tool as a whole: interruption, the repair front end on the command line,
-// and the library called from several threads at once.
+// resource bounds.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -209,51 +209,6 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
         EXPECT_FALSE(fs::exists(tmp.file("d.ply")));
     }
 }
-
-TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
-    // Four jobs, both metrics, each single-threaded inside, run serially and then all at once.
-    std::vector<TriangleMesh> inputs = {shapes::torus(60, 30), shapes::icosphere(4), shapes::cube_grid(12),
-                                        shapes::dome_cylinder(48)};
-    struct Out {
-        TriangleMesh base, tess;
-        double rms = 0;
-    };
-    auto job = [&](std::size_t i) {
-        test::TestOptions o;
-        o.metric = i % 2 ? Metric::QEM : Metric::PN;
-        o.target_faces = inputs[i].num_faces() / 8;
-        o.crease_angle_deg = i == 2 ? 40 : 0;
-        o.threads = 1;
-        Out out;
-        out.base = simplify(inputs[i], o).mesh;
-        out.tess = tessellate(out.base, 3, 1);  // the base carries its creases
-        MeasureOptions mo;
-        mo.samples = 20000;
-        mo.threads = 1;
-        out.rms = measure_distance(inputs[i], out.tess, mo).rms;
-        return out;
-    };
-    std::vector<Out> serial, parallel(inputs.size());
-    for (std::size_t i = 0; i < inputs.size(); ++i) serial.push_back(job(i));
-    for (int round = 0; round < 2; ++round) {
-        std::vector<std::thread> threads;
-        for (std::size_t i = 0; i < inputs.size(); ++i) threads.emplace_back([&, i] { parallel[i] = job(i); });
-        for (auto& t : threads) t.join();
-        for (std::size_t i = 0; i < inputs.size(); ++i) {
-            EXPECT_EQ(parallel[i].base.positions, serial[i].base.positions) << i;
-            EXPECT_EQ(parallel[i].base.normals, serial[i].base.normals) << i;
-            EXPECT_EQ(parallel[i].base.triangles, serial[i].base.triangles) << i;
-            EXPECT_EQ(parallel[i].tess.positions, serial[i].tess.positions) << i;
-            EXPECT_EQ(parallel[i].rms, serial[i].rms) << i;
-        }
-    }
-}
-
-}  // namespace
-}  // namespace pnsimp
-
-namespace pnsimp {
-namespace {
 
 TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     TempDir tmp;
