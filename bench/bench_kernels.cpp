@@ -73,7 +73,7 @@ void BM_MinimizeQuadric(benchmark::State& state) {
 }
 BENCHMARK(BM_MinimizeQuadric)->Unit(benchmark::kMicrosecond);
 
-// One PN cost (SPEC §3): the quadric of an edge collapse evaluated at a position, through the
+// One PN cost (docs/method.md#the-pn-metric): the quadric of an edge collapse evaluated at a position, through the
 // engine on the 100k torus (normalised coordinates as simplify uses them).
 void BM_PNCostEvaluation(benchmark::State& state) {
     TriangleMesh m = torus100k();
@@ -162,7 +162,7 @@ BENCHMARK(BM_MeasureSamples)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Use
 
 }  // namespace
 
-// The fit (SPEC §7) of a 5000-face base (surface placement of the PN simplifier's output) to the
+// The fit (docs/method.md#the-fit) of a 5000-face base (surface placement of the PN simplifier's output) to the
 // 100k-face original, on all cores, with the original's index built (simplify has it already).
 // Arg: 0 = normals only (--normals fit), 1 = normals and positions (the default).
 void BM_Fit5000FaceBaseTo100kOriginal(benchmark::State& state) {

@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
                 } catch (const Error& e) {
                     v["error"] = e.what();
                 }
-                v["bytes"] = (pn_base ? 24 : 12) * referenced_vertices(m) + 12 * m.num_faces();  // SPEC §6 storage
+                v["bytes"] = (pn_base ? 24 : 12) * referenced_vertices(m) + 12 * m.num_faces();  // docs/method.md#measuring-the-output, storage
                 cell["variants"][key] = v;
             };
             auto simplify_timed = [&](Variant v, double& secs) {
@@ -270,7 +270,7 @@ int main(int argc, char** argv) {
                 record("c_pn_flat", c, s, true, false);
                 for (int n : {2, 4, 8}) record("c_pn_pn" + std::to_string(n), tessellate(c, n, 0), s, true, n == 2);
             }
-            // Beyond the paper (SPEC §7): base vertices on the input surface with its normals.
+            // Beyond the paper (docs/method.md#placement-on-the-input): base vertices on the input surface with its normals.
             if (want({"s_pn_surface_pn2", "s_pn_surface_pn4", "s_pn_surface_pn8"})) {
                 Variant pns = raw;
                 pns.x.base_normals = BaseNormals::Surface;

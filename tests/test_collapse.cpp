@@ -54,7 +54,7 @@ TEST(Collapse, PnCostEqualsAnIndependentEvaluation) {
     CollapseMesh mesh(m, n, {});
     const PnCost engine(mesh, {}, raw);
 
-    // Independent evaluation from the definitions (SPEC §1–§3).
+    // Independent evaluation from the definitions (docs/method.md#the-pn-metric).
     auto midpoint = [](const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {  // de Casteljau
         const Vec3 bi = (2.0 * pi + pj - dot(pj - pi, ni) * ni) / 3.0;
         const Vec3 bj = (2.0 * pj + pi - dot(pi - pj, nj) * nj) / 3.0;

@@ -1,4 +1,4 @@
-// The base mesh's normals and positions beyond the paper (SPEC §7): surface placement and the
+// The base mesh's normals and positions beyond the paper (docs/method.md#placement-on-the-input, #the-fit): surface placement and the
 // least-squares fit of the PN surface, on shapes whose answer is known.
 #include <gtest/gtest.h>
 
@@ -290,7 +290,7 @@ TEST(Fit, RefusesBadArguments) {
 
 #ifdef PNSIMP_SHARED_DATA
 // On a real scan the default (fit with positions) is closer than the surface placement.
-TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
+TEST(FitRealMeshes, ScanDefaultBeatsSurfacePlacement) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh in = read_mesh(std::string(PNSIMP_SHARED_DATA) + "/scan/bunny_closed_pmp.off").mesh;
     test::TestOptions o;
@@ -303,7 +303,7 @@ TEST(Fit, ScanDefaultBeatsSurfacePlacement) {
 }
 #endif
 
-// Flat patches (SPEC §7): a cube simplified without a crease angle gets a rounded PN surface at
+// Flat patches (docs/method.md#flat-patches): a cube simplified without a crease angle gets a rounded PN surface at
 // its edges; its faces' flat triangles lie on the cube, so flat patches make them flat and the
 // surface measurably closer, still watertight.
 TEST(Fit, FlatPatchesFollowACubesFacesAndStayWatertight) {
@@ -408,7 +408,7 @@ TriangleMesh faceted_prism(int n, int g) {
 
 }  // namespace
 
-// Flat patches in both orders (SPEC §7): on a faceted solid (a 16-sided prism, 22.5° between
+// Flat patches in both orders (docs/method.md#flat-patches): on a faceted solid (a 16-sided prism, 22.5° between
 // sides, under the crease angle) the base's vertices lie on the facets until the fit moves them;
 // made flat first, the faces stay on them, and that order measures lower (0.00077 against
 // 0.00127) and is kept; the output's measured RMS is the kept order's. On a smooth torus no face
@@ -520,7 +520,7 @@ TEST(Fit, QemTrialKeepsTheLowerRmsOfItsTwoPipelines) {
 
 // A scan whose PN-metric base fits badly at 1000 faces (docs/results.md: man 1000): the trial
 // takes flat QEM's base, whose fitted PN surface is several times closer.
-TEST(Fit, QemTrialTakesQemsBaseWhereItFitsBetter) {
+TEST(FitRealMeshes, QemTrialTakesQemsBaseWhereItFitsBetter) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh man = read_mesh(test::shared_data() + "/scan/man_cgal.off").mesh;
     EXPECT_EQ(check_qem_trial(man, 1000), "qem");
@@ -645,7 +645,7 @@ TEST(Fit, HausdorffPassRefusesWhatItCannotDo) {
 
 // A coarse base of a small scan whose worst spot the default fit leaves (measured: suzanne at
 // 200 faces, Hausdorff distance of the check 0.41 -> 0.29, RMS lower too).
-TEST(Fit, HausdorffPassLowersTheMaximumOfASmallScan) {
+TEST(FitRealMeshes, HausdorffPassLowersTheMaximumOfASmallScan) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
     test::TestOptions o;
@@ -657,7 +657,7 @@ TEST(Fit, HausdorffPassLowersTheMaximumOfASmallScan) {
 // one of them, the normal becomes its faces' instead of the step being undone. On suzanne's
 // 200-face base (the Hausdorff pass's weights, which move its worst spots furthest) it mends
 // some, leaves fewer normals against a face than it found, and the plain fit no more.
-TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
+TEST(FitRealMeshes, MendingLeavesFewerNormalsAgainstTheirFaces) {
     PNSIMP_REQUIRE_SHARED_DATA();
     TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
     repair(suzanne);
@@ -693,7 +693,7 @@ TEST(Fit, MendingLeavesFewerNormalsAgainstTheirFaces) {
 // FitOptions::crease_positions on fandisk's 1000-face base with creases at 40° (split into
 // copies, one per side): a point on one crease line moves, its copies with it, bit for bit; a
 // corner where creases meet and a crease's loose end stay; the fit is kept only for a lower RMS.
-TEST(Fit, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
+TEST(FitRealMeshes, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh fandisk = read_mesh(test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
     test::TestOptions so;
@@ -756,7 +756,7 @@ TEST(Fit, CreasePositionsMoveCopiesAsOneAndKeepCorners) {
 // maximum reached the goal and its RMS stayed within the goal's RMS. Kitten's 500-face base with
 // a tail weight of 300, which trades RMS for the maximum (measured: check RMS +5.0 %, maximum
 // -15 %).
-TEST(Fit, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
+TEST(FitRealMeshes, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh kitten = read_mesh(test::shared_data() + "/scan/kitten_ddg.obj").mesh;
     test::TestOptions so;
@@ -798,7 +798,7 @@ TEST(Fit, HausdorffPassGoalKeepsARiseOnlyWithinIt) {
 // flat QEM's collapses kept (RMS 0.0084), flat QEM's own base 1.04× its RMS and above the
 // maximum, the PN metric's base (within it) 1.67×: no switch. (man 2000 switches, from flat QEM's
 // collapses to the PN metric's base, 1.13× their RMS: too slow a test under the sanitizers.)
-TEST(Fit, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCan) {
+TEST(FitRealMeshes, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCan) {
     PNSIMP_REQUIRE_SHARED_DATA();
     TriangleMesh suzanne = read_mesh(test::shared_data() + "/dirty/suzanne_c3d.obj").mesh;
     repair(suzanne);  // as pnsimp simplify does (the figures above are the CLI's)

@@ -1,4 +1,4 @@
-// Metro-style measurement (SPEC §6): closed-form answers and an independent brute force.
+// Metro-style measurement (docs/method.md#measuring-the-output): closed-form answers and an independent brute force.
 #include <CGAL/Simple_cartesian.h>
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// SPEC §1–§2: curved PN triangles.
+// Curved PN triangles (docs/method.md#pn-triangles) and their four-way split.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -74,7 +74,7 @@ TEST(MinimizeQuadric, AZeroQuadricReturnsTheReference) {
 
 }  // namespace
 
-// SPEC §3, paper eq. 3: the transferred quadric, at any new vertex position v, measures the old
+// Paper eq. 3: the transferred quadric, at any new vertex position v, measures the old
 // quadric at the midpoint of the PN edge curve from v (normal n) to p (normal n_p): the cubic
 // Bézier of Vlachos et al. 2001 with inner control points (2 P0 + P3 − ((P3 − P0)·n0) n0) / 3
 // and its mirror, evaluated at t = ½ as (P0 + 3 P1 + 3 P2 + P3) / 8.

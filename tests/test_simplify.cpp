@@ -1,4 +1,4 @@
-// The simplifier (SPEC §3–§5): exact outcomes on hand-made shapes, an independent check of the
+// The simplifier (docs/method.md#the-pipeline): exact outcomes on hand-made shapes, an independent check of the
 // PN cost, invariants on real meshes, determinism and scale invariance.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// SPEC §1 tessellation: exact counts, watertightness, and accuracy on spheres.
+// The tessellation (docs/method.md#tessellation): exact counts, watertightness, and accuracy on spheres.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -20,8 +20,7 @@ namespace pnsimp::cli {
 
 namespace {
 
-// Peak resident memory of `simplify`, from `/usr/bin/time -v` on the 871,414-face dragon and on
-// 19k- and 86k-face scans (docs/performance.md), rounded up: the program and its reading, the
+// Peak resident memory of `simplify` (docs/performance.md), rounded up: the program and its reading, the
 // simplifier's arrays per input face (the measurement of the output comes after them and needs
 // less: an index of the input and a stream of samples), and for --max-error the search, which
 // keeps the engine's log beside the index and places and measures bases up to the input's size

@@ -22,7 +22,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 }  // namespace
 
 Command add_tessellate(CLI::App& app, bool all) {
-    auto* cmd = app.add_subcommand("tessellate", "Tessellate the curved PN surface of a mesh (SPEC §1)");
+    auto* cmd = app.add_subcommand("tessellate", "Tessellate the curved PN surface of a base mesh");
     struct Opts {
         std::string in, out;
         int factor = 0, levels = -1, threads = 0;
@@ -48,7 +48,7 @@ Command add_tessellate(CLI::App& app, bool all) {
     aw->group(research_group(all));
     cmd->add_flag("--ascii", o->ascii, "Write PLY/STL as ASCII (default: binary little-endian)");
     cmd->add_option("--crease-angle", o->crease,
-                    "Crease rule (SPEC §7): edges whose faces' normals differ by more than this many degrees get straight "
+                    "Crease rule: edges whose faces' normals differ by more than this many degrees get straight "
                     "boundary curves and per-sector normals; 0 = off (the paper's plain PN triangles). Creases stored as "
                     "split vertices (copies at one position with different normals, as pnsimp simplify --crease-angle "
                     "writes a pn base) are read as creases at any setting")

@@ -2,7 +2,7 @@
 //
 // A quality level is a set of these knobs (expert_options() returns it); simplify() with an
 // ExpertOptions uses the knobs as given instead. docs/method.md says what each does and
-// docs/results.md what measurement found; the defaults are what measured best.
+// docs/measurements.md what measurement found; the defaults are what measured best.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -30,7 +30,7 @@ struct FeatureOptions {
 /// What a merged vertex's feature weight becomes (the paper does not say; docs/method.md#feature-weights).
 enum class WeightInheritance {
     Max,  ///< the larger: a feature, once found, stays protected
-    Sum,  ///< the sum: measured lower error than Max with the weights on (docs/results.md)
+    Sum,  ///< the sum: measured lower error than Max with the weights on (docs/measurements.md#feature-weights)
 };
 
 /// How the PN metric mixes its three terms Q_v, Q_w, Q_e (docs/method.md#the-lambda-mix).

@@ -89,7 +89,7 @@ std::vector<Vec3> angle_weighted_normals(const TriangleMesh& mesh);
 ///   degenerate ones).
 /// - misoriented edges: manifold interior edges whose two faces run it the same direction.
 /// - split crease edges (only for a mesh with normals): pairs of boundary edges at the same two
-///   positions whose vertices' normals differ: creases stored as split vertices (SPEC §7), which
+///   positions whose vertices' normals differ: creases stored as split vertices (docs/method.md#creases), which
 ///   the tessellation reads as creases; they count among the boundary edges too.
 struct MeshInfo {
     std::size_t vertices = 0, faces = 0;

@@ -13,17 +13,17 @@ namespace pnsimp {
 /// from three corners P1..P3 and their unit normals N1..N3. Parameters (u, v), w = 1 − u − v;
 /// (u, v) = (0, 0) is P1, (1, 0) is P2, (0, 1) is P3.
 struct PNTriangle {
-    // Geometry control points, named as in SPEC §1.
+    // Geometry control points, named as in docs/method.md#pn-triangles.
     Vec3 b300, b030, b003, b210, b120, b021, b012, b102, b201, b111;
     // Normal control points (n110, n011, n101 already normalized).
     Vec3 n200, n020, n002, n110, n011, n101;
 
-    /// SPEC §1. Normals must be unit length. A flat triangle whose normals all equal the face
+    /// docs/method.md#pn-triangles. Normals must be unit length. A flat triangle whose normals all equal the face
     /// normal gives a planar patch.
     static PNTriangle build(const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& n1,
                             const Vec3& n2, const Vec3& n3);
 
-    /// The same with the crease rule of SPEC §7: an edge k (corner k → corner k+1) flagged
+    /// The same with the crease rule (docs/method.md#creases): an edge k (corner k → corner k+1) flagged
     /// `straight[k]` gets a straight boundary cubic (inner control points at 1/3 and 2/3 of the
     /// edge), so that both patches beside a crease share the straight edge. The normal patch is
     /// unchanged (it serves shading).
@@ -82,14 +82,14 @@ struct PNEdge {
 /// Inner control point of a boundary cubic next to Pi on edge (Pi, Pj): (2 Pi + Pj − w_ij Ni)/3.
 Vec3 pn_edge_control(const Vec3& pi, const Vec3& pj, const Vec3& ni);
 
-/// Midpoint of the boundary curve between Pi and Pj (SPEC §1):
+/// Midpoint of the boundary curve between Pi and Pj (docs/method.md#pn-triangles):
 /// m_ij = (Pi + Pj)/2 − [((Pj − Pi)·Ni) Ni + ((Pi − Pj)·Nj) Nj] / 8.
 Vec3 pn_edge_midpoint(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj);
 
 /// Point of the boundary cubic (Pi, b_i, b_j, Pj) at t ∈ [0, 1] (Bernstein form).
 Vec3 pn_edge_point(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj, double t);
 
-/// The four-way split of SPEC §2 at the boundary midpoints m12, m23, m31:
+/// The four-way split (docs/method.md#the-four-way-split) at the boundary midpoints m12, m23, m31:
 /// [0] A1 = (P1, m12, m31), [1] A2 = (P2, m23, m12), [2] A3 = (P3, m31, m23), [3] C = (m12, m23, m31).
 using SubTriangle = std::array<Vec3, 3>;
 std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, const Vec3& p3,
@@ -105,7 +105,7 @@ std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, con
 /// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 1);
 
-/// Tessellation with the crease rule (SPEC §7): an interior edge whose two faces' normals differ
+/// Tessellation with the crease rule (docs/method.md#tessellation): an interior edge whose two faces' normals differ
 /// by more than `crease_angle_deg` (0 = off) is a crease. Its boundary cubic is straight in both
 /// patches, and at a vertex on a crease every face uses the normal of its own sector (the
 /// angle-weighted normal of the faces between two creases), so that both sides of the crease

@@ -1,4 +1,4 @@
-// The paper's feature metric and weights (paper §III.C; SPEC §4).
+// The paper's feature metric and weights (paper §III.C; docs/method.md#feature-weights).
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +15,7 @@ FeatureField compute_features(const TriangleMesh& mesh, const std::vector<Vec3>&
     FeatureField f;
     f.mean_curvature = mean_curvature(mesh, normals, o.threads);
     const std::size_t nv = mesh.positions.size();
-    // SPEC §4: F(i) = (1/|N(i)|) Σ_j ‖H_i n_i − H_j n_j‖² over the edge neighbours j.
+    // docs/method.md#feature-weights: F(i) = (1/|N(i)|) Σ_j ‖H_i n_i − H_j n_j‖² over the edge neighbours j.
     std::vector<double> sum(nv, 0.0);
     std::vector<std::uint32_t> count(nv, 0);
     for (std::uint64_t e : mesh_edges(mesh.triangles).edges) {

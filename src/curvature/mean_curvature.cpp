@@ -1,5 +1,5 @@
 // Mean curvature after S. Rusinkiewicz, "Estimating Curvatures and Their Derivatives on
-// Triangle Meshes", 3DPVT 2004 (SPEC §4). Per face: least-squares fit of the shape operator
+// Triangle Meshes", 3DPVT 2004 (docs/method.md#feature-weights). Per face: least-squares fit of the shape operator
 // S (dn = S dp) in the face's frame from its three edges; per vertex: S rotated into the
 // vertex's tangent frame, averaged with mixed Voronoi areas (Meyer et al. 2003).
 #include <Eigen/Dense>

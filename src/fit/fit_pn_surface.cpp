@@ -1,4 +1,4 @@
-// Least-squares fit of the PN surface of a base mesh to the original (SPEC §7, beyond the paper):
+// Least-squares fit of the PN surface of a base mesh to the original (beyond the paper, docs/method.md#the-fit):
 // Levenberg–Marquardt on point-to-plane residuals n_q·(b(a) − q) of grid points b(a) of the
 // patches to their closest points q on the original (n_q: the original's face normal there),
 // footpoints re-projected after every accepted step; and, the other direction of the distance,
@@ -253,8 +253,8 @@ private:
 
     // The area that weighs a face's grid points. With the tail, the face's area at the start of
     // the run: the steps do not model how a face's area changes, and at the heavily weighted
-    // worst points that change can outweigh the distances (beetle at 2000 faces, tail weight
-    // 300: every step made the energy rise, in proportion to its length; at 30, 2 of 5).
+    // worst points that change can outweigh the distances, so that every step raises the energy
+    // (docs/method.md#the-hausdorff-pass).
     double weight_area(std::size_t i) const { return start_area_.empty() ? face_area(i) : start_area_[i]; }
 
     double face_area(std::size_t i) const { return 0.5 * norm(face_normal(base_, base_.triangles[layout_.faces[i]])); }

@@ -1,4 +1,4 @@
-// pnsimp — least-squares fit of a base mesh's PN surface to the original (SPEC §7, beyond the paper).
+// pnsimp — least-squares fit of a base mesh's PN surface to the original (beyond the paper, docs/method.md#the-fit).
 //
 // The PN surface of a base mesh is fixed by its positions and normals. fit_pn_surface moves the
 // normals (and, optionally, the positions) so that the tessellated PN surface lies as close as
@@ -38,10 +38,9 @@ struct FitOptions {
     MeasureOptions check{0};
     /// β of a prior β·A_v·ℓ_v²·|n_v − n0_v|² that holds each normal near its starting one (A_v:
     /// a third of the area around v, ℓ_v²: its faces' mean squared side; a tilt θ moves the patch
-    /// by about θℓ/6). 0 = pure distance fit. Measured: on an icosphere (5,120 faces, base of 200)
-    /// the distance-optimal normals tilt up to 3.6° from the exact ones (1.1–1.6° before the
-    /// reverse samples), β = 0.05 keeps them within 1° (0.02 did before, at the price of 10–25 %
-    /// more RMS distance on scans, docs/results.md).
+    /// by about θℓ/6). 0 = pure distance fit, the default: the distance-optimal normals tilt a few
+    /// degrees from a smooth surface's exact ones, and holding them costs distance
+    /// (docs/measurements.md, "The fit").
     double normal_prior = 0;
     /// Bases with more faces are left as they are (FitReport::skipped): memory and time grow with
     /// the base (about 2 KB per face with positions, and up to reverse_samples points of ~90 bytes

@@ -1,4 +1,4 @@
-// Flat patches where the original is flat (SPEC §7, beyond the paper; see flat_patches.h).
+// Flat patches where the original is flat (docs/method.md#flat-patches; see flat_patches.h).
 #include "fit/flat_patches.h"
 
 #include <algorithm>

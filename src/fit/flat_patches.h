@@ -1,4 +1,4 @@
-// Flat patches (SPEC §7, beyond the paper): where the original is flat, a base face's flat
+// Flat patches (beyond the paper, docs/method.md#flat-patches): where the original is flat, a base face's flat
 // triangle is closer to it than the curved PN patch through the same corners (a CAD part's
 // facets: flat QEM reproduces them exactly, a PN surface rounds every edge between them).
 #pragma once

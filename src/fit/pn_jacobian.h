@@ -1,4 +1,4 @@
-// Derivatives of a point of a PN patch (Vlachos et al. 2001, SPEC §1) with respect to its
+// Derivatives of a point of a PN patch (Vlachos et al. 2001, docs/method.md#the-fit) with respect to its
 // corners' positions and normals, for the fit. With barycentric weights a_i of the corners,
 //   b(a) = Σ_i (a_i³ − a0a1a2) P_i + Σ_{i≠j} (3 a_i² a_j + 1.5 a0a1a2) c_ij,
 // c_ij = (2P_i + P_j − w_ij N_i)/3, w_ij = (P_j − P_i)·N_i (c_ij = (2P_i + P_j)/3 on a straight

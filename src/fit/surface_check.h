@@ -1,5 +1,5 @@
 // The check that the fit and the flat patches pass before they keep a change: the symmetric RMS
-// distance of the PN surface, tessellated, to the original (SPEC §6).
+// distance of the PN surface, tessellated, to the original (docs/method.md#measuring-the-output).
 #pragma once
 #include <algorithm>
 

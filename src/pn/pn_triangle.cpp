@@ -1,11 +1,11 @@
 // Curved PN triangles: Vlachos, Peters, Boyd, Mitchell, "Curved PN Triangles", I3D 2001.
-// Formulas as restated in SPEC §1; the four-way split of SPEC §2.
+// Formulas in docs/method.md#pn-triangles; the four-way split in docs/method.md#the-four-way-split.
 #include "pnsimp/pn_surface.h"
 
 namespace pnsimp {
 namespace {
 
-// SPEC §1: v_ij = 2 (Pj − Pi)·(Ni + Nj) / |Pj − Pi|², and the mid-edge normal
+// docs/method.md#pn-triangles: v_ij = 2 (Pj − Pi)·(Ni + Nj) / |Pj − Pi|², and the mid-edge normal
 // normalize(Ni + Nj − v_ij (Pj − Pi)). A zero-length edge gives normalize(Ni + Nj).
 Vec3 mid_normal(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {
     const Vec3 d = pj - pi;
@@ -22,7 +22,7 @@ Vec3 pn_edge_control(const Vec3& pi, const Vec3& pj, const Vec3& ni) {
 }
 
 Vec3 pn_edge_midpoint(const Vec3& pi, const Vec3& pj, const Vec3& ni, const Vec3& nj) {
-    // SPEC §1: m_ij = (Pi + Pj)/2 − [((Pj − Pi)·Ni) Ni + ((Pi − Pj)·Nj) Nj] / 8
+    // docs/method.md#pn-triangles: m_ij = (Pi + Pj)/2 − [((Pj − Pi)·Ni) Ni + ((Pi − Pj)·Nj) Nj] / 8
     return 0.5 * (pi + pj) - (dot(pj - pi, ni) * ni + dot(pi - pj, nj) * nj) / 8.0;
 }
 
@@ -53,7 +53,7 @@ PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, con
     t.b300 = p1;
     t.b030 = p2;
     t.b003 = p3;
-    // SPEC §7 crease rule: a straight edge's inner control points sit at 1/3 and 2/3 of it.
+    // The crease rule (docs/method.md#creases): a straight edge's inner control points sit at 1/3 and 2/3 of it.
     auto control = [](bool flat, const Vec3& pi, const Vec3& pj, const Vec3& ni) {
         return flat ? (2.0 * pi + pj) / 3.0 : pn_edge_control(pi, pj, ni);
     };
@@ -65,7 +65,7 @@ PNTriangle PNTriangle::build(const Vec3& p1, const Vec3& p2, const Vec3& p3, con
     t.b201 = control(straight[2], p1, p3, n1);
     const Vec3 e = (t.b210 + t.b120 + t.b021 + t.b012 + t.b102 + t.b201) / 6.0;
     const Vec3 v = (p1 + p2 + p3) / 3.0;
-    t.b111 = e + (e - v) / 2.0;  // SPEC §1: b111 = E + (E − V)/2
+    t.b111 = e + (e - v) / 2.0;  // docs/method.md#pn-triangles: b111 = E + (E − V)/2
     t.n200 = n1;
     t.n020 = n2;
     t.n002 = n3;

@@ -1,4 +1,4 @@
-// The paper's PN quadrics: Wu, Zheng, Yang, Cai, APSIPA 2010, eq. 1–5, as restated in SPEC §3.
+// The paper's PN quadrics: Wu, Zheng, Yang, Cai, APSIPA 2010, eq. 1–5, as in docs/method.md#the-pn-metric.
 #include "quadric/pn_quadrics.h"
 
 #include "pnsimp/pn_surface.h"
@@ -14,7 +14,7 @@ std::array<Quadric, 4> pn_subtriangle_quadrics(const Vec3& p0, const Vec3& p1, c
 
 Quadric pn_midpoint_transfer(const Quadric& q, const Vec3& p, const Vec3& np, const Vec3& n) {
     const Eigen::Vector3d N(n.x, n.y, n.z), NP(np.x, np.y, np.z), P(p.x, p.y, p.z);
-    // SPEC §3: A_p = ½ I + ⅛ n nᵀ − ⅛ n_p n_pᵀ (symmetric), c_p = ½ p − ⅛ (n·p) n + ⅛ (n_p·p) n_p
+    // docs/method.md#the-pn-metric: A_p = ½ I + ⅛ n nᵀ − ⅛ n_p n_pᵀ (symmetric), c_p = ½ p − ⅛ (n·p) n + ⅛ (n_p·p) n_p
     const Eigen::Matrix3d A = 0.5 * Eigen::Matrix3d::Identity() + 0.125 * N * N.transpose() - 0.125 * NP * NP.transpose();
     const Eigen::Vector3d c = 0.5 * P - 0.125 * N.dot(P) * N + 0.125 * NP.dot(P) * NP;
     // Q = [B b; bᵀ d]  ⇒  Mᵀ Q M = [Aᵀ B A, Aᵀ (B c + b); ·, cᵀ B c + 2 bᵀ c + d]

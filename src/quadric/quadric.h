@@ -11,7 +11,7 @@ struct Quadric {
     // A (upper triangle) | b | c
     double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, b0 = 0, b1 = 0, b2 = 0, c = 0;
 
-    /// K = (n, d)(n, d)ᵀ for the plane n·x + d = 0 (n unit), times `weight` (SPEC §2).
+    /// K = (n, d)(n, d)ᵀ for the plane n·x + d = 0 (n unit), times `weight` (docs/method.md#the-four-way-split).
     static Quadric plane(const Vec3& n, double d, double weight = 1.0) {
         Quadric q;
         q.a00 = weight * n.x * n.x; q.a01 = weight * n.x * n.y; q.a02 = weight * n.x * n.z;

@@ -1,4 +1,4 @@
-// The barycentric grid of one patch tessellated at factor N (SPEC §5), shared by the tessellator
+// The barycentric grid of one patch tessellated at factor N (docs/method.md#tessellation), shared by the tessellator
 // and the fit so that the fit works on exactly the triangles the tessellation writes: point
 // (i, j), i + j ≤ N, at u = i/N toward corner 1 and v = j/N toward corner 2, numbered row by row
 // (rows of N + 1 − j points); N² triangles, row by row, each "up" triangle before its "down" one.

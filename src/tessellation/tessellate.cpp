@@ -1,4 +1,4 @@
-// Watertight tessellation of the PN surface of a base mesh (SPEC §1, "Tessellation").
+// Watertight tessellation of the PN surface of a base mesh (docs/method.md#tessellation).
 // Output layout: [base vertices][E·(N−1) edge points][F·(N−1)(N−2)/2 interior points], so every
 // face writes its own disjoint range and the result does not depend on the thread count.
 #include <algorithm>

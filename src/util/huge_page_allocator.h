@@ -1,9 +1,9 @@
 // An allocator for the simplifier's large per-vertex, per-face and per-edge arrays (internal):
 // blocks of 1 MiB and more are 2 MiB-aligned (rounded up to whole huge pages) and marked for transparent huge pages
 // (madvise(MADV_HUGEPAGE)), so the kernel maps them 2 MiB at a time instead of faulting in every
-// 4 KiB page on first touch. Measured on this project's VM (THP in "madvise" mode): first-touch
-// page faults were about a fifth of the time of setting up the collapse engine. Smaller blocks
-// and other systems get plain malloc. Memory is released with free() either way.
+// 4 KiB page on first touch: page faults had been a fifth of the time of setting up the collapse
+// engine (docs/performance.md). Smaller blocks and other systems get plain malloc. Memory is
+// released with free() either way.
 #pragma once
 #include <cstddef>
 #include <cstdint>
