@@ -54,3 +54,8 @@ target_link_libraries(pnsimp_thread_tests PRIVATE pnsimp pnsimp_warnings GTest::
 target_include_directories(pnsimp_thread_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(pnsimp_thread_tests PRIVATE PNSIMP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   PNSIMP_CLI="$<TARGET_FILE:pnsimp_cli>")
+
+# The modules of src/ include only the modules below them.
+add_test(NAME Layering.ModulesIncludeOnlyTheModulesBelowThem
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
+set_tests_properties(Layering.ModulesIncludeOnlyTheModulesBelowThem PROPERTIES LABELS fast)

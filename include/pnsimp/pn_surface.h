@@ -100,13 +100,15 @@ std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, con
 /// a shared edge are computed once and shared, so the output is indexed and watertight:
 /// V + E(N−1) + F(N−1)(N−2)/2 vertices and F·N² triangles, with unit normals from the normal
 /// patch. Degenerate base triangles (a repeated index) are skipped and not counted in F.
-/// N = 1 returns the base triangles with their normals. `threads` ≤ 0 means all cores; the
-/// output is identical for any thread count.
+/// N = 1 returns the base triangles with their normals. A base's creases stored as split vertices
+/// (pnsimp::simplify's bases) are straight creases. `threads` 0 means all cores; the output is
+/// identical for any thread count.
 /// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
-TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 1);
+TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 0);
 
-/// Tessellation with the crease rule (docs/method.md#tessellation): an interior edge whose two faces' normals differ
-/// by more than `crease_angle_deg` (0 = off) is a crease. Its boundary cubic is straight in both
+/// Tessellation with the crease rule for meshes that do not store their creases
+/// (docs/method.md#tessellation): an interior edge whose two faces' normals differ
+/// by more than `crease_angle_deg` (0 = off) is a crease too. Its boundary cubic is straight in both
 /// patches, and at a vertex on a crease every face uses the normal of its own sector (the
 /// angle-weighted normal of the faces between two creases), so that both sides of the crease
 /// are bent by their own tangent plane. Still watertight: a non-crease edge has the same sector
@@ -115,7 +117,7 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, doubl
 
 /// The same, into `out`, reusing its storage: re-tessellating into the same mesh (a level-of-
 /// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`.
-void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 1,
+void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 0,
                      double crease_angle_deg = 0);
 
 /// Where the base edges went in the output of `tessellate(base, factor, ...)`: for every unique

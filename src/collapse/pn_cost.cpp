@@ -134,10 +134,7 @@ void PnCost::after_collapse(std::uint32_t keep, std::uint32_t gone) {
     if (!weight_.empty()) {
         double& w = weight_[keep];
         const double g = weight_[gone];
-        switch (config_.inheritance) {
-            case WeightInheritance::Max: w = std::max(w, g); break;
-            case WeightInheritance::Sum: w = w + g; break;
-        }
+        w = config_.inherit_sum ? w + g : std::max(w, g);
     }
     if (midpoint_cache_.empty()) return;
     for (const auto& e : m_.neighbors[keep]) midpoint_cache_[e.edge].c = kNotCached;

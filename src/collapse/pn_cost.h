@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "collapse/collapse_mesh.h"
-#include "pnsimp/expert.h"
 #include "quadric/quadric.h"
 
 namespace pnsimp {
@@ -17,7 +16,7 @@ struct PnCostConfig {
     std::array<double, 3> lambda = {0.6, 0.39, 0.01};  ///< (Q_v, Q_w, Q_e), summing to 1
     bool normalized = true;       ///< each term over the trace of its 3×3 part before the mix
     double boundary_weight = 30;  ///< relative to one sub-triangle plane
-    WeightInheritance inheritance = WeightInheritance::Max;
+    bool inherit_sum = false;     ///< a merged vertex's feature weight: the sum (else the larger)
     bool cache_midpoints = true;  ///< keep each edge's Q_w (docs/method.md#q_w-is-kept-per-edge)
     int threads = 0;              ///< for the face quadrics; the result does not depend on it
 };

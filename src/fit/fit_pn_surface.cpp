@@ -19,6 +19,7 @@
 #include "fit/pn_jacobian.h"
 #include "fit/sparse_cholesky.h"
 #include "fit/surface_check.h"
+#include "mesh/topology.h"
 #include "pnsimp/errors.h"
 #include "fit/fit_pn_surface.h"
 #include "pnsimp/pn_surface.h"
@@ -63,16 +64,7 @@ public:
                 grid_.push_back({1 - u - v, u, v});
             }
         const std::size_t nv = base.num_vertices();
-        face_start_.assign(nv + 1, 0);
-        for (const Triangle& t : base.triangles)
-            if (!is_degenerate(t))
-                for (auto v : t) ++face_start_[v + 1];
-        for (std::size_t v = 0; v < nv; ++v) face_start_[v + 1] += face_start_[v];
-        vertex_faces_.resize(face_start_[nv]);
-        std::vector<std::size_t> fill(face_start_.begin(), face_start_.end() - 1);
-        for (std::size_t f = 0; f < base.num_faces(); ++f)
-            if (!is_degenerate(base.triangles[f]))
-                for (auto v : base.triangles[f]) vertex_faces_[fill[v]++] = std::uint32_t(f);
+        faces_of_ = vertex_faces(base.triangles, nv, /*skip_degenerate=*/true);
         // Boundary vertices: an edge used once.
         enumerate_edges(base.triangles, layout_);  // connectivity is fixed: edges once, relayout() refreshes the rest
         mark_boundary(layout_);
@@ -603,10 +595,10 @@ private:
                 auto judge = [&] {
                     bad = against = false;
                     around = {0, 0, 0};
-                    for (std::size_t k = face_start_[v]; k < face_start_[v + 1] && !bad; ++k) {
-                        const Triangle& t = base_.triangles[vertex_faces_[k]];
+                    for (std::uint32_t k = faces_of_.begin(v); k < faces_of_.end(v) && !bad; ++k) {
+                        const Triangle& t = base_.triangles[faces_of_.faces[k]];
                         const Vec3 now = face_normal(base_, t);
-                        const std::uint32_t f = vertex_faces_[k];
+                        const std::uint32_t f = faces_of_.faces[k];
                         const Vec3 unit = normalized(now);
                         around = around + now;
                         if (!(dot(unit, start_normal_[f]) >= kCosMaxTurn)) bad = true;
@@ -650,8 +642,7 @@ private:
     double diagonal_;  // of the original
     SparseCholesky solver_;
     std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
-    std::vector<std::size_t> face_start_;
-    std::vector<std::uint32_t> vertex_faces_;
+    VertexFaces faces_of_;  // the non-degenerate faces around each vertex
     std::vector<char> boundary_;
     std::vector<std::uint32_t> group_, group_members_;  // crease_positions: copies of a point (group_copies)
     std::vector<std::size_t> group_start_;

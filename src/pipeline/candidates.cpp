@@ -44,7 +44,7 @@ CollapseResult collapse_stage(const TriangleMesh& work, std::vector<Vec3> normal
         pc.lambda = c.lambda;
         pc.normalized = c.lambda_normalized;
         pc.boundary_weight = c.boundary_weight_for(Metric::PN);
-        pc.inheritance = c.inheritance;
+        pc.inherit_sum = c.inheritance == WeightInheritance::Sum;
         pc.threads = c.threads;
         r = collapse_pn(work, std::move(normals), std::move(weights), cr, ec, pc, release);
     } else {
