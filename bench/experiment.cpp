@@ -338,6 +338,14 @@ int main(int argc, char** argv) {
                 const TriangleMesh ct = simplify_timed(pnt, s);
                 record("t_pn_crease40_qemtrial_hausdorff_pn4", tessellate(ct, 4, 0, 0.0), s, true, false);  // split edges
             }
+            // The default (`pnsimp simplify` without options): the adaptive one, whose candidates,
+            // creases and Hausdorff pass run where its measurements call for them.
+            if (want({"m_pn_adaptive_default_pn4"})) {
+                Variant pnm;
+                pnm.x = expert_options(pnm.o);
+                const TriangleMesh cm = simplify_timed(pnm, s);
+                record("m_pn_adaptive_default_pn4", tessellate(cm, 4, 0, 0.0), s, true, false);  // split edges
+            }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
                 Variant pnc = raw;
                 pnc.o.crease_angle_deg = 40;
@@ -364,6 +372,14 @@ int main(int argc, char** argv) {
                 const double secs = seconds(t0);
                 if (g) record(lt ? "g_cgal_lt" : "h_cgal_gh", *g, secs, false, false);
                 else cell["variants"][lt ? "g_cgal_lt" : "h_cgal_gh"] = {{"error", "not a valid CGAL surface mesh (non-manifold input)"}};
+            }
+            // CGAL Lindstrom-Turk at twice the faces: equal vertex storage with a PN base.
+            if (2 * target < in.num_faces() && want({"g_cgal_lt_2x"})) {
+                t0 = Clock::now();
+                const auto g = run_cgal(in, 2 * target, true);
+                const double secs = seconds(t0);
+                if (g) record("g_cgal_lt_2x", *g, secs, false, false);
+                else cell["variants"]["g_cgal_lt_2x"] = {{"error", "not a valid CGAL surface mesh (non-manifold input)"}};
             }
             for (double k : {2.0, 4.0 / 3.0}) {
                 SimplifyOptions q2 = qem.o;

@@ -220,3 +220,53 @@ TEST(Collapse, PnMidpointCacheMatchesSumsComputedAgain) {
     }
 }
 
+
+// Crease lines by their turning (docs/method.md#creases): on a flat 8×8 grid of unit squares, a
+// straight line of 6 edges turns 0° where its edges meet, a staircase of 6 edges 90° at each of
+// its 5 turns, and a closed square ring of 16 edges 90° at its 4 corners and 0° at its 12 other
+// vertices (a mean of 22.5°). With the rule's mean turn at 30° the staircase goes and the ring
+// stays; at 20° the ring goes too; with no turn rule (0), or one above 90°, all three stay.
+TEST(Creases, LinesAreKeptByTheirMeanTurn) {
+    const TriangleMesh grid = shapes::plane_grid(8, 8.0);
+    const MeshEdges E = mesh_edges(grid.triangles);
+    const auto vertex = [&](int x, int y) {
+        for (std::uint32_t v = 0; v < grid.num_vertices(); ++v)
+            if (grid.positions[v].x == x && grid.positions[v].y == y) return v;
+        ADD_FAILURE() << "no vertex at " << x << "," << y;
+        return 0u;
+    };
+    const auto edge = [&](std::array<int, 2> a, std::array<int, 2> b) {
+        const std::uint32_t p = vertex(a[0], a[1]), q = vertex(b[0], b[1]);
+        const std::uint64_t key = std::uint64_t(std::min(p, q)) << 32 | std::max(p, q);
+        const auto it = std::lower_bound(E.edges.begin(), E.edges.end(), key);
+        EXPECT_TRUE(it != E.edges.end() && *it == key);
+        return std::size_t(it - E.edges.begin());
+    };
+    std::vector<std::size_t> straight, stairs, ring;
+    for (int x = 1; x < 7; ++x) straight.push_back(edge({x, 1}, {x + 1, 1}));
+    for (int k = 0; k < 3; ++k) {  // (0,4) → (1,4) → (1,5) → (2,5) → ... → (3,7)
+        stairs.push_back(edge({k, 4 + k}, {k + 1, 4 + k}));
+        stairs.push_back(edge({k + 1, 4 + k}, {k + 1, 5 + k}));
+    }
+    for (int k = 0; k < 4; ++k) {  // the square [4,8] × [3,7]
+        ring.push_back(edge({4 + k, 3}, {5 + k, 3}));
+        ring.push_back(edge({8, 3 + k}, {8, 4 + k}));
+        ring.push_back(edge({4 + k, 7}, {5 + k, 7}));
+        ring.push_back(edge({4, 3 + k}, {4, 4 + k}));
+    }
+    const auto kept = [&](double max_turn) {
+        std::vector<char> crease(E.num_edges(), 0);
+        for (const auto* line : {&straight, &stairs, &ring})
+            for (std::size_t e : *line) crease[e] = 1;
+        prune_crease_lines(grid.positions, E, crease, {5, 0, max_turn});
+        std::array<std::size_t, 3> n{};
+        for (std::size_t e : straight) n[0] += crease[e] ? 1 : 0;
+        for (std::size_t e : stairs) n[1] += crease[e] ? 1 : 0;
+        for (std::size_t e : ring) n[2] += crease[e] ? 1 : 0;
+        return n;
+    };
+    EXPECT_EQ(kept(0), (std::array<std::size_t, 3>{6, 6, 16}));
+    EXPECT_EQ(kept(30), (std::array<std::size_t, 3>{6, 0, 16}));
+    EXPECT_EQ(kept(20), (std::array<std::size_t, 3>{6, 0, 0}));
+    EXPECT_EQ(kept(91), (std::array<std::size_t, 3>{6, 6, 16}));
+}

@@ -80,6 +80,8 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
             test::TestOptions o;
             o.metric = metric;
             o.target_ratio = ratio;
+            // Half the input: the stages alone; the default's candidates run at 10 %.
+            if (ratio > 0.1) o.x().adaptive = false;
             SimplifyResult s;
             try {
                 s = simplify(input, o);
@@ -99,7 +101,7 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
             EXPECT_LE(out.non_manifold_edges, repaired.non_manifold_edges) << what;
             if (repaired.manifold()) {
                 EXPECT_TRUE(out.manifold()) << what;
-                EXPECT_TRUE(!repaired.closed() || out.closed()) << what;
+                EXPECT_TRUE(!repaired.closed() || out.closed_up_to_creases()) << what;
             }
             if (metric == Metric::PN) {
                 const TriangleMesh t = tessellate(s.mesh, 3, 0);

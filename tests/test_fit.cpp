@@ -64,6 +64,7 @@ std::array<SimplifyResult, 2> with_and_without_flat_patches(const TriangleMesh& 
     test::TestOptions o;
     o.target_faces = 200;
     o.threads = 1;
+    o.x().adaptive = false;  // the stage alone, without the default's candidates
     o.x().flat_patches = true;
     SimplifyResult with = simplify(in, o);
     o.x().flat_patches = false;
@@ -422,6 +423,7 @@ TEST(Fit, FlatPatchesBeforeTheFitWhereTheInputIsFaceted) {
     o.target_faces = 300;
     o.crease_angle_deg = 40;
     o.threads = 1;
+    o.x().adaptive = false;  // the stage alone, without the default's candidates
     const SimplifyResult r = simplify(prism, o);
     EXPECT_TRUE(r.report.flat_first);
     EXPECT_GT(r.report.flat_rms_flat_first, 0.0);
@@ -474,6 +476,7 @@ std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
     test::TestOptions o;
     o.target_faces = faces;
     o.threads = 1;
+    o.x().adaptive = false;  // the PN metric's pipeline alone
     const SimplifyResult pn = simplify(in, o);
     test::TestOptions q = o;
     q.metric = Metric::QEM;
@@ -483,19 +486,19 @@ std::string check_qem_trial(const TriangleMesh& in, std::size_t faces) {
     o.x().qem_trial = true;
     const SimplifyResult t = simplify(in, o);
     const auto rms = [](const SimplifyReport& s) { return s.fit_kept ? s.fit_rms_after : s.fit_rms_before; };
-    EXPECT_EQ(t.report.trial_rms_pn, rms(pn.report));
-    EXPECT_EQ(t.report.trial_rms_qem, rms(qem.report));
+    EXPECT_EQ(test::candidate(t.report, "pn").rms, rms(pn.report));
+    EXPECT_EQ(test::candidate(t.report, "qem").rms, rms(qem.report));
     EXPECT_TRUE(pn.report.trial_kept.empty());
     // Lower RMS wins, but a near tie (within 5 %) goes to the lower maximum of the same check.
     const double lo = std::min(rms(qem.report), rms(pn.report)), hi = std::max(rms(qem.report), rms(pn.report));
     EXPECT_EQ(t.report.trial_tie, hi <= 1.05 * lo);
-    const bool take_qem = t.report.trial_tie ? t.report.trial_max_qem < t.report.trial_max_pn : rms(qem.report) < rms(pn.report);
+    const bool take_qem = t.report.trial_tie ? test::candidate(t.report, "qem").max < test::candidate(t.report, "pn").max : rms(qem.report) < rms(pn.report);
     if (t.report.trial_tie) {
-        EXPECT_GT(t.report.trial_max_pn, 0.0);
-        EXPECT_GT(t.report.trial_max_qem, 0.0);
+        EXPECT_GT(test::candidate(t.report, "pn").max, 0.0);
+        EXPECT_GT(test::candidate(t.report, "qem").max, 0.0);
     } else {
-        EXPECT_EQ(t.report.trial_max_pn, 0.0);
-        EXPECT_EQ(t.report.trial_max_qem, 0.0);
+        EXPECT_EQ(test::candidate(t.report, "pn").max, 0.0);
+        EXPECT_EQ(test::candidate(t.report, "qem").max, 0.0);
     }
     EXPECT_EQ(t.report.trial_kept, take_qem ? "qem" : "pn");
     const SimplifyResult& kept = take_qem ? qem : pn;
@@ -577,6 +580,7 @@ double pn4_hausdorff(const TriangleMesh& original, const TriangleMesh& base) {
 // its own), undone means the output of the run without it, bit for bit. Returns whether kept.
 bool check_hausdorff_pass(const TriangleMesh& in, test::TestOptions o) {
     o.threads = 1;
+    o.x().adaptive = false;  // the pass alone, without the default's candidates
     o.x().hausdorff_pass = false;
     const SimplifyResult without = simplify(in, o);
     o.x().hausdorff_pass = true;
@@ -664,6 +668,7 @@ TEST(FitRealMeshes, MendingLeavesFewerNormalsAgainstTheirFaces) {
     test::TestOptions so;
     so.target_faces = 200;
     so.threads = 1;
+    so.x().adaptive = false;  // the fit's own base, without the default's candidates
     const TriangleMesh start = simplify(suzanne, so).mesh;
     // Measured: 25 of its vertices start with a normal against a face (placed there, never
     // updated by the fit: its guard only undoes what a step did); the mending run mends 6.
@@ -811,7 +816,7 @@ TEST(FitRealMeshes, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCa
     const SimplifyReport s = simplify(suzanne, o).report;
     ASSERT_TRUE(s.hausdorff_ran);
     ASSERT_GT(s.hausdorff_flat_max, 0.0);
-    const std::map<std::string, double> maxima = {{"pn", s.trial_max_pn}, {"qem", s.trial_max_qem}, {"qem-flat", s.trial_max_qem_flat}};
+    const std::map<std::string, double> maxima = {{"pn", test::candidate(s, "pn").max}, {"qem", test::candidate(s, "qem").max}, {"qem-flat", test::candidate(s, "qem-flat").max}};
     ASSERT_TRUE(maxima.count(s.trial_kept)) << s.trial_kept;
     if (!s.hausdorff_switched_from.empty()) {
         EXPECT_NE(s.hausdorff_switched_from, s.trial_kept);
@@ -819,8 +824,8 @@ TEST(FitRealMeshes, HausdorffPassWithTheTrialStaysWithinFlatQemsMaximumWhereItCa
         EXPECT_LE(maxima.at(s.trial_kept), s.hausdorff_flat_max);
     }
     const double inf = std::numeric_limits<double>::infinity();
-    const std::map<std::string, double> rms = {{"pn", s.trial_rms_pn}, {"qem", s.trial_rms_qem},
-                                               {"qem-flat", s.trial_rms_qem_flat > 0 ? s.trial_rms_qem_flat : inf}};
+    const std::map<std::string, double> rms = {{"pn", test::candidate(s, "pn").rms}, {"qem", test::candidate(s, "qem").rms},
+                                               {"qem-flat", test::candidate(s, "qem-flat").rms > 0 ? test::candidate(s, "qem-flat").rms : inf}};
     const double lowest = std::min({rms.at("pn"), rms.at("qem"), rms.at("qem-flat")});
     EXPECT_GT(s.hausdorff_max_after, s.hausdorff_flat_max);  // measured: the case checked below
     std::size_t compared = 0;

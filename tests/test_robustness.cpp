@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include "pnsimp/measure.h"
@@ -109,8 +110,9 @@ TEST(RepairCli, RepairsByDefaultAndRefusesWithNoRepair) {
     ASSERT_EQ(ok.exit_code, 0) << ok.err;
     EXPECT_NE(ok.out.find("\"welded_vertices\": " + std::to_string(soup.num_vertices() - c.num_vertices())), std::string::npos)
         << ok.out;
-    const MeshInfo info = compute_info(read_mesh(tmp.file("a.ply")).mesh);
-    EXPECT_TRUE(info.closed());
+    const TriangleMesh out = read_mesh(tmp.file("a.ply")).mesh;
+    const MeshInfo info = compute_info(out);
+    EXPECT_EQ(test::welded_boundary_edges(out), 0u) << "closed where its creases' split vertices are welded";
     EXPECT_TRUE(info.manifold());
     EXPECT_LE(info.faces, 24u);
     const auto refused = run_cli("simplify '" + tmp.file("soup.obj") + "' -o '" + tmp.file("b.ply") + "' --faces 24 --no-repair");
@@ -156,24 +158,40 @@ TEST(SimplifyCli, QemTrialReportsItsChoiceAndRefusesAnErrorBound) {
     const auto j = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("a.ply") + "' --faces 300 --qem-trial --json");
     ASSERT_EQ(j.exit_code, 0) << j.err;
     const auto report = nlohmann::json::parse(j.out);
-    const auto& q = report["qem_trial"];
+    const auto& q = report["candidates"];
     ASSERT_TRUE(q.is_object()) << j.out;
-    const double pn = q["rms_pn"].get<double>(), qem = q["rms_qem"].get<double>();
+    std::map<std::string, nlohmann::json> tried;
+    for (const auto& c : q["tried"]) tried[c["name"].get<std::string>()] = c;
+    ASSERT_EQ(tried.size(), 2u) << "without creases: the PN metric's base and flat QEM's";
+    const double pn = tried.at("pn")["rms"].get<double>(), qem = tried.at("qem")["rms"].get<double>();
     EXPECT_GT(pn, 0);
     EXPECT_GT(qem, 0);
     // The lower RMS is kept; a near tie (within 5 %) goes to the lower maximum of the same check.
     const bool tie = q["near_tie"].get<bool>();
     EXPECT_EQ(tie, std::max(pn, qem) <= 1.05 * std::min(pn, qem));
-    const bool take_qem = tie ? q["max_qem"].get<double>() < q["max_pn"].get<double>() : qem < pn;
+    const auto max_of = [&](const char* k) { return tried.at(k).value("max", 0.0); };
+    const bool take_qem = tie ? max_of("qem") < max_of("pn") : qem < pn;
     if (tie) {
-        EXPECT_GT(std::min(q["max_pn"].get<double>(), q["max_qem"].get<double>()), 0.0);
+        EXPECT_GT(std::min(max_of("pn"), max_of("qem")), 0.0);
     }
     EXPECT_EQ(q["kept"].get<std::string>(), take_qem ? "qem" : "pn");
     const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 300 --qem-trial");
     ASSERT_EQ(text.exit_code, 0) << text.err;
-    EXPECT_NE(text.err.find("qem trial"), std::string::npos) << text.err;
-    EXPECT_TRUE(nlohmann::json::parse(run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("c.ply") +
-                                              "' --faces 300 --json").out)["qem_trial"].is_null());
+    EXPECT_NE(text.err.find("candidates    RMS of each placed PN surface"), std::string::npos) << text.err;
+    // The default measures flat QEM's own output and tries the candidates only where its PN
+    // surface is not within 0.8x of that RMS.
+    const auto d = nlohmann::json::parse(
+        run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("c.ply") + "' --faces 300 --json").out);
+    ASSERT_TRUE(d["flat_reference"].is_object()) << d.dump();
+    const double flat_rms = d["flat_reference"]["rms"].get<double>();
+    EXPECT_GT(flat_rms, 0.0);
+    if (d["candidates"].is_null()) {
+        const auto& fit = d["fit"];
+        EXPECT_LE(fit[fit["kept"].get<bool>() ? "rms_after" : "rms_before"].get<double>(), 0.8 * flat_rms) << d.dump();
+    } else {
+        EXPECT_GT(d["candidates"]["tried"][0]["rms"].get<double>(), 0.8 * flat_rms) << d.dump();
+        EXPECT_EQ(d["candidates"]["tried"][0]["name"], "pn");
+    }
     const auto bad = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("d.ply") + "' --faces 300 --qem-trial --max-error 0.01");
     EXPECT_EQ(bad.exit_code, 2) << "a usage error";
     EXPECT_NE(bad.err.find("QEM trial"), std::string::npos) << bad.err;
@@ -198,7 +216,10 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
     } else {
         EXPECT_EQ(after, before);
     }
-    EXPECT_EQ(h["trial_flat_max"].get<double>(), 0.0) << "no trial";
+    // The default's pass aims for flat QEM's own maximum, the one it measured.
+    const auto root = nlohmann::json::parse(j.out);
+    ASSERT_TRUE(root["flat_reference"].is_object());
+    EXPECT_EQ(h["trial_flat_max"].get<double>(), root["flat_reference"]["max"].get<double>());
     const auto text = run_cli("simplify '" + tmp.file("in.ply") + "' -o '" + tmp.file("b.ply") + "' --faces 200 --hausdorff-pass");
     ASSERT_EQ(text.exit_code, 0) << text.err;
     EXPECT_NE(text.err.find("hausdorff     maximum of the check"), std::string::npos) << text.err;

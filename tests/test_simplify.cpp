@@ -265,7 +265,7 @@ TEST(SimplifyRealMeshes, ClosedQualityMeshesReachTheTargetClosedManifoldAndUnfli
             EXPECT_GE(r.mesh.num_faces(), 999u);
             EXPECT_LE(r.mesh.num_faces(), 1000u);
             const MeshInfo i = compute_info(r.mesh);
-            EXPECT_TRUE(i.closed());
+            EXPECT_TRUE(i.closed_up_to_creases());
             EXPECT_TRUE(i.manifold());
             EXPECT_EQ(i.misoriented_edges, 0u);
             // A face points against the input where the input's smoothed normal at the closest
@@ -326,6 +326,7 @@ TEST(SimplifyRealMeshes, FlatPatchesBeforeTheFitAreTriedWhereTheyCanWin) {
     o.crease_angle_deg = 40;
     o.threads = 0;
     o.target_faces = 1000;
+    o.x().adaptive = false;  // the stage alone, without the default's candidates
     const SimplifyResult smooth = simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, o);
     EXPECT_EQ(smooth.report.output_faces, 1000u);
     EXPECT_GT(smooth.report.flat_rms_fit_first, 0.0);
@@ -368,9 +369,9 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     const SimplifyResult r = simplify(fandisk, trial_test_options(2000, true));
     EXPECT_EQ(r.report.output_faces, 2000u);
     EXPECT_EQ(r.report.trial_kept, "qem-flat");
-    EXPECT_GT(r.report.trial_rms_qem_flat, 0.0);
-    EXPECT_LT(r.report.trial_rms_qem_flat, std::min(r.report.trial_rms_pn, r.report.trial_rms_qem));
-    EXPECT_EQ(r.report.flat_rms_after, r.report.trial_rms_qem_flat);
+    EXPECT_GT(test::candidate(r.report, "qem-flat").rms, 0.0);
+    EXPECT_LT(test::candidate(r.report, "qem-flat").rms, std::min(test::candidate(r.report, "pn").rms, test::candidate(r.report, "qem").rms));
+    EXPECT_EQ(r.report.flat_rms_after, test::candidate(r.report, "qem-flat").rms);
     EXPECT_TRUE(r.report.flat_first);
     EXPECT_GT(r.report.flat_faces, 1000u);
     ASSERT_TRUE(r.report.measured && flat.report.measured);
@@ -380,7 +381,7 @@ TEST(SimplifyRealMeshes, QemTrialTakesFlatQemsOwnBaseOnACadPart) {
     const SimplifyResult smooth =
         simplify(read_mesh(pnsimp::test::shared_data() + "/scan/kitten_ddg.obj").mesh, trial_test_options(1000, true));
     EXPECT_NE(smooth.report.trial_kept, "qem-flat");
-    EXPECT_EQ(smooth.report.trial_rms_qem_flat, 0.0);
+    EXPECT_EQ(test::candidate(smooth.report, "qem-flat").rms, 0.0);
 }
 
 // A near tie in the QEM trial goes to the lower maximum: on man at 3000 faces flat QEM's base
@@ -393,10 +394,10 @@ TEST(SimplifyRealMeshes, QemTrialNearTieGoesToTheLowerMaximum) {
     const SimplifyResult flat = simplify(man, trial_test_options(3000, false));
     const SimplifyResult r = simplify(man, trial_test_options(3000, true));
     EXPECT_TRUE(r.report.trial_tie);
-    EXPECT_LT(r.report.trial_rms_qem, r.report.trial_rms_pn);
-    EXPECT_LE(r.report.trial_rms_pn, 1.05 * r.report.trial_rms_qem);
+    EXPECT_LT(test::candidate(r.report, "qem").rms, test::candidate(r.report, "pn").rms);
+    EXPECT_LE(test::candidate(r.report, "pn").rms, 1.05 * test::candidate(r.report, "qem").rms);
     EXPECT_EQ(r.report.trial_kept, "pn");
-    EXPECT_LT(r.report.trial_max_pn, r.report.trial_max_qem);
+    EXPECT_LT(test::candidate(r.report, "pn").max, test::candidate(r.report, "qem").max);
     ASSERT_TRUE(r.report.measured && flat.report.measured);
     EXPECT_LT(r.report.measured_max, flat.report.measured_max);
     EXPECT_LT(r.report.measured_mean, flat.report.measured_mean);
@@ -663,4 +664,83 @@ TEST(Simplify, CliMaxErrorReportsTheMeasuredErrorAndRefusesAnImpossibleBound) {
     EXPECT_NE(bad.err.find("no simplification is within --max-error"), std::string::npos) << bad.err;
     EXPECT_FALSE(std::filesystem::exists(tmp.file("b.ply")));
     EXPECT_EQ(pnsimp::test::run_cli(in + "--max-error 0.01 --no-measure -o '" + tmp.file("c.ply") + "'").exit_code, 2);
+}
+
+// The default's sharp features, decided per mesh (docs/method.md#the-adaptive-default).
+namespace {
+
+// A unit sphere of 20,480 faces whose vertices are moved radially by noise of 0.8 % of the
+// radius (RMS; uniform, from a fixed seed): about 3,500 of its edges turn by more than 40°.
+TriangleMesh noisy_sphere() {
+    TriangleMesh m = shapes::icosphere(5);
+    std::mt19937 rng(7);
+    for (Vec3& p : m.positions) p = p * (1 + 0.008 * std::sqrt(3.0) * (2 * (double(rng()) / 4294967296.0) - 1));
+    m.normals.clear();
+    return m;
+}
+
+}  // namespace
+
+// A CAD part: a cube of 16 × 16 squares per side. Flat QEM is exact on it, the PN metric's base
+// alone is not; the default finds the 12 × 16 crease edges, keeps them in a base of its
+// candidates and measures no worse than flat QEM (both are exact to rounding).
+TEST(Simplify, DefaultFindsTheCreasesOfACadPartAndIsNoWorseThanFlatQem) {
+    const TriangleMesh cube = shapes::cube_grid(16, 2.0);
+    test::TestOptions o;
+    o.target_faces = 100;
+    o.measure = true;
+    const SimplifyResult r = simplify(cube, o);
+    o.metric = Metric::QEM;
+    const SimplifyResult flat = simplify(cube, o);
+    EXPECT_EQ(r.report.quality, "default");
+    EXPECT_TRUE(r.report.candidates_tried);
+    EXPECT_EQ(r.report.crease_edges, 12u * 16u);
+    EXPECT_EQ(r.report.crease_angle_deg, 40.0);
+    EXPECT_NE(r.report.trial_kept, "pn") << "the PN metric's base without creases is not exact";
+    ASSERT_TRUE(r.report.measured && flat.report.measured);
+    const double diag = bounding_box(cube.positions).diagonal();
+    EXPECT_LE(r.report.measured_rms, std::max(flat.report.measured_rms, 1e-9 * diag));
+    EXPECT_LE(r.report.measured_max, std::max(flat.report.measured_max, 1e-9 * diag));
+    EXPECT_EQ(test::welded_boundary_edges(tessellate(r.mesh, 4, 0, 0)), 0u);
+}
+
+// A noisy scan: its 40° edges make crease lines of 5 edges and more (as a fixed 40° finds), but
+// they zigzag, so the default's own rule (lines turning 30° or less on average) drops nearly all
+// of them (392 -> 24: the sphere's regular triangulation leaves a few straight by chance), and the
+// default's output has none: its PN surface needs no candidate.
+TEST(Simplify, DefaultKeepsNoCreaseFromTheNoiseOfAScan) {
+    const TriangleMesh scan = noisy_sphere();
+    test::TestOptions o;
+    o.target_faces = 5000;
+    o.measure = false;
+    const SimplifyResult r = simplify(scan, o);
+    EXPECT_EQ(r.report.crease_edges, 0u);
+    EXPECT_EQ(r.report.base_crease_edges, 0u);
+    EXPECT_EQ(r.report.crease_copies, 0u);
+    test::TestOptions fixed = o;
+    fixed.crease_angle_deg = 40;
+    fixed.x().base_normals = BaseNormals::Carried;  // the creases are the engine's: no fit needed
+    const std::size_t fixed_edges = simplify(scan, fixed).report.crease_edges;
+    EXPECT_GT(fixed_edges, 100u) << "the noise makes 40° lines";
+    fixed.x().crease_max_turn_deg = 30;
+    const std::size_t straight_edges = simplify(scan, fixed).report.crease_edges;
+    EXPECT_LE(10 * straight_edges, fixed_edges) << "the default's rule drops 90 % of them";
+}
+
+// A held CAD part (fandisk, 12,946 faces) at 1000: the default finds its creases and keeps a
+// base that follows them, with a measured RMS and Hausdorff distance below flat QEM's.
+TEST(SimplifyRealMeshes, DefaultOnACadPartKeepsItsCreasesAndBeatsFlatQem) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    const TriangleMesh fandisk = read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
+    test::TestOptions o;
+    o.target_faces = 1000;
+    o.measure = true;
+    const SimplifyResult r = simplify(fandisk, o);
+    o.metric = Metric::QEM;
+    const SimplifyResult flat = simplify(fandisk, o);
+    EXPECT_TRUE(r.report.candidates_tried);
+    EXPECT_GT(r.report.crease_edges, 500u);
+    ASSERT_TRUE(r.report.measured && flat.report.measured);
+    EXPECT_LT(r.report.measured_rms, flat.report.measured_rms);
+    EXPECT_LT(r.report.measured_max, flat.report.measured_max);
 }

@@ -53,6 +53,13 @@ inline SimplifyResult simplify(TriangleMesh&& m, const TestOptions& o) {
                     : pnsimp::simplify(std::move(m), static_cast<const SimplifyOptions&>(o));
 }
 
+/// The report's figures of candidate `name` (rms, max 0: not among the candidates or not measured).
+inline SimplifyReport::CandidateReport candidate(const SimplifyReport& s, const std::string& name) {
+    for (const auto& c : s.candidates)
+        if (c.name == name) return c;
+    return {name, 0, 0};
+}
+
 /// Boundary edges left after welding equal positions: 0 for a watertight tessellation of a
 /// closed base (split creases included).
 inline std::size_t welded_boundary_edges(TriangleMesh m) {

@@ -66,18 +66,20 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                                          p["rms_flat_first"].get<double>())
                            : std::string());
     }
-    if (!j["qem_trial"].is_null()) {
-        const auto& q = j["qem_trial"];
-        const double own = q["rms_qem_flat"].get<double>();
-        fmt::print(out, "  qem trial     RMS of the placed PN surface from the pn base {:.6g}, from the qem base {:.6g}{}: kept {}\n",
-                   q["rms_pn"].get<double>(), q["rms_qem"].get<double>(),
-                   own > 0 ? fmt::format(", from flat QEM's own base made flat first {:.6g}", own) : std::string(),
-                   q["kept"].get<std::string>());
+    if (!j["flat_reference"].is_null())
+        fmt::print(out, "  flat QEM      its own output, flat: RMS {:.6g}, maximum {:.6g} (what the PN surface is held to)\n",
+                   j["flat_reference"]["rms"].get<double>(), j["flat_reference"]["max"].get<double>());
+    if (!j["candidates"].is_null()) {
+        const auto& q = j["candidates"];
+        std::string tried;
+        for (const auto& c : q["tried"])
+            tried += fmt::format("{}{} {:.6g}", tried.empty() ? "" : ", ", c["name"].get<std::string>(), c["rms"].get<double>());
+        fmt::print(out, "  candidates    RMS of each placed PN surface: {}; kept {}\n", tried, q["kept"].get<std::string>());
         if (q["near_tie"].get<bool>()) {
             std::string maxima;
-            for (auto [key, name] : {std::pair{"max_pn", "pn"}, {"max_qem", "qem"}, {"max_qem_flat", "qem-flat"}})
-                if (const double m = q[key].get<double>(); m > 0)
-                    maxima += fmt::format("{}{} {:.6g}", maxima.empty() ? "" : ", ", name, m);
+            for (const auto& c : q["tried"])
+                if (c.contains("max"))
+                    maxima += fmt::format("{}{} {:.6g}", maxima.empty() ? "" : ", ", c["name"].get<std::string>(), c["max"].get<double>());
             fmt::print(out, "                RMS within {:g} %: kept the lower maximum of the same check ({})\n",
                        100 * (kTrialTieMargin - 1), maxima);
         }
@@ -96,13 +98,16 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                        from, h["trial_flat_max"].get<double>());
     }
     if (j["crease_angle"].get<double>() > 0)
-        fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more){}\n",
+        fmt::print(out, "  creases       {} input edges over {}° (on crease lines of {} input edges and {} base edges or more{}){}\n",
                    j["crease_edges"].get<std::size_t>(), j["crease_angle"].get<double>(), j["crease_min_edges"].get<std::size_t>(),
                    j["crease_min_base_edges"].get<double>(),
+                   j.value("crease_max_turn", 0.0) > 0
+                       ? fmt::format(", turning {}° or less on average", j["crease_max_turn"].get<double>())
+                       : std::string(),
                    j["base_crease_edges"].get<std::size_t>() || j["crease_copies"].get<std::size_t>()
                        ? fmt::format("; {} base edges, stored as {} split vertex copies", j["base_crease_edges"].get<std::size_t>(),
                                      j["crease_copies"].get<std::size_t>())
-                   : !j["qem_trial"].is_null() && j["qem_trial"]["kept"].get<std::string>() == "qem-flat"
+                   : !j["candidates"].is_null() && j["candidates"]["kept"].get<std::string>() == "qem-flat"
                        ? std::string("; not followed by the base kept (flat QEM's own: its flat patches draw them)")
                        : std::string());
     if (!j["measured"].is_null()) {
@@ -121,9 +126,11 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     {
         std::string parts;
         for (const auto& [name, secs] : t.items())
-            if (name != "total" && secs.get<double>() >= 0.0005)
+            if (name != "total" && name != "not_kept" && secs.get<double>() >= 0.0005)
                 parts += fmt::format("{}{} {:.3f}", parts.empty() ? "" : ", ", name, secs.get<double>());
-        fmt::print(out, "  time          {:.3f} s ({})\n", t["total"].get<double>(), parts);
+        const double lost = t.value("not_kept", 0.0);
+        fmt::print(out, "  time          {:.3f} s ({}){}\n", t["total"].get<double>(), parts,
+                   lost >= 0.0005 ? fmt::format("; {:.3f} s of it in stages not kept", lost) : std::string());
     }
     if (j.contains("tessellation"))
         fmt::print(out, "  tessellation  N = {}: {} faces -> {}\n", j["tessellation"]["factor"].get<int>(),

@@ -37,7 +37,8 @@ double memory_need_mib(std::size_t faces, bool qem, bool measure, bool error_bou
 struct Research {
     std::string preset, rule, inherit, normals, lambda_mix;
     std::vector<double> lambda;
-    std::optional<double> feature_scale, feature_percentile, max_change, boundary_weight, crease_min_base_edges;
+    std::optional<double> feature_scale, feature_percentile, max_change, boundary_weight, crease_min_base_edges,
+        crease_max_turn;
     std::optional<std::size_t> crease_min_edges;
     bool features = false, no_features = false, file_normals = false, fit_positions = false, flat_patches = false,
          no_flat_patches = false, qem_trial = false, hausdorff_pass = false;
@@ -45,7 +46,7 @@ struct Research {
     bool any() const {
         return !preset.empty() || !rule.empty() || !inherit.empty() || !normals.empty() || !lambda_mix.empty() ||
                !lambda.empty() || feature_scale || feature_percentile || max_change || boundary_weight ||
-               crease_min_base_edges || crease_min_edges || features || no_features || file_normals || fit_positions ||
+               crease_min_base_edges || crease_max_turn || crease_min_edges || features || no_features || file_normals || fit_positions ||
                flat_patches || no_flat_patches || qem_trial || hausdorff_pass;
     }
 };
@@ -101,6 +102,10 @@ void add_research_options(CLI::App* cmd, Research& r, const std::string& group) 
     opt(cmd->add_option("--crease-min-base-edges", r.crease_min_base_edges,
                         "... and lines shorter than this many base edges at the target (default 2; 0 = not by length)")
             ->check(non_negative_number()));
+    opt(cmd->add_option("--crease-max-turn", r.crease_max_turn,
+                        "... and lines turning by more than this on average (degrees; default 30 for the default's own "
+                        "creases, else 0 = any)")
+            ->check(CLI::Range(0.0, 180.0)));
 }
 
 // The knobs given, on top of the quality's own.
@@ -141,6 +146,7 @@ ExpertOptions expert_from(const Research& r, SimplifyOptions& s) {
     if (r.boundary_weight) e.boundary_weight = *r.boundary_weight;
     if (r.crease_min_edges) e.crease_min_edges = *r.crease_min_edges;
     if (r.crease_min_base_edges) e.crease_min_base_edges = *r.crease_min_base_edges;
+    if (r.crease_max_turn) e.crease_max_turn_deg = *r.crease_max_turn;
     return e;
 }
 
@@ -172,7 +178,7 @@ Command add_simplify(CLI::App& app, bool all) {
                     "or with a target, whichever stops first")
         ->check(non_negative_number());
     cmd->add_option("--quality", o->quality,
-                    "fast: flat QEM's speed; default: the PN surface fitted to the input; best: also creases at 40, "
+                    "fast: flat QEM's speed; default: the PN surface fitted to the input, with creases, flat QEM's bases and a last fit where its own measurements call for them; best: also creases at 40, "
                     "flat QEM's bases as candidates and a last fit for the furthest points, about 3x the time")
         ->check(CLI::IsMember({"fast", "default", "best"}))
         ->capture_default_str();

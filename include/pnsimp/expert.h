@@ -75,12 +75,22 @@ struct ExpertOptions {
     /// check's maximum falls for at most 1 % more RMS (docs/method.md#the-hausdorff-pass). Not
     /// with max_error.
     bool hausdorff_pass = false;
+    /// Where qem_trial and hausdorff_pass are off, both where they pay (Quality::Default;
+    /// docs/method.md#the-adaptive-default): flat QEM's own output is measured; where the PN
+    /// base's RMS is above 0.8× its RMS, candidates are built with creases (the crease angle, else
+    /// 40° on straight lines only: crease_max_turn_deg) and flat patches, and the lowest RMS is
+    /// kept; where the kept base's maximum is above flat QEM's, the Hausdorff pass runs with that
+    /// maximum as its goal. Only for a PN base with a fit, without max_error or a reference.
+    bool adaptive = false;
     /// A collapse is refused if a face around the new vertex turns by more than this (degrees).
     double max_normal_change_deg = 60.0;
     /// Crease lines of fewer input edges than this are dropped as noise (0 or 1: none dropped).
     std::size_t crease_min_edges = 5;
     /// ... and lines shorter than this many edges of the base at its target (0: not by length).
     double crease_min_base_edges = 2.0;
+    /// ... and lines turning by more than this on average where two of their edges meet (degrees,
+    /// 0: any). Unset: 30 for the adaptive default's own creases (the crease angle unset), else 0.
+    std::optional<double> crease_max_turn_deg;
     /// Weight of the boundary-preserving planes relative to one face plane (unset: 10 for QEM, 30
     /// for PN, whose planes are many more per collapse).
     std::optional<double> boundary_weight;

@@ -103,6 +103,9 @@ struct MeshInfo {
     BoundingBox bbox;
     bool manifold() const { return non_manifold_edges == 0 && non_manifold_vertices == 0; }
     bool closed() const { return boundary_edges == 0; }
+    /// Closed once the creases stored as split vertices are welded: every boundary edge is a side
+    /// of one (a simplified closed mesh with creases).
+    bool closed_up_to_creases() const { return boundary_edges == 2 * split_crease_edges; }
 };
 MeshInfo compute_info(const TriangleMesh& mesh);
 

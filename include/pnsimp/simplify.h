@@ -10,8 +10,9 @@
 //   3. move the base's vertices onto the input and give them the input's normals there;
 //   4. fit the PN surface's normals and positions to the input by least squares;
 //   5. make flat the faces where the input is flat (with creases);
-//   6. with Quality::Best, also build other candidate bases, keep the one that measures best,
-//      and refit it for its furthest points;
+//   6. where it pays (Quality::Default: decided by measuring flat QEM's own output; Best:
+//      always), also build other candidate bases, keep the one that measures best, and refit it
+//      for its furthest points;
 //   7. measure the output's error against the input.
 // Each step is a stage whose time, error and outcome the report lists.
 //
@@ -42,7 +43,10 @@ enum class Metric {
 /// How hard simplify() works for a PN base (Metric::QEM ignores it). docs/results.md measures each.
 enum class Quality {
     Fast,     ///< flat QEM's collapses and speed; the base's vertices on the input with its normals there
-    Default,  ///< the PN metric's collapses, placed on the input, the PN surface fitted to it
+    Default,  ///< the PN metric's collapses, placed on the input, the PN surface fitted to it; where
+              ///< flat QEM's own output measures close (a CAD part), its bases with the mesh's own
+              ///< creases as candidates, and a last fit where flat QEM's maximum is lower
+              ///< (docs/method.md#the-adaptive-default)
     Best,     ///< Default, plus creases at 40° unless chosen, flat QEM's bases as candidates (the lowest
               ///< measured error is kept), and a last fit for the furthest points: about 3× the time
 };
@@ -64,7 +68,8 @@ struct SimplifyOptions {
     /// Sharp features: input edges whose two faces turn by more than this angle (degrees) are
     /// creases, kept through the simplification and stored in the base as split vertices (a copy
     /// per side, each with its side's normal), so tessellate() draws them with no angle given.
-    /// 0 = none; unset: the quality's choice (Best: 40, else none).
+    /// 0 = none; unset: the quality's choice (Best: 40; Default: 40 on straight crease lines, in
+    /// its candidates only; Fast: none).
     std::optional<double> crease_angle_deg;
 
     /// Repair the input first (weld bit-identical vertices, drop degenerate and duplicate faces,
@@ -112,7 +117,8 @@ struct SimplifyReport {
     std::array<double, 3> lambda{};       ///< the PN metric's mix (Q_v, Q_w, Q_e)
     bool lambda_normalized = false, features = false;
     std::string feature_rule, feature_inheritance;
-    double crease_angle_deg = 0;
+    double crease_angle_deg = 0;    ///< of the kept base's creases (0: none)
+    double crease_max_turn_deg = 0; ///< ... on lines turning at most this much on average (0: any)
     std::size_t crease_min_edges = 0;
     double crease_min_base_edges = 0;
 
@@ -141,12 +147,19 @@ struct SimplifyReport {
     std::size_t flat_faces = 0, flat_copies = 0;
     double flat_rms_before = 0, flat_rms_after = 0, flat_rms_fit_first = 0, flat_rms_flat_first = 0;
     bool flat_first = false;
-    /// Quality::Best's candidates: the placed PN surface's RMS from the PN metric's base, flat
-    /// QEM's, and flat QEM's own base made flat first (0: not built); the maxima of those in a
-    /// near tie; which was kept ("pn", "qem", "qem-flat"; empty without candidates).
-    double trial_rms_pn = 0, trial_rms_qem = 0, trial_rms_qem_flat = 0;
-    bool trial_tie = false;
-    double trial_max_pn = 0, trial_max_qem = 0, trial_max_qem_flat = 0;
+    /// Flat QEM's own output measured flat (the adaptive default compares its PN base with it;
+    /// model units, 0: not measured).
+    double flat_reference_rms = 0, flat_reference_max = 0;
+    /// The candidate bases (Quality::Best, or the default where its PN base measured no better
+    /// than 0.8× flat QEM's RMS: candidates_tried): each one's placed PN surface's RMS (0: it
+    /// did not run through) and, in a near tie, the maximum of the same check (0: not measured);
+    /// which was kept ("pn", "pn-creases", "qem", "qem-flat"; empty without candidates).
+    struct CandidateReport {
+        std::string name;
+        double rms = 0, max = 0;
+    };
+    std::vector<CandidateReport> candidates;
+    bool candidates_tried = false, trial_tie = false;
     std::string trial_kept;
     /// Quality::Best's last fit for the furthest points: the check's maximum and RMS before and
     /// after, kept or undone, each of its two runs' maximum, whether the second (mending

@@ -59,7 +59,7 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
     creases_on_ = creases.angle_deg > 0;
     if (creases_on_) {
         std::vector<char> flags = dihedral_creases(mesh.positions, mesh.triangles, E, creases.angle_deg);
-        prune_short_crease_lines(mesh.positions, E, flags, creases.min_edges, creases.min_length);
+        prune_crease_lines(mesh.positions, E, flags, {creases.min_edges, creases.min_length, creases.max_mean_turn_deg});
         crease_edge.assign(flags.begin(), flags.end());
         for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
         for (std::uint32_t a = 0; a < nv; ++a)

@@ -20,6 +20,7 @@ struct CreaseRules {
     double angle_deg = 0;        ///< the dihedral rule's angle; 0 = no creases
     std::size_t min_edges = 5;   ///< crease lines of fewer input edges are dropped
     double min_length = 0;       ///< ... and lines shorter than this (model units)
+    double max_mean_turn_deg = 0;  ///< ... and lines turning more on average (0: any)
 };
 
 class CollapseMesh {

@@ -26,9 +26,20 @@ std::vector<char> dihedral_creases(const std::vector<Vec3>& P, const std::vector
     return crease;
 }
 
-void prune_short_crease_lines(const std::vector<Vec3>& P, const MeshEdges& E, std::vector<char>& crease,
-                              std::size_t min_edges, double min_length) {
-    if (min_edges < 2 && min_length == 0) return;
+namespace {
+
+/// The angle (radians) between two directions: 0 where a line runs straight on.
+double turn_angle(const Vec3& d1, const Vec3& d2) {
+    const double n = norm(d1) * norm(d2);
+    return n > 0 ? std::acos(std::clamp(dot(d1, d2) / n, -1.0, 1.0)) : 0.0;
+}
+
+}  // namespace
+
+void prune_crease_lines(const std::vector<Vec3>& P, const MeshEdges& E, std::vector<char>& crease,
+                        const CreaseLineRule& rule) {
+    if (rule.min_edges < 2 && rule.min_length == 0 && !(rule.max_mean_turn_deg > 0)) return;
+
     // Each vertex's edges, in edge order.
     std::size_t nv = 0;
     for (std::uint64_t k : E.edges) nv = std::max<std::size_t>(nv, MeshEdges::hi(k) + std::size_t(1));
@@ -64,22 +75,31 @@ void prune_short_crease_lines(const std::vector<Vec3>& P, const MeshEdges& E, st
                 chain.assign(1, e0);
                 seen[e0] = 1;
                 const std::uint32_t b = other(e0, a);
-                double length = norm(P[a] - P[b]);
+                double length = norm(P[a] - P[b]), turn = 0;
+                std::size_t turns = 0;
                 for (auto [prev, cur] : {std::pair{a, b}, std::pair{b, a}}) {
                     while (degree[cur] == 2) {
                         std::uint32_t next = UINT32_MAX;
                         for (std::uint32_t k = start[cur]; k < start[cur + 1]; ++k)
                             if (crease[at[k]] && other(at[k], cur) != prev) next = at[k];
-                        if (next == UINT32_MAX || seen[next]) break;
+                        if (next == UINT32_MAX) break;
+                        const std::uint32_t to = other(next, cur);
+                        // A closed line's last turn (back onto e0) counts once.
+                        if (!seen[next] || (next == e0 && cur == a)) {
+                            turn += turn_angle(P[cur] - P[prev], P[to] - P[cur]);
+                            ++turns;
+                        }
+                        if (seen[next]) break;
                         seen[next] = 1;
                         chain.push_back(next);
-                        const std::uint32_t to = other(next, cur);
                         length += norm(P[to] - P[cur]);
                         prev = cur;
                         cur = to;
                     }
                 }
-                if (chain.size() >= min_edges && length >= min_length) continue;
+                const bool straight = !(rule.max_mean_turn_deg > 0) ||
+                                      turn <= double(turns) * rule.max_mean_turn_deg * (std::numbers::pi / 180);
+                if (chain.size() >= rule.min_edges && length >= rule.min_length && straight) continue;
                 for (auto e : chain) crease[e] = 0;
                 changed = true;
             }

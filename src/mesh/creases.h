@@ -17,12 +17,19 @@ std::vector<char> dihedral_creases(const std::vector<Vec3>& positions, const std
                                    const MeshEdges& edges, double angle_deg);
 
 /// Crease lines (chains of crease edges through vertices with exactly two, between loose ends
-/// and corners) of fewer than `min_edges` edges or shorter than `min_length` are unflagged in
-/// `crease` (per edge of `edges`), repeatedly, as dropping a line can join the ones it met into
-/// one: a scan's sharp folds and a fillet's badly shaped triangles make short lines, features
-/// make long ones (docs/method.md#creases). Nothing is pruned with min_edges < 2 and min_length 0.
-void prune_short_crease_lines(const std::vector<Vec3>& positions, const MeshEdges& edges, std::vector<char>& crease,
-                              std::size_t min_edges, double min_length);
+/// and corners) of fewer than `min_edges` edges, shorter than `min_length`, or, with
+/// `max_mean_turn_deg` > 0, turning by more than that on average where two of its edges meet,
+/// are unflagged in `crease` (per edge of `edges`), repeatedly, as dropping a line can join the
+/// ones it met into one. A scan's sharp folds, its noise and a fillet's badly shaped triangles
+/// make short or zigzag lines; features make long ones that run straight or bend smoothly
+/// (docs/method.md#creases). Nothing is pruned with min_edges < 2, min_length 0 and no turn rule.
+struct CreaseLineRule {
+    std::size_t min_edges = 0;
+    double min_length = 0;
+    double max_mean_turn_deg = 0;  ///< 0: any
+};
+void prune_crease_lines(const std::vector<Vec3>& positions, const MeshEdges& edges, std::vector<char>& crease,
+                        const CreaseLineRule& rule);
 
 /// The side of an equilateral triangle whose area is the mesh's total area over `faces`: the
 /// edge length of a base of that many faces (crease lines shorter than a few of them are

@@ -13,7 +13,7 @@
 
 namespace pnsimp {
 
-CollapseResult collapse_stage(const TriangleMesh& work, std::vector<Vec3> normals, std::vector<double> weights,
+CollapseResult collapse_stage(const std::string& name, const TriangleMesh& work, std::vector<Vec3> normals, std::vector<double> weights,
                               Metric metric, double crease_angle_deg, const Targets& targets, std::size_t input_faces,
                               bool record_log, const RunContext& ctx, TriangleMesh* release) {
     const Config& c = ctx.config;
@@ -28,6 +28,7 @@ CollapseResult collapse_stage(const TriangleMesh& work, std::vector<Vec3> normal
     CreaseRules cr;
     cr.angle_deg = crease_angle_deg;
     cr.min_edges = c.crease_min_edges;
+    cr.max_mean_turn_deg = c.crease_max_turn_deg;
     if (crease_angle_deg > 0) {
         // Lines shorter than crease_min_base_edges edges of the base at its target: a feature the
         // base cannot draw with two edges only holds collapses back (docs/method.md#creases). The
@@ -53,7 +54,7 @@ CollapseResult collapse_stage(const TriangleMesh& work, std::vector<Vec3> normal
         qc.threads = c.threads;
         r = collapse_qem(work, std::move(normals), cr, ec, qc, release);
     }
-    ctx.record("collapse", metric == Metric::PN ? "pn" : "qem", seconds_since(t));
+    ctx.record("collapse", name, seconds_since(t));
     return r;
 }
 
@@ -71,101 +72,67 @@ Candidate from_engine(std::string name, CollapseResult&& r) {
 
 }  // namespace
 
-Candidate choose_candidate(Candidate pn, const TriangleMesh& work, const Targets& targets, std::size_t input_faces,
-                           const RunContext& ctx, SimplifyReport& report) {
+FlatReference flat_reference(const TriangleMesh& work, const Targets& targets, std::size_t input_faces,
+                             const RunContext& ctx, bool measure) {
+    FlatReference f;
+    f.own = from_engine("qem-flat",
+                        collapse_stage("qem-flat", work, ctx.target_normals, {}, Metric::QEM, 0.0, targets, input_faces, false, ctx));
+    if (measure) {
+        const auto t = Clock::now();
+        MeasureOptions fm = FitOptions{}.check;
+        fm.threads = ctx.config.threads;
+        fm.samples = check_samples(ctx.target.num_faces(), 16 * f.own.mesh.num_faces());  // as for its PN4 tessellation
+        const DistanceReport d = measure_distance(ctx.target, *ctx.index, f.own.mesh, fm);
+        f.rms = d.rms * ctx.scale;
+        f.max = d.max * ctx.scale;
+        ctx.record("flat reference", "qem-flat", seconds_since(t), true, 0, d.rms);
+    }
+    return f;
+}
+
+Candidate choose_candidate(std::vector<Candidate> bases, FlatReference flat, const TriangleMesh& work,
+                           const Targets& targets, std::size_t input_faces, const RunContext& ctx,
+                           SimplifyReport& report) {
     const Config& c = ctx.config;
     const double scale = ctx.scale;
-    // Flat QEM's collapses, with the same target, boundaries and creases.
-    CollapseResult qr = collapse_stage(work, ctx.target_normals, {}, Metric::QEM, c.crease_angle_deg, targets, input_faces,
-                                       false, ctx);
-    const std::vector<EdgePair> qem_creases = std::move(qr.creases);
-    Candidate qem = from_engine("qem", std::move(qr));
-    // Flat QEM's own base (its collapses without creases, its vertices where its quadrics put
-    // them) with flat patches first: on a CAD part most of its faces lie on the input's facets,
-    // where the creases' constraint and the move onto the surface cost a flat base accuracy.
-    // Only with flat patches, and with their gate.
-    const bool try_own = c.flat_patches;
-    Candidate own;
-    own.name = "qem-flat";
-    if (try_own && c.crease_angle_deg > 0) {
-        own = from_engine("qem-flat", collapse_stage(work, ctx.target_normals, {}, Metric::QEM, 0.0, targets, input_faces,
-                                                     false, ctx));
-    } else if (try_own) {
-        own.mesh = qem.mesh;  // no creases: the same collapses
-        own.engine = qem.engine;
-        own.locked_vertices = qem.locked_vertices;
-        own.crease_edges = qem.crease_edges;
+    // Flat QEM's collapses, with the same target, boundaries and creases (without creases, the
+    // flat reference's own collapses).
+    Candidate qem;
+    std::vector<EdgePair> qem_creases;
+    if (c.crease_angle_deg > 0) {
+        CollapseResult qr = collapse_stage("qem", work, ctx.target_normals, {}, Metric::QEM, c.crease_angle_deg, targets,
+                                           input_faces, false, ctx);
+        qem_creases = std::move(qr.creases);
+        qem = from_engine("qem", std::move(qr));
+    } else {
+        qem = flat.own;
+        qem.name = "qem";
     }
     // With the Hausdorff pass, flat QEM's own output as it is (flat, unplaced) is the maximum to
     // stay within (below).
-    double flat_max = std::numeric_limits<double>::infinity();
-    if (c.hausdorff_pass && try_own) {
-        MeasureOptions fm = FitOptions{}.check;
-        fm.threads = c.threads;
-        fm.samples = check_samples(ctx.target.num_faces(), 16 * own.mesh.num_faces());  // as for its PN4 tessellation
-        flat_max = measure_distance(ctx.target, *ctx.index, own.mesh, fm).max * scale;
-    }
+    const bool try_own = c.flat_patches;
+    const double flat_max = c.hausdorff_pass && try_own && flat.max > 0 ? flat.max : std::numeric_limits<double>::infinity();
     qem.mesh = place_base(std::move(qem.mesh), qem_creases, ctx, "qem", qem.placement);
-    const double rms_pn = placed_rms(pn.placement), rms_qem = placed_rms(qem.placement);
-    FlatFirst of;
-    if (try_own && std::isfinite(std::min(rms_pn, rms_qem))) {
-        move_to_surface(own.mesh, ctx.target, *ctx.index, ctx.target_normals, /*move=*/false);
-        of = flat_first_order(own.mesh, std::min(rms_pn, rms_qem), ctx, "qem-flat");
-    }
-    // The lowest RMS is kept, but a near tie goes to the lower maximum of the same check: on
-    // smooth scans flat QEM's base often won by 0.5–2 % of RMS with a much larger Hausdorff
-    // distance. The check measures each placed base as it measured it last, so its RMS is the one
-    // compared. With the Hausdorff pass the kept base then gets the pass, and if its maximum is
-    // still above flat QEM's own output's, the candidate with the lowest RMS among those within
-    // that maximum and kHausdorffSwitchMargin of the lowest RMS is kept instead and gets the pass.
-    const auto choice_start = Clock::now();
-    const char* const names[] = {"pn", "qem", "qem-flat"};
-    const double rms[] = {rms_pn, rms_qem, of.rms};
-    TriangleMesh* const meshes[] = {&pn.mesh, &qem.mesh, &own.mesh};
-    double maxima[3] = {0, 0, 0};  // model units; 0 where not measured
-    auto max_of = [&](int k) {
-        if (maxima[k] == 0)
-            maxima[k] = pn_surface_error(*meshes[k], ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
-        return maxima[k];
-    };
-    const double lowest = std::min({rms_pn, rms_qem, of.rms});
-    int pick = of.rms < std::min(rms_pn, rms_qem) ? 2 : rms_qem < rms_pn ? 1 : 0;
-    bool near[3];
-    for (int k = 0; k < 3; ++k) near[k] = std::isfinite(rms[k]) && rms[k] <= kTrialTieMargin * lowest;
-    const bool tie = near[0] + near[1] + near[2] > 1;
-    if (tie) {
-        pick = -1;
-        for (int k = 0; k < 3; ++k)
-            if (near[k] && (pick < 0 || max_of(k) < max_of(pick))) pick = k;
-    }
-    ctx.record("choice", names[pick], seconds_since(choice_start), true, 0, rms[pick] / scale);
-    std::optional<Pass> pass;
-    std::string switched_from;
-    if (c.hausdorff_pass) {
-        // Within flat QEM's maximum, the pass may cost RMS up to the switch margin of the lowest,
-        // as a switch may.
-        const double goal = std::isfinite(flat_max) ? flat_max / scale : 0, goal_rms = kHausdorffSwitchMargin * lowest / scale;
-        pass = hausdorff_pass(*meshes[pick], ctx, names[pick], goal, goal_rms);
-        if (std::isfinite(flat_max) && pass->report.max_after * scale > flat_max) {
-            int within = -1;
-            for (int k = 0; k < 3; ++k)
-                if (k != pick && rms[k] <= kHausdorffSwitchMargin * lowest && max_of(k) <= flat_max &&
-                    (within < 0 || rms[k] < rms[within]))
-                    within = k;
-            if (within >= 0) {
-                switched_from = names[pick];
-                pick = within;
-                pass = hausdorff_pass(*meshes[pick], ctx, names[pick], goal, goal_rms);
-            }
+    const std::size_t qem_crease_edges = qem.crease_edges;
+    std::vector<Candidate> all = std::move(bases);
+    all.push_back(std::move(qem));
+    std::vector<double> rms;
+    for (const Candidate& k : all) rms.push_back(placed_rms(k.placement));
+    // Flat QEM's own base (its collapses without creases, its vertices where its quadrics put
+    // them) with flat patches first: on a CAD part most of its faces lie on the input's facets,
+    // where the creases' constraint and the move onto the surface cost a flat base accuracy.
+    // Only with flat patches, and with their gate: the lowest RMS so far.
+    if (try_own) {
+        Candidate own = std::move(flat.own);
+        own.name = "qem-flat";
+        own.crease_edges = qem_crease_edges;  // found on the input, not kept by this base
+        FlatFirst of;
+        const double gate = *std::min_element(rms.begin(), rms.end());
+        if (std::isfinite(gate)) {
+            move_to_surface(own.mesh, ctx.target, *ctx.index, ctx.target_normals, /*move=*/false);
+            of = flat_first_order(own.mesh, gate, ctx, "qem-flat");
         }
-    }
-    Candidate chosen;
-    if (pick == 1) {
-        chosen = std::move(qem);
-    } else if (pick == 2) {
-        chosen = std::move(own);
-        chosen.crease_edges = qem.crease_edges;  // found on the input, not kept by this base
-        PlacementReport& p = chosen.placement;
+        PlacementReport& p = own.placement;
         p = PlacementReport{};
         p.fit_positions = ctx.fit.positions;
         p.fit_rms_before = of.fit_rms_before;
@@ -173,21 +140,115 @@ Candidate choose_candidate(Candidate pn, const TriangleMesh& work, const Targets
         p.fit_kept = of.fit_kept;
         take_flat_first(of, p);
         p.flat_rms_flat_first = of.rms;
-    } else {
-        chosen = std::move(pn);
+        all.push_back(std::move(own));
+        rms.push_back(of.rms);
     }
-    report.trial_rms_pn = rms_pn;
-    report.trial_rms_qem = rms_qem;
-    report.trial_rms_qem_flat = std::isfinite(of.rms) ? of.rms : 0;
+    // The lowest RMS is kept, but a near tie goes to the lower maximum of the same check: on
+    // smooth scans flat QEM's base often won by 0.5–2 % of RMS with a much larger Hausdorff
+    // distance. The check measures each placed base as it measured it last, so its RMS is the one
+    // compared. With the Hausdorff pass the kept base then gets the pass, and if its maximum is
+    // still above flat QEM's own output's, the candidate with the lowest RMS among those within
+    // that maximum and kHausdorffSwitchMargin of the lowest RMS is kept instead and gets the pass.
+    // Ties of RMS or maximum go to the earlier candidate.
+    const auto choice_start = Clock::now();
+    const std::size_t n = all.size();
+    std::vector<double> maxima(n, 0.0);  // model units; 0 where not measured
+    auto max_of = [&](std::size_t k) {
+        if (maxima[k] == 0)
+            maxima[k] = pn_surface_error(all[k].mesh, ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
+        return maxima[k];
+    };
+    const double lowest = *std::min_element(rms.begin(), rms.end());
+    std::size_t pick = std::size_t(std::min_element(rms.begin(), rms.end()) - rms.begin());
+    std::vector<char> near(n);
+    std::size_t near_count = 0;
+    for (std::size_t k = 0; k < n; ++k) near_count += near[k] = std::isfinite(rms[k]) && rms[k] <= kTrialTieMargin * lowest;
+    const bool tie = near_count > 1;
+    if (tie) {
+        pick = SIZE_MAX;
+        for (std::size_t k = 0; k < n; ++k)
+            if (near[k] && (pick == SIZE_MAX || max_of(k) < max_of(pick))) pick = k;
+    }
+    ctx.record("choice", all[pick].name, seconds_since(choice_start), true, 0, rms[pick] / scale);
+    std::optional<Pass> pass;
+    std::string switched_from;
+    if (c.hausdorff_pass) {
+        // Within flat QEM's maximum, the pass may cost RMS up to the switch margin of the lowest,
+        // as a switch may.
+        const double goal = std::isfinite(flat_max) ? flat_max / scale : 0, goal_rms = kHausdorffSwitchMargin * lowest / scale;
+        pass = hausdorff_pass(all[pick].mesh, ctx, all[pick].name, goal, goal_rms);
+        if (std::isfinite(flat_max) && pass->report.max_after * scale > flat_max) {
+            std::size_t within = SIZE_MAX;
+            for (std::size_t k = 0; k < n; ++k)
+                if (k != pick && rms[k] <= kHausdorffSwitchMargin * lowest && max_of(k) <= flat_max &&
+                    (within == SIZE_MAX || rms[k] < rms[within]))
+                    within = k;
+            if (within != SIZE_MAX) {
+                switched_from = all[pick].name;
+                pick = within;
+                pass = hausdorff_pass(all[pick].mesh, ctx, all[pick].name, goal, goal_rms);
+            }
+        }
+    }
+    report.candidates.clear();
+    for (std::size_t k = 0; k < n; ++k)
+        report.candidates.push_back({all[k].name, std::isfinite(rms[k]) ? rms[k] : 0, maxima[k]});
     if (pass && !pass->report.skipped) record_pass(*pass, scale, report);
     report.trial_tie = tie;
     report.hausdorff_flat_max = std::isfinite(flat_max) ? flat_max : 0;
     report.hausdorff_switched_from = switched_from;
-    report.trial_max_pn = maxima[0];
-    report.trial_max_qem = maxima[1];
-    report.trial_max_qem_flat = maxima[2];
-    report.trial_kept = names[pick];
-    return chosen;
+    report.trial_kept = all[pick].name;
+    return std::move(all[pick]);
+}
+
+Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
+                          const Targets& targets, std::size_t input_faces, const RunContext& ctx, SimplifyReport& report) {
+    const Config& c = ctx.config;
+    const double scale = ctx.scale;
+    FlatReference flat = flat_reference(work, targets, input_faces, ctx, /*measure=*/true);
+    report.flat_reference_rms = flat.rms;
+    report.flat_reference_max = flat.max;
+    const double flat_max = flat.max;
+    double lowest = placed_rms(first.placement);
+    Candidate kept = std::move(first);
+    if (!(lowest <= kCandidateGate * flat.rms)) {
+        // The PN surface is not clearly closer than flat QEM's own output (a faceted input, a
+        // coarse target): the candidates, with creases and flat patches.
+        report.candidates_tried = true;
+        Config cc = c;
+        cc.crease_angle_deg = c.candidate_crease_angle_deg;
+        cc.crease_max_turn_deg = c.candidate_crease_max_turn_deg;
+        cc.flat_patches = c.candidate_flat_patches;
+        cc.hausdorff_pass = false;
+        RunContext cctx(cc, ctx.target, ctx.target_normals);
+        cctx.index = ctx.index;
+        cctx.scale = ctx.scale;
+        cctx.fit = ctx.fit;
+        cctx.flat = ctx.flat;
+        cctx.stages = ctx.stages;
+        // The PN metric's base with creases is not among them: it cost a collapse, a fit and both
+        // orders of flat patches, and lost to flat QEM's bases wherever the gate let it run
+        // (docs/method.md#the-adaptive-default).
+        std::vector<Candidate> bases;
+        bases.push_back(std::move(kept));
+        kept = choose_candidate(std::move(bases), std::move(flat), work, targets, input_faces, cctx, report);
+        if (kept.name != "pn") {  // the candidates' creases
+            report.crease_angle_deg = cc.crease_angle_deg;
+            report.crease_max_turn_deg = cc.crease_max_turn_deg;
+        }
+        for (const auto& k : report.candidates)
+            if (k.rms > 0) lowest = std::min(lowest, k.rms);
+    }
+    // The pass where the kept base's maximum is above flat QEM's: within flat QEM's maximum it may
+    // cost RMS up to the switch margin of the lowest.
+    const double kept_max =
+        pn_surface_error(kept.mesh, ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
+    if (c.hausdorff_pass || kept_max > flat_max) {
+        const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name, flat_max / scale, kHausdorffSwitchMargin * lowest / scale);
+        if (!hp.report.skipped) record_pass(hp, scale, report);
+        report.hausdorff_flat_max = flat_max;
+    }
+    return kept;
 }
 
 }  // namespace pnsimp

@@ -30,6 +30,8 @@ ExpertOptions expert_options(const SimplifyOptions& o) {
     } else if (o.quality == Quality::Best) {
         e.qem_trial = true;
         e.hausdorff_pass = true;
+    } else {
+        e.adaptive = true;
     }
     return e;
 }
@@ -96,6 +98,13 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
     c.flat_patches = c.fit && o.metric == Metric::PN && e.flat_patches.value_or(crease > 0);
     c.qem_trial = e.qem_trial;
     c.hausdorff_pass = e.hausdorff_pass;
+    // The adaptive trials where the method allows them (a default, not a request: no refusal).
+    c.adaptive = e.adaptive && !c.qem_trial && o.metric == Metric::PN && c.collapse == Metric::PN && c.fit &&
+                 !(o.max_error > 0) && !e.reference;
+    c.candidate_crease_angle_deg = o.crease_angle_deg.value_or(kAutoCreaseAngleDeg);
+    c.candidate_crease_max_turn_deg = e.crease_max_turn_deg.value_or(o.crease_angle_deg ? 0.0 : kAutoCreaseTurnDeg);
+    c.candidate_flat_patches = e.flat_patches.value_or(c.candidate_crease_angle_deg > 0);
+    c.crease_max_turn_deg = e.crease_max_turn_deg.value_or(0.0);
     c.max_normal_change_deg = e.max_normal_change_deg;
     c.crease_min_edges = e.crease_min_edges;
     c.crease_min_base_edges = e.crease_min_base_edges;
@@ -104,6 +113,9 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
 
     if (!(c.max_normal_change_deg > 0 && c.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");
+    if (!(c.crease_max_turn_deg >= 0 && c.crease_max_turn_deg <= 180) ||
+        !(c.candidate_crease_max_turn_deg >= 0 && c.candidate_crease_max_turn_deg <= 180))
+        bad("crease maximum turn must be in [0, 180] degrees");
     if (!(c.crease_min_base_edges >= 0) || !std::isfinite(c.crease_min_base_edges))
         bad("crease minimum in base edges must be a finite number ≥ 0");
     for (Metric m : {Metric::PN, Metric::QEM})

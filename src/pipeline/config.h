@@ -19,6 +19,16 @@ inline constexpr double kHausdorffPassWeight = 30;
 /// With candidates and flat patches: a pass reaching flat QEM's maximum, or a switch to a
 /// candidate within it, may cost up to this factor of the lowest RMS.
 inline constexpr double kHausdorffSwitchMargin = 1.25;
+/// The adaptive default builds the candidates where its PN base's placed RMS is above this
+/// factor of flat QEM's own output's: there they gained most (docs/measurements.md, "The
+/// adaptive default").
+inline constexpr double kCandidateGate = 0.8;
+/// The adaptive default's own creases (the angle not given): at this angle, on lines that turn
+/// by at most kAutoCreaseTurnDeg on average. Noise and a scan's folds make zigzag lines whose
+/// edges turn by 40-90° where they meet; a CAD part's edges, tessellated, run straight or bend
+/// smoothly, under 15° on average (docs/method.md#creases).
+inline constexpr double kAutoCreaseAngleDeg = 40;
+inline constexpr double kAutoCreaseTurnDeg = 30;
 
 struct Config {
     Metric output = Metric::PN;    ///< what the result is: a PN base, or flat
@@ -50,9 +60,14 @@ struct Config {
     bool fit_positions = false;  ///< the fit moves positions too
     bool flat_patches = false;
     bool qem_trial = false, hausdorff_pass = false;
+    bool adaptive = false;                   ///< ExpertOptions::adaptive, where it applies
+    double candidate_crease_angle_deg = 40;  ///< the adaptive candidates' creases
+    double candidate_crease_max_turn_deg = 0;
+    bool candidate_flat_patches = true;      ///< ... and flat patches
     double max_normal_change_deg = 60;
     double crease_angle_deg = 0;
     std::size_t crease_min_edges = 5;
+    double crease_max_turn_deg = 0;
     double crease_min_base_edges = 2;
     std::optional<double> boundary_weight;  ///< unset: each cost model's own
     const TriangleMesh* reference = nullptr;

@@ -23,6 +23,16 @@ json measured_json(const SimplifyReport& s) {
     return j;
 }
 
+json candidates_json(const SimplifyReport& s) {
+    json list = json::array();
+    for (const auto& c : s.candidates) {
+        json j = {{"name", c.name}, {"rms", c.rms}};
+        if (c.max > 0) j["max"] = c.max;
+        list.push_back(std::move(j));
+    }
+    return {{"tried", std::move(list)}, {"kept", s.trial_kept}, {"near_tie", s.trial_tie}};
+}
+
 json repair_json(const SimplifyReport& s) {
     if (!s.repaired) return nullptr;
     const RepairReport& r = s.repair;
@@ -36,6 +46,7 @@ json repair_json(const SimplifyReport& s) {
 json stages_json(const SimplifyReport& s, json& seconds) {
     json list = json::array();
     std::map<std::string, double> by_name;
+    double not_kept = 0;  // in stages whose result was undone or not chosen
     for (const StageReport& t : s.stages) {
         json j = {{"name", t.name}, {"kept", t.kept}, {"seconds", t.seconds}};
         if (!t.candidate.empty()) j["candidate"] = t.candidate;
@@ -43,8 +54,10 @@ json stages_json(const SimplifyReport& s, json& seconds) {
         if (t.rms_after > 0) j["rms_after"] = t.rms_after;
         list.push_back(std::move(j));
         by_name[t.name] += t.seconds;
+        if (!t.kept) not_kept += t.seconds;
     }
     for (const auto& [name, t] : by_name) seconds[name] = t;
+    seconds["not_kept"] = not_kept;
     seconds["total"] = s.seconds;
     return list;
 }
@@ -72,11 +85,9 @@ std::string report_json(const SimplifyReport& s) {
         {"flat_patches", {{"faces", s.flat_faces}, {"copies", s.flat_copies}, {"rms_before", s.flat_rms_before},
                           {"rms_after", s.flat_rms_after}, {"before_fit", s.flat_first},
                           {"rms_fit_first", s.flat_rms_fit_first}, {"rms_flat_first", s.flat_rms_flat_first}}},
-        {"qem_trial", s.trial_kept.empty() ? json(nullptr)
-                                           : json{{"rms_pn", s.trial_rms_pn}, {"rms_qem", s.trial_rms_qem},
-                                                  {"rms_qem_flat", s.trial_rms_qem_flat}, {"kept", s.trial_kept},
-                                                  {"near_tie", s.trial_tie}, {"max_pn", s.trial_max_pn},
-                                                  {"max_qem", s.trial_max_qem}, {"max_qem_flat", s.trial_max_qem_flat}}},
+        {"flat_reference", s.flat_reference_rms > 0 ? json{{"rms", s.flat_reference_rms}, {"max", s.flat_reference_max}}
+                                                    : json(nullptr)},
+        {"candidates", s.trial_kept.empty() ? json(nullptr) : candidates_json(s)},
         {"hausdorff_pass", !s.hausdorff_ran ? json(nullptr)
                                             : json{{"kept", s.hausdorff_kept}, {"max_before", s.hausdorff_max_before},
                                                    {"max_after", s.hausdorff_max_after}, {"max_plain", s.hausdorff_max_plain},
@@ -95,6 +106,7 @@ std::string report_json(const SimplifyReport& s) {
         {"degenerate_input_faces_dropped", s.degenerate_input_faces},
         {"locked_vertices", s.locked_vertices},
         {"crease_angle", s.crease_angle_deg},
+        {"crease_max_turn", s.crease_max_turn_deg},
         {"crease_edges", s.crease_edges},
         {"crease_min_edges", s.crease_min_edges},
         {"crease_min_base_edges", s.crease_min_base_edges},

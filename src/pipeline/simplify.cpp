@@ -139,6 +139,7 @@ void describe_method(const Config& c, SimplifyReport& r) {
     r.feature_rule = c.feature.rule == WeightRule::Step ? "step" : "ramp";
     r.feature_inheritance = c.inheritance == WeightInheritance::Max ? "max" : "sum";
     r.crease_angle_deg = c.crease_angle_deg;
+    r.crease_max_turn_deg = c.crease_max_turn_deg;
     r.crease_min_edges = c.crease_min_edges;
     r.crease_min_base_edges = c.crease_min_base_edges;
     r.error_factor = c.error_factor;
@@ -181,7 +182,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // replay: it goes once the engine has its own (a third of flat QEM's peak memory is copies).
     const bool release = !c.reference && !c.surface && !bounded && !c.measure;
     const Targets targets = resolved_targets(c, rep.input_faces);
-    CollapseResult run = collapse_stage(p.work, std::move(p.normals), std::move(p.weights), c.collapse, c.crease_angle_deg,
+    CollapseResult run = collapse_stage(c.collapse == Metric::PN ? "pn" : "qem", p.work, std::move(p.normals), std::move(p.weights), c.collapse, c.crease_angle_deg,
                                         targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
     rep.stop = run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
     // The engine is gone: its mesh goes before the spatial index is built (the two would
@@ -204,12 +205,26 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
         kept.crease_edges = run.input_creases.size();
         kept.mesh = place_base(std::move(run.mesh), run.creases, ctx, kept.name, kept.placement);
         if (c.qem_trial) {
-            kept = choose_candidate(std::move(kept), p.work, targets, rep.input_faces, ctx, rep);
+            // Flat QEM's own base: a candidate with flat patches, the same collapses as the flat
+            // candidate without creases, and the pass's goal with the pass.
+            FlatReference flat;
+            if (c.flat_patches || c.crease_angle_deg == 0)
+                flat = flat_reference(p.work, targets, rep.input_faces, ctx, c.hausdorff_pass && c.flat_patches);
+            std::vector<Candidate> bases;
+            bases.push_back(std::move(kept));
+            kept = choose_candidate(std::move(bases), std::move(flat), p.work, targets, rep.input_faces, ctx, rep);
+            rep.candidates_tried = true;
+            rep.stop = kept.engine.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
+        } else if (c.adaptive && !kept.placement.fit_skipped) {
+            kept = adaptive_trials(std::move(kept), p.work, targets, rep.input_faces, ctx, rep);
             rep.stop = kept.engine.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
         } else if (c.hausdorff_pass && !kept.placement.fit_skipped) {
             const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name);
             if (!hp.report.skipped) record_pass(hp, p.scale, rep);
         }
+        // The stages of the candidates not chosen made nothing of the output.
+        for (StageReport& s : rep.stages)
+            if (!s.candidate.empty() && s.candidate != kept.name) s.kept = false;
         if (c.measure) {
             const auto t = Clock::now();
             error = measure_as_used(kept.mesh, ctx, c.error_samples ? c.error_samples : kOutputSamples);
