@@ -149,6 +149,51 @@ TEST(MeshIO, GltfNodeTransformsAreApplied) {
     EXPECT_EQ(r.mesh.positions[2], (Vec3{10, 2, 0}));
 }
 
+// A .gltf's external files resolve only inside its folder: a buffer URI that climbs out with
+// `..` (to a file that exists and would parse as vertex data), an absolute path and a URI
+// scheme other than data: are refused by name; the same buffer beside the file is read.
+TEST(MeshIO, GltfExternalFilesStayInsideTheAssetsFolder) {
+    TempDir tmp;
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::string bin(reinterpret_cast<const char*>(pos), 36);
+    pnsimp::test::write_text(tmp.file("outside.bin"), bin);
+    std::filesystem::create_directory(tmp.file("asset"));
+    pnsimp::test::write_text(tmp.file("asset/inside.bin"), bin);
+    const auto gltf = [&](const std::string& uri) {
+        const std::string path = tmp.file("asset/t.gltf");
+        pnsimp::test::write_text(path, R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+          "nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+          "buffers":[{"uri":")" + uri + R"(","byteLength":36}],"bufferViews":[{"buffer":0,"byteLength":36}],
+          "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}]})");
+        return path;
+    };
+    EXPECT_EQ(read_mesh(gltf("inside.bin")).mesh.num_vertices(), 3u);
+    const auto refused = [&](const std::string& uri, const std::string& why) {
+        try {
+            read_mesh(gltf(uri));
+            ADD_FAILURE() << uri << " was read";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Parse) << uri;
+            EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << uri << ": " << e.what();
+            EXPECT_NE(std::string(e.what()).find("t.gltf"), std::string::npos) << e.what();
+        }
+    };
+    refused("../outside.bin", "outside the asset's folder");
+    refused("sub/../../outside.bin", "outside the asset's folder");
+    refused(tmp.file("outside.bin"), "outside the asset's folder");
+    refused("file:///etc/passwd", "URI scheme other than data:");
+}
+
+// pnsimp tessellate skips a face with a repeated corner (it has no patch) and says so on stderr.
+TEST(MeshIO, TessellateNamesTheFacesItSkips) {
+    TempDir tmp;
+    pnsimp::test::write_text(tmp.file("d.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nf 2 2 4\n");
+    const auto r = pnsimp::test::run_cli("tessellate '" + tmp.file("d.obj") + "' -o '" + tmp.file("t.ply") + "' --factor 2");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("1 of 3 faces have a repeated corner and are skipped"), std::string::npos) << r.err;
+    EXPECT_EQ(read_mesh(tmp.file("t.ply")).mesh.num_faces(), 2u * 4u);
+}
+
 TEST(MeshIO, StlWeldsBitIdenticalCorners) {
     TempDir tmp;
     pnsimp::test::write_text(tmp.file("a.stl"),

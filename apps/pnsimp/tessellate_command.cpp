@@ -1,6 +1,7 @@
 // pnsimp tessellate: the PN surface of a base mesh as triangles.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -66,6 +67,12 @@ Command add_tessellate(CLI::App& app, bool all) {
         if (o->file_normals && !r.mesh.has_normals())
             throw Error(ErrorKind::InvalidArgument, o->in + ": --file-normals given but the file has no per-vertex normals");
         if (!used_file) r.mesh.normals = angle_weighted_normals(r.mesh);
+        // tessellate() skips faces with a repeated corner (they have no patch): say so.
+        const auto skipped = std::count_if(r.mesh.triangles.begin(), r.mesh.triangles.end(),
+                                           [](const Triangle& t) { return is_degenerate(t); });
+        if (skipped > 0 && !o->quiet)
+            fmt::print(stderr, "warning: {}: {} of {} faces have a repeated corner and are skipped (no patch to draw)\n",
+                       o->in, skipped, r.mesh.num_faces());
         const auto t0 = Clock::now();
         const TriangleMesh out = tessellate(r.mesh, n, o->threads, o->crease);
         const double dt = seconds_since(t0);

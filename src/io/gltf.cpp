@@ -4,9 +4,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -113,27 +116,57 @@ bool ignore_images(tinygltf::Image*, const int, std::string*, std::string*, int,
     return true;  // geometry only: images are neither decoded nor needed
 }
 
-// External buffers of a .gltf: regular files only, no shell-style expansion of the URI (tinygltf's
-// default expands it with wordexp), at most 2 GiB each (tinygltf's sizes are 32-bit).
-bool regular_file_exists(const std::string& path, void*) {
+// External files of a glTF (buffers, images) resolve only inside the asset's folder: a URI with
+// `..` that leaves it, an absolute path elsewhere or a scheme other than data: (tinygltf decodes
+// data: itself) is refused by name, so that a crafted file cannot make pnsimp read another file
+// as vertex data. Regular files only, no shell-style expansion of the URI (tinygltf's default
+// expands it with wordexp), at most 2 GiB each (tinygltf's sizes are 32-bit).
+struct AssetFolder {
+    std::filesystem::path root;  // canonical
+};
+
+// Empty if `path` may be read, else why not.
+std::string outside_reason(const std::string& path, const AssetFolder& folder) {
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::weakly_canonical(std::filesystem::path(path), ec);
+    if (ec) return "cannot resolve";
+    const std::filesystem::path rel = p.lexically_relative(folder.root);
+    if (rel.empty() || *rel.begin() == "..") return "outside the asset's folder " + folder.root.string();
+    const std::string first = rel.begin()->string();
+    const auto colon = first.find(':');
+    if (colon != std::string::npos && colon > 0 &&
+        std::all_of(first.begin(), first.begin() + std::ptrdiff_t(colon),
+                    [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '+' || ch == '-' || ch == '.'; }))
+        return "a URI scheme other than data: (" + first.substr(0, colon) + ":)";
+    return {};
+}
+
+// True for any path inside the folder or not, so that the read below names the refusal (tinygltf
+// would only say "not found").
+bool file_exists(const std::string& path, void* folder) {
+    if (!outside_reason(path, *static_cast<const AssetFolder*>(folder)).empty()) return true;
     struct stat st;
     return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 std::string no_expansion(const std::string& path, void*) { return path; }
-bool read_regular_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+bool read_regular_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* folder) {
+    if (const std::string why = outside_reason(path, *static_cast<const AssetFolder*>(folder)); !why.empty()) {
+        if (err) *err += "external file " + path + " refused: " + why + "\n";
+        return false;
+    }
     struct stat st;
     if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-        if (err) *err += "external buffer " + path + " is not a readable regular file\n";
+        if (err) *err += "external file " + path + " is not a readable regular file\n";
         return false;
     }
     if (std::uint64_t(st.st_size) > (std::uint64_t(1) << 31)) {
-        if (err) *err += "external buffer " + path + " is larger than 2 GiB\n";
+        if (err) *err += "external file " + path + " is larger than 2 GiB\n";
         return false;
     }
     std::ifstream in(path, std::ios::binary);
     out->resize(std::size_t(st.st_size));
     if (!in.read(reinterpret_cast<char*>(out->data()), std::streamsize(out->size()))) {
-        if (err) *err += "cannot read external buffer " + path + "\n";
+        if (err) *err += "cannot read external file " + path + "\n";
         return false;
     }
     return true;
@@ -148,7 +181,10 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(ignore_images, nullptr);
-    loader.SetFsCallbacks({regular_file_exists, no_expansion, read_regular_file, refuse_write, nullptr});
+    std::error_code ec;
+    AssetFolder folder{std::filesystem::weakly_canonical(base_dir.empty() ? std::filesystem::path(".") : std::filesystem::path(base_dir), ec)};
+    if (ec) throw Error(ErrorKind::Io, source + ": cannot resolve its folder " + base_dir);
+    loader.SetFsCallbacks({file_exists, no_expansion, read_regular_file, refuse_write, &folder});
     if (data.size() > 0xffffffffu) throw Error(ErrorKind::Unsupported, source + ": glTF data larger than 4 GiB");
     tinygltf::Model model;
     std::string err, warn;
