@@ -17,7 +17,7 @@
 // the old cells without re-running the rest.
 //
 //   pnsimp_experiment --data ../shared/data --out bench/results/experiment.jsonl
-//                     [--samples 300000] [--targets 1000,2000,3000,5000,1%] [--only NAME,...]
+//                     [--samples 150000] [--targets 1000,2000,3000,5000,1%] [--only NAME,...]
 // CGAL's Garland–Heckbert policies inline Eigen code that GCC 12 flags as maybe-uninitialized;
 // the warning is in third-party headers, not here.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -116,7 +116,7 @@ std::size_t referenced_vertices(const TriangleMesh& m) {
 int main(int argc, char** argv) {
     std::setvbuf(stderr, nullptr, _IOLBF, 0);
     std::string data = "../shared/data", out_path = "bench/results/experiment.jsonl", targets_arg = "1000,2000,3000,5000,1%";
-    std::size_t samples = 300000;
+    std::size_t samples = 150000;  // as bench/results/experiment.jsonl was measured: its cells are kept
     std::set<std::string> only;
     for (int i = 1; i < argc; i += 2) {
         const std::string a = argv[i];
@@ -243,11 +243,13 @@ int main(int argc, char** argv) {
                 v["bytes"] = (pn_base ? 24 : 12) * referenced_vertices(m) + 12 * m.num_faces();  // docs/method.md#measuring-the-output, storage
                 cell["variants"][key] = v;
             };
+            SimplifyReport last;  // of the last simplify_timed call
             auto simplify_timed = [&](Variant v, double& secs) {
                 v.o.target_faces = target;
                 const auto t0 = Clock::now();
                 SimplifyResult r = simplify(in, v.o, v.x);
                 secs = seconds(t0);
+                last = r.report;
                 return r.mesh;
             };
             double s = 0;
@@ -345,6 +347,11 @@ int main(int argc, char** argv) {
                 pnm.x = expert_options(pnm.o);
                 const TriangleMesh cm = simplify_timed(pnm, s);
                 record("m_pn_adaptive_default_pn4", tessellate(cm, 4, 0, 0.0), s, true, false);  // split edges
+                auto& v = cell["variants"]["m_pn_adaptive_default_pn4"];
+                v["candidates_tried"] = last.candidates_tried;
+                v["kept"] = last.trial_kept.empty() ? "pn" : last.trial_kept;
+                v["hausdorff_kept"] = last.hausdorff_kept;
+                v["crease_edges"] = last.base_crease_edges;
             }
             if (row["cat"] == "cad" && want({"w_pn_fitpos_crease40_pn4"})) {
                 Variant pnc = raw;

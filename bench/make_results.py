@@ -25,7 +25,9 @@ NAMES = {
     "v_pn_fitpos_pn2": "pn, fitted normals and positions, raw λ + PN2", "v_pn_fitpos_pn4": "pn, fitted normals and positions, raw λ + PN4",
     "v_pn_fitpos_pn8": "pn, fitted normals and positions, raw λ + PN8",
     "w_pn_fitpos_crease40_pn4": "pn, fitted normals and positions, raw λ, crease rule 40° + PN4",
-    "x_pn_fitpos_lnorm_pn4": "pn default (fitted normals and positions, normalized λ) + PN4",
+    "x_pn_fitpos_lnorm_pn4": "the PN base alone (fitted normals and positions, normalized λ; the default before it was adaptive) + PN4",
+    "m_pn_adaptive_default_pn4": "pn default, adaptive (`pnsimp simplify` without options) + PN4",
+    "g_cgal_lt_2x": "CGAL Lindstrom-Turk, 2x faces",
     "y_pn_default_crease40_pn4": "pn default with creases at 40° (`--crease-angle 40`, with flat patches) + PN4",
     "z_pn_default_flat_pn4": "pn default with flat patches (`--flat-patches`) + PN4",
     "q_pn_default_qemtrial_pn4": "pn default with the QEM trial (`--qem-trial`) + PN4",
@@ -82,22 +84,24 @@ out.append("# Results: the paper's experiment, reproduced\n")
 # The one-screen summary first: the quality levels against the flat peers, by kind of mesh.
 CATS = (("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD parts"), ("dirty", "dirty inputs"))
 SUMMARY = (
-    ("default vs flat QEM, same faces", "x_pn_fitpos_lnorm_pn4", "a_qem_flat", "mean_rel", False),
-    ("default vs CGAL Lindstrom–Turk", "x_pn_fitpos_lnorm_pn4", "g_cgal_lt", "mean_rel", False),
-    ("default vs flat QEM at 2× faces (equal vertex storage)", "x_pn_fitpos_lnorm_pn4", "qem_flat_2x", "mean_rel", False),
-    ("default: Hausdorff no worse than flat QEM's", "x_pn_fitpos_lnorm_pn4", "a_qem_flat", "max_rel", True),
-    ("best vs flat QEM, same faces", "t_pn_crease40_qemtrial_hausdorff_pn4", "a_qem_flat", "mean_rel", False),
-    ("best vs CGAL Lindstrom–Turk", "t_pn_crease40_qemtrial_hausdorff_pn4", "g_cgal_lt", "mean_rel", False),
+    ("default vs flat QEM, same faces", "m_pn_adaptive_default_pn4", "a_qem_flat", "rms_rel", False),
+    ("default vs CGAL Lindstrom–Turk", "m_pn_adaptive_default_pn4", "g_cgal_lt", "rms_rel", False),
+    ("default: Hausdorff no worse than flat QEM's", "m_pn_adaptive_default_pn4", "a_qem_flat", "max_rel", True),
+    ("default vs flat QEM at 2× faces (equal vertex storage)", "m_pn_adaptive_default_pn4", "qem_flat_2x", "rms_rel", False),
+    ("default vs CGAL Lindstrom–Turk at 2× faces", "m_pn_adaptive_default_pn4", "g_cgal_lt_2x", "rms_rel", False),
+    ("default vs meshoptimizer", "m_pn_adaptive_default_pn4", "f_meshopt", "rms_rel", False),
+    ("the PN base alone (the old default) vs flat QEM", "x_pn_fitpos_lnorm_pn4", "a_qem_flat", "rms_rel", False),
+    ("best vs flat QEM, same faces", "t_pn_crease40_qemtrial_hausdorff_pn4", "a_qem_flat", "rms_rel", False),
     ("best: Hausdorff no worse than flat QEM's", "t_pn_crease40_qemtrial_hausdorff_pn4", "a_qem_flat", "max_rel", True),
-    ("the paper's method + PN2 vs flat QEM", "e_paper_pn2", "a_qem_flat", "mean_rel", False),
-    ("flat QEM vs meshoptimizer", "a_qem_flat", "f_meshopt", "mean_rel", False),
+    ("the paper's method + PN2 vs flat QEM", "e_paper_pn2", "a_qem_flat", "rms_rel", False),
+    ("flat QEM vs meshoptimizer", "a_qem_flat", "f_meshopt", "rms_rel", False),
 )
 out.append("## In one screen\n")
 out.append(f"Every mesh of the quality split of the test data ({len({c['mesh'] for c in cells})} meshes) at 1000, 2000, 3000 "
            f"and 5000 base faces and 1 % of the input ({len(cells)} cells). PN bases are measured through their PN surface "
-           "at N = 4, flat meshes flat; *default* is `pnsimp simplify` without options, *best* `--quality best` (creases at "
-           "40°, flat QEM's bases as candidates, the Hausdorff pass). Each cell: the cells where the first has the lower "
-           "mean error (or, for Hausdorff, no higher) / the cells, and the median ratio of the two.\n")
+           "at N = 4, flat meshes flat; *default* is `pnsimp simplify` without options (docs/method.md#the-adaptive-default), "
+           "*best* `--quality best`. Each cell: the cells where the first has the lower RMS error (or, for Hausdorff, no "
+           "higher) / the cells, and the median ratio of the two.\n")
 out.append("| comparison | " + " | ".join(name for _, name in CATS) + " | all |")
 out.append("|---|" + "---|" * (len(CATS) + 1))
 for label, x, y, f, no_worse in SUMMARY:
@@ -109,10 +113,24 @@ for label, x, y, f, no_worse in SUMMARY:
         row.append(f"{w}/{n}, {statistics.median(p / q for p, q in pairs):.2f}" if pairs else "n/a")
     out.append(f"| {label} | " + " | ".join(row) + " |")
 out.append("")
-out.append("On scans the default's PN surface has about a third of flat QEM's mean error and beats flat QEM with twice "
-           "the faces in most cells; on CAD parts, whose facets flat QEM reproduces, only `--quality best` keeps up. "
-           "The paper's own method (its feature weights on) loses to flat QEM almost everywhere. The sections below give "
-           "every variant and every cell.\n")
+m = "m_pn_adaptive_default_pn4"
+if pairs_of(m, "a_qem_flat", "rms_rel", None):
+    def pct(x, y, f="rms_rel", subset=None, no_worse=False):
+        w, n, sh = share(x, y, f, subset, no_worse)
+        return f"{w}/{n} ({100 * sh:.0f} %)"
+    cad = [c for c in cells if c["cat"] == "cad"]
+    tried = [c for c in cells if c["variants"].get(m, {}).get("candidates_tried")]
+    kept = {}
+    for c in tried:
+        k = c["variants"][m].get("kept", "pn")
+        kept[k] = kept.get(k, 0) + 1
+    out.append(f"The default against the targets it was built for: RMS below flat QEM's in {pct(m, 'a_qem_flat')} of the "
+               f"cells, below CGAL Lindstrom–Turk's in {pct(m, 'g_cgal_lt')}; Hausdorff no worse than flat QEM's in "
+               f"{pct(m, 'a_qem_flat', 'max_rel', None, True)}; CAD cells with RMS no worse than flat QEM's: "
+               f"{pct(m, 'a_qem_flat', 'rms_rel', cad, True)}; at equal vertex storage, RMS below flat QEM at twice the faces "
+               f"in {pct(m, 'qem_flat_2x')} and below CGAL Lindstrom–Turk at twice the faces in {pct(m, 'g_cgal_lt_2x')}. "
+               f"Its candidates ran in {len(tried)} of {len(cells)} cells (kept: "
+               + ", ".join(f"{k} {n}" for k, n in sorted(kept.items())) + ").\n")
 out.append("Generated by `bash bench/run-experiment.sh` (it builds `pnsimp_experiment`, runs it over every mesh of the "
            "`quality` split of `../shared/data`, then runs this script). Error is pnsimp's Metro-style symmetric distance "
            f"to the input ({cells[0]['samples']:,} area samples per direction, plus edge and vertex samples for the max), "

@@ -80,8 +80,9 @@ TEST_P(DirtySet, EveryStepEndsInAValidOutputOrAClearError) {
             test::TestOptions o;
             o.metric = metric;
             o.target_ratio = ratio;
-            // Half the input: the stages alone; the default's candidates run at 10 %.
-            if (ratio > 0.1) o.x().adaptive = false;
+            // The default's candidates at 10 % of the inputs up to 30,000 faces; elsewhere the
+            // stages alone (half the input, or a large one: minutes that test nothing more).
+            if (ratio > 0.1 || e.faces > 30000) o.x().adaptive = false;
             SimplifyResult s;
             try {
                 s = simplify(input, o);

@@ -679,6 +679,16 @@ TriangleMesh noisy_sphere() {
     return m;
 }
 
+// The default's output and flat QEM's at `faces`, both measured.
+std::pair<SimplifyResult, SimplifyResult> default_and_flat_qem(const TriangleMesh& in, std::size_t faces) {
+    test::TestOptions o;
+    o.target_faces = faces;
+    o.measure = true;
+    SimplifyResult r = simplify(in, o);
+    o.metric = Metric::QEM;
+    return {std::move(r), simplify(in, o)};
+}
+
 }  // namespace
 
 // A CAD part: a cube of 16 × 16 squares per side. Flat QEM is exact on it, the PN metric's base
@@ -686,12 +696,7 @@ TriangleMesh noisy_sphere() {
 // candidates and measures no worse than flat QEM (both are exact to rounding).
 TEST(Simplify, DefaultFindsTheCreasesOfACadPartAndIsNoWorseThanFlatQem) {
     const TriangleMesh cube = shapes::cube_grid(16, 2.0);
-    test::TestOptions o;
-    o.target_faces = 100;
-    o.measure = true;
-    const SimplifyResult r = simplify(cube, o);
-    o.metric = Metric::QEM;
-    const SimplifyResult flat = simplify(cube, o);
+    const auto [r, flat] = default_and_flat_qem(cube, 100);
     EXPECT_EQ(r.report.quality, "default");
     EXPECT_TRUE(r.report.candidates_tried);
     EXPECT_EQ(r.report.crease_edges, 12u * 16u);
@@ -732,15 +737,32 @@ TEST(Simplify, DefaultKeepsNoCreaseFromTheNoiseOfAScan) {
 TEST(SimplifyRealMeshes, DefaultOnACadPartKeepsItsCreasesAndBeatsFlatQem) {
     PNSIMP_REQUIRE_SHARED_DATA();
     const TriangleMesh fandisk = read_mesh(pnsimp::test::shared_data() + "/cad/fandisk_c3d.obj").mesh;
-    test::TestOptions o;
-    o.target_faces = 1000;
-    o.measure = true;
-    const SimplifyResult r = simplify(fandisk, o);
-    o.metric = Metric::QEM;
-    const SimplifyResult flat = simplify(fandisk, o);
+    const auto [r, flat] = default_and_flat_qem(fandisk, 1000);
     EXPECT_TRUE(r.report.candidates_tried);
     EXPECT_GT(r.report.crease_edges, 500u);
     ASSERT_TRUE(r.report.measured && flat.report.measured);
     EXPECT_LT(r.report.measured_rms, flat.report.measured_rms);
     EXPECT_LT(r.report.measured_max, flat.report.measured_max);
+}
+
+// Where no candidate beats flat QEM's own output, the default outputs that mesh drawn flat: a
+// printable part of 186 faces (thingi10k 40921) at 100, whose candidates measure 0.0351 (flat
+// QEM's collapses with creases) and 0.0127 (its own base made flat first) against flat QEM's
+// 0.0125. Its PN surface lies on flat QEM's output (the same collapses in the same frame) to
+// rounding.
+TEST(SimplifyRealMeshes, DefaultFallsBackToFlatQemDrawnFlat) {
+    PNSIMP_REQUIRE_SHARED_DATA();
+    TriangleMesh part = read_mesh(pnsimp::test::shared_data() + "/thingi10k/thingi10k_40921.stl").mesh;
+    repair(part);
+    const auto [r, flat] = default_and_flat_qem(part, 100);
+    ASSERT_EQ(r.report.trial_kept, "flat");
+    for (const auto& c : r.report.candidates)
+        if (c.name != "flat") EXPECT_GT(c.rms, r.report.flat_reference_rms) << c.name;
+    EXPECT_GT(r.report.flat_faces, 0u);
+    EXPECT_EQ(r.report.output_faces, flat.report.output_faces);
+    MeasureOptions mo;
+    mo.samples = 20000;
+    const DistanceReport d = measure_distance(flat.mesh, tessellate(r.mesh, 4, 0, 0), mo);
+    // Faces whose patch is within 1e-7 of the diagonal (RMS) are left as they are (flat_patches.h).
+    EXPECT_LT(d.max, 1e-6 * d.diagonal) << "on flat QEM's mesh";
 }

@@ -98,7 +98,7 @@ enum class StopReason { Target, NoLegalCollapse, ErrorBound };
 
 /// One step of the pipeline as it ran.
 struct StageReport {
-    std::string name;       ///< "repair", "collapse", "placement", "fit", "flat patches", "choice", "hausdorff pass", "measure", ...
+    std::string name;       ///< "repair", "collapse", "placement", "fit", "flat patches", "flat reference", "choice", "maximum check", "hausdorff pass", "measure", ...
     std::string candidate;  ///< the candidate base it worked on ("pn", "qem", "qem-flat"); empty: the run's own
     double rms_before = 0, rms_after = 0;  ///< the stage's check of the PN surface (model units; 0: none)
     bool kept = true;       ///< false: its result was undone or not chosen

@@ -7,6 +7,7 @@
 
 #include "collapse/pn_cost.h"
 #include "collapse/qem_cost.h"
+#include "fit/flat_patches.h"
 #include "fit/move_to_surface.h"
 #include "fit/surface_check.h"
 #include "mesh/creases.h"
@@ -215,6 +216,7 @@ Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
         // The PN surface is not clearly closer than flat QEM's own output (a faceted input, a
         // coarse target): the candidates, with creases and flat patches.
         report.candidates_tried = true;
+        Candidate drawn_flat = flat.own;  // before the choice takes it
         Config cc = c;
         cc.crease_angle_deg = c.candidate_crease_angle_deg;
         cc.crease_max_turn_deg = c.candidate_crease_max_turn_deg;
@@ -238,11 +240,39 @@ Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
         }
         for (const auto& k : report.candidates)
             if (k.rms > 0) lowest = std::min(lowest, k.rms);
+        // Where every candidate measured above flat QEM's own output (a part of flat facets at a
+        // coarse target, where no curved patch and no placement does better), that output is
+        // the base, drawn flat: every face made flat, its edges split where its neighbours'
+        // planes differ, so that its PN surface is flat QEM's mesh and no worse than it.
+        if (lowest > flat.rms) {
+            const auto t = Clock::now();
+            FlatPatchOptions every = ctx.flat;
+            every.ratio = std::numeric_limits<double>::infinity();
+            const FlatPatchReport fr = flatten_patches(drawn_flat.mesh, ctx.target, *ctx.index, every);
+            ctx.record("drawn flat", "flat", seconds_since(t), fr.kept, fr.rms_before, fr.rms_after);
+            report.candidates.push_back({"flat", fr.rms_after * scale, 0});
+            if (fr.kept && fr.rms_after * scale < lowest) {
+                drawn_flat.name = "flat";
+                drawn_flat.placement = PlacementReport{};
+                drawn_flat.placement.flat_faces = fr.faces;
+                drawn_flat.placement.flat_copies = fr.copies;
+                drawn_flat.placement.flat_rms_before = fr.rms_before * scale;
+                drawn_flat.placement.flat_rms_after = fr.rms_after * scale;
+                kept = std::move(drawn_flat);
+                lowest = fr.rms_after * scale;
+                report.trial_kept = kept.name;
+                report.crease_angle_deg = 0;  // its edges are split where its planes meet, not by angle
+                report.crease_max_turn_deg = 0;
+            }
+        }
     }
     // The pass where the kept base's maximum is above flat QEM's: within flat QEM's maximum it may
     // cost RMS up to the switch margin of the lowest.
+    if (kept.name == "flat") return kept;  // flat QEM's own maximum already
+    const auto t = Clock::now();
     const double kept_max =
         pn_surface_error(kept.mesh, ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
+    ctx.record("maximum check", kept.name, seconds_since(t));
     if (c.hausdorff_pass || kept_max > flat_max) {
         const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name, flat_max / scale, kHausdorffSwitchMargin * lowest / scale);
         if (!hp.report.skipped) record_pass(hp, scale, report);
