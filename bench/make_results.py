@@ -155,6 +155,9 @@ out.append("A ratio below 1 means the first variant has the lower error.\n")
 ISSUE_TARGETS = (1000, 2000, 3000, 5000)
 fixed = [c for c in cells if c["target"] in ISSUE_TARGETS]
 out.append("## Beyond the paper: the fitted PN surface\n")
+out.append("In this section and below, *default* is the PN base alone (the fit of normals and positions, no creases, "
+           "no candidates): the default before it became adaptive (docs/method.md#the-adaptive-default). The "
+           "adaptive default has its own row.\n")
 out.append("Cells at 1000, 2000, 3000 and 5000 base faces (the 1 % cells left out), PN surface tessellated at N = 4, "
            "mean error unless said. Variants: *surface*, base vertices moved to the input with its smoothed normals; "
            "*fit normals*, then a least-squares fit of the normals to the input (`--normals fit`); *fit normals and "
@@ -172,7 +175,8 @@ def cellfmt(x, y, f="mean_rel", subset=None, no_worse=False):
     return f"{w}/{n} ({100 * sh:.0f} %), median ratio {med:.3f}"
 for k, label in (("s_pn_surface_pn4", "surface + PN4"), ("u_pn_fit_pn4", "fit normals + PN4"),
                  ("v_pn_fitpos_pn4", "fit normals and positions + PN4"), ("v_pn_fitpos_pn2", "fit normals and positions + PN2"),
-                 ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "**default + PN4**"),
+                 ("v_pn_fitpos_pn8", "fit normals and positions + PN8"), ("x_pn_fitpos_lnorm_pn4", "the PN base alone (the old default) + PN4"),
+                 ("m_pn_adaptive_default_pn4", "**default (adaptive) + PN4**"),
                  ("z_pn_default_flat_pn4", "default, flat patches + PN4"),
                  ("y_pn_default_crease40_pn4", "**default, creases 40° + PN4**"),
                  ("q_pn_default_qemtrial_pn4", "default, QEM trial + PN4"),
@@ -211,7 +215,7 @@ def target_lines(k, title):
                    f"target's reading): {w + len(ties)} of {n} cells = {100 * (w + len(ties)) / n:.1f} % (ties: " +
                    ", ".join(f"{c['mesh']} {c['target']}" for c in ties) + ").")
     out.append("")
-target_lines(best, "the default + PN4")
+target_lines(best, "the PN base alone (the old default) + PN4")
 if pairs_of(creased, "a_qem_flat", "mean_rel", fixed):
     target_lines(creased, "the default with `--crease-angle 40` + PN4 (creases kept, stored as split vertices; "
                           "flat patches on, as they are with any crease angle)")
@@ -319,8 +323,8 @@ out.append("")
 CATS = [("scan", "closed scans"), ("open", "open scans"), ("cad", "CAD, sharp features"), ("dirty", "dirty inputs")]
 out.append("## By kind of mesh (mean error; wins / cells, median ratio)\n")
 pairs_to_show = [("e_paper_pn2", "a_qem_flat", "(e) paper + PN2 vs (a)"), ("c_pn_pn2", "a_qem_flat", "(c) pn + PN2 vs (a)"),
-                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), (best, "a_qem_flat", "pn default + PN4 vs (a)"),
-                 (best, "g_cgal_lt", "pn default + PN4 vs (g) LT"),
+                 ("s_pn_surface_pn4", "a_qem_flat", "pn surface + PN4 vs (a)"), (best, "a_qem_flat", "the PN base alone + PN4 vs (a)"),
+                 (best, "g_cgal_lt", "the PN base alone + PN4 vs (g) LT"),
                  (best, "qem_flat_2x", "pn default + PN4 vs qem 2x faces"),
                  (creased, "a_qem_flat", "pn default, creases 40° + PN4 vs (a)"),
                  (creased, "g_cgal_lt", "pn default, creases 40° + PN4 vs (g) LT"),

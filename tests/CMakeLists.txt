@@ -59,3 +59,8 @@ target_compile_definitions(pnsimp_thread_tests PRIVATE PNSIMP_SHARED_DATA="${PRO
 add_test(NAME Layering.ModulesIncludeOnlyTheModulesBelowThem
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
 set_tests_properties(Layering.ModulesIncludeOnlyTheModulesBelowThem PROPERTIES LABELS fast)
+
+# Every docs/method.md#anchor cited in the tree is a heading there.
+add_test(NAME DocAnchors.EveryCitedAnchorOfTheMethodExists
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_anchors.cmake)
+set_tests_properties(DocAnchors.EveryCitedAnchorOfTheMethodExists PROPERTIES LABELS fast)

@@ -1,5 +1,5 @@
 // The paper's PN metric: eq. 1–5 (docs/method.md#the-pn-metric), with its midpoint sums kept per
-// edge (docs/method.md#q_w-is-kept-per-edge).
+// edge (docs/method.md#kept-midpoint-sums).
 #include "collapse/pn_cost.h"
 
 #include <algorithm>

@@ -17,7 +17,7 @@ struct PnCostConfig {
     bool normalized = true;       ///< each term over the trace of its 3×3 part before the mix
     double boundary_weight = 30;  ///< relative to one sub-triangle plane
     bool inherit_sum = false;     ///< a merged vertex's feature weight: the sum (else the larger)
-    bool cache_midpoints = true;  ///< keep each edge's Q_w (docs/method.md#q_w-is-kept-per-edge)
+    bool cache_midpoints = true;  ///< keep each edge's Q_w (docs/method.md#kept-midpoint-sums)
     int threads = 0;              ///< for the face quadrics; the result does not depend on it
 };
 
