@@ -156,7 +156,7 @@ Candidate choose_candidate(std::vector<Candidate> bases, FlatReference flat, con
     std::vector<double> maxima(n, 0.0);  // model units; 0 where not measured
     auto max_of = [&](std::size_t k) {
         if (maxima[k] == 0)
-            maxima[k] = pn_surface_error(all[k].mesh, ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
+            maxima[k] = surface_check(all[k].mesh, ctx).max * scale;
         return maxima[k];
     };
     const double lowest = *std::min_element(rms.begin(), rms.end());
@@ -222,12 +222,7 @@ Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
         cc.crease_max_turn_deg = c.candidate_crease_max_turn_deg;
         cc.flat_patches = c.candidate_flat_patches;
         cc.hausdorff_pass = false;
-        RunContext cctx(cc, ctx.target, ctx.target_normals);
-        cctx.index = ctx.index;
-        cctx.scale = ctx.scale;
-        cctx.fit = ctx.fit;
-        cctx.flat = ctx.flat;
-        cctx.stages = ctx.stages;
+        const RunContext cctx = ctx.with_config(cc);
         // The PN metric's base with creases is not among them: it cost a collapse, a fit and both
         // orders of flat patches, and lost to flat QEM's bases wherever the gate let it run
         // (docs/method.md#the-adaptive-default).
@@ -269,12 +264,13 @@ Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
     // The pass where the kept base's maximum is above flat QEM's: within flat QEM's maximum it may
     // cost RMS up to the switch margin of the lowest.
     if (kept.name == "flat") return kept;  // flat QEM's own maximum already
+    // The check is the one the pass starts from: it is not measured twice.
     const auto t = Clock::now();
-    const double kept_max =
-        pn_surface_error(kept.mesh, ctx.target, *ctx.index, 4, 0.0, FitOptions{}.check, c.threads).max * scale;
+    const DistanceReport check = surface_check(kept.mesh, ctx);
     ctx.record("maximum check", kept.name, seconds_since(t));
-    if (c.hausdorff_pass || kept_max > flat_max) {
-        const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name, flat_max / scale, kHausdorffSwitchMargin * lowest / scale);
+    if (c.hausdorff_pass || check.max * scale > flat_max) {
+        const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name, flat_max / scale, kHausdorffSwitchMargin * lowest / scale,
+                                       check);
         if (!hp.report.skipped) record_pass(hp, scale, report);
         report.hausdorff_flat_max = flat_max;
     }

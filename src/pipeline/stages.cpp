@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "fit/move_to_surface.h"
+#include "fit/surface_check.h"
 #include "mesh/creases.h"
 #include "pnsimp/pn_surface.h"
 
@@ -116,11 +117,18 @@ void take_flat_first(const FlatFirst& ff, PlacementReport& s) {
     s.flat_rms_after = ff.rms;
 }
 
-Pass hausdorff_pass(TriangleMesh& m, const RunContext& ctx, const std::string& who, double goal, double goal_rms) {
+DistanceReport surface_check(const TriangleMesh& base, const RunContext& ctx) {
+    const FitOptions& f = ctx.fit;
+    return pn_surface_error(base, ctx.target, *ctx.index, f.check_factor, f.crease_angle_deg, f.check, f.threads);
+}
+
+Pass hausdorff_pass(TriangleMesh& m, const RunContext& ctx, const std::string& who, double goal, double goal_rms,
+                    std::optional<DistanceReport> start) {
     FitOptions ho = ctx.fit;
     ho.tail_weight = kHausdorffPassWeight;
     ho.tail_goal = goal;  // frame units, as the fit's
     ho.tail_goal_rms = goal_rms;
+    ho.start = std::move(start);
     TriangleMesh other = m;
     Pass p{fit_pn_surface(m, ctx.target, *ctx.index, ho)};
     if (p.report.skipped) return p;

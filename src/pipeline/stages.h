@@ -4,6 +4,7 @@
 #pragma once
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,17 @@ struct RunContext {
     FitOptions fit;                       ///< the fit as the run uses it
     FlatPatchOptions flat;                ///< flat patches as the run uses them
     std::vector<StageReport>* stages = nullptr;
+
+    /// The same run with another config (a candidate's creases and flat patches).
+    RunContext with_config(const Config& c) const {
+        RunContext r(c, target, target_normals);
+        r.index = index;
+        r.scale = scale;
+        r.fit = fit;
+        r.flat = flat;
+        r.stages = stages;
+        return r;
+    }
 
     /// Appends a stage's report (errors in the frame's units, converted to model units here).
     void record(std::string name, const std::string& candidate, double seconds, bool kept = true, double rms_before = 0,
@@ -77,14 +89,18 @@ void take_flat_first(const FlatFirst& ff, PlacementReport& s);
 /// The Hausdorff pass (docs/method.md#the-hausdorff-pass): a last fit weighing the points
 /// furthest from the other surface, kept only if the check's maximum falls. It runs twice, with
 /// and without mending normals that end up against a face, and the lower maximum is kept.
-/// `goal`, `goal_rms` (frame units, 0 = none): see FitOptions::tail_goal.
+/// `goal`, `goal_rms` (frame units, 0 = none): see FitOptions::tail_goal. `start`: the base's
+/// check as surface_check() measured it, if the caller has it (not measured again).
 struct Pass {
     FitReport report;
     double max_plain = 0, max_mended = 0;  ///< each run's maximum after (before, if undone)
     bool mended = false;                   ///< the mended run was kept
 };
 Pass hausdorff_pass(TriangleMesh& base, const RunContext& ctx, const std::string& candidate, double goal = 0,
-                    double goal_rms = 0);
+                    double goal_rms = 0, std::optional<DistanceReport> start = std::nullopt);
+/// The fit's own check of a placed base (the PN surface at the fit's check factor against the
+/// target): what the fit and the Hausdorff pass start from.
+DistanceReport surface_check(const TriangleMesh& base, const RunContext& ctx);
 /// The pass's figures in the report (model units).
 void record_pass(const Pass& p, double scale, SimplifyReport& r);
 
