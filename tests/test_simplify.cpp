@@ -756,8 +756,11 @@ TEST(SimplifyRealMeshes, DefaultFallsBackToFlatQemDrawnFlat) {
     repair(part);
     const auto [r, flat] = default_and_flat_qem(part, 100);
     ASSERT_EQ(r.report.trial_kept, "flat");
-    for (const auto& c : r.report.candidates)
-        if (c.name != "flat") EXPECT_GT(c.rms, r.report.flat_reference_rms) << c.name;
+    for (const auto& c : r.report.candidates) {
+        if (c.name != "flat") {
+            EXPECT_GT(c.rms, r.report.flat_reference_rms) << c.name;
+        }
+    }
     EXPECT_GT(r.report.flat_faces, 0u);
     EXPECT_EQ(r.report.output_faces, flat.report.output_faces);
     MeasureOptions mo;
