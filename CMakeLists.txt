@@ -88,6 +88,7 @@ add_library(pnsimp
   src/fit/fit_pn_surface.cpp
   src/fit/flat_patches.cpp
   src/fit/sparse_cholesky.cpp
+  src/attributes/attribute_transfer.cpp
   src/pipeline/config.cpp
   src/pipeline/stages.cpp
   src/pipeline/candidates.cpp

@@ -20,6 +20,8 @@ add_executable(pnsimp_tests
   test_sparse_cholesky.cpp
   test_collapse.cpp
   test_thread_safety.cpp
+  test_attributes.cpp
+  test_attribute_io.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
 target_precompile_headers(pnsimp_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>)

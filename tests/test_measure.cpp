@@ -151,8 +151,10 @@ TEST(Measure, ClosestPointWithOrWithoutHintAgreesWithBruteForce) {
         ASSERT_LT(a.face, m.num_faces());
         const Triangle& t = m.triangles[a.face];  // the point lies on the face it names
         EXPECT_NEAR(norm(a.point - q), a.distance, 1e-12);
-        EXPECT_NEAR(brute_distance(TriangleMesh{{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]}, {{0, 1, 2}}, {}}, a.point),
-                    0.0, 1e-12);
+        TriangleMesh face;
+        face.positions = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+        face.triangles = {{0, 1, 2}};
+        EXPECT_NEAR(brute_distance(face, a.point), 0.0, 1e-12);
         for (const SurfaceIndex::Hit& h : {b, c}) {
             EXPECT_EQ(h.face, a.face);
             EXPECT_EQ(h.point, a.point);

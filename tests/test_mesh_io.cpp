@@ -98,7 +98,12 @@ TEST(MeshIO, ObjPolygonsNegativeIndicesAndCornerForms) {
     ASSERT_EQ(r.mesh.num_faces(), 4u);
     EXPECT_EQ(r.mesh.triangles[0], (Triangle{0, 1, 2}));
     EXPECT_EQ(r.mesh.triangles[1], (Triangle{0, 2, 3}));
-    EXPECT_EQ(r.mesh.triangles[2], (Triangle{0, 4, 3}));
+    // Corners without a texture coordinate, in a file with them, are vertices of their own (uv 0 0).
+    EXPECT_EQ(r.mesh.triangles[2], (Triangle{4, 5, 6}));
+    EXPECT_EQ(r.mesh.positions[4], r.mesh.positions[0]);
+    EXPECT_EQ(r.mesh.positions[6], r.mesh.positions[3]);
+    EXPECT_EQ(r.mesh.uvs.size(), 7u);
+    EXPECT_EQ(r.mesh.triangles[3], (Triangle{0, 2, 3}));
     EXPECT_FALSE(r.report.file_normals);  // not every corner carries a normal
 }
 

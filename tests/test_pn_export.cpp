@@ -123,10 +123,10 @@ struct Eval {
         return normalize(axpy(r, w * v, vec(p.c[15])));
     }
     // Does edge k of patch p (corner k → k+1) run from its `lo` end: the lower vertex index, or
-    // on a straight edge the lesser position (x, then y, then z)?
+    // on a straight or boundary edge the lesser position (x, then y, then z)?
     static bool from_corner_k(const Patch& p, int k) {
         const int a = k, b = (k + 1) % 3;
-        if (!(p.flags >> k & 1u)) return p.v[std::size_t(a)] < p.v[std::size_t(b)];
+        if (!(p.flags >> k & 1u) && !(p.flags >> (3 + k) & 1u)) return p.v[std::size_t(a)] < p.v[std::size_t(b)];
         const auto &pa = p.c[std::size_t(a)], &pb = p.c[std::size_t(b)];
         return pa[0] != pb[0] ? pa[0] < pb[0] : pa[1] != pb[1] ? pa[1] < pb[1] : pa[2] < pb[2];
     }

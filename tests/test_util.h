@@ -63,6 +63,9 @@ inline SimplifyReport::CandidateReport candidate(const SimplifyReport& s, const 
 /// Boundary edges left after welding equal positions: 0 for a watertight tessellation of a
 /// closed base (split creases included).
 inline std::size_t welded_boundary_edges(TriangleMesh m) {
+    m.uvs.clear();  // geometry only: repair keeps attribute seams
+    m.uvs1.clear();
+    m.colors.clear();
     RepairOptions ro;
     ro.orient = false;
     repair(m, ro);

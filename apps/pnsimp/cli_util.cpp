@@ -1,8 +1,11 @@
 // Checks shared by the commands.
+#include <fmt/core.h>
+
 #include <filesystem>
 
 #include "commands.h"
 #include "pnsimp/errors.h"
+#include "pnsimp/io.h"
 
 namespace pnsimp::cli {
 
@@ -12,6 +15,23 @@ void require_output_folder(const std::string& path) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec))
         throw Error(ErrorKind::Io, path + ": cannot write there: folder " + dir.string() + " does not exist");
+}
+
+ReadResult read_input(const std::string& path) {
+    ReadResult r = read_mesh(path);
+    for (const std::string& d : r.report.dropped) fmt::print(stderr, "warning: {}: not kept: {}\n", path, d);
+    return r;
+}
+
+void write_output(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
+    const WriteReport w = write_mesh(path, mesh, options);
+    for (const std::string& d : w.not_written) fmt::print(stderr, "warning: {}: not written: {}\n", path, d);
+}
+
+bool is_gltf(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".gltf" || ext == ".glb";
 }
 
 }  // namespace pnsimp::cli

@@ -9,6 +9,9 @@
 namespace pnsimp {
 struct MeshInfo;
 struct ReadReport;
+struct ReadResult;
+struct TriangleMesh;
+struct WriteOptions;
 }  // namespace pnsimp
 
 namespace pnsimp::cli {
@@ -18,6 +21,13 @@ using Command = std::function<int()>;
 /// Refuses, before any work, an output path whose folder does not exist (Error::Io naming it),
 /// so a long run does not end in a write failure after some of its files were written.
 void require_output_folder(const std::string& path);
+
+/// read_mesh, with a warning line on stderr for everything the file carried that is not kept.
+ReadResult read_input(const std::string& path);
+/// write_mesh, with a warning line on stderr for everything the format cannot hold.
+void write_output(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options);
+/// A .gltf or .glb path (not compressed): a scene in and out.
+bool is_gltf(const std::string& path);
 
 /// Option checks whose messages name the rule (CLI11's own NonNegativeNumber and PositiveNumber
 /// print the largest double as the range's top).

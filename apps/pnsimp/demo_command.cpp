@@ -24,7 +24,7 @@ Command add_demo(CLI::App& app, bool /*all*/) {
         fs::create_directories(*dir);
         const TriangleMesh shape = shapes::dome_cylinder(96);
         const std::string in_path = (fs::path(*dir) / "dome_cylinder.ply").string();
-        write_mesh(in_path, shape);
+        write_output(in_path, shape, {});
         fmt::print("Built-in input: a capped cylinder (flat bottom with a sharp rim, hemispherical dome), {}\n\n", in_path);
         print_info(in_path, compute_info(shape), nullptr);
         struct Row {
@@ -60,8 +60,8 @@ Command add_demo(CLI::App& app, bool /*all*/) {
             const std::string base = (fs::path(*dir) / ("dome_cylinder_" + v.name + ".ply")).string();
             const std::string tess = (fs::path(*dir) / ("dome_cylinder_" + v.name + "_pn4.ply")).string();
             const TriangleMesh t = tessellate(r.mesh, 4);  // the base carries its creases
-            write_mesh(base, r.mesh);
-            write_mesh(tess, t);
+            write_output(base, r.mesh, {});
+            write_output(tess, t, {});
             rows.push_back({v.name, r.report, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
             fmt::print("\n{}: base -> {} ({} faces), PN tessellation N = 4 -> {} ({} faces)\n", v.name, base, r.mesh.num_faces(),
                        tess, t.num_faces());

@@ -26,7 +26,7 @@ Command add_features(CLI::App& app, bool /*all*/) {
     cmd->add_option("--feature-rule", o->rule, "step or ramp")->check(CLI::IsMember({"step", "ramp"}))->capture_default_str();
     cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals");
     return [=] {
-        ReadResult r = read_mesh(o->in);
+        ReadResult r = read_input(o->in);
         if (!(o->file_normals && r.mesh.has_normals())) r.mesh.normals = angle_weighted_normals(r.mesh);
         FeatureOptions fo;
         fo.scale = o->scale;
@@ -45,7 +45,7 @@ Command add_features(CLI::App& app, bool /*all*/) {
         }
         const std::string ext = o->out.size() >= 4 ? o->out.substr(o->out.size() - 4) : "";
         if (ext != ".ply") throw Error(ErrorKind::InvalidArgument, o->out + ": features are written as PLY (use a .ply name)");
-        write_mesh(o->out, r.mesh, w);
+        write_output(o->out, r.mesh, w);
         std::size_t featured = 0;
         for (double x : f.weight) featured += x > 1;
         fmt::print("{}: alpha = {:.6g}; {} of {} vertices above alpha (weight > 1) -> {}\n", o->in, f.alpha, featured,

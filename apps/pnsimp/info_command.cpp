@@ -37,6 +37,9 @@ nlohmann::json info_json(const MeshInfo& i, const ReadReport* r) {
         j["polygons_triangulated"] = r->polygons_split;
         j["stl_corners_welded"] = r->welded;
         j["has_normals"] = r->file_normals;
+        j["attributes"] = r->attributes;
+        j["scene"] = r->scene.empty() ? nlohmann::json(nullptr) : nlohmann::json(r->scene);
+        j["not_kept"] = r->dropped;
     }
     return j;
 }
@@ -68,6 +71,10 @@ void print_info(const std::string& name, const MeshInfo& i, const ReadReport* r)
     fmt::print("  degenerate faces     {} (repeated index), {} zero-area\n", i.degenerate_faces, i.zero_area_faces);
     fmt::print("  misoriented edges    {}\n", i.misoriented_edges);
     if (r) fmt::print("  normals in file      {}\n", r->file_normals ? "yes" : "no");
+    if (r) fmt::print("  attributes           {}\n", r->attributes);
+    if (r && !r->scene.empty()) fmt::print("  scene                {}\n", r->scene);
+    if (r)
+        for (const std::string& d : r->dropped) fmt::print("  not kept             {}\n", d);
 }
 
 Command add_info(CLI::App& app, bool /*all*/) {
@@ -79,8 +86,10 @@ Command add_info(CLI::App& app, bool /*all*/) {
     return [=] {
         const ReadResult r = read_mesh(*path);
         const MeshInfo info = compute_info(r.mesh);
-        TriangleMesh copy = r.mesh;
-        const std::string repair_summary = repair(copy).summary();  // what simplify would repair
+        TriangleMesh copy;  // what simplify would repair: the geometry, its attributes kept aside
+        copy.positions = r.mesh.positions;
+        copy.triangles = r.mesh.triangles;
+        const std::string repair_summary = repair(copy).summary();
         if (*json) {
             nlohmann::json j = info_json(info, &r.report);
             j["file"] = *path;

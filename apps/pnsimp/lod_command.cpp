@@ -91,7 +91,7 @@ Command add_lod(CLI::App& app, bool all) {
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
 
         require_output_folder(o->prefix);
-        ReadResult r = read_mesh(o->in);
+        ReadResult r = read_input(o->in);
         LodOptions lo;
         (by_error ? lo.error_bounds : lo.face_fractions) = steps;
         lo.simplify.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
@@ -125,7 +125,7 @@ Command add_lod(CLI::App& app, bool all) {
         for (std::size_t i = 0; i < levels.size(); ++i) {
             const std::string file = manifest["levels"][i]["file"];
             register_output(file);
-            write_mesh(file, levels[i]);
+            write_output(file, levels[i], {});
             named.emplace_back(fmt::format("lod{}", i), &levels[i]);
         }
         register_output(o->prefix + ".glb");

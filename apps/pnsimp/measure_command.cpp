@@ -22,7 +22,7 @@ nlohmann::json one_side(const OneSidedDistance& d, double diag) {
 // A mesh as measured: itself, or its PN surface tessellated at `pn_factor` (defined by the
 // normals the file carries).
 TriangleMesh load_for_measure(const std::string& path, int pn_factor, double crease) {
-    ReadResult r = read_mesh(path);
+    ReadResult r = read_input(path);
     if (pn_factor <= 1) return std::move(r.mesh);
     if (!r.mesh.has_normals())
         throw Error(ErrorKind::InvalidArgument, path + ": --pn-factor needs per-vertex normals in the file (they define the PN surface)");
@@ -96,7 +96,7 @@ Command add_measure(CLI::App& app, bool all) {
                                       std::uint8_t(255 * (1 - std::abs(2 * x - 1))),
                                       std::uint8_t(255 * std::clamp(1 - 2 * x, 0.0, 1.0))};
             }
-            write_mesh(o->per_vertex, B, w);
+            write_output(o->per_vertex, B, w);
         }
         if (o->json) {
             nlohmann::json j = {{"a", o->a}, {"b", o->b}, {"pn_factor_a", o->fa}, {"pn_factor_b", o->fb},

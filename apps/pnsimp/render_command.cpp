@@ -65,7 +65,7 @@ Command add_render(CLI::App& app, bool /*all*/) {
         ro.flat_shading = o->flat;
         ro.lighting = !o->no_lighting;
         const auto t0 = Clock::now();
-        ReadResult r = read_mesh(o->in);
+        ReadResult r = read_input(o->in);
         if (o->pn_factor > 1 && !r.mesh.has_normals())
             throw Error(ErrorKind::InvalidArgument, o->in + ": --pn-factor needs per-vertex normals in the file (they define the PN surface)");
         if (!r.mesh.has_normals()) r.mesh.normals = angle_weighted_normals(r.mesh);
@@ -87,7 +87,7 @@ Command add_render(CLI::App& app, bool /*all*/) {
         } else if (o->color.rfind("error:", 0) == 0) {
             const std::string ref_path = o->color.substr(6);
             if (ref_path.empty()) throw Error(ErrorKind::InvalidArgument, "--color error:REF needs a reference mesh path");
-            const TriangleMesh ref = read_mesh(ref_path).mesh;
+            const TriangleMesh ref = read_input(ref_path).mesh;
             const double diag = bounding_box(ref.positions).diagonal();
             const SurfaceIndex index(ref);
             ro.color = ColorMode::Scalar;

@@ -150,6 +150,63 @@ ExpertOptions expert_from(const Research& r, SimplifyOptions& s) {
     return e;
 }
 
+// A glTF scene in and out: every triangle primitive simplified in its mesh's own frame, each to
+// its share of the target (its faces' share of the asset's; a ratio or an error bound applies to
+// each as it is), the rest of the asset as it was read. A share keeps every primitive at the
+// resolution the asset gave it relative to the others, is exact and needs no search; a common
+// error target is what --max-error gives.
+nlohmann::json simplify_scene(const std::string& in, const std::string& out, SimplifyOptions s,
+                              const std::optional<ExpertOptions>& expert, bool quiet) {
+    GltfScene scene = GltfScene::read(in);
+    for (const std::string& d : scene.not_carried) fmt::print(stderr, "warning: {}: not kept: {}\n", in, d);
+    std::size_t total = 0;
+    for (const auto& p : scene.primitives) total += p.geometry.num_faces();
+    const std::size_t faces = s.target_faces, vertices = s.target_vertices;
+    nlohmann::json list = nlohmann::json::array();
+    std::size_t in_faces = 0, out_faces = 0;
+    double seconds = 0;
+    for (GltfScene::Primitive& p : scene.primitives) {
+        const std::size_t n = p.geometry.num_faces();
+        SimplifyOptions ps = s;
+        if (faces) ps.target_faces = std::max<std::size_t>(1, std::size_t(std::llround(double(faces) * double(n) / double(total))));
+        if (vertices)
+            ps.target_vertices = std::max<std::size_t>(3, std::size_t(std::llround(double(vertices) * double(n) / double(total))));
+        in_faces += n;
+        const bool keep = (ps.target_faces && ps.target_faces >= n) || (ps.target_vertices && ps.target_vertices >= p.geometry.num_vertices());
+        if (keep) {  // at or below its share already
+            out_faces += n;
+            list.push_back({{"primitive", p.name}, {"input_faces", n}, {"output_faces", n}, {"kept_as_is", true}});
+            continue;
+        }
+        SimplifyResult r = expert ? simplify(p.geometry, ps, *expert) : simplify(p.geometry, ps);
+        nlohmann::json j = nlohmann::json::parse(report_json(r.report));
+        out_faces += r.mesh.num_faces();
+        seconds += r.report.seconds;
+        list.push_back({{"primitive", p.name},
+                        {"input_faces", n},
+                        {"output_faces", r.mesh.num_faces()},
+                        {"instances", p.instances},
+                        {"measured", j["measured"]},
+                        {"attributes", j["attributes"]},
+                        {"candidates", j["candidates"]}});
+        p.geometry = std::move(r.mesh);
+        if (!quiet)
+            fmt::print(stderr, "  {:<28} {:>8} -> {:>7} faces{}\n", p.name, n, p.geometry.num_faces(),
+                       r.report.measured ? fmt::format("  RMS {:.3g}, max {:.3g} (mesh units)", r.report.measured_rms, r.report.measured_max) : "");
+    }
+    scene.write(out);
+    const GltfScene::Counts c = scene.counts();
+    return {{"input", in},
+            {"output", out},
+            {"scene", {{"nodes", c.nodes}, {"meshes", c.meshes}, {"materials", c.materials}, {"textures", c.textures},
+                       {"images", c.images}, {"primitives", scene.primitives.size()}, {"not_kept", scene.not_carried}}},
+            {"budget", "each primitive its share of the target, by its faces"},
+            {"input_faces", in_faces},
+            {"output_faces", out_faces},
+            {"primitives", list},
+            {"seconds", seconds}};
+}
+
 }  // namespace
 
 Command add_simplify(CLI::App& app, bool all) {
@@ -238,7 +295,24 @@ Command add_simplify(CLI::App& app, bool all) {
         require_output_folder(o->out);
         if (o->tessellate) require_output_folder(o->tess_out);
         if (!o->pn_export.empty()) require_output_folder(o->pn_export);
-        ReadResult r = read_mesh(o->in);
+        if (is_gltf(o->in) && is_gltf(o->out)) {
+            if (o->tessellate || !o->pn_export.empty())
+                throw Error(ErrorKind::InvalidArgument, "simplify: --tessellate and --pn-export take one mesh; a glTF scene "
+                                                        "in and out is simplified primitive by primitive");
+            if (o->no_repair) s.repair.reset();
+            else s.repair = RepairOptions{o->weld};
+            s.max_error = o->max_error;
+            s.max_error_relative = !o->absolute_error;
+            const nlohmann::json j = simplify_scene(o->in, o->out, s, expert, o->quiet || o->json);
+            if (o->json) fmt::print("{}\n", j.dump(2));
+            else if (!o->quiet)
+                fmt::print(stderr, "{}: {} -> {} faces in {} primitives; {} nodes, {} materials, {} textures, {} images kept\n", o->out,
+                           j["input_faces"].get<std::size_t>(), j["output_faces"].get<std::size_t>(), j["scene"]["primitives"].get<std::size_t>(),
+                           j["scene"]["nodes"].get<std::size_t>(), j["scene"]["materials"].get<std::size_t>(),
+                           j["scene"]["textures"].get<std::size_t>(), j["scene"]["images"].get<std::size_t>());
+            return 0;
+        }
+        ReadResult r = read_input(o->in);
         if (o->max_memory > 0) {
             const double need = memory_need_mib(r.mesh.num_faces(), s.metric == Metric::QEM, s.measure, o->max_error > 0);
             if (need > o->max_memory)
@@ -281,8 +355,8 @@ Command add_simplify(CLI::App& app, bool all) {
         }
         WriteOptions w;
         w.ascii = o->ascii;
-        write_mesh(o->out, res.mesh, w);
-        if (o->tessellate) write_mesh(o->tess_out, tess, w);
+        write_output(o->out, res.mesh, w);
+        if (o->tessellate) write_output(o->tess_out, tess, w);
         if (!o->pn_export.empty()) write_file_atomically(o->pn_export, pn_bytes);
         nlohmann::json j = nlohmann::json::parse(report_json(res.report));
         j["input"] = o->in;

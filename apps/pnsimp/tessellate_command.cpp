@@ -61,7 +61,7 @@ Command add_tessellate(CLI::App& app, bool all) {
         if (o->factor == 0 && o->levels < 0) throw Error(ErrorKind::InvalidArgument, "tessellate: give --factor N or --levels K");
         const int n = o->factor ? o->factor : (1 << o->levels);
         require_output_folder(o->out);
-        ReadResult r = read_mesh(o->in);
+        ReadResult r = read_input(o->in);
         // A pnsimp base is its positions and normals together: by default they are used as read.
         const bool used_file = !o->angle_weighted && r.mesh.has_normals();
         if (o->file_normals && !r.mesh.has_normals())
@@ -78,7 +78,7 @@ Command add_tessellate(CLI::App& app, bool all) {
         const double dt = seconds_since(t0);
         WriteOptions w;
         w.ascii = o->ascii;
-        write_mesh(o->out, out, w);
+        write_output(o->out, out, w);
         if (!o->quiet)
             fmt::print("tessellated {} triangles at N = {} ({} normals) into {} vertices, {} triangles in {:.3f} s -> {}\n",
                        r.mesh.num_faces(), n, used_file ? "file" : "angle-weighted", out.num_vertices(), out.num_faces(),

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -20,6 +21,11 @@ struct ReadReport {
     std::size_t polygons_split = 0;  ///< polygons with more than 3 corners, fan-triangulated
     std::size_t welded = 0;          ///< STL only: corners merged with a bit-identical position
     bool file_normals = false;       ///< the file carried per-vertex normals (kept in mesh.normals)
+    /// What the file carried that the mesh does not hold, one line each ("2 skins", "normals
+    /// (vn): they differ between faces at a vertex"): the command line prints each as a warning.
+    std::vector<std::string> dropped;
+    std::string attributes;  ///< what the mesh carries besides positions (describe_attributes)
+    std::string scene;       ///< glTF: "3 nodes, 2 meshes (3 primitives), 4 materials, 1 texture, 1 image"
 };
 
 struct ReadResult {
@@ -53,11 +59,19 @@ struct WriteOptions {
     std::vector<std::array<std::uint8_t, 3>> vertex_colors;       ///< PLY only: empty or #V RGB
 };
 
+/// What a writer could not put in its format, one line each ("vertex colours (.stl has none)").
+struct WriteReport {
+    std::vector<std::string> not_written;
+};
+
 /// Writes by extension: .obj .ply .off .stl .gltf .glb, optionally followed by .gz.
+/// Attributes: OBJ writes uv (vt), colours ("v x y z r g b"), materials (usemtl, and mtllib for
+/// the libraries the mesh was read with, named from the output's folder); PLY uv and colours;
+/// glTF all of them; what the format cannot hold is listed in the report.
 /// The data goes to a temporary file in the same folder that is renamed over `path` only when
 /// complete, so a failure never leaves a partial file nor touches an existing one.
 /// Throws Error: Io, Unsupported.
-void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
+WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
 
 /// Writes several meshes into one glTF (.gltf) or GLB (.glb) file, each its own named mesh and
 /// node of the scene (e.g. levels of detail side by side); written like write_mesh.
@@ -65,6 +79,50 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
 void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
                        const WriteOptions& options = {});
 
+/// A glTF 2.0 asset (.gltf or .glb) kept whole, for simplifying a scene into the same scene:
+/// nodes and their transforms, materials, textures, samplers, images, cameras and animations stay
+/// as read, and only the triangles of its mesh primitives are replaced. Each triangle primitive
+/// is one TriangleMesh in its mesh's own frame (node transforms not applied), with its normals,
+/// TEXCOORD_0/1 and COLOR_0; a mesh drawn by several nodes appears once.
+class GltfScene {
+public:
+    struct Primitive {
+        std::size_t mesh = 0, primitive = 0;  ///< indices in the asset
+        std::string name;                     ///< "<mesh name or mesh_<i>>/<primitive index>"
+        int material = -1;                    ///< the asset's material index (−1: none)
+        std::size_t instances = 0;            ///< nodes of the default scene that draw its mesh
+        TriangleMesh geometry;                ///< as read; replace it, and write() writes it
+    };
+    /// Throws as read_mesh does for a glTF.
+    static GltfScene read(const std::string& path);
+    GltfScene(GltfScene&&) noexcept;
+    GltfScene& operator=(GltfScene&&) noexcept;
+    ~GltfScene();
+
+    std::vector<Primitive> primitives;
+    /// What the asset holds that the primitives' meshes do not carry (skins, morph targets,
+    /// TANGENT, other attributes, point and line primitives, extensions), one line each.
+    std::vector<std::string> not_carried;
+
+    struct Counts {
+        std::size_t nodes = 0, meshes = 0, materials = 0, textures = 0, samplers = 0, images = 0, animations = 0, skins = 0;
+    };
+    Counts counts() const;
+
+    /// Writes the asset with each primitive's current geometry, by extension (.gltf or .glb,
+    /// the other form allowed): a fresh binary buffer holds the new geometry and every buffer view
+    /// the rest of the asset still uses; attributes a primitive no longer matches (TANGENT,
+    /// skins' JOINTS/WEIGHTS, morph targets) are left out, as not_carried says. Images: those in
+    /// the binary buffer stay there; a GLB embeds external images; a .gltf names them from its
+    /// own folder. Written as write_mesh writes (temporary file, then rename).
+    /// Throws Error: Io, Unsupported (another extension).
+    void write(const std::string& path) const;
+
+private:
+    GltfScene();
+    struct Model;
+    std::unique_ptr<Model> model_;
+};
 
 struct PNExportOptions {
     /// The crease rule of the tessellation the data is for (`tessellate --crease-angle`); 0 = off.

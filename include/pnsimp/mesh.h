@@ -44,19 +44,43 @@ inline bool is_finite(const Vec3& a) {
 }
 
 using Triangle = std::array<std::uint32_t, 3>;
+/// A texture coordinate (u, v), v up: OBJ's and OpenGL's convention (glTF's v = 1 − this v).
+using Vec2 = std::array<double, 2>;
+/// A vertex colour: linear red, green, blue, alpha in [0, 1].
+using Rgba = std::array<float, 4>;
 
 /// An indexed triangle mesh. #V positions, #F triangles (counter-clockwise = outward), and
 /// either no normals or exactly #V unit vertex normals. Indices are < #V (readers guarantee it;
 /// `validate` checks it). Degenerate triangles (a repeated index) may be present after reading.
+///
+/// Attributes are per vertex, as GPUs and glTF hold them: where a texture coordinate, colour or
+/// material changes across an edge (a seam), the vertices there are stored once per side, at the
+/// same position. simplify() keeps such seams and gives each side its own values
+/// (docs/method.md#attributes).
 struct TriangleMesh {
     std::vector<Vec3> positions;
     std::vector<Triangle> triangles;
     std::vector<Vec3> normals;  ///< empty, or one unit normal per vertex
 
+    std::vector<Vec2> uvs;   ///< empty, or #V texture coordinates (glTF TEXCOORD_0, OBJ vt, PLY u v)
+    std::vector<Vec2> uvs1;  ///< empty, or #V second texture coordinates (glTF TEXCOORD_1)
+    std::vector<Rgba> colors;  ///< empty, or #V vertex colours (glTF COLOR_0, PLY red green blue alpha)
+    /// Empty, or #F indices into `materials`: the material each face is drawn with.
+    std::vector<std::uint32_t> face_materials;
+    std::vector<std::string> materials;  ///< material names (OBJ usemtl, glTF material name or "material_<i>")
+    /// OBJ: the material libraries the file named (mtllib), as absolute paths, for the writer to
+    /// name from the output's folder.
+    std::vector<std::string> material_libraries;
+
     std::size_t num_vertices() const { return positions.size(); }
     std::size_t num_faces() const { return triangles.size(); }
     bool has_normals() const { return !normals.empty() && normals.size() == positions.size(); }
+    /// Any per-vertex attribute besides normals, or per-face materials.
+    bool has_attributes() const { return !uvs.empty() || !uvs1.empty() || !colors.empty() || !face_materials.empty(); }
 };
+
+/// The attributes a mesh carries, in words ("uv, colour, 2 materials"; "none").
+std::string describe_attributes(const TriangleMesh& mesh);
 
 /// A triangle that repeats a vertex index (no surface, no edges of its own).
 inline bool is_degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
@@ -69,7 +93,8 @@ struct BoundingBox {
 BoundingBox bounding_box(const std::vector<Vec3>& positions);
 
 /// Throws Error(InvalidMesh) naming `source` if a position is NaN/Inf, an index is out of
-/// range, or normals are present with the wrong count. Cheap: O(V + F).
+/// range, normals or an attribute are present with the wrong count, an attribute is NaN/Inf or a
+/// face's material is out of range. Cheap: O(V + F).
 void validate(const TriangleMesh& mesh, const std::string& source);
 
 /// Angle-weighted vertex normals (Thürmer & Wüthrich 1998) of the triangles' geometry.
@@ -137,8 +162,9 @@ struct RepairReport {
     std::string summary() const;
 };
 
-/// Repairs `mesh` in place (normals, if any, follow their vertices). Deterministic. Non-manifold
-/// edges (three or more faces) are kept: the simplifier locks them.
+/// Repairs `mesh` in place: normals and attributes follow their vertices, materials their faces;
+/// welding merges only vertices whose attributes are equal too, so seams stay. Deterministic.
+/// Non-manifold edges (three or more faces) are kept: the simplifier locks them.
 RepairReport repair(TriangleMesh& mesh, const RepairOptions& options = {});
 
 }  // namespace pnsimp

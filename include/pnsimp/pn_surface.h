@@ -101,8 +101,10 @@ std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, con
 /// V + E(N−1) + F(N−1)(N−2)/2 vertices and F·N² triangles, with unit normals from the normal
 /// patch. Degenerate base triangles (a repeated index) are skipped and not counted in F.
 /// N = 1 returns the base triangles with their normals. A base's creases stored as split vertices
-/// (pnsimp::simplify's bases) are straight creases. `threads` 0 means all cores; the output is
-/// identical for any thread count.
+/// (pnsimp::simplify's bases) are straight creases. Texture coordinates and colours are
+/// interpolated linearly over each patch (edge points along their edge), and each sub-triangle
+/// keeps its base face's material. `threads` 0 means all cores; the output is identical for any
+/// thread count.
 /// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 0);
 

@@ -98,7 +98,7 @@ enum class StopReason { Target, NoLegalCollapse, ErrorBound };
 
 /// One step of the pipeline as it ran.
 struct StageReport {
-    std::string name;       ///< "repair", "collapse", "placement", "fit", "flat patches", "flat reference", "choice", "maximum check", "hausdorff pass", "measure", ...
+    std::string name;       ///< "attribute source", "repair", "collapse", "placement", "fit", "flat patches", "flat reference", "choice", "maximum check", "hausdorff pass", "measure", "attributes", ...
     std::string candidate;  ///< the candidate base it worked on ("pn", "qem", "qem-flat"); empty: the run's own
     double rms_before = 0, rms_after = 0;  ///< the stage's check of the PN surface (model units; 0: none)
     bool kept = true;       ///< false: its result was undone or not chosen
@@ -128,6 +128,10 @@ struct SimplifyReport {
     std::size_t degenerate_input_faces = 0;  ///< repeated-index faces dropped before simplifying
     std::size_t locked_vertices = 0;         ///< on non-manifold edges or vertices: never moved
     std::string normals_source;              ///< "angle-weighted", "file" or "unused"
+    /// The input's attributes (describe_attributes; empty: none), the seam edges the collapses
+    /// kept, and the vertex copies the output's seams added (docs/method.md#attributes).
+    std::string attributes;
+    std::size_t attribute_seam_edges = 0, attribute_copies = 0;
 
     // The collapses.
     std::size_t crease_edges = 0;  ///< input crease edges kept (over the angle, on long enough lines)

@@ -54,19 +54,26 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
         if (E.edge_uses[e] == 1) boundary[a] = boundary[b] = 1;
         if (E.edge_uses[e] > 2) locked[a] = locked[b] = 1;  // non-manifold edge
     }
-    // Creases (docs/method.md#creases): the dihedral rule on the input, short lines pruned.
+    // Creases (docs/method.md#creases): the dihedral rule on the input, short lines pruned; and
+    // the attribute seams (docs/method.md#attributes), which constrain collapses as creases do
+    // but split no normal.
     crease_degree.assign(nv, 0);
-    creases_on_ = creases.angle_deg > 0;
-    if (creases_on_) {
+    creases_on_ = creases.angle_deg > 0 || !creases.seams.empty();
+    crease_edge.assign(num_edges_, 0);
+    if (creases.angle_deg > 0) {
         std::vector<char> flags = dihedral_creases(mesh.positions, mesh.triangles, E, creases.angle_deg);
         prune_crease_lines(mesh.positions, E, flags, {creases.min_edges, creases.min_length, creases.max_mean_turn_deg});
-        crease_edge.assign(flags.begin(), flags.end());
+        for (std::uint32_t e = 0; e < num_edges_; ++e) crease_edge[e] = flags[e] ? kCrease : 0;
+    }
+    for (const EdgePair& s : creases.seams) {
+        const std::uint32_t e = edge_id(s[0], s[1]);
+        if (e != UINT32_MAX) crease_edge[e] = char(crease_edge[e] | kSeam);
+    }
+    if (creases_on_) {
         for (std::uint32_t v = 0; v < nv; ++v) update_crease_degree(v);
         for (std::uint32_t a = 0; a < nv; ++a)
             for (const Neighbor& n : neighbors[a])
-                if (a < n.v && crease_edge[n.edge]) input_creases_.push_back({a, n.v});
-    } else {
-        crease_edge.assign(num_edges_, 0);
+                if (a < n.v && (crease_edge[n.edge] & kCrease)) input_creases_.push_back({a, n.v});
     }
     mark.assign(nv, 0);
     region_normal.assign(nv, Vec3{});
@@ -129,7 +136,7 @@ const std::vector<CollapseMesh::MergedEdge>& CollapseMesh::collapse(std::uint32_
         const std::uint32_t existing = edge_id(keep, ng.v);
         if (existing != UINT32_MAX) {
             merged_.push_back({existing, ng.edge});
-            crease_edge[existing] = crease_edge[existing] || crease_edge[ng.edge];
+            crease_edge[existing] = char(crease_edge[existing] | crease_edge[ng.edge]);
         } else {
             nk.push_back({ng.v, ng.edge});
             np.push_back({keep, ng.edge});
@@ -159,7 +166,7 @@ std::vector<EdgePair> CollapseMesh::extract_creases() const {
     for (std::uint32_t a = 0; a < pos.size(); ++a)
         if (vertex_alive[a])
             for (const Neighbor& n : neighbors[a])
-                if (a < n.v && crease_edge[n.edge]) out.push_back({remap[a], remap[n.v]});
+                if (a < n.v && (crease_edge[n.edge] & kCrease)) out.push_back({remap[a], remap[n.v]});
     return out;
 }
 

@@ -21,6 +21,9 @@ struct CreaseRules {
     std::size_t min_edges = 5;   ///< crease lines of fewer input edges are dropped
     double min_length = 0;       ///< ... and lines shorter than this (model units)
     double max_mean_turn_deg = 0;  ///< ... and lines turning more on average (0: any)
+    /// Attribute seams (vertex pairs of the input): kept as creases are, but not creases of the
+    /// surface (input_creases() and extract_creases() leave them out).
+    std::vector<EdgePair> seams;
 };
 
 class CollapseMesh {
@@ -83,7 +86,7 @@ public:
     /// carried normals (none if given none).
     TriangleMesh extract() const;
     /// The input's crease edges after pruning (input indices), and the current ones in the
-    /// indices of extract().
+    /// indices of extract() (seams not among them).
     const std::vector<EdgePair>& input_creases() const { return input_creases_; }
     std::vector<EdgePair> extract_creases() const;
 
@@ -92,7 +95,8 @@ public:
     BigVector<Vec3> region_normal;  ///< Σ 2·area·n of the input faces merged into each vertex
     BigVector<Triangle> tri;
     BigVector<char> face_alive, vertex_alive, locked, boundary;
-    BigVector<char> crease_edge;            ///< per edge id
+    static constexpr char kCrease = 1, kSeam = 2;
+    BigVector<char> crease_edge;            ///< per edge id: kCrease | kSeam, 0 for neither
     BigVector<std::uint8_t> crease_degree;  ///< crease edges at each vertex (capped at 255)
     std::vector<std::vector<std::uint32_t>> vertex_faces;
     std::vector<std::vector<Neighbor>> neighbors;

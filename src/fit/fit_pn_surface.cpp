@@ -216,7 +216,7 @@ private:
                 col += 2;
                 ++rep.free_normals;
             }
-            if (!o_.positions || boundary_[v]) continue;
+            if (!o_.positions || boundary_[v] || (o_.held && o_.held->holds(base_.positions[v]))) continue;
             if (group_.empty()) {  // crease vertices and copies stay
                 if (crease) continue;
                 position_col_[v] = col;

@@ -13,6 +13,7 @@
 #pragma once
 #include <optional>
 
+#include "fit/held_points.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
 
@@ -25,6 +26,8 @@ struct FitOptions {
     /// the welded surface's boundary stay. Its normals do not move (an angle-rule crease's sector
     /// normals follow its faces). Off: every copy of a split point is held like a boundary.
     bool crease_positions = false;
+    /// With `positions`: vertices at these points stay where they are (attribute seams).
+    const HeldPoints* held = nullptr;
     /// A vertex whose updated normal points against one of its faces, while its faces are
     /// fine, takes its faces' area-weighted normal instead of losing its whole update (off:
     /// the update is undone).

@@ -8,7 +8,7 @@
 namespace pnsimp {
 
 std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const SurfaceIndex& index,
-                            const std::vector<Vec3>& input_normals, bool move) {
+                            const std::vector<Vec3>& input_normals, bool move, const HeldPoints* held) {
     const std::size_t nv = base.num_vertices();
     std::vector<Vec3> target(nv), normal(nv);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -34,7 +34,7 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
     std::size_t refused = 0;
     for (std::size_t i = 0; i < nv; ++i) {  // in index order: deterministic
         const Vec3 old = base.positions[i];
-        bool ok = true;
+        bool ok = !(held && held->holds(old));
         for (std::uint32_t k = vf.begin(i); k < vf.end(i); ++k) {
             const Triangle& t = base.triangles[vf.faces[k]];
             auto at = [&](std::uint32_t v) { return v == i ? target[i] : base.positions[v]; };
@@ -43,7 +43,7 @@ std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const
             if (!(dot(before, after) > 0)) ok = false;
         }
         if (ok) base.positions[i] = target[i];
-        else {
+        else if (!(held && held->holds(old))) {
             base.positions[i] = old;
             ++refused;
         }

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "fit/held_points.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
 
@@ -14,8 +15,9 @@ namespace pnsimp {
 /// vanishes). A move that would turn a face around the vertex by 90° or more, or leave it without
 /// area, is not made (the vertex keeps its place and still gets the normal). Vertices are taken
 /// in index order, each against the positions its predecessors reached. With `move` false only
-/// the normals are set. Returns how many moves were refused.
+/// the normals are set; vertices at `held` points keep their place too. Returns how many moves
+/// were refused.
 std::size_t move_to_surface(TriangleMesh& base, const TriangleMesh& input, const SurfaceIndex& index,
-                            const std::vector<Vec3>& input_normals, bool move = true);
+                            const std::vector<Vec3>& input_normals, bool move = true, const HeldPoints* held = nullptr);
 
 }  // namespace pnsimp

@@ -10,20 +10,26 @@
 
 namespace pnsimp::io {
 
-ReadResult read_obj(std::string_view data, const std::string& source);
+/// `base_dir` resolves the material libraries an OBJ names.
+ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir);
 ReadResult read_off(std::string_view data, const std::string& source);
 ReadResult read_ply(std::string_view data, const std::string& source);
 ReadResult read_stl(std::string_view data, const std::string& source);
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);
 
-std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options);
+/// `output_dir`: the folder the file goes to, from which its material libraries are named.
+std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, const std::string& output_dir);
 std::string write_off(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_ply(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bool binary);
 std::string write_gltf_meshes(const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
                               const WriteOptions& options, bool binary);
+
+/// The bytes of a mesh file, decompressed if it ends in .gz; `extension` gets its inner extension
+/// (".obj", ...). Throws Error: Io, Unsupported (an unknown extension).
+std::string read_file_contents(const std::string& path, std::string& extension);
 
 /// Shortest decimal text that reads back to exactly `v` (std::to_chars).
 void append_number(std::string& out, double v);

@@ -11,9 +11,12 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
+#include "io/atomic_file.h"
 #include "io/formats.h"
 #include "pnsimp/errors.h"
 
@@ -80,6 +83,7 @@ public:
         ncomp_ = tinygltf::GetNumComponentsInType(std::uint32_t(a.type));
         if (comp_ <= 0 || ncomp_ <= 0) fail(src, what, "bad component type");
         type_ = a.componentType;
+        normalized_ = a.normalized;
         stride_ = bv.byteStride ? bv.byteStride : std::size_t(comp_ * ncomp_);
         count_ = a.count;
         const std::size_t begin = bv.byteOffset + a.byteOffset;
@@ -91,13 +95,18 @@ public:
     std::size_t count() const { return count_; }
     int components() const { return ncomp_; }
     int component_type() const { return type_; }
+    /// Component k of element i; a normalized integer as glTF defines it (unsigned: c / max,
+    /// signed: max(c / max, −1)).
     double get(std::size_t i, int k) const {
         const unsigned char* p = data_ + i * stride_ + std::size_t(k * comp_);
+        auto norm = [&](double c, double max) { return normalized_ ? std::max(c / max, -1.0) : c; };
         switch (type_) {
             case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p, 4); return u; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); return u; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); return norm(u, 65535); }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t u; std::memcpy(&u, p, 2); return norm(u, 32767); }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return norm(*p, 255);
+            case TINYGLTF_COMPONENT_TYPE_BYTE: { std::int8_t u; std::memcpy(&u, p, 1); return norm(u, 127); }
             case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double d; std::memcpy(&d, p, 8); return d; }
             default: return std::numeric_limits<double>::quiet_NaN();
         }
@@ -110,10 +119,15 @@ private:
     const unsigned char* data_ = nullptr;
     std::size_t stride_ = 0, count_ = 0;
     int comp_ = 0, ncomp_ = 0, type_ = 0;
+    bool normalized_ = false;
 };
 
-bool ignore_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
-    return true;  // geometry only: images are neither decoded nor needed
+// Images are not decoded: their encoded bytes are kept as they are, to be written back.
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                      int size, void*) {
+    image->image.assign(bytes, bytes + (size > 0 ? size : 0));
+    image->width = image->height = -1;
+    return true;
 }
 
 // External files of a glTF (buffers, images) resolve only inside the asset's folder: a URI with
@@ -176,11 +190,10 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
     return false;
 }
 
-}  // namespace
-
-ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary) {
+tinygltf::Model load_model(std::string_view data, const std::string& source, const std::string& base_dir, bool binary,
+                           std::string* warnings) {
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(ignore_images, nullptr);
+    loader.SetImageLoader(keep_image_bytes, nullptr);
     std::error_code ec;
     AssetFolder folder{std::filesystem::weakly_canonical(base_dir.empty() ? std::filesystem::path(".") : std::filesystem::path(base_dir), ec)};
     if (ec) throw Error(ErrorKind::Io, source + ": cannot resolve its folder " + base_dir);
@@ -198,27 +211,32 @@ ReadResult read_gltf(std::string_view data, const std::string& source, const std
         // meets a buffer of byteLength 0 threw std::out_of_range out of the reader).
         throw Error(ErrorKind::Parse, source + ": malformed glTF (" + e.what() + ")");
     }
-    if (!ok) {
-        std::string msg = err.empty() ? "cannot parse glTF" : err;
+    auto one_line = [](std::string msg) {
         while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
         for (char& ch : msg)
             if (ch == '\n') ch = ';';
-        throw Error(ErrorKind::Parse, source + ": " + msg);
-    }
-    ReadResult r;
-    r.report.format = binary ? "glb" : "gltf";
-    bool all_normals = true;
-    std::vector<Vec3> normals;
+        return msg;
+    };
+    if (!ok) throw Error(ErrorKind::Parse, source + ": " + one_line(err.empty() ? "cannot parse glTF" : err));
+    // A missing or refused image is only a warning to tinygltf: the mesh still reads, and says so.
+    if (warnings && !warn.empty()) *warnings = one_line(warn);
+    return model;
+}
 
-    std::vector<std::pair<int, Mat4>> stack;
-    std::vector<int> roots;
+std::vector<int> scene_roots(const tinygltf::Model& model) {
     if (model.defaultScene >= 0 && model.defaultScene < int(model.scenes.size()))
-        roots = model.scenes[std::size_t(model.defaultScene)].nodes;
-    else if (!model.scenes.empty())
-        roots = model.scenes[0].nodes;
-    else
-        for (int i = 0; i < int(model.nodes.size()); ++i) roots.push_back(i);
-    for (int n : roots) stack.emplace_back(n, identity());
+        return model.scenes[std::size_t(model.defaultScene)].nodes;
+    if (!model.scenes.empty()) return model.scenes[0].nodes;
+    std::vector<int> all;
+    for (int i = 0; i < int(model.nodes.size()); ++i) all.push_back(i);
+    return all;
+}
+
+// Every node the scene draws, depth first, with its world matrix.
+template <class F>
+void for_each_node(const tinygltf::Model& model, const std::string& source, F&& f) {
+    std::vector<std::pair<int, Mat4>> stack;
+    for (int n : scene_roots(model)) stack.emplace_back(n, identity());
     std::size_t visited = 0;
     while (!stack.empty()) {
         auto [ni, parent] = stack.back();
@@ -228,50 +246,268 @@ ReadResult read_gltf(std::string_view data, const std::string& source, const std
         const tinygltf::Node& node = model.nodes[std::size_t(ni)];
         const Mat4 m = mul(parent, node_matrix(node));
         for (int child : node.children) stack.emplace_back(child, m);
-        if (node.mesh < 0) continue;
         if (node.mesh >= int(model.meshes.size())) throw Error(ErrorKind::Parse, source + ": mesh index out of range");
+        f(ni, node, m);
+    }
+}
+
+bool is_triangles(const tinygltf::Primitive& p) {
+    return p.mode == -1 || p.mode == TINYGLTF_MODE_TRIANGLES || p.mode == TINYGLTF_MODE_TRIANGLE_STRIP ||
+           p.mode == TINYGLTF_MODE_TRIANGLE_FAN;
+}
+
+// The attributes of a primitive that a TriangleMesh holds; the others are named by notes().
+bool carried(const std::string& a) {
+    return a == "POSITION" || a == "NORMAL" || a == "TEXCOORD_0" || a == "TEXCOORD_1" || a == "COLOR_0";
+}
+
+// One primitive's triangles (strips and fans as triangles), with `m` applied (null: its mesh's
+// own frame). Texture coordinates turn to v up (docs: mesh.h).
+TriangleMesh primitive_geometry(const tinygltf::Model& model, const tinygltf::Primitive& prim, const std::string& source,
+                                const Mat4* m) {
+    TriangleMesh g;
+    const auto pos_it = prim.attributes.find("POSITION");
+    if (pos_it == prim.attributes.end()) return g;
+    const AccessorView pos(model, pos_it->second, source, "POSITION");
+    if (pos.components() != 3) throw Error(ErrorKind::Parse, source + ": POSITION is not VEC3");
+    const std::size_t nv = pos.count();
+    for (std::size_t i = 0; i < nv; ++i) {
+        const Vec3 p{pos.get(i, 0), pos.get(i, 1), pos.get(i, 2)};
+        g.positions.push_back(m ? apply_point(*m, p) : p);
+    }
+    auto attribute = [&](const char* name, int min_components, int max_components) -> std::optional<AccessorView> {
+        const auto it = prim.attributes.find(name);
+        if (it == prim.attributes.end()) return std::nullopt;
+        AccessorView a(model, it->second, source, name);
+        if (a.count() != nv || a.components() < min_components || a.components() > max_components)
+            throw Error(ErrorKind::Parse, source + ": " + name + " does not match POSITION");
+        return a;
+    };
+    if (const auto nrm = attribute("NORMAL", 3, 3))
+        for (std::size_t i = 0; i < nv; ++i) {
+            Vec3 n{nrm->get(i, 0), nrm->get(i, 1), nrm->get(i, 2)};
+            n = m ? apply_normal(*m, n) : normalized(n);
+            g.normals.push_back(squared_norm(n) == 0 ? Vec3{0, 0, 1} : n);
+        }
+    if (const auto uv = attribute("TEXCOORD_0", 2, 2))
+        for (std::size_t i = 0; i < nv; ++i) g.uvs.push_back({uv->get(i, 0), 1.0 - uv->get(i, 1)});
+    if (const auto uv = attribute("TEXCOORD_1", 2, 2))
+        for (std::size_t i = 0; i < nv; ++i) g.uvs1.push_back({uv->get(i, 0), 1.0 - uv->get(i, 1)});
+    if (const auto c = attribute("COLOR_0", 3, 4))
+        for (std::size_t i = 0; i < nv; ++i)
+            g.colors.push_back({float(c->get(i, 0)), float(c->get(i, 1)), float(c->get(i, 2)), c->components() == 4 ? float(c->get(i, 3)) : 1.0f});
+    std::vector<std::uint32_t> idx;
+    if (prim.indices >= 0) {
+        const AccessorView ia(model, prim.indices, source, "indices");
+        for (std::size_t i = 0; i < ia.count(); ++i) {
+            const double v = ia.get(i, 0);
+            if (!(v >= 0 && v < double(nv)))
+                throw Error(ErrorKind::InvalidMesh, source + ": index " + std::to_string(i) + " = " + number_text(v) +
+                                                        " out of range (" + std::to_string(nv) + " vertices)");
+            idx.push_back(std::uint32_t(v));
+        }
+    } else {
+        for (std::size_t i = 0; i < nv; ++i) idx.push_back(std::uint32_t(i));
+    }
+    if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+            g.triangles.push_back(i % 2 ? Triangle{idx[i + 1], idx[i], idx[i + 2]} : Triangle{idx[i], idx[i + 1], idx[i + 2]});
+    } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+        for (std::size_t i = 1; i + 1 < idx.size(); ++i) g.triangles.push_back({idx[0], idx[i], idx[i + 1]});
+    } else {
+        if (idx.size() % 3) throw Error(ErrorKind::Parse, source + ": triangle index count is not a multiple of 3");
+        for (std::size_t i = 0; i < idx.size(); i += 3) g.triangles.push_back({idx[i], idx[i + 1], idx[i + 2]});
+    }
+    return g;
+}
+
+// What the asset holds that pnsimp's meshes do not, one line each (GltfScene::dropped).
+std::vector<std::string> not_carried(const tinygltf::Model& model) {
+    std::vector<std::string> out;
+    std::map<std::string, std::size_t> attributes;
+    std::size_t targets = 0, other_modes = 0;
+    for (const auto& mesh : model.meshes)
+        for (const auto& prim : mesh.primitives) {
+            if (!is_triangles(prim)) ++other_modes;
+            for (const auto& [name, accessor] : prim.attributes)
+                if (!carried(name)) ++attributes[name];
+            targets += prim.targets.size();
+        }
+    for (const auto& [name, n] : attributes)
+        out.push_back(std::string("attribute ") + name + (name == "TANGENT" ? " (not regenerated)" : "") + " on " +
+                      std::to_string(n) + (n == 1 ? " primitive" : " primitives"));
+    if (targets) out.push_back(std::to_string(targets) + " morph targets");
+    if (!model.skins.empty()) out.push_back(std::to_string(model.skins.size()) + " skins (drawn in their bind pose)");
+    if (other_modes) out.push_back(std::to_string(other_modes) + " point or line primitives (left as they are)");
+    for (const std::string& e : model.extensionsUsed) out.push_back("extension " + e + " (kept as read, not updated)");
+    return out;
+}
+
+}  // namespace
+
+ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary) {
+    std::string warnings;
+    const tinygltf::Model model = load_model(data, source, base_dir, binary, &warnings);
+    ReadResult r;
+    r.report.format = binary ? "glb" : "gltf";
+    r.report.dropped = not_carried(model);
+    if (!warnings.empty()) r.report.dropped.push_back(warnings);
+    {
+        std::size_t primitives = 0;
+        for (const auto& mesh : model.meshes) primitives += mesh.primitives.size();
+        auto count = [](std::size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
+        r.report.scene = count(model.nodes.size(), "node", "nodes") + ", " + count(model.meshes.size(), "mesh", "meshes") + " (" +
+                         count(primitives, "primitive", "primitives") + "), " + count(model.materials.size(), "material", "materials") +
+                         ", " + count(model.textures.size(), "texture", "textures") + ", " + count(model.images.size(), "image", "images");
+    }
+    // The scene flattened: every node's primitives with its world matrix, one material per
+    // glTF material (and "default" for primitives without one).
+    std::vector<TriangleMesh> parts;
+    std::vector<std::uint32_t> part_material;
+    for_each_node(model, source, [&](int, const tinygltf::Node& node, const Mat4& m) {
+        if (node.mesh < 0) return;
         for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) {
-            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points/lines/strips: not surfaces
-            const auto pos_it = prim.attributes.find("POSITION");
-            if (pos_it == prim.attributes.end()) continue;
-            const AccessorView pos(model, pos_it->second, source, "POSITION");
-            if (pos.components() != 3) throw Error(ErrorKind::Parse, source + ": POSITION is not VEC3");
-            const auto base = std::uint32_t(r.mesh.positions.size());
-            for (std::size_t i = 0; i < pos.count(); ++i)
-                r.mesh.positions.push_back(apply_point(m, {pos.get(i, 0), pos.get(i, 1), pos.get(i, 2)}));
-            const auto nrm_it = prim.attributes.find("NORMAL");
-            if (nrm_it != prim.attributes.end()) {
-                const AccessorView nrm(model, nrm_it->second, source, "NORMAL");
-                if (nrm.count() != pos.count() || nrm.components() != 3) throw Error(ErrorKind::Parse, source + ": NORMAL does not match POSITION");
-                for (std::size_t i = 0; i < nrm.count(); ++i) {
-                    Vec3 n = apply_normal(m, {nrm.get(i, 0), nrm.get(i, 1), nrm.get(i, 2)});
-                    normals.push_back(squared_norm(n) == 0 ? Vec3{0, 0, 1} : n);
-                }
-            } else {
-                all_normals = false;
-                normals.resize(r.mesh.positions.size());
-            }
-            std::vector<std::uint32_t> idx;
-            if (prim.indices >= 0) {
-                const AccessorView ia(model, prim.indices, source, "indices");
-                for (std::size_t i = 0; i < ia.count(); ++i) {
-                    const double v = ia.get(i, 0);
-                    if (!(v >= 0 && v < double(pos.count())))
-                        throw Error(ErrorKind::InvalidMesh, source + ": index " + std::to_string(i) + " = " +
-                                                                number_text(v) + " out of range (" +
-                                                                std::to_string(pos.count()) + " vertices)");
-                    idx.push_back(base + std::uint32_t(v));
-                }
-            } else {
-                for (std::size_t i = 0; i < pos.count(); ++i) idx.push_back(base + std::uint32_t(i));
-            }
-            if (idx.size() % 3) throw Error(ErrorKind::Parse, source + ": triangle index count is not a multiple of 3");
-            for (std::size_t i = 0; i < idx.size(); i += 3) add_polygon(r.mesh, &idx[i], 3, r.report);
+            if (!is_triangles(prim)) continue;
+            TriangleMesh g = primitive_geometry(model, prim, source, &m);
+            if (g.positions.empty()) continue;
+            parts.push_back(std::move(g));
+            part_material.push_back(prim.material >= 0 && prim.material < int(model.materials.size()) ? std::uint32_t(prim.material) : UINT32_MAX);
+        }
+    });
+    bool normals = !parts.empty(), uvs = false, uvs1 = false, colors = false;
+    for (const TriangleMesh& g : parts) {
+        normals = normals && g.has_normals();
+        uvs = uvs || !g.uvs.empty();
+        uvs1 = uvs1 || !g.uvs1.empty();
+        colors = colors || !g.colors.empty();
+    }
+    const bool materials = std::any_of(part_material.begin(), part_material.end(), [](std::uint32_t x) { return x != UINT32_MAX; });
+    if (materials) {
+        for (std::size_t i = 0; i < model.materials.size(); ++i)
+            r.mesh.materials.push_back(model.materials[i].name.empty() ? "material_" + std::to_string(i) : model.materials[i].name);
+        if (std::find(part_material.begin(), part_material.end(), UINT32_MAX) != part_material.end()) r.mesh.materials.push_back("default");
+    }
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        TriangleMesh& g = parts[k];
+        const auto base = std::uint32_t(r.mesh.positions.size());
+        const std::size_t n = g.positions.size();
+        r.mesh.positions.insert(r.mesh.positions.end(), g.positions.begin(), g.positions.end());
+        if (normals) r.mesh.normals.insert(r.mesh.normals.end(), g.normals.begin(), g.normals.end());
+        if (uvs) g.uvs.resize(n, Vec2{0, 0}), r.mesh.uvs.insert(r.mesh.uvs.end(), g.uvs.begin(), g.uvs.end());
+        if (uvs1) g.uvs1.resize(n, Vec2{0, 0}), r.mesh.uvs1.insert(r.mesh.uvs1.end(), g.uvs1.begin(), g.uvs1.end());
+        if (colors) g.colors.resize(n, Rgba{1, 1, 1, 1}), r.mesh.colors.insert(r.mesh.colors.end(), g.colors.begin(), g.colors.end());
+        for (Triangle t : g.triangles) {
+            for (auto& v : t) v += base;
+            std::uint32_t c[3] = {t[0], t[1], t[2]};
+            add_polygon(r.mesh, c, 3, r.report);
+            if (materials)
+                r.mesh.face_materials.push_back(part_material[k] == UINT32_MAX ? std::uint32_t(r.mesh.materials.size() - 1) : part_material[k]);
         }
     }
-    if (all_normals && !normals.empty()) r.mesh.normals = std::move(normals);
+    if (parts.size() > 1 || (!parts.empty() && model.nodes.size() > 1))
+        r.report.dropped.push_back("the scene's " + std::to_string(model.nodes.size()) + " nodes: read as one mesh, transforms applied "
+                                   "(write .gltf/.glb from simplify to keep the scene)");
+    if (!model.materials.empty() || !model.images.empty())
+        r.report.dropped.push_back(std::to_string(model.materials.size()) + " material definitions and " + std::to_string(model.images.size()) +
+                                   " images: only the material names are kept in one mesh (write .gltf/.glb from simplify to keep them)");
     return r;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Writing: new geometry in a fresh buffer.
+
+namespace {
+
+class BufferWriter {
+public:
+    explicit BufferWriter(tinygltf::Model& m) : model_(m) {}
+    std::vector<unsigned char> data;
+
+    int view(const void* bytes, std::size_t n, int target, std::size_t stride = 0) {
+        while (data.size() % 4) data.push_back(0);  // every view 4-aligned (glTF 3.6.2.4)
+        tinygltf::BufferView v;
+        v.buffer = 0;
+        v.byteOffset = data.size();
+        v.byteLength = n;
+        v.byteStride = stride;
+        v.target = target;
+        const auto* b = static_cast<const unsigned char*>(bytes);
+        data.insert(data.end(), b, b + n);
+        model_.bufferViews.push_back(v);
+        return int(model_.bufferViews.size() - 1);
+    }
+    int accessor(const void* bytes, std::size_t count, int comp, int type, int target) {
+        const std::size_t size = std::size_t(tinygltf::GetComponentSizeInBytes(std::uint32_t(comp)) *
+                                             tinygltf::GetNumComponentsInType(std::uint32_t(type)));
+        tinygltf::Accessor a;
+        a.bufferView = view(bytes, size * count, target);
+        a.componentType = comp;
+        a.type = type;
+        a.count = count;
+        model_.accessors.push_back(a);
+        return int(model_.accessors.size() - 1);
+    }
+
+private:
+    tinygltf::Model& model_;
+};
+
+// A primitive's vertex attributes and indices as new accessors (float positions with their
+// bounds, as glTF requires; texture coordinates back to v down).
+void put_geometry(BufferWriter& w, tinygltf::Model& model, const TriangleMesh& g, bool normals, tinygltf::Primitive& prim) {
+    const std::size_t nv = g.positions.size();
+    std::vector<float> f;
+    auto floats3 = [&](const std::vector<Vec3>& v) {
+        f.clear();
+        for (const Vec3& p : v) f.insert(f.end(), {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f});  // +0.0f: no −0
+    };
+    floats3(g.positions);
+    const int pa = w.accessor(f.data(), nv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+    std::vector<double> lo(3, 0), hi(3, 0);
+    if (nv) lo = {1e300, 1e300, 1e300}, hi = {-1e300, -1e300, -1e300};
+    for (std::size_t i = 0; i < f.size(); ++i) lo[i % 3] = std::min(lo[i % 3], double(f[i])), hi[i % 3] = std::max(hi[i % 3], double(f[i]));
+    model.accessors[std::size_t(pa)].minValues = lo;
+    model.accessors[std::size_t(pa)].maxValues = hi;
+    prim.attributes["POSITION"] = pa;
+    prim.attributes.erase("NORMAL");
+    if (normals && g.has_normals()) {
+        floats3(g.normals);
+        prim.attributes["NORMAL"] = w.accessor(f.data(), nv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+    }
+    auto uv = [&](const std::vector<Vec2>& t, const char* name) {
+        prim.attributes.erase(name);
+        if (t.empty()) return;
+        f.clear();
+        for (const Vec2& x : t) f.insert(f.end(), {float(x[0]) + 0.0f, float(1.0 - x[1]) + 0.0f});
+        prim.attributes[name] = w.accessor(f.data(), nv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+    };
+    uv(g.uvs, "TEXCOORD_0");
+    uv(g.uvs1, "TEXCOORD_1");
+    prim.attributes.erase("COLOR_0");
+    if (!g.colors.empty())
+        prim.attributes["COLOR_0"] = w.accessor(g.colors.data(), nv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+    for (auto it = prim.attributes.begin(); it != prim.attributes.end();)
+        it = carried(it->first) ? std::next(it) : prim.attributes.erase(it);  // no longer one per vertex
+    prim.targets.clear();
+    std::vector<std::uint32_t> idx;
+    for (const Triangle& t : g.triangles)
+        if (!is_degenerate(t)) idx.insert(idx.end(), t.begin(), t.end());
+    prim.indices = w.accessor(idx.data(), idx.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                              TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+}
+
+std::string serialise(tinygltf::Model& model, bool binary) {
+    tinygltf::TinyGLTF writer;
+    // Images are written as they are held (uri or buffer view), never re-encoded.
+    writer.SetImageWriter([](const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) { return false; },
+                          nullptr);
+    std::ostringstream os;
+    if (!writer.WriteGltfSceneToStream(&model, os, !binary, binary)) throw Error(ErrorKind::Io, "glTF serialisation failed");
+    return os.str();
+}
+
+}  // namespace
 
 std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool binary) {
     return write_gltf_meshes({{"pnsimp", &mesh}}, o, binary);
@@ -282,66 +518,55 @@ std::string write_gltf_meshes(const std::vector<std::pair<std::string, const Tri
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "pnsimp";
-    tinygltf::Buffer buffer;
-    auto append = [&](const void* p, std::size_t n) {
-        const auto* b = static_cast<const unsigned char*>(p);
-        buffer.data.insert(buffer.data.end(), b, b + n);
-    };
-    auto view = [&](std::size_t offset, std::size_t length, int target) {
-        tinygltf::BufferView v;
-        v.buffer = 0;
-        v.byteOffset = offset;
-        v.byteLength = length;
-        v.target = target;
-        model.bufferViews.push_back(v);
-        return int(model.bufferViews.size() - 1);
-    };
-    auto accessor = [&](int view_index, int comp, int type, std::size_t count) {
-        tinygltf::Accessor a;
-        a.bufferView = view_index;
-        a.componentType = comp;
-        a.type = type;
-        a.count = count;
-        model.accessors.push_back(a);
-        return int(model.accessors.size() - 1);
-    };
+    BufferWriter w(model);
     tinygltf::Scene scene;
+    // Materials by name, shared by the meshes (a flat mesh keeps only names: a default PBR material each).
+    std::map<std::string, int> material_of;
     for (const auto& [name, mesh_ptr] : meshes) {
         const TriangleMesh& mesh = *mesh_ptr;
-        const bool normals = o.write_normals && mesh.has_normals();
-        const std::size_t nv = mesh.positions.size(), nf = mesh.triangles.size();
-        std::vector<double> lo(3, 0), hi(3, 0);
-        if (nv) lo = {1e300, 1e300, 1e300}, hi = {-1e300, -1e300, -1e300};
-        const std::size_t position_offset = buffer.data.size();
-        for (const Vec3& p : mesh.positions) {
-            const float f[3] = {float(p.x) + 0.0f, float(p.y) + 0.0f, float(p.z) + 0.0f};  // +0.0f: no −0
-            for (int k = 0; k < 3; ++k) lo[std::size_t(k)] = std::min(lo[std::size_t(k)], double(f[k])), hi[std::size_t(k)] = std::max(hi[std::size_t(k)], double(f[k]));
-            append(f, 12);
-        }
-        const std::size_t normal_offset = buffer.data.size();
-        if (normals)
-            for (const Vec3& n : mesh.normals) {
-                const float f[3] = {float(n.x) + 0.0f, float(n.y) + 0.0f, float(n.z) + 0.0f};
-                append(f, 12);
-            }
-        const std::size_t index_offset = buffer.data.size();
-        for (const Triangle& t : mesh.triangles) append(t.data(), 12);
-
-        tinygltf::Primitive prim;
-        prim.mode = TINYGLTF_MODE_TRIANGLES;
-        const int pa = accessor(view(position_offset, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                TINYGLTF_TYPE_VEC3, nv);
-        model.accessors[std::size_t(pa)].minValues = lo;
-        model.accessors[std::size_t(pa)].maxValues = hi;
-        prim.attributes["POSITION"] = pa;
-        if (normals)
-            prim.attributes["NORMAL"] = accessor(view(normal_offset, 12 * nv, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
-        prim.indices = accessor(view(index_offset, 12 * nf, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 3 * nf);
         tinygltf::Mesh m;
         m.name = name;
-        m.primitives.push_back(prim);
+        // One primitive per material used (all faces when there are none).
+        std::map<std::uint32_t, std::vector<std::uint32_t>> faces_of;
+        for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
+            faces_of[mesh.face_materials.empty() ? UINT32_MAX : mesh.face_materials[f]].push_back(f);
+        if (faces_of.empty()) faces_of[UINT32_MAX];
+        for (const auto& [material, faces] : faces_of) {
+            TriangleMesh part;
+            const TriangleMesh* g = &mesh;
+            if (faces_of.size() > 1) {  // the part's own vertices, in order
+                std::vector<std::uint32_t> local(mesh.positions.size(), UINT32_MAX);
+                for (std::uint32_t f : faces) {
+                    Triangle t = mesh.triangles[f];
+                    for (auto& v : t) {
+                        if (local[v] == UINT32_MAX) {
+                            local[v] = std::uint32_t(part.positions.size());
+                            part.positions.push_back(mesh.positions[v]);
+                            if (mesh.has_normals()) part.normals.push_back(mesh.normals[v]);
+                            if (!mesh.uvs.empty()) part.uvs.push_back(mesh.uvs[v]);
+                            if (!mesh.uvs1.empty()) part.uvs1.push_back(mesh.uvs1[v]);
+                            if (!mesh.colors.empty()) part.colors.push_back(mesh.colors[v]);
+                        }
+                        v = local[v];
+                    }
+                    part.triangles.push_back(t);
+                }
+                g = &part;
+            }
+            tinygltf::Primitive prim;
+            put_geometry(w, model, *g, o.write_normals, prim);
+            if (material != UINT32_MAX) {
+                const std::string& mname = mesh.materials[material];
+                auto [it, fresh] = material_of.emplace(mname, int(model.materials.size()));
+                if (fresh) {
+                    tinygltf::Material mat;
+                    mat.name = mname;
+                    model.materials.push_back(mat);
+                }
+                prim.material = it->second;
+            }
+            m.primitives.push_back(prim);
+        }
         model.meshes.push_back(m);
         tinygltf::Node node;
         node.mesh = int(model.meshes.size() - 1);
@@ -349,15 +574,190 @@ std::string write_gltf_meshes(const std::vector<std::pair<std::string, const Tri
         model.nodes.push_back(node);
         scene.nodes.push_back(int(model.nodes.size() - 1));
     }
+    tinygltf::Buffer buffer;
+    buffer.data = std::move(w.data);
     model.buffers.push_back(std::move(buffer));
     model.scenes.push_back(scene);
     model.defaultScene = 0;
-
-    tinygltf::TinyGLTF writer;
-    std::ostringstream os;
-    if (!writer.WriteGltfSceneToStream(&model, os, !binary, binary))
-        throw Error(ErrorKind::Io, "glTF serialisation failed");
-    return os.str();
+    return serialise(model, binary);
 }
 
 }  // namespace pnsimp::io
+
+namespace pnsimp {
+
+struct GltfScene::Model {
+    tinygltf::Model gltf;
+    std::string source, folder;  // the file read, and its folder (absolute)
+};
+
+GltfScene::GltfScene() : model_(std::make_unique<Model>()) {}
+GltfScene::GltfScene(GltfScene&&) noexcept = default;
+GltfScene& GltfScene::operator=(GltfScene&&) noexcept = default;
+GltfScene::~GltfScene() = default;
+
+GltfScene GltfScene::read(const std::string& path) {
+    std::string ext;
+    const std::string data = io::read_file_contents(path, ext);
+    if (ext != ".gltf" && ext != ".glb") throw Error(ErrorKind::Unsupported, path + ": a glTF scene must be .gltf or .glb");
+    GltfScene scene;
+    scene.model_->source = path;
+    scene.model_->folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
+    std::string warnings;
+    scene.model_->gltf = io::load_model(data, path, scene.model_->folder, ext == ".glb", &warnings);
+    const tinygltf::Model& m = scene.model_->gltf;
+    scene.not_carried = io::not_carried(m);
+    if (!warnings.empty()) scene.not_carried.push_back(warnings);
+    std::vector<std::size_t> instances(m.meshes.size(), 0);
+    io::for_each_node(m, path, [&](int, const tinygltf::Node& node, const io::Mat4&) {
+        if (node.mesh >= 0) ++instances[std::size_t(node.mesh)];
+    });
+    for (std::size_t mi = 0; mi < m.meshes.size(); ++mi)
+        for (std::size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+            const tinygltf::Primitive& prim = m.meshes[mi].primitives[pi];
+            if (!io::is_triangles(prim)) continue;
+            Primitive p;
+            p.mesh = mi;
+            p.primitive = pi;
+            p.name = (m.meshes[mi].name.empty() ? "mesh_" + std::to_string(mi) : m.meshes[mi].name) + "/" + std::to_string(pi);
+            p.material = prim.material;
+            p.instances = instances[mi];
+            p.geometry = io::primitive_geometry(m, prim, path, nullptr);
+            if (p.geometry.triangles.empty()) continue;
+            validate(p.geometry, path + " (" + p.name + ")");
+            scene.primitives.push_back(std::move(p));
+        }
+    if (scene.primitives.empty()) throw Error(ErrorKind::InvalidMesh, path + ": the file contains no faces");
+    return scene;
+}
+
+GltfScene::Counts GltfScene::counts() const {
+    const tinygltf::Model& m = model_->gltf;
+    return {m.nodes.size(), m.meshes.size(), m.materials.size(), m.textures.size(), m.samplers.size(), m.images.size(),
+            m.animations.size(), m.skins.size()};
+}
+
+void GltfScene::write(const std::string& path) const {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".gltf" && ext != ".glb") throw Error(ErrorKind::Unsupported, path + ": a glTF scene is written as .gltf or .glb");
+    const bool binary = ext == ".glb";
+    tinygltf::Model m = model_->gltf;  // the asset as read; geometry replaced below
+    const std::size_t old_accessors = m.accessors.size(), old_views = m.bufferViews.size();
+    std::vector<tinygltf::Buffer> old_buffers = std::move(m.buffers);
+    m.buffers.clear();
+    io::BufferWriter w(m);
+
+    // 1. New geometry for every primitive read (their old accessors are no longer used).
+    for (const Primitive& p : primitives) io::put_geometry(w, m, p.geometry, true, m.meshes[p.mesh].primitives[p.primitive]);
+    // Skins drive JOINTS/WEIGHTS the new vertices do not have; morph weights have no targets.
+    for (tinygltf::Node& n : m.nodes) n.skin = -1;
+    for (tinygltf::Mesh& mesh : m.meshes) {
+        bool targets = false;
+        for (const auto& prim : mesh.primitives) targets = targets || !prim.targets.empty();
+        if (!targets) mesh.weights.clear();
+    }
+    m.skins.clear();
+
+    // 2. The old accessors still used (point and line primitives, animations), and the old
+    //    buffer views those and the images use: copied into the new buffer, the rest dropped.
+    std::vector<char> accessor_used(m.accessors.size(), 0);
+    for (const auto& mesh : m.meshes)
+        for (const auto& prim : mesh.primitives) {
+            for (const auto& [name, a] : prim.attributes)
+                if (a >= 0 && std::size_t(a) < accessor_used.size()) accessor_used[std::size_t(a)] = 1;
+            if (prim.indices >= 0 && std::size_t(prim.indices) < accessor_used.size()) accessor_used[std::size_t(prim.indices)] = 1;
+            for (const auto& target : prim.targets)
+                for (const auto& [name, a] : target)
+                    if (a >= 0 && std::size_t(a) < accessor_used.size()) accessor_used[std::size_t(a)] = 1;
+        }
+    for (const auto& anim : m.animations)
+        for (const auto& sampler : anim.samplers)
+            for (int a : {sampler.input, sampler.output})
+                if (a >= 0 && std::size_t(a) < accessor_used.size()) accessor_used[std::size_t(a)] = 1;
+    std::vector<char> view_used(m.bufferViews.size(), 0);
+    for (std::size_t a = 0; a < old_accessors; ++a) {
+        if (!accessor_used[a]) continue;
+        const tinygltf::Accessor& acc = m.accessors[a];
+        for (int v : {acc.bufferView, acc.sparse.isSparse ? acc.sparse.indices.bufferView : -1,
+                      acc.sparse.isSparse ? acc.sparse.values.bufferView : -1})
+            if (v >= 0 && std::size_t(v) < old_views) view_used[std::size_t(v)] = 1;
+    }
+    for (const auto& img : m.images)
+        if (img.bufferView >= 0 && std::size_t(img.bufferView) < old_views) view_used[std::size_t(img.bufferView)] = 1;
+    std::vector<int> view_map(m.bufferViews.size(), -1);
+    for (std::size_t v = old_views; v < m.bufferViews.size(); ++v) view_map[v] = int(v);  // the new ones
+    std::vector<tinygltf::BufferView> views;
+    for (std::size_t v = 0; v < m.bufferViews.size(); ++v) {
+        if (v < old_views && !view_used[v]) continue;
+        tinygltf::BufferView bv = m.bufferViews[v];
+        if (v < old_views) {
+            const auto& src = old_buffers.at(std::size_t(bv.buffer)).data;
+            while (w.data.size() % 4) w.data.push_back(0);
+            const std::size_t at = w.data.size();
+            w.data.insert(w.data.end(), src.begin() + std::ptrdiff_t(bv.byteOffset), src.begin() + std::ptrdiff_t(bv.byteOffset + bv.byteLength));
+            bv.byteOffset = at;
+            bv.buffer = 0;
+        }
+        view_map[v] = int(views.size());
+        views.push_back(bv);
+    }
+    m.bufferViews = std::move(views);
+    std::vector<int> accessor_map(m.accessors.size(), -1);
+    std::vector<tinygltf::Accessor> accessors;
+    for (std::size_t a = 0; a < m.accessors.size(); ++a) {
+        if (a < old_accessors && !accessor_used[a]) continue;
+        tinygltf::Accessor acc = m.accessors[a];
+        auto remap_view = [&](int& v) {
+            if (v >= 0) v = view_map[std::size_t(v)];
+        };
+        remap_view(acc.bufferView);
+        if (acc.sparse.isSparse) remap_view(acc.sparse.indices.bufferView), remap_view(acc.sparse.values.bufferView);
+        accessor_map[a] = int(accessors.size());
+        accessors.push_back(acc);
+    }
+    m.accessors = std::move(accessors);
+    auto remap_accessor = [&](int& a) {
+        if (a >= 0 && std::size_t(a) < accessor_map.size()) a = accessor_map[std::size_t(a)];
+    };
+    for (auto& mesh : m.meshes)
+        for (auto& prim : mesh.primitives) {
+            for (auto& [name, a] : prim.attributes) remap_accessor(a);
+            remap_accessor(prim.indices);
+            for (auto& target : prim.targets)
+                for (auto& [name, a] : target) remap_accessor(a);
+        }
+    for (auto& anim : m.animations)
+        for (auto& sampler : anim.samplers) remap_accessor(sampler.input), remap_accessor(sampler.output);
+
+    // 3. Images: in a buffer view, they stay there; a data: URI or, in a GLB, an external file
+    //    with its bytes read, moves into the buffer; a .gltf names an external file from its folder.
+    const std::filesystem::path out_dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+    for (auto& img : m.images) {
+        if (img.bufferView >= 0) {
+            img.bufferView = view_map[std::size_t(img.bufferView)];
+        } else if ((img.uri.empty() || binary) && !img.image.empty()) {
+            img.bufferView = w.view(img.image.data(), img.image.size(), 0);
+            m.bufferViews[std::size_t(img.bufferView)] = m.bufferViews[std::size_t(img.bufferView)];
+            if (img.mimeType.empty()) {
+                std::string e = std::filesystem::path(img.uri).extension().string();
+                for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+                img.mimeType = e == ".png" ? "image/png" : "image/jpeg";
+            }
+            img.uri.clear();
+        } else if (!img.uri.empty()) {
+            std::error_code ec;
+            const std::filesystem::path original = std::filesystem::path(model_->folder) / img.uri;
+            const std::filesystem::path rel = std::filesystem::relative(original, out_dir, ec);
+            if (!ec && !rel.empty()) img.uri = rel.generic_string();
+        }
+        img.image.clear();
+    }
+    tinygltf::Buffer buffer;
+    buffer.data = std::move(w.data);
+    m.buffers.push_back(std::move(buffer));
+    m.asset.generator = m.asset.generator.empty() ? "pnsimp" : m.asset.generator + ", simplified by pnsimp";
+    write_file_atomically(path, io::serialise(m, binary));
+}
+
+}  // namespace pnsimp

@@ -134,22 +134,32 @@ std::string known_extension(const std::string& name, bool& compressed) {
 ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed) {
     if (compressed) data = gunzip(data, name);
     ReadResult r;
-    if (ext == ".obj") r = io::read_obj(data, name);
+    const std::string dir = fs::absolute(fs::path(name)).parent_path().string();
+    if (ext == ".obj") r = io::read_obj(data, name, dir);
     else if (ext == ".off") r = io::read_off(data, name);
     else if (ext == ".ply") r = io::read_ply(data, name);
     else if (ext == ".stl") r = io::read_stl(data, name);
-    else {
-        const std::string dir = fs::absolute(fs::path(name)).parent_path().string();
-        r = io::read_gltf(data, name, dir, ext == ".glb");
-    }
+    else r = io::read_gltf(data, name, dir, ext == ".glb");
     r.report.compressed = compressed;
     if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, name + ": the file contains no faces");
     validate(r.mesh, name);
     r.report.file_normals = r.mesh.has_normals();
+    r.report.attributes = describe_attributes(r.mesh);
     return r;
 }
 
 }  // namespace
+
+namespace io {
+
+std::string read_file_contents(const std::string& path, std::string& extension) {
+    bool compressed = false;
+    extension = known_extension(path, compressed);
+    std::string data = read_whole_file(path);
+    return compressed ? gunzip(data, path) : data;
+}
+
+}  // namespace io
 
 ReadResult read_mesh(const std::string& path) {
     bool compressed = false;
@@ -201,12 +211,25 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     }
 }
 
-void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
+WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
     bool compressed = false;
     const std::string ext = inner_extension(path, compressed);
     validate(mesh, path);
+    WriteReport report;
+    // What the format cannot hold is named, never dropped in silence.
+    const bool obj = ext == ".obj", ply = ext == ".ply", gltf = ext == ".gltf" || ext == ".glb";
+    if (!mesh.uvs.empty() && !(obj || ply || gltf)) report.not_written.push_back("texture coordinates (" + ext + " has none)");
+    if (!mesh.uvs1.empty() && !gltf) report.not_written.push_back("second texture coordinates (only glTF has them)");
+    if (!mesh.colors.empty() && !(obj || ply || gltf)) report.not_written.push_back("vertex colours (" + ext + " has none)");
+    if (!mesh.colors.empty() && obj) {
+        if (std::any_of(mesh.colors.begin(), mesh.colors.end(), [](const Rgba& c) { return c[3] != 1.0f; }))
+            report.not_written.push_back("colour alpha (OBJ's \"v x y z r g b\" has none)");
+    }
+    if (!mesh.face_materials.empty() && !(obj || gltf)) report.not_written.push_back("materials (" + ext + " has none)");
+    if (!mesh.materials.empty() && obj && mesh.material_libraries.empty())
+        report.not_written.push_back("material definitions: the OBJ names its materials, but no .mtl was read to name");
     std::string bytes;
-    if (ext == ".obj") bytes = io::write_obj(mesh, options);
+    if (ext == ".obj") bytes = io::write_obj(mesh, options, fs::absolute(fs::path(path)).parent_path().string());
     else if (ext == ".off") bytes = io::write_off(mesh, options);
     else if (ext == ".ply") bytes = io::write_ply(mesh, options);
     else if (ext == ".stl") bytes = io::write_stl(mesh, options);
@@ -216,6 +239,7 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOp
                     path + ": cannot write format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
     if (compressed) bytes = gzip(bytes);
     write_file_atomically(path, bytes);
+    return report;
 }
 
 void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,

@@ -1,7 +1,11 @@
 // Wavefront OBJ reader and writer. Own parser (not tinyobjloader) because that library reads a
 // malformed number as 0 without a word and only warns (still returning success) on an index out
 // of range; pnsimp must refuse both, naming the line (README, "Formats").
+#include <algorithm>
+#include <filesystem>
+#include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "io/formats.h"
@@ -9,17 +13,25 @@
 
 namespace pnsimp::io {
 
-ReadResult read_obj(std::string_view data, const std::string& source) {
+ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir) {
     ReadResult r;
     r.report.format = "obj";
     TextCursor c(data, source);
     std::vector<Vec3> file_normals;
-    std::vector<long long> normal_of_vertex;  // index into file_normals, −1 none, −2 conflicting
-    bool every_corner_has_normal = true;
-    std::vector<std::uint32_t> corners;
-    std::vector<long long> corner_normals;
-    std::vector<std::size_t> face_lines;  // line of each polygon, for range errors
+    std::vector<Vec2> file_uvs;
+    std::vector<Rgba> file_colors;  // "v x y z r g b": per position, or none
+    bool any_color = false;
+    // Every polygon's corners (0-based; −1: none), resolved once the whole file is read
+    // (forward references are checked at the end).
+    struct Corner {
+        std::uint32_t v;
+        long long vt, vn;
+    };
+    std::vector<Corner> corners;
+    std::vector<std::uint32_t> polygon_size, polygon_material;
     std::vector<std::pair<std::size_t, long long>> pending;  // (line, positive index) to check at end
+    std::uint32_t material = UINT32_MAX;
+    std::size_t groups = 0, lines = 0, points = 0;
 
     while (!c.at_end()) {
         c.skip_blanks();
@@ -30,25 +42,78 @@ ReadResult read_obj(std::string_view data, const std::string& source) {
             p.y = c.number("y coordinate");
             p.z = c.number("z coordinate");
             r.mesh.positions.push_back(p);
+            // The common extension "v x y z r g b": a vertex colour in [0, 1].
+            if (!c.at_line_end()) {
+                const std::string_view t = c.token();
+                double red = 0;
+                if (!t.empty() && t[0] != '#' && TextCursor::parse_double(t, red)) {
+                    const double green = c.number("colour green"), blue = c.number("colour blue");
+                    file_colors.resize(r.mesh.positions.size(), Rgba{1, 1, 1, 1});
+                    file_colors.back() = {float(red), float(green), float(blue), 1.0f};
+                    any_color = true;
+                }
+            }
         } else if (kw == "vn") {
             Vec3 n;
             n.x = c.number("normal x");
             n.y = c.number("normal y");
             n.z = c.number("normal z");
             file_normals.push_back(n);
+        } else if (kw == "vt") {
+            Vec2 t{c.number("texture u"), 0};
+            const std::string_view tv = c.at_line_end() ? std::string_view{} : c.token();
+            if (!tv.empty() && tv[0] != '#' && !TextCursor::parse_double(tv, t[1]))
+                c.fail("expected texture v, found '" + std::string(tv.substr(0, 40)) + "'");
+            file_uvs.push_back(t);
+        } else if (kw == "usemtl") {
+            c.skip_blanks();
+            std::string name;
+            while (!c.at_line_end()) {
+                const std::string_view t = c.token();
+                if (t.empty()) break;
+                if (!name.empty()) name += ' ';
+                name += t;
+            }
+            if (name.empty()) name = "default";
+            const auto it = std::find(r.mesh.materials.begin(), r.mesh.materials.end(), name);
+            material = std::uint32_t(it - r.mesh.materials.begin());
+            if (it == r.mesh.materials.end()) r.mesh.materials.push_back(name);
+        } else if (kw == "mtllib") {
+            // File names may hold spaces only when there is one: the rest of the line.
+            std::string name;
+            while (!c.at_line_end()) {
+                const std::string_view t = c.token();
+                if (t.empty()) break;
+                if (!name.empty()) name += ' ';
+                name += t;
+            }
+            if (!name.empty()) {
+                const std::filesystem::path lib = std::filesystem::path(base_dir.empty() ? "." : base_dir) / name;
+                r.mesh.material_libraries.push_back(std::filesystem::absolute(lib).lexically_normal().string());
+            }
+        } else if (kw == "g" || kw == "o") {
+            ++groups;
+        } else if (kw == "l") {
+            ++lines;
+        } else if (kw == "p") {
+            ++points;
         } else if (kw == "f" || kw == "fo") {
-            corners.clear();
-            corner_normals.clear();
+            std::size_t n = 0;
             for (;;) {
                 const std::string_view t = c.token();
                 if (t.empty()) break;
                 // v, v/vt, v//vn, v/vt/vn
                 const auto s1 = t.find('/');
-                long long vi, ni = 0;
+                long long vi, ti = 0, ni = 0;
+                bool has_t = false;
                 if (!TextCursor::parse_int(t.substr(0, s1), vi))
                     c.fail("bad face corner '" + std::string(t.substr(0, 40)) + "'");
                 if (s1 != std::string_view::npos) {
                     const auto s2 = t.find('/', s1 + 1);
+                    const std::string_view tt = t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+                    has_t = !tt.empty();
+                    if (has_t && !TextCursor::parse_int(tt, ti))
+                        c.fail("bad texture index in '" + std::string(t.substr(0, 40)) + "'");
                     if (s2 != std::string_view::npos && s2 + 1 < t.size() &&
                         !TextCursor::parse_int(t.substr(s2 + 1), ni))
                         c.fail("bad normal index in '" + std::string(t.substr(0, 40)) + "'");
@@ -66,28 +131,21 @@ ReadResult read_obj(std::string_view data, const std::string& source) {
                     if (vi > nv) pending.emplace_back(c.line(), vi);
                     vi -= 1;
                 }
+                if (ti < 0) ti = (long long)file_uvs.size() + ti;
+                else ti -= 1;
+                if (has_t && (ti < 0 || ti >= (long long)file_uvs.size()))
+                    c.fail("texture index in '" + std::string(t.substr(0, 40)) + "' out of range (" +
+                           std::to_string(file_uvs.size()) + " texture coordinates so far)");
                 if (ni < 0) ni = (long long)file_normals.size() + ni;
                 else ni -= 1;
-                corners.push_back(std::uint32_t(vi));
-                corner_normals.push_back(ni);
+                corners.push_back({std::uint32_t(vi), ti, ni});
+                ++n;
             }
-            if (corners.size() < 3)
-                c.fail("face with " + std::to_string(corners.size()) + " corner(s); a face needs at least 3");
-            for (std::size_t k = 0; k < corners.size(); ++k) {
-                const long long ni = corner_normals[k];
-                if (ni < 0 || ni >= (long long)file_normals.size() || corners[k] >= r.mesh.positions.size()) {
-                    // no normal, or a vertex not read yet (forward reference): no per-vertex normals
-                    every_corner_has_normal = false;
-                    continue;
-                }
-                if (normal_of_vertex.size() <= corners[k]) normal_of_vertex.resize(corners[k] + 1, -1);
-                long long& slot = normal_of_vertex[corners[k]];
-                if (slot == -1) slot = ni;
-                else if (slot >= 0 && slot != ni && !(file_normals[std::size_t(slot)] == file_normals[std::size_t(ni)])) slot = -2;
-            }
-            add_polygon(r.mesh, corners.data(), corners.size(), r.report);
+            if (n < 3) c.fail("face with " + std::to_string(n) + " corner(s); a face needs at least 3");
+            polygon_size.push_back(std::uint32_t(n));
+            polygon_material.push_back(material);
         }
-        // Every other statement (vt, o, g, s, usemtl, mtllib, l, p, comments) is not geometry.
+        // Every other statement (s, comments, ...) holds nothing a mesh keeps.
         c.skip_line();
     }
     for (const auto& [line, vi] : pending)
@@ -95,48 +153,138 @@ ReadResult read_obj(std::string_view data, const std::string& source) {
             throw Error(ErrorKind::InvalidMesh, source + ": line " + std::to_string(line) + ": vertex index " +
                                                     std::to_string(vi) + " out of range (" +
                                                     std::to_string(r.mesh.positions.size()) + " vertices)");
-    // Per-corner normals become per-vertex normals only when they agree at every vertex.
-    if (!file_normals.empty() && every_corner_has_normal) {
-        bool ok = normal_of_vertex.size() <= r.mesh.positions.size();
-        std::vector<Vec3> n(r.mesh.positions.size(), Vec3{0, 0, 0});
-        for (std::size_t v = 0; ok && v < normal_of_vertex.size(); ++v) {
-            if (normal_of_vertex[v] == -2) ok = false;
-            else if (normal_of_vertex[v] >= 0) n[v] = normalized(file_normals[std::size_t(normal_of_vertex[v])]);
+    if (groups) r.report.dropped.push_back(std::to_string(groups) + " groups/objects (g, o): their faces are kept as one mesh");
+    if (lines) r.report.dropped.push_back(std::to_string(lines) + " polylines (l)");
+    if (points) r.report.dropped.push_back(std::to_string(points) + " point statements (p)");
+
+    // Texture coordinates and normals are per corner in OBJ and per vertex here: a position used
+    // with several of them (a seam, a hard edge) becomes one vertex per combination.
+    const bool uvs = std::any_of(corners.begin(), corners.end(), [](const Corner& k) { return k.vt >= 0; });
+    const bool normals = !file_normals.empty() && std::all_of(corners.begin(), corners.end(), [&](const Corner& k) {
+        return k.vn >= 0 && k.vn < (long long)file_normals.size();
+    });
+    if (!file_normals.empty() && !normals) r.report.dropped.push_back("normals (vn): not every face corner names one");
+    bool split_normals = false;  // a (position, uv) pair with two different normals
+    if (normals) {
+        std::unordered_map<std::uint64_t, long long> first;
+        for (const Corner& k : corners) {
+            const std::uint64_t key = std::uint64_t(k.v) << 32 | std::uint64_t(std::uint32_t(k.vt + 1));
+            const auto [it, fresh] = first.emplace(key, k.vn);
+            if (!fresh && it->second != k.vn && !(file_normals[std::size_t(it->second)] == file_normals[std::size_t(k.vn)])) {
+                split_normals = true;
+                break;
+            }
         }
-        if (ok) {
-            for (Vec3& x : n)
-                if (squared_norm(x) == 0) x = {0, 0, 1};  // unreferenced vertex or zero normal
-            r.mesh.normals = std::move(n);
+    }
+    std::vector<std::uint32_t> vertex_of(corners.size());
+    const std::vector<Vec3> positions = std::move(r.mesh.positions);
+    r.mesh.positions.clear();
+    if (any_color) file_colors.resize(positions.size(), Rgba{1, 1, 1, 1});
+    if (!uvs && !split_normals) {
+        // One vertex per position, in the file's order (unreferenced ones too).
+        r.mesh.positions = positions;
+        for (std::size_t k = 0; k < corners.size(); ++k) vertex_of[k] = corners[k].v;
+        if (any_color) r.mesh.colors = std::move(file_colors);
+        if (normals) {
+            r.mesh.normals.assign(positions.size(), Vec3{0, 0, 1});  // unreferenced: +z
+            for (const Corner& k : corners) {
+                const Vec3 n = normalized(file_normals[std::size_t(k.vn)]);
+                r.mesh.normals[k.v] = squared_norm(n) == 0 ? Vec3{0, 0, 1} : n;
+            }
         }
+    } else {
+        std::map<std::array<long long, 3>, std::uint32_t> made;
+        for (std::size_t k = 0; k < corners.size(); ++k) {
+            const Corner& at = corners[k];
+            const std::array<long long, 3> key{at.v, at.vt, split_normals ? at.vn : -1};
+            const auto [it, fresh] = made.emplace(key, std::uint32_t(r.mesh.positions.size()));
+            if (fresh) {
+                r.mesh.positions.push_back(positions[at.v]);
+                if (uvs) r.mesh.uvs.push_back(at.vt >= 0 ? file_uvs[std::size_t(at.vt)] : Vec2{0, 0});
+                if (any_color) r.mesh.colors.push_back(file_colors[at.v]);
+                if (normals) {
+                    const Vec3 n = normalized(file_normals[std::size_t(at.vn)]);
+                    r.mesh.normals.push_back(squared_norm(n) == 0 ? Vec3{0, 0, 1} : n);
+                }
+            }
+            vertex_of[k] = it->second;
+        }
+    }
+    // Faces, fan-triangulated, each with its polygon's material.
+    const bool materials = !r.mesh.materials.empty();
+    if (materials && std::find(polygon_material.begin(), polygon_material.end(), UINT32_MAX) != polygon_material.end()) {
+        r.mesh.materials.push_back("default");  // the faces before the first usemtl
+        for (auto& m : polygon_material)
+            if (m == UINT32_MAX) m = std::uint32_t(r.mesh.materials.size() - 1);
+    }
+    std::vector<std::uint32_t> ids;
+    for (std::size_t p = 0, k = 0; p < polygon_size.size(); k += polygon_size[p], ++p) {
+        ids.assign(vertex_of.begin() + std::ptrdiff_t(k), vertex_of.begin() + std::ptrdiff_t(k + polygon_size[p]));
+        add_polygon(r.mesh, ids.data(), ids.size(), r.report);
+        if (materials) r.mesh.face_materials.resize(r.mesh.triangles.size(), polygon_material[p]);
     }
     return r;
 }
 
-std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options) {
+std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, const std::string& output_dir) {
     std::string out;
     out.reserve(mesh.positions.size() * 40 + mesh.triangles.size() * 30);
     out += "# written by pnsimp\n";
+    // Material libraries named from the output's folder, so that they (and the textures they
+    // name, relative to themselves) resolve from where the file is.
+    for (const std::string& lib : mesh.material_libraries) {
+        std::error_code ec;
+        const std::filesystem::path rel = std::filesystem::relative(lib, output_dir.empty() ? "." : output_dir, ec);
+        out += "mtllib " + (ec || rel.empty() ? lib : rel.generic_string()) + "\n";
+    }
     const bool normals = options.write_normals && mesh.has_normals();
+    const bool uvs = !mesh.uvs.empty(), colors = !mesh.colors.empty();
     auto vec = [&](const char* kw, const Vec3& p) {
         out += kw;
         for (int k = 0; k < 3; ++k) {
             out += ' ';
             append_number(out, p[k]);
         }
-        out += '\n';
     };
-    for (const Vec3& p : mesh.positions) vec("v", p);
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        vec("v", mesh.positions[v]);
+        if (colors)
+            for (int k = 0; k < 3; ++k) {
+                out += ' ';
+                append_number(out, double(mesh.colors[v][std::size_t(k)]));
+            }
+        out += '\n';
+    }
+    for (const Vec2& t : mesh.uvs) {
+        out += "vt ";
+        append_number(out, t[0]);
+        out += ' ';
+        append_number(out, t[1]);
+        out += '\n';
+    }
     if (normals)
-        for (const Vec3& n : mesh.normals) vec("vn", n);
-    for (const Triangle& t : mesh.triangles) {
+        for (const Vec3& n : mesh.normals) {
+            vec("vn", n);
+            out += '\n';
+        }
+    std::uint32_t material = UINT32_MAX;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        if (!mesh.face_materials.empty() && mesh.face_materials[f] != material) {
+            material = mesh.face_materials[f];
+            out += "usemtl " + mesh.materials[material] + "\n";
+        }
         out += 'f';
-        for (auto v : t) {
+        for (auto v : mesh.triangles[f]) {
             const std::string i = std::to_string(v + 1);
             out += ' ';
             out += i;
-            if (normals) {
-                out += "//";
-                out += i;
+            if (uvs || normals) {
+                out += '/';
+                if (uvs) out += i;
+                if (normals) {
+                    out += '/';
+                    out += i;
+                }
             }
         }
         out += '\n';

@@ -1,7 +1,9 @@
 // Stanford PLY reader (ASCII, binary little- and big-endian) and writer. Own parser: no PLY
 // library is packaged in Debian 12 except through Assimp, which reorders and merges vertices
 // (so `info` could not report what the file holds) and is several times slower on binary files.
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -178,22 +180,53 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
     for (const Element& e : elements) {
         const bool is_vertex = e.name == "vertex" && !seen_vertex;
         const bool is_face = e.name == "face" && !seen_face;
-        int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iidx = -1;
+        int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, iidx = -1, iu = -1, iv = -1;
+        int icol[4] = {-1, -1, -1, -1};
+        std::string unused;
         for (int k = 0; k < int(e.props.size()); ++k) {
             const std::string& n = e.props[std::size_t(k)].name;
             const bool list = e.props[std::size_t(k)].is_list;
+            bool used = false;
             if (is_vertex && !list) {
+                used = true;
                 if (n == "x") ix = k; else if (n == "y") iy = k; else if (n == "z") iz = k;
                 else if (n == "nx") inx = k; else if (n == "ny") iny = k; else if (n == "nz") inz = k;
+                else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") iu = k;
+                else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") iv = k;
+                else if (n == "red" || n == "diffuse_red") icol[0] = k;
+                else if (n == "green" || n == "diffuse_green") icol[1] = k;
+                else if (n == "blue" || n == "diffuse_blue") icol[2] = k;
+                else if (n == "alpha") icol[3] = k;
+                else used = false;
             }
-            if (is_face && list && (n == "vertex_indices" || n == "vertex_index") && iidx < 0) iidx = k;
+            if (is_face && list && (n == "vertex_indices" || n == "vertex_index") && iidx < 0) used = true, iidx = k;
+            if (!used && (is_vertex || is_face)) {
+                if (!unused.empty()) unused += ", ";
+                unused += n;
+            }
         }
+        if (!unused.empty()) r.report.dropped.push_back(e.name + " properties " + unused);
+        if (!is_vertex && !is_face && e.count)
+            r.report.dropped.push_back(std::to_string(e.count) + " '" + e.name + "' elements");
+        // A colour channel in [0, 1]: integer types scaled by their largest value.
+        auto channel = [&](int k, double x) {
+            switch (e.props[std::size_t(k)].type) {
+                case Type::U8: return float(x / 255.0);
+                case Type::U16: return float(x / 65535.0);
+                default: return float(x);
+            }
+        };
+        const bool has_uv = is_vertex && iu >= 0 && iv >= 0;
+        const bool has_color = is_vertex && icol[0] >= 0 && icol[1] >= 0 && icol[2] >= 0;
+        if (is_vertex && (iu >= 0) != (iv >= 0)) r.report.dropped.push_back("a texture coordinate without its other half");
         if (is_vertex) {
             seen_vertex = true;
             if (ix < 0 || iy < 0 || iz < 0)
                 throw Error(ErrorKind::Parse, source + ": element 'vertex' has no x, y, z properties");
             r.mesh.positions.resize(e.count);
             if (inx >= 0 && iny >= 0 && inz >= 0) r.mesh.normals.resize(e.count);
+            if (has_uv) r.mesh.uvs.resize(e.count);
+            if (has_color) r.mesh.colors.resize(e.count);
         }
         if (is_face) {
             seen_face = true;
@@ -256,6 +289,10 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
                     Vec3 n = normalized({values[std::size_t(inx)], values[std::size_t(iny)], values[std::size_t(inz)]});
                     r.mesh.normals[i] = squared_norm(n) == 0 ? Vec3{0, 0, 1} : n;
                 }
+                if (has_uv) r.mesh.uvs[i] = {values[std::size_t(iu)], values[std::size_t(iv)]};
+                if (has_color)
+                    for (int k = 0; k < 4; ++k)
+                        r.mesh.colors[i][std::size_t(k)] = icol[k] < 0 ? 1.0f : channel(icol[k], values[std::size_t(icol[k])]);
             }
         }
     }
@@ -265,15 +302,21 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
 
 std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {
     const bool normals = o.write_normals && mesh.has_normals();
+    // Colours: the options' (a heat map) over the mesh's own.
     const bool colors = o.vertex_colors.size() == mesh.positions.size() && !mesh.positions.empty();
+    const bool own_colors = !colors && !mesh.colors.empty();
+    const bool alpha = own_colors && std::any_of(mesh.colors.begin(), mesh.colors.end(), [](const Rgba& c) { return c[3] != 1.0f; });
+    const bool uvs = !mesh.uvs.empty();
     std::string out = "ply\nformat ";
     out += o.ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
     out += "comment written by pnsimp\n";
     out += "element vertex " + std::to_string(mesh.positions.size()) + "\n";
     out += "property float x\nproperty float y\nproperty float z\n";
     if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
+    if (uvs) out += "property float u\nproperty float v\n";
     for (const VertexProperty& p : o.vertex_properties) out += "property float " + p.name + "\n";
-    if (colors) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if (colors || own_colors) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if (alpha) out += "property uchar alpha\n";
     out += "element face " + std::to_string(mesh.triangles.size()) + "\n";
     out += "property list uchar int vertex_indices\nend_header\n";
     auto put_f = [&](float f) {
@@ -292,13 +335,17 @@ std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {
         for (int k = 0; k < 3; ++k) put_f(float(mesh.positions[i][k]));
         if (normals)
             for (int k = 0; k < 3; ++k) put_f(float(mesh.normals[i][k]));
+        if (uvs) put_f(float(mesh.uvs[i][0])), put_f(float(mesh.uvs[i][1]));
         for (const VertexProperty& p : o.vertex_properties) put_f(i < p.values.size() ? p.values[i] : 0.f);
-        if (colors) {
-            for (int k = 0; k < 3; ++k) {
-                if (o.ascii) out += std::to_string(int(o.vertex_colors[i][std::size_t(k)])) + ' ';
-                else out += char(o.vertex_colors[i][std::size_t(k)]);
-            }
-        }
+        auto put_u8 = [&](int x) {
+            if (o.ascii) out += std::to_string(x) + ' ';
+            else out += char(x);
+        };
+        if (colors)
+            for (int k = 0; k < 3; ++k) put_u8(int(o.vertex_colors[i][std::size_t(k)]));
+        if (own_colors)
+            for (int k = 0; k < (alpha ? 4 : 3); ++k)
+                put_u8(int(std::lround(std::clamp(mesh.colors[i][std::size_t(k)], 0.0f, 1.0f) * 255.0f)));
         if (o.ascii) out.back() = '\n';
     }
     for (const Triangle& t : mesh.triangles) {

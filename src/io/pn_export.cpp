@@ -76,7 +76,7 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
         h["faces"] = {{"offset", faces_offset},
                       {"stride", face_stride},
                       {"fields",
-                       {"indices: uint32[3]", "flags: uint32 (bit k: edge k is a straight crease edge)", "b300[3]",
+                       {"indices: uint32[3]", "flags: uint32 (bit k: edge k is a straight crease edge; bit 3+k: edge k is a boundary edge)", "b300[3]",
                         "b030[3]", "b003[3]", "b210[3]", "b120[3]", "b021[3]", "b012[3]", "b102[3]", "b201[3]",
                         "b111[3]", "n200[3]", "n020[3]", "n002[3]", "n110[3]", "n011[3]", "n101[3]"}}};
         h["parameters"] = "(u, v), w = 1 - u - v; (0,0) is corner 0, (1,0) corner 1, (0,1) corner 2";
@@ -106,7 +106,10 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
         const std::array<bool, 3> straight = layout.straight(fi);
         const PNTriangle pn = PNTriangle::build(P[t[0]], P[t[1]], P[t[2]], cn[0], cn[1], cn[2], straight);
         for (auto v : t) w.u32(v);
-        w.u32(std::uint32_t(straight[0]) | std::uint32_t(straight[1]) << 1 | std::uint32_t(straight[2]) << 2);
+        std::uint32_t flags = std::uint32_t(straight[0]) | std::uint32_t(straight[1]) << 1 | std::uint32_t(straight[2]) << 2;
+        for (int k = 0; k < 3; ++k)
+            if (layout.edge_uses[layout.edge_of[3 * fi + std::size_t(k)]] == 1) flags |= 1u << (3 + k);
+        w.u32(flags);
         for (const Vec3* c : {&pn.b300, &pn.b030, &pn.b003, &pn.b210, &pn.b120, &pn.b021, &pn.b012, &pn.b102,
                               &pn.b201, &pn.b111, &pn.n200, &pn.n020, &pn.n002, &pn.n110, &pn.n011, &pn.n101})
             w.vec(*c);

@@ -9,12 +9,15 @@
 
 #include "mesh/topology.h"
 #include "mesh/union_find.h"
+#include "mesh/vertex_attributes.h"
 
 namespace pnsimp {
 namespace {
 
 // Welding: representative of each vertex (the lowest index of its group).
-std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance) {
+// Vertices with different attributes (a seam) are never welded: the seam would be lost.
+std::vector<std::uint32_t> weld_map(const TriangleMesh& m, double tolerance) {
+    const std::vector<Vec3>& P = m.positions;
     const std::size_t n = P.size();
     std::vector<std::uint32_t> rep(n);
     std::iota(rep.begin(), rep.end(), 0u);
@@ -23,8 +26,18 @@ std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance
     auto key = [&](std::uint32_t i) { return std::array<double, 3>{P[i].x, P[i].y, P[i].z}; };
     if (tolerance <= 0) {
         std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
-        for (std::size_t i = 1; i < n; ++i)
-            if (key(order[i]) == key(order[i - 1])) rep[order[i]] = rep[order[i - 1]];  // runs keep the lowest index
+        // Within a run of equal positions, each vertex joins the first earlier one with its attributes.
+        for (std::size_t i = 1, run = 0; i < n; ++i) {
+            if (!(key(order[i]) == key(order[i - 1]))) {
+                run = i;
+                continue;
+            }
+            for (std::size_t j = run; j < i; ++j)
+                if (rep[order[j]] == order[j] && same_attributes(m, order[i], order[j])) {
+                    rep[order[i]] = order[j];  // runs keep the lowest index
+                    break;
+                }
+        }
         return rep;
     }
     // Tolerance: a grid of cells of that size; pairs in neighbouring cells closer than it join.
@@ -51,7 +64,7 @@ std::vector<std::uint32_t> weld_map(const std::vector<Vec3>& P, double tolerance
                     const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
                     if (it == grid.end()) continue;
                     for (std::uint32_t j : it->second)
-                        if (j > i && squared_norm(P[j] - P[i]) <= t2) uf.unite(i, j);
+                        if (j > i && squared_norm(P[j] - P[i]) <= t2 && same_attributes(m, i, j)) uf.unite(i, j);
                 }
     }
     std::vector<std::uint32_t> lowest(n, UINT32_MAX);
@@ -95,8 +108,7 @@ std::size_t split_non_manifold(TriangleMesh& m) {
             if (r == keep) continue;
             if (copy_of[r] == UINT32_MAX) {
                 copy_of[r] = std::uint32_t(m.positions.size());
-                m.positions.push_back(m.positions[v]);
-                if (!m.normals.empty()) m.normals.push_back(m.normals[v]);
+                append_vertex_copy(m, v);
                 ++added;
             }
             for (auto& x : m.triangles[inc[b + i]])
@@ -202,7 +214,7 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
     if (!m.normals.empty() && m.normals.size() != m.positions.size()) m.normals.clear();
     if (o.weld >= 0 && !m.positions.empty()) {
         const double tol = o.weld > 0 ? o.weld * bounding_box(m.positions).diagonal() : 0.0;
-        const std::vector<std::uint32_t> rep = weld_map(m.positions, tol);
+        const std::vector<std::uint32_t> rep = weld_map(m, tol);
         for (std::size_t i = 0; i < rep.size(); ++i) r.welded_vertices += rep[i] != i;
         if (r.welded_vertices)
             for (Triangle& t : m.triangles)
@@ -210,7 +222,9 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
     }
     if (o.remove_degenerate_faces) {
         const std::size_t before = m.triangles.size();
-        m.triangles.erase(std::remove_if(m.triangles.begin(), m.triangles.end(), is_degenerate), m.triangles.end());
+        std::vector<char> keep(before);
+        for (std::size_t f = 0; f < before; ++f) keep[f] = !is_degenerate(m.triangles[f]);
+        keep_faces(m, keep);
         r.degenerate_faces = before - m.triangles.size();
     }
     if (o.remove_duplicate_faces) {
@@ -221,14 +235,12 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
             keyed[f] = {k, f};
         }
         std::sort(keyed.begin(), keyed.end());
-        std::vector<char> drop(m.triangles.size(), 0);
+        std::vector<char> keep(m.triangles.size(), 1);
         for (std::size_t i = 1; i < keyed.size(); ++i)
-            if (keyed[i].first == keyed[i - 1].first) drop[keyed[i].second] = 1;  // sorted by index within a key
-        std::size_t w = 0;
-        for (std::size_t f = 0; f < m.triangles.size(); ++f)
-            if (!drop[f]) m.triangles[w++] = m.triangles[f];
-        r.duplicate_faces = m.triangles.size() - w;
-        m.triangles.resize(w);
+            if (keyed[i].first == keyed[i - 1].first) keep[keyed[i].second] = 0;  // sorted by index within a key
+        const std::size_t before = m.triangles.size();
+        keep_faces(m, keep);
+        r.duplicate_faces = before - m.triangles.size();
     }
     if (o.split_non_manifold_vertices) r.split_vertices = split_non_manifold(m);
     if (o.orient) orient(m, r);
@@ -240,13 +252,11 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
         for (std::size_t i = 0; i < remap.size(); ++i)
             if (remap[i] == 0) {
                 remap[i] = next;
-                m.positions[next] = m.positions[i];
-                if (!m.normals.empty()) m.normals[next] = m.normals[i];
+                move_vertex(m, i, next);
                 ++next;
             }
         r.unreferenced_vertices = m.positions.size() - next;
-        m.positions.resize(next);
-        if (!m.normals.empty()) m.normals.resize(next);
+        resize_vertices(m, next);
         for (Triangle& t : m.triangles)
             for (auto& v : t) v = remap[v];
     }

@@ -46,6 +46,48 @@ void validate(const TriangleMesh& mesh, const std::string& source) {
                 throw Error(ErrorKind::InvalidMesh,
                             source + ": normal " + std::to_string(i + 1) + " is NaN or infinite");
     }
+    auto per_vertex = [&](std::size_t count, const char* what) {
+        if (count != 0 && count != nv)
+            throw Error(ErrorKind::InvalidMesh, source + ": " + std::to_string(count) + " " + what + " for " +
+                                                    std::to_string(nv) + " vertices");
+    };
+    per_vertex(mesh.uvs.size(), "texture coordinates");
+    per_vertex(mesh.uvs1.size(), "second texture coordinates");
+    per_vertex(mesh.colors.size(), "colours");
+    for (const auto* uv : {&mesh.uvs, &mesh.uvs1})
+        for (std::size_t i = 0; i < uv->size(); ++i)
+            if (!std::isfinite((*uv)[i][0]) || !std::isfinite((*uv)[i][1]))
+                throw Error(ErrorKind::InvalidMesh,
+                            source + ": texture coordinate " + std::to_string(i + 1) + " is NaN or infinite");
+    for (std::size_t i = 0; i < mesh.colors.size(); ++i)
+        for (float x : mesh.colors[i])
+            if (!std::isfinite(x))
+                throw Error(ErrorKind::InvalidMesh, source + ": colour " + std::to_string(i + 1) + " is NaN or infinite");
+    if (!mesh.face_materials.empty()) {
+        if (mesh.face_materials.size() != mesh.triangles.size())
+            throw Error(ErrorKind::InvalidMesh, source + ": " + std::to_string(mesh.face_materials.size()) +
+                                                    " face materials for " + std::to_string(mesh.triangles.size()) + " faces");
+        for (std::size_t f = 0; f < mesh.face_materials.size(); ++f)
+            if (mesh.face_materials[f] >= mesh.materials.size())
+                throw Error(ErrorKind::InvalidMesh, source + ": face " + std::to_string(f + 1) + ": material " +
+                                                        std::to_string(mesh.face_materials[f]) + " out of range (" +
+                                                        std::to_string(mesh.materials.size()) + " materials)");
+    }
+}
+
+std::string describe_attributes(const TriangleMesh& m) {
+    std::string s;
+    auto add = [&](const std::string& w) {
+        if (!s.empty()) s += ", ";
+        s += w;
+    };
+    if (m.has_normals()) add("normals");
+    if (!m.uvs.empty()) add("uv");
+    if (!m.uvs1.empty()) add("uv1");
+    if (!m.colors.empty()) add("colour");
+    if (!m.materials.empty())
+        add(std::to_string(m.materials.size()) + (m.materials.size() == 1 ? " material" : " materials"));
+    return s.empty() ? "none" : s;
 }
 
 std::vector<Vec3> angle_weighted_normals(const TriangleMesh& mesh) {

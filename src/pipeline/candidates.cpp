@@ -30,6 +30,7 @@ CollapseResult collapse_stage(const std::string& name, const TriangleMesh& work,
     cr.angle_deg = crease_angle_deg;
     cr.min_edges = c.crease_min_edges;
     cr.max_mean_turn_deg = c.crease_max_turn_deg;
+    if (ctx.seams) cr.seams = *ctx.seams;
     if (crease_angle_deg > 0) {
         // Lines shorter than crease_min_base_edges edges of the base at its target: a feature the
         // base cannot draw with two edges only holds collapses back (docs/method.md#creases). The

@@ -78,6 +78,9 @@ std::string report_json(const SimplifyReport& s) {
         {"feature_inheritance", s.feature_inheritance},
         {"normals", s.normals_source},
         {"base_normals", s.base_normals},
+        {"attributes", s.attributes.empty() ? json(nullptr)
+                                            : json{{"kinds", s.attributes}, {"seam_edges", s.attribute_seam_edges},
+                                                   {"copies", s.attribute_copies}}},
         {"surface_moves_refused", s.surface_moves_refused},
         {"repair", repair_json(s)},
         {"fit", {{"positions", s.fit_positions}, {"rms_before", s.fit_rms_before}, {"rms_after", s.fit_rms_after},

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "attributes/attribute_transfer.h"
 #include "pipeline/candidates.h"
 #include "pipeline/config.h"
 #include "pipeline/error_bound.h"
@@ -154,7 +155,29 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     SimplifyResult result;
     SimplifyReport& rep = result.report;
     describe_method(c, rep);
+    // Attributes: the input's are kept aside as the source of the output's, and the geometry is
+    // simplified on its own, its seams kept as constraints (docs/method.md#attributes).
+    std::optional<AttributeSource> attributes;
+    if (input.has_attributes()) {
+        const auto t = Clock::now();
+        rep.attributes = describe_attributes(input);
+        attributes.emplace(input);
+        input.uvs.clear();
+        input.uvs1.clear();
+        input.colors.clear();
+        input.face_materials.clear();
+        input.materials.clear();
+        input.material_libraries.clear();
+        rep.stages.push_back({"attribute source", "", 0, 0, true, seconds_since(t)});
+    }
     repair_stage(input, c, rep);
+    std::vector<EdgePair> seams;
+    if (attributes) {
+        // The engine needs the sides of a seam joined: without repair, equal positions are still welded.
+        if (!c.repair) repair(input, RepairOptions{0, false, false, false, false, false});
+        seams = attributes->seams_of(input);
+        rep.attribute_seam_edges = seams.size();
+    }
     if (c.max_error_relative) {
         c.max_error *= bounding_box(input.positions).diagonal();
         c.max_error_relative = false;
@@ -172,6 +195,15 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     ctx.fit.threads = c.threads;
     ctx.flat.threads = c.threads;
     ctx.stages = &rep.stages;
+    ctx.seams = seams.empty() ? nullptr : &seams;
+    HeldPoints held;
+    if (!seams.empty()) {
+        std::vector<Vec3> points;
+        for (const EdgePair& e : seams) points.push_back(p.work.positions[e[0]]), points.push_back(p.work.positions[e[1]]);
+        held = HeldPoints(points);
+        ctx.held = &held;
+        ctx.fit.held = &held;
+    }
 
     // The input's normals outlive the move into the engine only where the error-bounded replay
     // starts from them again (without a reference they are the target's).
@@ -235,6 +267,11 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     if (error) record_measurement(*error, p.scale, rep);
     result.mesh = std::move(kept.mesh);
     for (Vec3& q : result.mesh.positions) q = q * p.scale + p.centre;
+    if (attributes) {
+        const auto t = Clock::now();
+        rep.attribute_copies = attributes->transfer_to(result.mesh, c.threads);
+        rep.stages.push_back({"attributes", "", 0, 0, true, seconds_since(t)});
+    }
     rep.base_normals = c.fit && !rep.fit_skipped ? "fit" : c.surface ? "surface" : "carried";
     rep.output_vertices = result.mesh.num_vertices();
     rep.output_faces = result.mesh.num_faces();
@@ -247,7 +284,9 @@ namespace {
 
 TriangleMesh copy_for(const TriangleMesh& input, const Config& c) {
     // The copy takes the file's normals only where they can be read.
-    return TriangleMesh{input.positions, input.triangles, c.use_file_normals ? input.normals : std::vector<Vec3>{}};
+    TriangleMesh m = input;
+    if (!c.use_file_normals) m.normals.clear();
+    return m;
 }
 
 }  // namespace

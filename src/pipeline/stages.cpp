@@ -28,7 +28,7 @@ TriangleMesh place_base(TriangleMesh m, const std::vector<EdgePair>& creases, co
     const Config& c = ctx.config;
     const double scale = ctx.scale;
     auto t = Clock::now();
-    if (c.surface) s.surface_moves_refused = move_to_surface(m, ctx.target, *ctx.index, ctx.target_normals);
+    if (c.surface) s.surface_moves_refused = move_to_surface(m, ctx.target, *ctx.index, ctx.target_normals, true, ctx.held);
     else if (c.collapse == Metric::QEM) m.normals = angle_weighted_normals(m);  // flat QEM carries no normals
     // Creases are stored in the base as split vertices (docs/method.md#creases), so that its
     // tessellation needs no angle.

@@ -31,6 +31,10 @@ struct RunContext {
     FitOptions fit;                       ///< the fit as the run uses it
     FlatPatchOptions flat;                ///< flat patches as the run uses them
     std::vector<StageReport>* stages = nullptr;
+    /// The input's attribute seams, as vertex pairs of the engine's input: every collapse keeps
+    /// them (docs/method.md#attributes).
+    const std::vector<EdgePair>* seams = nullptr;
+    const HeldPoints* held = nullptr;  ///< the seams' points, in the frame: no stage moves them
 
     /// The same run with another config (a candidate's creases and flat patches).
     RunContext with_config(const Config& c) const {
@@ -40,6 +44,8 @@ struct RunContext {
         r.fit = fit;
         r.flat = flat;
         r.stages = stages;
+        r.seams = seams;
+        r.held = held;
         return r;
     }
 

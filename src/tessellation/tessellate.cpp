@@ -31,6 +31,62 @@ std::vector<std::uint32_t> tessellation_edge_paths(const TriangleMesh& base, int
     return paths;
 }
 
+namespace {
+
+// Attributes over the patches (docs/method.md#attributes): linear in the barycentric grid, as a
+// GPU interpolates them, so the two sides of a seam keep their own values along the same curve;
+// each sub-triangle is drawn with its base face's material.
+template <class T>
+void lerp_attribute(const std::vector<T>& in, std::vector<T>& out, const PNLayout& layout, const TriangleMesh& base,
+                    std::size_t N, int threads) {
+    out.clear();
+    if (in.empty()) return;
+    const std::size_t nv = base.positions.size(), ne = layout.edges.size(), nf = layout.faces.size();
+    const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
+    out.resize(nv + ne * per_edge + nf * per_face);
+    std::copy(in.begin(), in.end(), out.begin());
+    auto mix = [](const T& a, double wa, const T& b, double wb, const T& c, double wc) {
+        T r{};
+        for (std::size_t k = 0; k < r.size(); ++k)
+            r[k] = static_cast<typename T::value_type>(wa * double(a[k]) + wb * double(b[k]) + wc * double(c[k]));
+        return r;
+    };
+    for (std::size_t i = 0; i < ne; ++i) {
+        const auto lo = std::uint32_t(layout.edges[i] >> 32), hi = std::uint32_t(layout.edges[i]);
+        for (std::size_t k = 1; k < N; ++k) {
+            const double t = double(k) / double(N);
+            out[nv + i * per_edge + (k - 1)] = mix(in[lo], 1.0 - t, in[hi], t, in[hi], 0.0);
+        }
+    }
+    parallel_ranges(nf, threads, 128, [&](std::size_t b, std::size_t e) {
+        for (std::size_t fi = b; fi < e; ++fi) {
+            const Triangle& t = base.triangles[layout.faces[fi]];
+            std::size_t o = nv + ne * per_edge + fi * per_face;
+            for (std::size_t j = 1; j < N; ++j)
+                for (std::size_t i = 1; i + j < N; ++i, ++o) {
+                    const double u = double(i) / double(N), v = double(j) / double(N);
+                    out[o] = mix(in[t[0]], 1.0 - u - v, in[t[1]], u, in[t[2]], v);
+                }
+        }
+    });
+}
+
+void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std::size_t N, int threads, TriangleMesh& out) {
+    lerp_attribute(base.uvs, out.uvs, layout, base, N, threads);
+    lerp_attribute(base.uvs1, out.uvs1, layout, base, N, threads);
+    lerp_attribute(base.colors, out.colors, layout, base, N, threads);
+    out.face_materials.clear();
+    if (!base.face_materials.empty()) {
+        out.face_materials.resize(layout.faces.size() * N * N);
+        for (std::size_t fi = 0; fi < layout.faces.size(); ++fi)
+            std::fill_n(out.face_materials.begin() + std::ptrdiff_t(fi * N * N), N * N, base.face_materials[layout.faces[fi]]);
+    }
+    out.materials = base.materials;
+    out.material_libraries = base.material_libraries;
+}
+
+}  // namespace
+
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     TriangleMesh out;
     tessellate_into(base, factor, out, threads, 0.0);
@@ -82,11 +138,12 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             const bool lo_first = base.triangles[faces[s0 / 3]][s0 % 3] == lo;
             const Vec3& nlo = corner_normal[lo_first ? s0 : s1];
             const Vec3& nhi = corner_normal[lo_first ? s1 : s0];
-            // A straight (crease) edge is evaluated from its lesser end in position, so that the
-            // two sides of a split crease, whose ends are different vertices at the same
-            // positions, get the same points bit for bit (docs/pn-export.md).
-            const bool reversed = crease[i] && position_less(P[hi], P[lo]);
-            const PNEdge pn = reversed ? PNEdge::build(P[hi], P[lo], nhi, nlo, true) : PNEdge::build(P[lo], P[hi], nlo, nhi, bool(crease[i]));
+            // A straight (crease) edge and a boundary edge are evaluated from their lesser end in
+            // position, so that the two sides of a split crease or of an attribute seam, whose
+            // ends are different vertices at the same positions, get the same points bit for bit
+            // (docs/pn-export.md).
+            const bool reversed = (crease[i] || layout.edge_uses[i] == 1) && position_less(P[hi], P[lo]);
+            const PNEdge pn = reversed ? PNEdge::build(P[hi], P[lo], nhi, nlo, bool(crease[i])) : PNEdge::build(P[lo], P[hi], nlo, nhi, bool(crease[i]));
             for (std::size_t k = 1; k < N; ++k) {
                 const double t = double(reversed ? N - k : k) / double(N);
                 const std::size_t o = nv + i * per_edge + (k - 1);
@@ -136,6 +193,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             for (const auto& l : local_triangles) *tri++ = {grid[l[0]], grid[l[1]], grid[l[2]]};
         }
     });
+    tessellate_attributes(base, layout, N, threads, out);
 }
 
 }  // namespace pnsimp

@@ -1,0 +1,323 @@
+// Attributes through the readers and writers: what a reader accepts every writer that can hold
+// it writes back; what a format cannot hold, or a reader cannot keep, is named; a glTF scene
+// goes in and the same scene comes out.
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "pnsimp/io.h"
+#include "pnsimp/simplify.h"
+#include "test_util.h"
+
+namespace pnsimp {
+namespace {
+
+using test::TempDir;
+namespace fs = std::filesystem;
+
+// Two triangles with a uv seam at their shared edge, colours (alpha < 1 on one vertex) and two
+// materials: every kind of attribute once.
+TriangleMesh attributed_quad() {
+    TriangleMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 0}, {1, 1, 0}};
+    m.triangles = {{0, 1, 2}, {4, 5, 3}};
+    m.normals.assign(6, Vec3{0, 0, 1});
+    m.uvs = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0.25, 0.75}, {0.125, 0.25}, {0.75, 1}};
+    m.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 0.5f}, {0, 1, 1, 1}, {1, 0, 1, 1}};
+    m.face_materials = {0, 1};
+    m.materials = {"red", "blue"};
+    return m;
+}
+
+TEST(AttributeIO, EveryAttributeAReaderAcceptsIsWrittenBackByEveryWriterThatHoldsIt) {
+    TempDir tmp;
+    const TriangleMesh m = attributed_quad();
+    // A material library for the OBJ to name.
+    test::write_text(tmp.file("lib.mtl"), "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
+    TriangleMesh with_lib = m;
+    with_lib.material_libraries = {tmp.file("lib.mtl")};
+    struct Case {
+        const char* name;
+        bool uvs, colors, alpha, materials;
+        double tol;  // float formats
+    };
+    for (const Case& c : {Case{"a.obj", true, true, false, true, 0}, Case{"a.ply", true, true, true, false, 1e-7},
+                          Case{"a.glb", true, true, true, true, 1e-7}, Case{"a.gltf", true, true, true, true, 1e-7},
+                          Case{"a.off", false, false, false, false, 1e-7}, Case{"a.stl", false, false, false, false, 1e-7}}) {
+        SCOPED_TRACE(c.name);
+        const WriteReport w = write_mesh(tmp.file(c.name), with_lib, {});
+        const ReadResult r = read_mesh(tmp.file(c.name));
+        // What is not written is said: a kind each.
+        const auto said = [&](const std::string& what) {
+            return std::any_of(w.not_written.begin(), w.not_written.end(), [&](const std::string& s) { return s.find(what) != std::string::npos; });
+        };
+        EXPECT_EQ(said("texture coordinates"), !c.uvs);
+        EXPECT_EQ(said("colour"), !c.colors || !c.alpha);
+        EXPECT_EQ(said("materials"), !c.materials);
+        if (std::string(c.name) == "a.stl") continue;  // STL welds corners; positions only
+        ASSERT_EQ(r.mesh.num_faces(), 2u);
+        ASSERT_EQ(r.mesh.num_vertices(), c.uvs ? 6u : r.mesh.num_vertices());
+        // Compared corner by corner (a reader may number the vertices its own way).
+        for (std::size_t f = 0; f < 2; ++f)
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::uint32_t a = r.mesh.triangles[f][k], b = m.triangles[f][k];
+                EXPECT_NEAR(norm(r.mesh.positions[a] - m.positions[b]), 0.0, 1e-7);
+                if (c.uvs) {
+                    ASSERT_EQ(r.mesh.uvs.size(), 6u);
+                    for (int j = 0; j < 2; ++j) EXPECT_NEAR(r.mesh.uvs[a][std::size_t(j)], m.uvs[b][std::size_t(j)], c.tol);
+                }
+                if (c.colors) {
+                    ASSERT_EQ(r.mesh.colors.size(), 6u);
+                    for (int j = 0; j < (c.alpha ? 4 : 3); ++j)
+                        EXPECT_NEAR(r.mesh.colors[a][std::size_t(j)], m.colors[b][std::size_t(j)], 1.0 / 255 / 2 + 1e-7);
+                }
+            }
+        if (c.materials) {
+            ASSERT_EQ(r.mesh.face_materials.size(), 2u);
+            EXPECT_EQ(r.mesh.materials[r.mesh.face_materials[0]], "red");
+            EXPECT_EQ(r.mesh.materials[r.mesh.face_materials[1]], "blue");
+        }
+        if (std::string(c.name) == "a.obj") {
+            ASSERT_EQ(r.mesh.material_libraries.size(), 1u);  // named from the output's folder, and found again
+            EXPECT_EQ(fs::path(r.mesh.material_libraries[0]), fs::path(tmp.file("lib.mtl")));
+            EXPECT_NE(test::read_text(tmp.file(c.name)).find("mtllib lib.mtl\n"), std::string::npos);
+        }
+    }
+    // An OBJ in another folder names the library by a path that resolves from there.
+    fs::create_directories(tmp.path() / "sub");
+    write_mesh((tmp.path() / "sub" / "b.obj").string(), with_lib, {});
+    EXPECT_NE(test::read_text((tmp.path() / "sub" / "b.obj").string()).find("mtllib ../lib.mtl\n"), std::string::npos);
+}
+
+TEST(AttributeIO, EveryKindAReaderCannotKeepGetsItsLine) {
+    TempDir tmp;
+    test::write_text(tmp.file("g.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\ng one\nf 1 2 3\nl 1 2\np 3\n");
+    const ReadResult o = read_mesh(tmp.file("g.obj"));
+    ASSERT_EQ(o.report.dropped.size(), 3u);
+    EXPECT_NE(o.report.dropped[0].find("groups"), std::string::npos);
+    EXPECT_NE(o.report.dropped[1].find("polylines"), std::string::npos);
+    EXPECT_NE(o.report.dropped[2].find("point"), std::string::npos);
+    test::write_text(tmp.file("q.ply"),
+                     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "property float quality\nelement face 1\nproperty list uchar int vertex_indices\nelement edge 1\n"
+                     "property int vertex1\nproperty int vertex2\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n0 1\n");
+    const ReadResult p = read_mesh(tmp.file("q.ply"));
+    ASSERT_EQ(p.report.dropped.size(), 2u);
+    EXPECT_NE(p.report.dropped[0].find("quality"), std::string::npos);
+    EXPECT_NE(p.report.dropped[1].find("'edge'"), std::string::npos);
+    // glTF: TANGENT, a skin, morph targets and an extension, each by name.
+    tinygltf::Model model;
+    model.asset.version = "2.0";
+    const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, tan[12] = {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1};
+    tinygltf::Buffer b;
+    b.data.resize(sizeof pos + sizeof tan + sizeof pos);
+    std::memcpy(b.data.data(), pos, sizeof pos);
+    std::memcpy(b.data.data() + sizeof pos, tan, sizeof tan);
+    std::memcpy(b.data.data() + sizeof pos + sizeof tan, pos, sizeof pos);
+    model.buffers.push_back(b);
+    auto view = [&](std::size_t off, std::size_t len) {
+        tinygltf::BufferView v;
+        v.buffer = 0, v.byteOffset = off, v.byteLength = len;
+        model.bufferViews.push_back(v);
+        tinygltf::Accessor a;
+        a.bufferView = int(model.bufferViews.size() - 1);
+        a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+        a.count = 3;
+        a.type = len == sizeof tan ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3;
+        if (off == 0) a.minValues = {0, 0, 0}, a.maxValues = {1, 1, 0};
+        model.accessors.push_back(a);
+        return int(model.accessors.size() - 1);
+    };
+    tinygltf::Primitive prim;
+    prim.attributes["POSITION"] = view(0, sizeof pos);
+    prim.attributes["TANGENT"] = view(sizeof pos, sizeof tan);
+    prim.targets.push_back({{"POSITION", view(sizeof pos + sizeof tan, sizeof pos)}});
+    tinygltf::Mesh mesh;
+    mesh.primitives.push_back(prim);
+    model.meshes.push_back(mesh);
+    tinygltf::Node node;
+    node.mesh = 0;
+    model.nodes.push_back(node);
+    model.skins.push_back(tinygltf::Skin{});
+    model.skins[0].joints = {0};
+    model.extensionsUsed = {"KHR_materials_emissive_strength"};
+    tinygltf::Scene scene;
+    scene.nodes = {0};
+    model.scenes.push_back(scene);
+    tinygltf::TinyGLTF io;
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("s.gltf"), true, true, true, false));
+    const ReadResult g = read_mesh(tmp.file("s.gltf"));
+    std::string all;
+    for (const std::string& d : g.report.dropped) all += d + "\n";
+    for (const char* kind : {"TANGENT", "morph targets", "skins", "KHR_materials_emissive_strength"})
+        EXPECT_NE(all.find(kind), std::string::npos) << kind << " in:\n" << all;
+}
+
+// A scene of three meshes under nested nodes with translation, rotation, scale and a matrix,
+// two materials (one with a texture of an embedded image and a sampler).
+tinygltf::Model three_mesh_scene() {
+    tinygltf::Model model;
+    model.asset.version = "2.0";
+    tinygltf::Buffer buffer;
+    auto put = [&](const void* p, std::size_t n) {
+        while (buffer.data.size() % 4) buffer.data.push_back(0);
+        const std::size_t at = buffer.data.size();
+        buffer.data.insert(buffer.data.end(), static_cast<const unsigned char*>(p), static_cast<const unsigned char*>(p) + n);
+        tinygltf::BufferView v;
+        v.buffer = 0, v.byteOffset = at, v.byteLength = n;
+        model.bufferViews.push_back(v);
+        return int(model.bufferViews.size() - 1);
+    };
+    for (int k = 0; k < 3; ++k) {
+        const TriangleMesh s = shapes::icosphere(2 + (k == 2));
+        std::vector<float> pos, uv;
+        for (const Vec3& p : s.positions) {
+            pos.insert(pos.end(), {float(p.x), float(p.y), float(p.z)});
+            uv.insert(uv.end(), {float(0.5 + 0.5 * p.x), float(0.5 + 0.5 * p.y)});
+        }
+        std::vector<std::uint32_t> idx;
+        for (const Triangle& t : s.triangles) idx.insert(idx.end(), t.begin(), t.end());
+        auto accessor = [&](int view, int comp, int type, std::size_t count) {
+            tinygltf::Accessor a;
+            a.bufferView = view, a.componentType = comp, a.type = type, a.count = count;
+            model.accessors.push_back(a);
+            return int(model.accessors.size() - 1);
+        };
+        tinygltf::Primitive prim;
+        prim.attributes["POSITION"] = accessor(put(pos.data(), 4 * pos.size()), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, s.num_vertices());
+        model.accessors.back().minValues = {-1, -1, -1};
+        model.accessors.back().maxValues = {1, 1, 1};
+        prim.attributes["TEXCOORD_0"] = accessor(put(uv.data(), 4 * uv.size()), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, s.num_vertices());
+        prim.indices = accessor(put(idx.data(), 4 * idx.size()), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size());
+        prim.material = k == 1 ? 1 : 0;
+        prim.mode = TINYGLTF_MODE_TRIANGLES;
+        tinygltf::Mesh mesh;
+        mesh.name = "sphere" + std::to_string(k);
+        mesh.primitives.push_back(prim);
+        model.meshes.push_back(mesh);
+    }
+    const unsigned char png[] = {0x89, 'P', 'N', 'G', 13, 10, 26, 10, 1, 2, 3, 4, 5, 6, 7, 8, 9};  // bytes, never decoded
+    tinygltf::Image image;
+    image.name = "texture image";
+    image.mimeType = "image/png";
+    image.bufferView = put(png, sizeof png);
+    model.images.push_back(image);
+    model.buffers.push_back(buffer);
+    tinygltf::Sampler sampler;
+    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_NEAREST;
+    sampler.wrapS = TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+    model.samplers.push_back(sampler);
+    tinygltf::Texture texture;
+    texture.source = 0, texture.sampler = 0;
+    model.textures.push_back(texture);
+    tinygltf::Material plain, textured;
+    plain.name = "plain";
+    plain.pbrMetallicRoughness.baseColorFactor = {0.2, 0.4, 0.6, 1};
+    textured.name = "textured";
+    textured.pbrMetallicRoughness.baseColorTexture.index = 0;
+    textured.doubleSided = true;
+    model.materials = {plain, textured};
+    tinygltf::Node root, a, b, c;
+    root.name = "root", root.children = {1, 3}, root.translation = {1, 2, 3};
+    a.name = "a", a.mesh = 0, a.rotation = {0, 0.7071067811865476, 0, 0.7071067811865476}, a.children = {2};
+    b.name = "b", b.mesh = 1, b.scale = {2, 2, 2};
+    c.name = "c", c.mesh = 2, c.matrix = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1};
+    model.nodes = {root, a, b, c};
+    tinygltf::Scene scene;
+    scene.nodes = {0};
+    model.scenes.push_back(scene);
+    model.defaultScene = 0;
+    return model;
+}
+
+tinygltf::Model load(const std::string& path) {
+    tinygltf::TinyGLTF io;
+    io.SetImageLoader([](tinygltf::Image* img, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+        img->image.assign(bytes, bytes + size);
+        return true;
+    }, nullptr);
+    tinygltf::Model m;
+    std::string err, warn;
+    const bool ok = path.ends_with(".glb") ? io.LoadBinaryFromFile(&m, &err, &warn, path) : io.LoadASCIIFromFile(&m, &err, &warn, path);
+    EXPECT_TRUE(ok) << err;
+    return m;
+}
+
+TEST(AttributeIO, AGltfSceneRoundTripsItsNodesMaterialsTexturesAndImages) {
+    TempDir tmp;
+    tinygltf::Model model = three_mesh_scene();
+    tinygltf::TinyGLTF io;
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("in.glb"), true, true, false, true));
+    const tinygltf::Model in = load(tmp.file("in.glb"));
+    for (const char* out_name : {"out.glb", "out.gltf"}) {
+        SCOPED_TRACE(out_name);
+        GltfScene scene = GltfScene::read(tmp.file("in.glb"));
+        ASSERT_EQ(scene.primitives.size(), 3u);
+        EXPECT_TRUE(scene.not_carried.empty());
+        for (auto& p : scene.primitives) {
+            ASSERT_EQ(p.geometry.uvs.size(), p.geometry.num_vertices());
+            test::TestOptions o;
+            o.target_faces = p.geometry.num_faces() / 4;
+            p.geometry = test::simplify(p.geometry, o).mesh;
+            EXPECT_LE(p.geometry.num_faces(), o.target_faces);
+        }
+        scene.write(tmp.file(out_name));
+        const tinygltf::Model out = load(tmp.file(out_name));
+        ASSERT_EQ(out.nodes.size(), in.nodes.size());
+        for (std::size_t i = 0; i < in.nodes.size(); ++i) {
+            EXPECT_EQ(out.nodes[i].name, in.nodes[i].name);
+            EXPECT_EQ(out.nodes[i].children, in.nodes[i].children);
+            EXPECT_EQ(out.nodes[i].mesh, in.nodes[i].mesh);
+            EXPECT_EQ(out.nodes[i].translation, in.nodes[i].translation);
+            EXPECT_EQ(out.nodes[i].rotation, in.nodes[i].rotation);
+            EXPECT_EQ(out.nodes[i].scale, in.nodes[i].scale);
+            EXPECT_EQ(out.nodes[i].matrix, in.nodes[i].matrix);
+        }
+        EXPECT_EQ(out.scenes.size(), in.scenes.size());
+        EXPECT_EQ(out.scenes[0].nodes, in.scenes[0].nodes);
+        ASSERT_EQ(out.materials.size(), 2u);
+        for (std::size_t i = 0; i < 2; ++i) EXPECT_TRUE(out.materials[i] == in.materials[i]) << "material " << i;
+        ASSERT_EQ(out.textures.size(), 1u);
+        EXPECT_TRUE(out.textures[0] == in.textures[0]);
+        ASSERT_EQ(out.samplers.size(), 1u);
+        EXPECT_TRUE(out.samplers[0] == in.samplers[0]);
+        ASSERT_EQ(out.images.size(), 1u);
+        EXPECT_EQ(out.images[0].image, in.images[0].image);  // the image's bytes, exactly
+        EXPECT_EQ(out.images[0].mimeType, "image/png");
+        ASSERT_EQ(out.meshes.size(), 3u);
+        for (std::size_t k = 0; k < 3; ++k) {
+            EXPECT_EQ(out.meshes[k].name, in.meshes[k].name);
+            ASSERT_EQ(out.meshes[k].primitives.size(), 1u);
+            EXPECT_EQ(out.meshes[k].primitives[0].material, in.meshes[k].primitives[0].material);
+            EXPECT_TRUE(out.meshes[k].primitives[0].attributes.count("TEXCOORD_0"));
+            EXPECT_TRUE(out.meshes[k].primitives[0].attributes.count("NORMAL"));
+            const tinygltf::Accessor& idx = out.accessors[std::size_t(out.meshes[k].primitives[0].indices)];
+            EXPECT_EQ(idx.count, 3 * scene.primitives[k].geometry.num_faces());
+        }
+        // The old geometry is gone from the file: smaller than the input.
+        EXPECT_LT(fs::file_size(tmp.file(out_name)), fs::file_size(tmp.file("in.glb")) * (std::string(out_name) == "out.glb" ? 1 : 2));
+    }
+}
+
+TEST(AttributeIO, SimplifyCliKeepsAGltfScene) {
+    TempDir tmp;
+    tinygltf::Model model = three_mesh_scene();
+    tinygltf::TinyGLTF io;
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("in.glb"), true, true, false, true));
+    const test::CliResult r = test::run_cli("simplify " + tmp.file("in.glb") + " -o " + tmp.file("out.glb") + " --ratio 0.25 --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const GltfScene out = GltfScene::read(tmp.file("out.glb"));
+    ASSERT_EQ(out.primitives.size(), 3u);
+    EXPECT_EQ(out.counts().nodes, 4u);
+    EXPECT_EQ(out.counts().materials, 2u);
+    EXPECT_EQ(out.counts().images, 1u);
+    std::size_t faces = 0;
+    for (const auto& p : out.primitives) faces += p.geometry.num_faces();
+    EXPECT_LE(faces, (320 + 320 + 1280) / 4);  // each primitive its share
+    EXPECT_NE(r.out.find("\"budget\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pnsimp
