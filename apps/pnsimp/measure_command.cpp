@@ -41,6 +41,7 @@ Command add_measure(CLI::App& app, bool all) {
         double crease = 0;
         bool json = false, feature_region = false;
         std::string per_vertex;
+        double texture_size = 0;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("A", o->a, "Reference mesh (relative figures use its bounding-box diagonal)")->required();
@@ -64,6 +65,8 @@ Command add_measure(CLI::App& app, bool all) {
                   "feature metric F")
         ->group(research_group(all));
     cmd->add_option("--per-vertex", o->per_vertex, "Write B as PLY with each vertex's distance to A and a heat-map colour");
+    cmd->add_option("--texture-size", o->texture_size, "Texture width in pixels: uv deviation also in pixels")
+        ->check(positive_number());
     return [=] {
         const TriangleMesh A = load_for_measure(o->a, o->fa, o->crease);
         const TriangleMesh B = load_for_measure(o->b, o->fb, o->crease);
@@ -72,6 +75,10 @@ Command add_measure(CLI::App& app, bool all) {
         mo.seed = o->seed;
         mo.threads = o->threads;
         const DistanceReport r = measure_distance(A, B, mo);
+        const AttributeDeviation ad = measure_attribute_deviation(A, B, mo);
+        auto figures = [&](const AttributeDeviation::Figures& f, double scale) {
+            return nlohmann::json{{"max", f.max * scale}, {"mean", f.mean * scale}, {"rms", f.rms * scale}, {"p90", f.p90 * scale}};
+        };
         const double diag = r.diagonal > 0 ? r.diagonal : 1.0;
         DistanceReport fr;
         if (o->feature_region) {
@@ -104,6 +111,11 @@ Command add_measure(CLI::App& app, bool all) {
                                 {"b_to_a", one_side(r.b_to_a, diag)},
                                 {"symmetric", {{"max", r.max}, {"mean", r.mean}, {"rms", r.rms}, {"max_rel", r.max / diag},
                                                {"mean_rel", r.mean / diag}, {"rms_rel", r.rms / diag}}}};
+            if (ad.uv) {
+                j["uv"] = figures(ad.uv_figures, 1.0);
+                if (o->texture_size > 0) j["uv_pixels"] = figures(ad.uv_figures, o->texture_size);
+            }
+            if (ad.color) j["colour"] = figures(ad.color_figures, 1.0);
             if (o->feature_region)
                 j["feature_region"] = {{"a_to_b", one_side(fr.a_to_b, diag)}, {"b_to_a", one_side(fr.b_to_a, diag)},
                                        {"symmetric", {{"max", fr.max}, {"mean", fr.mean}, {"rms", fr.rms}, {"max_rel", fr.max / diag},
@@ -123,6 +135,13 @@ Command add_measure(CLI::App& app, bool all) {
         row("A -> B", r.a_to_b.max, r.a_to_b.mean, r.a_to_b.rms, s(r.a_to_b));
         row("B -> A", r.b_to_a.max, r.b_to_a.mean, r.b_to_a.rms, s(r.b_to_a));
         row("symmetric", r.max, r.mean, r.rms, "");
+        auto attr = [&](const char* name, const AttributeDeviation::Figures& f, double scale, const char* unit) {
+            fmt::print("{:<10} {:>13.6g} {:>13.6g} {:>13.6g}  p90 {:.6g} ({}, both directions)\n", name, f.max * scale, f.mean * scale,
+                       f.rms * scale, f.p90 * scale, unit);
+        };
+        if (ad.uv) attr("uv", ad.uv_figures, 1.0, "texture units");
+        if (ad.uv && o->texture_size > 0) attr("uv px", ad.uv_figures, o->texture_size, "pixels");
+        if (ad.color) attr("colour", ad.color_figures, 1.0, "RGBA distance");
         if (o->feature_region) {
             fmt::print("feature region (nearest vertex of A in the top 30 % of F):\n");
             row("A -> B", fr.a_to_b.max, fr.a_to_b.mean, fr.a_to_b.rms, fmt::format("{}", fr.a_to_b.area_samples));

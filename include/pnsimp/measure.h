@@ -103,4 +103,20 @@ DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, co
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& a_index, const TriangleMesh& b,
                                 const MeasureOptions& options = {});
 
+/// How far two surfaces' texture coordinates and colours are apart (docs/method.md#attributes):
+/// each area sample's value (interpolated on its face) against the value at its closest point on
+/// the other surface, both directions, as Euclidean distances (uv in texture units: multiply by
+/// the texture's size for pixels; colours in RGBA [0, 1]). Symmetric figures as for distances;
+/// p90 is the 90th percentile of both directions' samples together, which a sample that lands on
+/// the other side of a seam (a jump of the whole chart) does not move as it moves the maximum.
+struct AttributeDeviation {
+    struct Figures {
+        double max = 0, mean = 0, rms = 0, p90 = 0;
+    };
+    bool uv = false, color = false;  ///< measured: both meshes carry them
+    Figures uv_figures, color_figures;
+    std::size_t samples = 0;         ///< area samples per direction
+};
+AttributeDeviation measure_attribute_deviation(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& options = {});
+
 }  // namespace pnsimp
