@@ -80,6 +80,7 @@ add_library(pnsimp
   src/collapse/qem_cost.cpp
   src/collapse/pn_cost.cpp
   src/collapse/vetoes.cpp
+  src/collapse/attribute_quadrics.cpp
   src/collapse/engine.cpp
   src/collapse/collapse_log.cpp
   src/measure/surface_index.cpp

@@ -5,6 +5,7 @@
 # `pnsimp measure` (geometry: symmetric RMS and Hausdorff; uv: deviation at the closest point,
 # p90 and mean). gltfpack comes from npm for this benchmark only (never a run-time dependency).
 #   bash bench/gltfpack-compare.sh [BUILD_DIR]      writes bench/results/gltfpack.jsonl
+#   PNSIMP_FLAGS="--attribute-weight 0" bash bench/gltfpack-compare.sh    the same with other pnsimp options
 # Python: Debian's /usr/bin/python3 (standard library only).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -44,9 +45,9 @@ for input in "$assets/CesiumMilkTruck.glb" "$work/ico4uv_textured.obj"; do
     # Triangles of the mesh primitives (each counted once, however many nodes draw it).
     faces=$("$gltfpack" -i "$input" -o "$work/gp.glb" -si "$ratio" -sv -noq -v | sed -n 's/^output: [0-9]* mesh primitives (\([0-9]*\) triangles.*/\1/p')
     # pnsimp reads the gltfpack output's scene flat; the input as gltfpack saw it, flattened too.
-    "$pnsimp" simplify "$input" -o "$work/pn.glb" --faces "$faces" --json 2>/dev/null |
+    "$pnsimp" simplify "$input" -o "$work/pn.glb" --faces "$faces" ${PNSIMP_FLAGS:-} --json 2>/dev/null |
       /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["output_faces"])' > "$work/pnsimp-pn4.faces"
-    "$pnsimp" simplify "$input" -o "$work/qem.glb" --faces "$faces" --metric qem --json 2>/dev/null |
+    "$pnsimp" simplify "$input" -o "$work/qem.glb" --faces "$faces" --metric qem ${PNSIMP_FLAGS:-} --json 2>/dev/null |
       /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["output_faces"])' > "$work/pnsimp-qem.faces"
     for who in gltfpack pnsimp-qem pnsimp-pn4; do
       case $who in

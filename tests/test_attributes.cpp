@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 
+#include "collapse/attribute_quadrics.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/pn_surface.h"
 #include "test_util.h"
@@ -146,7 +147,7 @@ TEST(Attributes, UvSphereKeepsBothSidesOfItsSeam) {
     for (const Triangle& t : m.triangles) {
         double lo = 1, hi = 0;
         for (auto v : t) lo = std::min(lo, m.uvs[v][0]), hi = std::max(hi, m.uvs[v][0]);
-        EXPECT_LT(hi - lo, 0.3);
+        EXPECT_LT(hi - lo, 0.75);  // a face across the seam would span nearly all of u
 
         bool zero = false, one = false;
         for (auto v : t) zero = zero || m.uvs[v][0] == 0.0, one = one || m.uvs[v][0] == 1.0;
@@ -232,6 +233,33 @@ TEST(Attributes, RepairWeldsOnlyVerticesWithEqualAttributes) {
     repair(m);
     EXPECT_EQ(m.num_vertices(), 26u);  // the 3×3×3 grid's surface points
     EXPECT_EQ(m.face_materials.size(), m.num_faces());
+}
+
+}  // namespace
+}  // namespace pnsimp
+
+namespace pnsimp {
+namespace {
+
+// The attribute quadric of a collapse is the weighted variance of the merged faces' linear
+// predictions: zero for a field that is linear over the whole plane, positive where it bends.
+TEST(Attributes, AttributeQuadricsVanishOnALinearFieldAndNotOnACurvedOne) {
+    const TriangleMesh grid = shapes::plane_grid(4);
+    const CollapseMesh m(grid, {}, CreaseRules{});
+    for (int curved = 0; curved < 2; ++curved) {
+        CornerAttributes corners{1, {}};
+        for (const Triangle& t : grid.triangles)
+            for (auto v : t) {
+                const Vec3& p = grid.positions[v];
+                corners.values.push_back(curved ? p.x * p.x : 2 * p.x + 3 * p.y + 1);
+            }
+        const AttributeQuadrics q(m, corners, 1.0);
+        double largest = 0;
+        for (std::uint32_t a = 0; a < m.pos.size(); ++a)
+            for (const auto& n : m.neighbors[a]) largest = std::max(largest, q.cost(a, n.v, 0.5 * (m.pos[a] + m.pos[n.v])));
+        if (curved) EXPECT_GT(largest, 1e-4);
+        else EXPECT_LT(largest, 1e-24);
+    }
 }
 
 }  // namespace

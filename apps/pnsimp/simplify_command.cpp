@@ -38,7 +38,7 @@ struct Research {
     std::string preset, rule, inherit, normals, lambda_mix;
     std::vector<double> lambda;
     std::optional<double> feature_scale, feature_percentile, max_change, boundary_weight, crease_min_base_edges,
-        crease_max_turn;
+        crease_max_turn, attribute_weight;
     std::optional<std::size_t> crease_min_edges;
     bool features = false, no_features = false, file_normals = false, fit_positions = false, flat_patches = false,
          no_flat_patches = false, qem_trial = false, hausdorff_pass = false;
@@ -46,7 +46,7 @@ struct Research {
     bool any() const {
         return !preset.empty() || !rule.empty() || !inherit.empty() || !normals.empty() || !lambda_mix.empty() ||
                !lambda.empty() || feature_scale || feature_percentile || max_change || boundary_weight ||
-               crease_min_base_edges || crease_max_turn || crease_min_edges || features || no_features || file_normals || fit_positions ||
+               crease_min_base_edges || crease_max_turn || attribute_weight || crease_min_edges || features || no_features || file_normals || fit_positions ||
                flat_patches || no_flat_patches || qem_trial || hausdorff_pass;
     }
 };
@@ -102,6 +102,9 @@ void add_research_options(CLI::App* cmd, Research& r, const std::string& group) 
     opt(cmd->add_option("--crease-min-base-edges", r.crease_min_base_edges,
                         "... and lines shorter than this many base edges at the target (default 2; 0 = not by length)")
             ->check(non_negative_number()));
+    opt(cmd->add_option("--attribute-weight", r.attribute_weight,
+                        "Weight of uv/colour error in the collapse cost (default 1; 0: attributes constrain by their seams only)")
+            ->check(non_negative_number()));
     opt(cmd->add_option("--crease-max-turn", r.crease_max_turn,
                         "... and lines turning by more than this on average (degrees; default 30 for the default's own "
                         "creases, else 0 = any)")
@@ -147,6 +150,7 @@ ExpertOptions expert_from(const Research& r, SimplifyOptions& s) {
     if (r.crease_min_edges) e.crease_min_edges = *r.crease_min_edges;
     if (r.crease_min_base_edges) e.crease_min_base_edges = *r.crease_min_base_edges;
     if (r.crease_max_turn) e.crease_max_turn_deg = *r.crease_max_turn;
+    if (r.attribute_weight) e.attribute_weight = *r.attribute_weight;
     return e;
 }
 

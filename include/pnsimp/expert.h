@@ -91,6 +91,10 @@ struct ExpertOptions {
     /// ... and lines turning by more than this on average where two of their edges meet (degrees,
     /// 0: any). Unset: 30 for the adaptive default's own creases (the crease angle unset), else 0.
     std::optional<double> crease_max_turn_deg;
+    /// Weight of the attributes' error in the collapse cost (docs/method.md#attribute-quadrics):
+    /// an attribute deviation δ (texture units, colour in [0, 1]) costs as much as a distance of
+    /// √weight · δ in the unit-diagonal frame. 0: attributes constrain through their seams only.
+    double attribute_weight = 1.0;
     /// Weight of the boundary-preserving planes relative to one face plane (unset: 10 for QEM, 30
     /// for PN, whose planes are many more per collapse).
     std::optional<double> boundary_weight;

@@ -176,6 +176,41 @@ std::vector<std::array<std::uint32_t, 2>> AttributeSource::seams_of(const Triang
     return seen;
 }
 
+std::vector<double> AttributeSource::corner_values(const TriangleMesh& welded) const {
+    std::vector<double> out(3 * welded.triangles.size() * width_, 0.0);
+    if (width_ == 0) return out;
+    // Source faces by their sorted position ids; source vertices by position id.
+    std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> faces;
+    faces.reserve(source_.triangles.size());
+    for (std::uint32_t f = 0; f < source_.triangles.size(); ++f) {
+        std::array<std::uint32_t, 3> k{};
+        for (int i = 0; i < 3; ++i) k[std::size_t(i)] = position_id_[source_.triangles[f][std::size_t(i)]];
+        std::sort(k.begin(), k.end());
+        faces.push_back({k, f});
+    }
+    std::sort(faces.begin(), faces.end());
+    std::vector<std::uint32_t> first_vertex(position_keys_.size(), UINT32_MAX);
+    for (std::uint32_t v = 0; v < position_id_.size(); ++v)
+        if (first_vertex[position_id_[v]] == UINT32_MAX) first_vertex[position_id_[v]] = v;
+    for (std::size_t f = 0; f < welded.triangles.size(); ++f) {
+        std::array<std::uint32_t, 3> id{}, k{};
+        for (int i = 0; i < 3; ++i) id[std::size_t(i)] = position_id(welded.positions[welded.triangles[f][std::size_t(i)]]);
+        k = id;
+        std::sort(k.begin(), k.end());
+        const auto it = std::lower_bound(faces.begin(), faces.end(), std::make_pair(k, 0u));
+        const bool found = it != faces.end() && it->first == k;
+        for (int i = 0; i < 3; ++i) {
+            std::uint32_t v = UINT32_MAX;
+            if (found)
+                for (auto s : source_.triangles[it->second])
+                    if (position_id_[s] == id[std::size_t(i)]) v = s;
+            if (v == UINT32_MAX && id[std::size_t(i)] != UINT32_MAX) v = first_vertex[id[std::size_t(i)]];
+            if (v != UINT32_MAX) values(v, &out[(3 * f + std::size_t(i)) * width_]);
+        }
+    }
+    return out;
+}
+
 std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const {
     const std::size_t nf = base.triangles.size();
     const double diag = bounding_box(source_.positions).diagonal();

@@ -27,6 +27,11 @@ public:
     /// material, as vertex pairs of `welded`.
     std::vector<std::array<std::uint32_t, 2>> seams_of(const TriangleMesh& welded) const;
     std::size_t seam_edges() const { return seam_edges_; }  ///< of the input
+    /// The attribute values at every face corner of `welded` (as seams_of): corner (f, k) at
+    /// [(3 f + k) · width() + j], from the input face with the same three positions (a corner
+    /// of a face the input does not have: the first input vertex at its position).
+    std::vector<double> corner_values(const TriangleMesh& welded) const;
+    std::size_t width() const { return width_; }  ///< values per vertex: uv 2, uv1 2, colour 4
     std::size_t charts() const { return chart_faces_.size(); }
 
     /// Gives `base` (model units, the input's frame) the input's attributes: each face the

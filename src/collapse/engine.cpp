@@ -20,7 +20,10 @@ CollapseEngine<Cost>::CollapseEngine(CollapseMesh& mesh, Cost& cost, const Engin
       cost_(cost),
       config_(config),
       rules_{std::cos(config.max_normal_change_deg * std::numbers::pi / 180.0), Cost::kRegionCos, Cost::kNormalSide},
-      heap_(mesh.num_edges()) {}
+      heap_(mesh.num_edges()) {
+    if (config.attributes && config.attributes->width > 0 && config.attribute_weight > 0)
+        attributes_.emplace(mesh, *config.attributes, config.attribute_weight);
+}
 
 template <class Cost>
 typename CollapseEngine<Cost>::Candidate CollapseEngine<Cost>::evaluate(std::uint32_t a, std::uint32_t b,
@@ -32,6 +35,7 @@ typename CollapseEngine<Cost>::Candidate CollapseEngine<Cost>::evaluate(std::uin
     c.position = p.position;
     c.keep_a = p.keep_a;
     c.cost = cost_.scale(a, b, std::max(0.0, q.evaluate(c.position)));
+    if (attributes_) c.cost += attributes_->cost(a, b, c.position);
     return c;
 }
 
@@ -105,6 +109,7 @@ EngineStats CollapseEngine<Cost>::run() {
             cost_.merge_edge(me.into, me.from);
         }
         cost_.after_collapse(keep, gone);
+        if (attributes_) attributes_->merge(keep, gone);
         if (config_.record_log) log_.push_back({keep, gone, c.position, c.normal});
         ++st.collapses;
         st.max_cost = std::max(st.max_cost, c.cost);

@@ -6,9 +6,11 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "collapse/collapse_log.h"
+#include "collapse/attribute_quadrics.h"
 #include "collapse/collapse_mesh.h"
 #include "collapse/indexed_heap.h"
 #include "collapse/vetoes.h"
@@ -23,6 +25,10 @@ struct EngineConfig {
     bool record_log = false;            ///< keep every collapse (CollapseLog) for replays
     /// Called about every 1 % of the collapses with the fraction done; false cancels (Error(Cancelled)).
     std::function<bool(double)> progress;
+    /// The input's attributes per face corner (empty width: none) and the weight of their error
+    /// in the cost (docs/method.md#attribute-quadrics).
+    const CornerAttributes* attributes = nullptr;
+    double attribute_weight = 1;
 };
 
 enum class EngineStop { Target, NoLegalCollapse };
@@ -73,6 +79,7 @@ private:
     IndexedHeap<Entry, EntryAfter> heap_;  // one entry per edge id that may collapse
     std::vector<typename IndexedHeap<Entry, EntryAfter>::Node> pushes_;  // scratch of push_edges_of()
     CollapseLog log_;
+    std::optional<AttributeQuadrics> attributes_;  // with EngineConfig::attributes
 };
 
 class QemCost;

@@ -26,6 +26,8 @@ CollapseResult collapse_stage(const std::string& name, const TriangleMesh& work,
     ec.threads = c.threads;
     ec.record_log = record_log;
     ec.progress = c.progress;
+    ec.attributes = ctx.attributes;
+    ec.attribute_weight = c.attribute_weight;
     CreaseRules cr;
     cr.angle_deg = crease_angle_deg;
     cr.min_edges = c.crease_min_edges;

@@ -109,7 +109,9 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
     c.crease_min_edges = e.crease_min_edges;
     c.crease_min_base_edges = e.crease_min_base_edges;
     c.boundary_weight = e.boundary_weight;
+    c.attribute_weight = e.attribute_weight;
     c.reference = e.reference;
+    if (!(c.attribute_weight >= 0) || !std::isfinite(c.attribute_weight)) bad("attribute weight must be a finite number ≥ 0");
 
     if (!(c.max_normal_change_deg > 0 && c.max_normal_change_deg <= 180))
         bad("max normal change must be in (0, 180] degrees");

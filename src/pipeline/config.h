@@ -69,6 +69,7 @@ struct Config {
     std::size_t crease_min_edges = 5;
     double crease_max_turn_deg = 0;
     double crease_min_base_edges = 2;
+    double attribute_weight = 1;
     std::optional<double> boundary_weight;  ///< unset: each cost model's own
     const TriangleMesh* reference = nullptr;
 

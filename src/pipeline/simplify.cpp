@@ -172,11 +172,16 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     }
     repair_stage(input, c, rep);
     std::vector<EdgePair> seams;
+    CornerAttributes corner_attributes;  // per face corner of the engine's input
     if (attributes) {
         // The engine needs the sides of a seam joined: without repair, equal positions are still welded.
         if (!c.repair) repair(input, RepairOptions{0, false, false, false, false, false});
         seams = attributes->seams_of(input);
         rep.attribute_seam_edges = seams.size();
+        if (c.attribute_weight > 0) {
+            corner_attributes.width = attributes->width();
+            corner_attributes.values = attributes->corner_values(input);
+        }
     }
     if (c.max_error_relative) {
         c.max_error *= bounding_box(input.positions).diagonal();
@@ -196,6 +201,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     ctx.flat.threads = c.threads;
     ctx.stages = &rep.stages;
     ctx.seams = seams.empty() ? nullptr : &seams;
+    ctx.attributes = corner_attributes.width ? &corner_attributes : nullptr;
     HeldPoints held;
     if (!seams.empty()) {
         std::vector<Vec3> points;

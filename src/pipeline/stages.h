@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "collapse/attribute_quadrics.h"
 #include "collapse/collapse_mesh.h"
 #include "fit/fit_pn_surface.h"
 #include "fit/flat_patches.h"
@@ -35,6 +36,7 @@ struct RunContext {
     /// them (docs/method.md#attributes).
     const std::vector<EdgePair>* seams = nullptr;
     const HeldPoints* held = nullptr;  ///< the seams' points, in the frame: no stage moves them
+    const CornerAttributes* attributes = nullptr;  ///< the input's per face corner (attribute quadrics)
 
     /// The same run with another config (a candidate's creases and flat patches).
     RunContext with_config(const Config& c) const {
@@ -46,6 +48,7 @@ struct RunContext {
         r.stages = stages;
         r.seams = seams;
         r.held = held;
+        r.attributes = attributes;
         return r;
     }
 
