@@ -28,6 +28,8 @@ TriangleMesh attributed_quad() {
     m.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 0.5f}, {0, 1, 1, 1}, {1, 0, 1, 1}};
     m.face_materials = {0, 1};
     m.materials = {"red", "blue"};
+    m.face_groups = {1, 0};
+    m.groups = {"left part", "right"};
     return m;
 }
 
@@ -56,6 +58,7 @@ TEST(AttributeIO, EveryAttributeAReaderAcceptsIsWrittenBackByEveryWriterThatHold
         EXPECT_EQ(said("texture coordinates"), !c.uvs);
         EXPECT_EQ(said("colour"), !c.colors || !c.alpha);
         EXPECT_EQ(said("materials"), !c.materials);
+        EXPECT_EQ(said("groups"), std::string(c.name) != "a.obj");
         if (std::string(c.name) == "a.stl") continue;  // STL welds corners; positions only
         ASSERT_EQ(r.mesh.num_faces(), 2u);
         ASSERT_EQ(r.mesh.num_vertices(), c.uvs ? 6u : r.mesh.num_vertices());
@@ -80,6 +83,11 @@ TEST(AttributeIO, EveryAttributeAReaderAcceptsIsWrittenBackByEveryWriterThatHold
             EXPECT_EQ(r.mesh.materials[r.mesh.face_materials[1]], "blue");
         }
         if (std::string(c.name) == "a.obj") {
+            ASSERT_EQ(r.mesh.face_groups.size(), 2u);
+            EXPECT_EQ(r.mesh.groups[r.mesh.face_groups[0]], "right");
+            EXPECT_EQ(r.mesh.groups[r.mesh.face_groups[1]], "left part");
+        }
+        if (std::string(c.name) == "a.obj") {
             ASSERT_EQ(r.mesh.material_libraries.size(), 1u);  // named from the output's folder, and found again
             EXPECT_EQ(fs::path(r.mesh.material_libraries[0]), fs::path(tmp.file("lib.mtl")));
             EXPECT_NE(test::read_text(tmp.file(c.name)).find("mtllib lib.mtl\n"), std::string::npos);
@@ -95,10 +103,10 @@ TEST(AttributeIO, EveryKindAReaderCannotKeepGetsItsLine) {
     TempDir tmp;
     test::write_text(tmp.file("g.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\ng one\nf 1 2 3\nl 1 2\np 3\n");
     const ReadResult o = read_mesh(tmp.file("g.obj"));
-    ASSERT_EQ(o.report.dropped.size(), 3u);
-    EXPECT_NE(o.report.dropped[0].find("groups"), std::string::npos);
-    EXPECT_NE(o.report.dropped[1].find("polylines"), std::string::npos);
-    EXPECT_NE(o.report.dropped[2].find("point"), std::string::npos);
+    ASSERT_EQ(o.report.dropped.size(), 2u);
+    EXPECT_NE(o.report.dropped[0].find("polylines"), std::string::npos);
+    EXPECT_NE(o.report.dropped[1].find("point"), std::string::npos);
+    EXPECT_EQ(o.mesh.groups, std::vector<std::string>{"one"});  // groups are kept
     test::write_text(tmp.file("q.ply"),
                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                      "property float quality\nelement face 1\nproperty list uchar int vertex_indices\nelement edge 1\n"

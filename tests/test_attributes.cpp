@@ -18,10 +18,12 @@ namespace {
 
 // A cube [-0.5, 0.5]³ whose six sides are n×n grids with vertices of their own: side s has
 // uv = ((s + a)/6, b) for its local coordinates (a, b) ∈ [0, 1]², an atlas of six squares, so
-// all twelve edges are seams; sides 0–2 use material 0, sides 3–5 material 1.
+// all twelve edges are seams; sides 0–2 use material 0, sides 3–5 material 1; even sides are
+// group 0, odd ones group 1.
 TriangleMesh textured_cube(int n) {
     TriangleMesh m;
     m.materials = {"first", "second"};
+    m.groups = {"even sides", "odd sides"};
     int side = 0;
     for (int ax = 0; ax < 3; ++ax)
         for (int sign : {1, -1}) {
@@ -44,6 +46,8 @@ TriangleMesh textured_cube(int n) {
                     m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
                     m.face_materials.push_back(side < 3 ? 0 : 1);
                     m.face_materials.push_back(side < 3 ? 0 : 1);
+                    m.face_groups.push_back(std::uint32_t(side % 2));
+                    m.face_groups.push_back(std::uint32_t(side % 2));
                 }
             ++side;
         }
@@ -113,6 +117,7 @@ TEST(Attributes, TexturedCubeKeepsItsSeamsCornerUvsAndMaterialsExactly) {
                 if (std::abs(n[k]) > std::abs(n[ax])) ax = k;
             const int sign = n[ax] > 0 ? 1 : -1, side = 2 * ax + (sign > 0 ? 0 : 1);
             EXPECT_EQ(m.face_materials[f], side < 3 ? 0u : 1u);
+            EXPECT_EQ(m.face_groups[f], std::uint32_t(side % 2));
             int t1 = (ax + 1) % 3, t2 = (ax + 2) % 3;
             if (sign < 0) std::swap(t1, t2);
             for (auto v : t) {
@@ -259,6 +264,52 @@ TEST(Attributes, AttributeQuadricsVanishOnALinearFieldAndNotOnACurvedOne) {
             for (const auto& n : m.neighbors[a]) largest = std::max(largest, q.cost(a, n.v, 0.5 * (m.pos[a] + m.pos[n.v])));
         if (curved) EXPECT_GT(largest, 1e-4);
         else EXPECT_LT(largest, 1e-24);
+    }
+}
+
+}  // namespace
+}  // namespace pnsimp
+
+#include <nlohmann/json.hpp>
+
+#include "pnsimp/io.h"
+
+namespace pnsimp {
+namespace {
+
+// The PN export carries the base's attributes in its vertex records and its materials in their
+// own array, where the header says.
+TEST(Attributes, PnExportCarriesUvsColoursAndMaterials) {
+    TriangleMesh in = textured_cube(2);
+    in.colors.assign(in.num_vertices(), Rgba{0.25f, 0.5f, 0.75f, 1.0f});
+    test::TestOptions o;
+    o.target_faces = 12;
+    const TriangleMesh base = test::simplify(in, o).mesh;
+    PNExportOptions po;
+    po.float64 = true;
+    const std::string bytes = pn_export_bytes(base, po);
+    std::uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 8, 4);
+    const nlohmann::json h = nlohmann::json::parse(bytes.substr(12, len));
+    const std::size_t stride = h["vertices"]["stride"], offset = h["vertices"]["offset"];
+    EXPECT_EQ(stride, (6 + 2 + 4) * 8u);
+    EXPECT_EQ(h["vertices"]["fields"].size(), 4u);
+    for (std::size_t v = 0; v < base.num_vertices(); ++v) {
+        double rec[12];
+        std::memcpy(rec, bytes.data() + offset + v * stride, sizeof rec);
+        EXPECT_EQ(rec[0], base.positions[v].x);
+        EXPECT_EQ(rec[6], base.uvs[v][0]);
+        EXPECT_EQ(rec[7], base.uvs[v][1]);
+        EXPECT_EQ(rec[9], 0.5);
+    }
+    ASSERT_TRUE(h.contains("face_materials"));
+    EXPECT_EQ(h["materials"], nlohmann::json(in.materials));
+    const std::size_t mo = h["face_materials"]["offset"];
+    ASSERT_EQ(bytes.size(), mo + 4 * base.num_faces());
+    for (std::size_t f = 0; f < base.num_faces(); ++f) {
+        std::uint32_t m = 0;
+        std::memcpy(&m, bytes.data() + mo + 4 * f, 4);
+        EXPECT_EQ(m, base.face_materials[f]);
     }
 }
 

@@ -68,6 +68,9 @@ struct TriangleMesh {
     /// Empty, or #F indices into `materials`: the material each face is drawn with.
     std::vector<std::uint32_t> face_materials;
     std::vector<std::string> materials;  ///< material names (OBJ usemtl, glTF material name or "material_<i>")
+    /// Empty, or #F indices into `groups`: the named part each face belongs to (OBJ g).
+    std::vector<std::uint32_t> face_groups;
+    std::vector<std::string> groups;
     /// OBJ: the material libraries the file named (mtllib), as absolute paths, for the writer to
     /// name from the output's folder.
     std::vector<std::string> material_libraries;
@@ -76,10 +79,12 @@ struct TriangleMesh {
     std::size_t num_faces() const { return triangles.size(); }
     bool has_normals() const { return !normals.empty() && normals.size() == positions.size(); }
     /// Any per-vertex attribute besides normals, or per-face materials.
-    bool has_attributes() const { return !uvs.empty() || !uvs1.empty() || !colors.empty() || !face_materials.empty(); }
+    bool has_attributes() const {
+        return !uvs.empty() || !uvs1.empty() || !colors.empty() || !face_materials.empty() || !face_groups.empty();
+    }
 };
 
-/// The attributes a mesh carries, in words ("uv, colour, 2 materials"; "none").
+/// The attributes a mesh carries, in words ("uv, colour, 2 materials, 3 groups"; "none").
 std::string describe_attributes(const TriangleMesh& mesh);
 
 /// A triangle that repeats a vertex index (no surface, no edges of its own).

@@ -57,6 +57,8 @@ AttributeSource::AttributeSource(const TriangleMesh& input) : charts_(std::make_
     source_.uvs1 = input.uvs1;
     source_.colors = input.colors;
     source_.face_materials = input.face_materials;
+    source_.face_groups = input.face_groups;
+    source_.groups = input.groups;
     source_.materials = input.materials;
     source_.material_libraries = input.material_libraries;
     width_ = (source_.uvs.empty() ? 0 : 2) + (source_.uvs1.empty() ? 0 : 2) + (source_.colors.empty() ? 0 : 4);
@@ -86,7 +88,10 @@ AttributeSource::AttributeSource(const TriangleMesh& input) : charts_(std::make_
     std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
         return std::tie(x.lo, x.hi, x.face) < std::tie(y.lo, y.hi, y.face);
     });
-    auto material = [&](std::uint32_t f) { return source_.face_materials.empty() ? 0u : source_.face_materials[f]; };
+    // A face's label: its material and its group; a change of either is a seam.
+    auto material = [&](std::uint32_t f) {
+        return std::pair(source_.face_materials.empty() ? 0u : source_.face_materials[f], source_.face_groups.empty() ? 0u : source_.face_groups[f]);
+    };
     UnionFind uf(nf);
     for (std::size_t i = 0; i < sides.size();) {
         std::size_t j = i + 1;
@@ -254,7 +259,8 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
         return charts_->faces[chart][idx->closest(q).face];
     };
 
-    std::vector<std::uint32_t> face_chart(nf), face_material(nf);
+    std::vector<std::uint32_t> face_chart(nf), face_material(nf), face_group(nf);
+    const bool groups = !source_.face_groups.empty();
     std::vector<Values> corner(3 * nf);
     std::vector<double> corner_tol(3 * nf);
     parallel_ranges(nf, threads, 64, [&](std::size_t lo, std::size_t hi) {
@@ -264,6 +270,7 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
             const std::uint32_t s0 = charts_->all->closest(centroid).face;
             face_chart[f] = chart_[s0];
             face_material[f] = mats ? source_.face_materials[s0] : 0;
+            face_group[f] = groups ? source_.face_groups[s0] : 0;
             for (int k = 0; k < 3; ++k) {
                 const Vec3& p = base.positions[t[std::size_t(k)]];
                 // Two answers: at the vertex's own closest point (exact inside a chart), and on the
@@ -333,7 +340,9 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
             if (spokes[s].first != spokes[s - 1].first) continue;
             const std::uint32_t i = spokes[s].second, j = spokes[s - 1].second;
             const std::uint32_t ci = corners[b + i], cj = corners[b + j];
-            if (face_chart[ci / 3] != face_chart[cj / 3] || face_material[ci / 3] != face_material[cj / 3]) continue;
+            if (face_chart[ci / 3] != face_chart[cj / 3] || face_material[ci / 3] != face_material[cj / 3] ||
+                face_group[ci / 3] != face_group[cj / 3])
+                continue;
             const double tol = std::max(corner_tol[ci], corner_tol[cj]);
             double d = 0;
             for (std::size_t w = 0; w < width_; ++w) d = std::max(d, std::abs(corner[ci][w] - corner[cj][w]));
@@ -355,12 +364,10 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
             base.triangles[c / 3][c % 3] = vertex_of[r];
         }
     }
-    if (mats) {
-        base.face_materials = std::move(face_material);
-        base.materials = source_.materials;
-    } else {
-        base.materials = source_.materials;
-    }
+    if (mats) base.face_materials = std::move(face_material);
+    base.materials = source_.materials;
+    if (groups) base.face_groups = std::move(face_group);
+    base.groups = source_.groups;
     base.material_libraries = source_.material_libraries;
     return copies;
 }

@@ -226,6 +226,7 @@ WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const 
             report.not_written.push_back("colour alpha (OBJ's \"v x y z r g b\" has none)");
     }
     if (!mesh.face_materials.empty() && !(obj || gltf)) report.not_written.push_back("materials (" + ext + " has none)");
+    if (!mesh.face_groups.empty() && !obj) report.not_written.push_back("face groups (only OBJ has them)");
     if (!mesh.materials.empty() && obj && mesh.material_libraries.empty())
         report.not_written.push_back("material definitions: the OBJ names its materials, but no .mtl was read to name");
     std::string bytes;

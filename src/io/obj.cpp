@@ -28,10 +28,21 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         long long vt, vn;
     };
     std::vector<Corner> corners;
-    std::vector<std::uint32_t> polygon_size, polygon_material;
+    std::vector<std::uint32_t> polygon_size, polygon_material, polygon_group;
     std::vector<std::pair<std::size_t, long long>> pending;  // (line, positive index) to check at end
-    std::uint32_t material = UINT32_MAX;
-    std::size_t groups = 0, lines = 0, points = 0;
+    std::uint32_t material = UINT32_MAX, group = UINT32_MAX;
+    std::size_t lines = 0, points = 0;
+    // The rest of the line as one name (names may hold spaces).
+    auto rest_of_line = [&] {
+        std::string name;
+        while (!c.at_line_end()) {
+            const std::string_view t = c.token();
+            if (t.empty()) break;
+            if (!name.empty()) name += ' ';
+            name += t;
+        }
+        return name;
+    };
 
     while (!c.at_end()) {
         c.skip_blanks();
@@ -66,33 +77,25 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
                 c.fail("expected texture v, found '" + std::string(tv.substr(0, 40)) + "'");
             file_uvs.push_back(t);
         } else if (kw == "usemtl") {
-            c.skip_blanks();
-            std::string name;
-            while (!c.at_line_end()) {
-                const std::string_view t = c.token();
-                if (t.empty()) break;
-                if (!name.empty()) name += ' ';
-                name += t;
-            }
+            std::string name = rest_of_line();
             if (name.empty()) name = "default";
             const auto it = std::find(r.mesh.materials.begin(), r.mesh.materials.end(), name);
             material = std::uint32_t(it - r.mesh.materials.begin());
             if (it == r.mesh.materials.end()) r.mesh.materials.push_back(name);
         } else if (kw == "mtllib") {
             // File names may hold spaces only when there is one: the rest of the line.
-            std::string name;
-            while (!c.at_line_end()) {
-                const std::string_view t = c.token();
-                if (t.empty()) break;
-                if (!name.empty()) name += ' ';
-                name += t;
-            }
+            const std::string name = rest_of_line();
             if (!name.empty()) {
                 const std::filesystem::path lib = std::filesystem::path(base_dir.empty() ? "." : base_dir) / name;
                 r.mesh.material_libraries.push_back(std::filesystem::absolute(lib).lexically_normal().string());
             }
         } else if (kw == "g" || kw == "o") {
-            ++groups;
+            // Groups and objects alike name the faces that follow (the part they belong to).
+            std::string name = rest_of_line();
+            if (name.empty()) name = "default";
+            const auto it = std::find(r.mesh.groups.begin(), r.mesh.groups.end(), name);
+            group = std::uint32_t(it - r.mesh.groups.begin());
+            if (it == r.mesh.groups.end()) r.mesh.groups.push_back(name);
         } else if (kw == "l") {
             ++lines;
         } else if (kw == "p") {
@@ -144,6 +147,7 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
             if (n < 3) c.fail("face with " + std::to_string(n) + " corner(s); a face needs at least 3");
             polygon_size.push_back(std::uint32_t(n));
             polygon_material.push_back(material);
+            polygon_group.push_back(group);
         }
         // Every other statement (s, comments, ...) holds nothing a mesh keeps.
         c.skip_line();
@@ -153,7 +157,6 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
             throw Error(ErrorKind::InvalidMesh, source + ": line " + std::to_string(line) + ": vertex index " +
                                                     std::to_string(vi) + " out of range (" +
                                                     std::to_string(r.mesh.positions.size()) + " vertices)");
-    if (groups) r.report.dropped.push_back(std::to_string(groups) + " groups/objects (g, o): their faces are kept as one mesh");
     if (lines) r.report.dropped.push_back(std::to_string(lines) + " polylines (l)");
     if (points) r.report.dropped.push_back(std::to_string(points) + " point statements (p)");
 
@@ -217,11 +220,18 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         for (auto& m : polygon_material)
             if (m == UINT32_MAX) m = std::uint32_t(r.mesh.materials.size() - 1);
     }
+    const bool groups = !r.mesh.groups.empty();
+    if (groups && std::find(polygon_group.begin(), polygon_group.end(), UINT32_MAX) != polygon_group.end()) {
+        r.mesh.groups.push_back("default");  // the faces before the first g or o
+        for (auto& g : polygon_group)
+            if (g == UINT32_MAX) g = std::uint32_t(r.mesh.groups.size() - 1);
+    }
     std::vector<std::uint32_t> ids;
     for (std::size_t p = 0, k = 0; p < polygon_size.size(); k += polygon_size[p], ++p) {
         ids.assign(vertex_of.begin() + std::ptrdiff_t(k), vertex_of.begin() + std::ptrdiff_t(k + polygon_size[p]));
         add_polygon(r.mesh, ids.data(), ids.size(), r.report);
         if (materials) r.mesh.face_materials.resize(r.mesh.triangles.size(), polygon_material[p]);
+        if (groups) r.mesh.face_groups.resize(r.mesh.triangles.size(), polygon_group[p]);
     }
     return r;
 }
@@ -267,8 +277,12 @@ std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, con
             vec("vn", n);
             out += '\n';
         }
-    std::uint32_t material = UINT32_MAX;
+    std::uint32_t material = UINT32_MAX, group = UINT32_MAX;
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        if (!mesh.face_groups.empty() && mesh.face_groups[f] != group) {
+            group = mesh.face_groups[f];
+            out += "g " + mesh.groups[group] + "\n";
+        }
         if (!mesh.face_materials.empty() && mesh.face_materials[f] != material) {
             material = mesh.face_materials[f];
             out += "usemtl " + mesh.materials[material] + "\n";

@@ -57,12 +57,19 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
     if (nf == 0) throw Error(ErrorKind::InvalidArgument, "PN export: the mesh has no non-degenerate face");
 
     const std::size_t s = options.float64 ? 8 : 4;
-    const std::size_t vertex_stride = 6 * s, face_stride = 16 + 16 * 3 * s;
+    // Vertex records: position and normal, then the attributes the base carries (uv, uv1, colour).
+    const bool uv = !base.uvs.empty(), uv1 = !base.uvs1.empty(), color = !base.colors.empty(), mats = !base.face_materials.empty();
+    const std::size_t vertex_stride = (6 + (uv ? 2 : 0) + (uv1 ? 2 : 0) + (color ? 4 : 0)) * s, face_stride = 16 + 16 * 3 * s;
+    nlohmann::json vertex_fields = {"position[3]", "normal[3]"};
+    if (uv) vertex_fields.push_back("uv[2] (v up: OpenGL's and OBJ's convention)");
+    if (uv1) vertex_fields.push_back("uv1[2]");
+    if (color) vertex_fields.push_back("color[4] (linear RGBA)");
     // The header's own length enters its offsets: settle them by iterating on the padded size.
     std::size_t body = 0;
     std::string header;
     for (int pass = 0; pass < 4; ++pass) {
         const std::size_t faces_offset = body + nv * vertex_stride;
+        const std::size_t materials_offset = faces_offset + nf * face_stride;
         nlohmann::ordered_json h;
         h["format"] = "pnsimp-pn";
         h["version"] = 1;
@@ -72,7 +79,7 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
         h["crease_angle_deg"] = options.crease_angle_deg;
         h["vertex_count"] = nv;
         h["face_count"] = nf;
-        h["vertices"] = {{"offset", body}, {"stride", vertex_stride}, {"fields", {"position[3]", "normal[3]"}}};
+        h["vertices"] = {{"offset", body}, {"stride", vertex_stride}, {"fields", vertex_fields}};
         h["faces"] = {{"offset", faces_offset},
                       {"stride", face_stride},
                       {"fields",
@@ -80,7 +87,13 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
                         "b030[3]", "b003[3]", "b210[3]", "b120[3]", "b021[3]", "b012[3]", "b102[3]", "b201[3]",
                         "b111[3]", "n200[3]", "n020[3]", "n002[3]", "n110[3]", "n011[3]", "n101[3]"}}};
         h["parameters"] = "(u, v), w = 1 - u - v; (0,0) is corner 0, (1,0) corner 1, (0,1) corner 2";
-        h["shared_edges"] = "evaluate an edge's points from the first face that lists it, with t from its lower vertex index";
+        h["shared_edges"] =
+            "evaluate an edge's points from the first face that lists it, with t from its lower vertex index, or on a crease or "
+            "boundary edge (flag bit k or 3+k) from its end of lesser position";
+        if (mats) {
+            h["face_materials"] = {{"offset", materials_offset}, {"stride", 4}, {"fields", {"material: uint32"}}};
+            h["materials"] = base.materials;
+        }
         header = h.dump();
         const std::size_t need = 12 + header.size();
         const std::size_t padded = (need + 7) / 8 * 8;
@@ -98,6 +111,10 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
     for (std::size_t v = 0; v < nv; ++v) {
         w.vec(base.positions[v]);
         w.vec(base.normals[v]);
+        if (uv) w.scalar(base.uvs[v][0]), w.scalar(base.uvs[v][1]);
+        if (uv1) w.scalar(base.uvs1[v][0]), w.scalar(base.uvs1[v][1]);
+        if (color)
+            for (float x : base.colors[v]) w.scalar(double(x));
     }
     const auto& P = base.positions;
     for (std::size_t fi = 0; fi < nf; ++fi) {
@@ -114,6 +131,8 @@ std::string pn_export_bytes(const TriangleMesh& base, const PNExportOptions& opt
                               &pn.b201, &pn.b111, &pn.n200, &pn.n020, &pn.n002, &pn.n110, &pn.n011, &pn.n101})
             w.vec(*c);
     }
+    if (mats)
+        for (std::size_t fi = 0; fi < nf; ++fi) w.u32(base.face_materials[layout.faces[fi]]);
     return out;
 }
 

@@ -63,16 +63,19 @@ void validate(const TriangleMesh& mesh, const std::string& source) {
         for (float x : mesh.colors[i])
             if (!std::isfinite(x))
                 throw Error(ErrorKind::InvalidMesh, source + ": colour " + std::to_string(i + 1) + " is NaN or infinite");
-    if (!mesh.face_materials.empty()) {
-        if (mesh.face_materials.size() != mesh.triangles.size())
-            throw Error(ErrorKind::InvalidMesh, source + ": " + std::to_string(mesh.face_materials.size()) +
-                                                    " face materials for " + std::to_string(mesh.triangles.size()) + " faces");
-        for (std::size_t f = 0; f < mesh.face_materials.size(); ++f)
-            if (mesh.face_materials[f] >= mesh.materials.size())
-                throw Error(ErrorKind::InvalidMesh, source + ": face " + std::to_string(f + 1) + ": material " +
-                                                        std::to_string(mesh.face_materials[f]) + " out of range (" +
-                                                        std::to_string(mesh.materials.size()) + " materials)");
-    }
+    auto per_face = [&](const std::vector<std::uint32_t>& index, std::size_t names, const char* what) {
+        if (index.empty()) return;
+        if (index.size() != mesh.triangles.size())
+            throw Error(ErrorKind::InvalidMesh, source + ": " + std::to_string(index.size()) + " face " + what + "s for " +
+                                                    std::to_string(mesh.triangles.size()) + " faces");
+        for (std::size_t f = 0; f < index.size(); ++f)
+            if (index[f] >= names)
+                throw Error(ErrorKind::InvalidMesh, source + ": face " + std::to_string(f + 1) + ": " + what + " " +
+                                                        std::to_string(index[f]) + " out of range (" + std::to_string(names) +
+                                                        " " + what + "s)");
+    };
+    per_face(mesh.face_materials, mesh.materials.size(), "material");
+    per_face(mesh.face_groups, mesh.groups.size(), "group");
 }
 
 std::string describe_attributes(const TriangleMesh& m) {
@@ -87,6 +90,7 @@ std::string describe_attributes(const TriangleMesh& m) {
     if (!m.colors.empty()) add("colour");
     if (!m.materials.empty())
         add(std::to_string(m.materials.size()) + (m.materials.size() == 1 ? " material" : " materials"));
+    if (!m.groups.empty()) add(std::to_string(m.groups.size()) + (m.groups.size() == 1 ? " group" : " groups"));
     return s.empty() ? "none" : s;
 }
 

@@ -43,18 +43,20 @@ inline bool same_attributes(const TriangleMesh& m, std::uint32_t a, std::uint32_
            (m.colors.empty() || m.colors[a] == m.colors[b]);
 }
 
-/// Keeps the faces f with keep[f] (and their materials), in order.
+/// Keeps the faces f with keep[f] (and their materials and groups), in order.
 inline void keep_faces(TriangleMesh& m, const std::vector<char>& keep) {
     std::size_t w = 0;
-    const bool mats = !m.face_materials.empty();
+    const bool mats = !m.face_materials.empty(), groups = !m.face_groups.empty();
     for (std::size_t f = 0; f < m.triangles.size(); ++f)
         if (keep[f]) {
             m.triangles[w] = m.triangles[f];
             if (mats) m.face_materials[w] = m.face_materials[f];
+            if (groups) m.face_groups[w] = m.face_groups[f];
             ++w;
         }
     m.triangles.resize(w);
     if (mats) m.face_materials.resize(w);
+    if (groups) m.face_groups.resize(w);
 }
 
 }  // namespace pnsimp

@@ -166,6 +166,8 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
         input.uvs1.clear();
         input.colors.clear();
         input.face_materials.clear();
+        input.face_groups.clear();
+        input.groups.clear();
         input.materials.clear();
         input.material_libraries.clear();
         rep.stages.push_back({"attribute source", "", 0, 0, true, seconds_since(t)});

@@ -81,6 +81,13 @@ void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std
         for (std::size_t fi = 0; fi < layout.faces.size(); ++fi)
             std::fill_n(out.face_materials.begin() + std::ptrdiff_t(fi * N * N), N * N, base.face_materials[layout.faces[fi]]);
     }
+    out.face_groups.clear();
+    if (!base.face_groups.empty()) {
+        out.face_groups.resize(layout.faces.size() * N * N);
+        for (std::size_t fi = 0; fi < layout.faces.size(); ++fi)
+            std::fill_n(out.face_groups.begin() + std::ptrdiff_t(fi * N * N), N * N, base.face_groups[layout.faces[fi]]);
+    }
+    out.groups = base.groups;
     out.materials = base.materials;
     out.material_libraries = base.material_libraries;
 }
