@@ -329,3 +329,39 @@ TEST(AttributeIO, SimplifyCliKeepsAGltfScene) {
 
 }  // namespace
 }  // namespace pnsimp
+
+namespace pnsimp {
+namespace {
+
+TEST(AttributeIO, LodOfAGltfSceneKeepsItsMaterialsAndTexturesInEveryLevel) {
+    test::TempDir tmp;
+    tinygltf::Model model = three_mesh_scene();
+    tinygltf::TinyGLTF io;
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("in.glb"), true, true, false, true));
+    const std::string prefix = tmp.file("lv");
+    const test::CliResult r = test::run_cli("lod " + tmp.file("in.glb") + " -o " + prefix + " --levels 50%,10% --format glb -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::size_t previous = SIZE_MAX;
+    for (int i = 0; i < 2; ++i) {
+        const GltfScene level = GltfScene::read(prefix + "_lod" + std::to_string(i) + ".glb");
+        EXPECT_EQ(level.counts().nodes, 4u);
+        EXPECT_EQ(level.counts().materials, 2u);
+        EXPECT_EQ(level.counts().textures, 1u);
+        EXPECT_EQ(level.counts().images, 1u);
+        std::size_t faces = 0;
+        for (const auto& p : level.primitives) faces += p.geometry.num_faces();
+        EXPECT_LT(faces, previous);
+        previous = faces;
+    }
+    const tinygltf::Model all = load(prefix + ".glb");
+    EXPECT_EQ(all.nodes.size(), 2 * 4 + 2u);  // the scene twice, and a root per level
+    EXPECT_EQ(all.meshes.size(), 2 * 3u);
+    ASSERT_EQ(all.scenes.size(), 1u);
+    EXPECT_EQ(all.scenes[0].nodes.size(), 2u);
+    EXPECT_EQ(all.materials.size(), 2u);
+    ASSERT_EQ(all.images.size(), 1u);
+    EXPECT_EQ(all.images[0].image, load(tmp.file("in.glb")).images[0].image);  // the same bytes
+}
+
+}  // namespace
+}  // namespace pnsimp

@@ -42,18 +42,69 @@ std::vector<double> parse_list(const std::string& text, const std::string& what,
     return out;
 }
 
+struct Opts {
+    std::string in, prefix, levels, errors, metric = "pn", format = "ply";
+    int error_factor = 4, threads = 0;
+    std::size_t error_samples = 0;
+    double crease = 0;
+    bool json = false, quiet = false;
+};
+
+// A glTF scene's levels: each triangle primitive its own chain (in its mesh's frame, bounds
+// relative to its own diagonal), each level written as the whole scene with that level's
+// primitives, and PREFIX.glb holding every level under its own root node, materials, textures
+// and images shared.
+int lod_scene(const Opts& o, const LodOptions& lo, bool by_error) {
+    if (o.format != "glb" && o.format != "gltf")
+        throw Error(ErrorKind::InvalidArgument, "lod: a glTF scene's levels are written as scenes: use --format glb or gltf");
+    GltfScene scene = GltfScene::read(o.in);
+    for (const std::string& d : scene.not_carried) fmt::print(stderr, "warning: {}: not kept: {}\n", o.in, d);
+    std::vector<std::vector<LodLevel>> chains;
+    for (const auto& p : scene.primitives) chains.push_back(lod(p.geometry, lo));
+    const std::size_t n = chains.front().size();
+    nlohmann::json manifest = {{"input", o.in}, {"metric", o.metric}, {"scene", true},
+                               {"error_as_used", o.metric == "pn" ? fmt::format("PN surface, N = {}", o.error_factor) : "flat"},
+                               {"errors_relative_to", "each primitive's own bounding-box diagonal"},
+                               {"glb", o.prefix + ".glb"}, {"levels", nlohmann::json::array()}};
+    std::vector<std::vector<const TriangleMesh*>> levels(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::size_t faces = 0;
+        double worst = 0;
+        nlohmann::json prims = nlohmann::json::array();
+        for (std::size_t k = 0; k < chains.size(); ++k) {
+            const SimplifyReport& st = chains[k][i].report;
+            faces += st.output_faces;
+            const double rel = st.measured_diagonal > 0 ? st.measured_max / st.measured_diagonal : 0;
+            worst = std::max(worst, rel);
+            prims.push_back({{"primitive", scene.primitives[k].name}, {"faces", st.output_faces}, {"max_rel", rel},
+                             {"rms_rel", st.measured_diagonal > 0 ? st.measured_rms / st.measured_diagonal : 0}});
+            levels[i].push_back(&chains[k][i].mesh);
+        }
+        manifest["levels"].push_back({{"level", i}, {"faces", faces}, {"file", fmt::format("{}_lod{}.{}", o.prefix, i, o.format)},
+                                      {by_error ? "max_error_rel" : "target_fraction", chains.front()[i].requested},
+                                      {"max_rel", worst}, {"primitives", prims}});
+        if (!o.quiet && !o.json) fmt::print(stderr, "  level {}  {:>8} faces  Hausdorff ≤ {:.4f} % of each primitive's diagonal\n", i, faces, 100 * worst);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t k = 0; k < chains.size(); ++k) scene.primitives[k].geometry = chains[k][i].mesh;
+        const std::string file = manifest["levels"][i]["file"];
+        register_output(file);
+        scene.write(file);
+    }
+    register_output(o.prefix + ".glb");
+    scene.write_levels(o.prefix + ".glb", levels);
+    register_output(o.prefix + ".json");
+    write_file_atomically(o.prefix + ".json", manifest.dump(2) + "\n");
+    if (o.json) fmt::print("{}\n", manifest.dump(2));
+    else if (!o.quiet) fmt::print(stderr, "{} -> {}_lod*.{}, {}.glb, {}.json\n", o.in, o.prefix, o.format, o.prefix, o.prefix);
+    return 0;
+}
+
 }  // namespace
 
 Command add_lod(CLI::App& app, bool all) {
     auto* cmd = app.add_subcommand(
         "lod", "Levels of detail: a chain of simplifications, each from the previous level, each measured against the input");
-    struct Opts {
-        std::string in, prefix, levels, errors, metric = "pn", format = "ply";
-        int error_factor = 4, threads = 0;
-        std::size_t error_samples = 0;
-        double crease = 0;
-        bool json = false, quiet = false;
-    };
     auto o = std::make_shared<Opts>();
     cmd->add_option("IN", o->in, "Input mesh")->required();
     cmd->add_option("-o,--output-prefix", o->prefix,
@@ -91,7 +142,6 @@ Command add_lod(CLI::App& app, bool all) {
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
 
         require_output_folder(o->prefix);
-        ReadResult r = read_input(o->in);
         LodOptions lo;
         (by_error ? lo.error_bounds : lo.face_fractions) = steps;
         lo.simplify.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
@@ -99,6 +149,8 @@ Command add_lod(CLI::App& app, bool all) {
         lo.simplify.threads = o->threads;
         lo.simplify.error_factor = o->error_factor;
         lo.simplify.error_samples = o->error_samples;
+        if (is_gltf(o->in)) return lod_scene(*o, lo, by_error);
+        ReadResult r = read_input(o->in);
         const std::vector<LodLevel> chain = lod(r.mesh, lo);
         const double diagonal = chain.front().report.measured_diagonal;
         const std::string ext = "." + o->format;

@@ -117,6 +117,11 @@ public:
     /// own folder. Written as write_mesh writes (temporary file, then rename).
     /// Throws Error: Io, Unsupported (another extension).
     void write(const std::string& path) const;
+    /// The same with the scene once per level of detail: a root node "lod<i>" over a copy of the
+    /// scene's nodes and meshes whose primitives have `levels[i][k]` (k: the index in
+    /// `primitives`) as geometry; materials, textures and images are shared by every level.
+    /// Throws as write(), and Error(InvalidArgument) if a level has the wrong number of meshes.
+    void write_levels(const std::string& path, const std::vector<std::vector<const TriangleMesh*>>& levels) const;
 
 private:
     GltfScene();

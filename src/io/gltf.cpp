@@ -637,10 +637,15 @@ GltfScene::Counts GltfScene::counts() const {
             m.animations.size(), m.skins.size()};
 }
 
-void GltfScene::write(const std::string& path) const {
+void GltfScene::write(const std::string& path) const { write_levels(path, {}); }
+
+void GltfScene::write_levels(const std::string& path, const std::vector<std::vector<const TriangleMesh*>>& levels) const {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".gltf" && ext != ".glb") throw Error(ErrorKind::Unsupported, path + ": a glTF scene is written as .gltf or .glb");
+    for (const auto& level : levels)
+        if (level.size() != primitives.size())
+            throw Error(ErrorKind::InvalidArgument, path + ": a level needs one mesh per primitive");
     const bool binary = ext == ".glb";
     tinygltf::Model m = model_->gltf;  // the asset as read; geometry replaced below
     const std::size_t old_accessors = m.accessors.size(), old_views = m.bufferViews.size();
@@ -648,8 +653,47 @@ void GltfScene::write(const std::string& path) const {
     m.buffers.clear();
     io::BufferWriter w(m);
 
+    // Levels: the scene once per level, each under a root node "lod<i>", with copies of the
+    // meshes and nodes (materials, textures and images shared).
+    const std::size_t n_meshes = m.meshes.size(), n_nodes = m.nodes.size();
+    if (!levels.empty()) {
+        const std::vector<int> roots = io::scene_roots(m);
+        tinygltf::Scene scene;
+        scene.name = "levels of detail";
+        // Level i's copies are meshes [i·M, (i+1)·M) and nodes [i·N, (i+1)·N); the roots follow.
+        for (std::size_t i = 1; i < levels.size(); ++i) {
+            const int mesh_base = int(i * n_meshes), node_base = int(i * n_nodes);
+            for (std::size_t k = 0; k < n_meshes; ++k) m.meshes.push_back(m.meshes[k]);
+            for (std::size_t k = 0; k < n_nodes; ++k) {
+                tinygltf::Node n = m.nodes[k];
+                if (n.mesh >= 0) n.mesh += mesh_base;
+                for (int& c : n.children) c += node_base;
+                if (!n.name.empty()) n.name += "_lod" + std::to_string(i);
+                n.camera = -1;
+                m.nodes.push_back(n);
+            }
+        }
+        for (std::size_t i = 0; i < levels.size(); ++i) {
+            tinygltf::Node root;
+            root.name = "lod" + std::to_string(i);
+            for (int r : roots) root.children.push_back(r + int(i * n_nodes));
+            m.nodes.push_back(root);
+            scene.nodes.push_back(int(m.nodes.size() - 1));
+        }
+        m.scenes = {scene};
+        m.defaultScene = 0;
+    }
+
     // 1. New geometry for every primitive read (their old accessors are no longer used).
-    for (const Primitive& p : primitives) io::put_geometry(w, m, p.geometry, true, m.meshes[p.mesh].primitives[p.primitive]);
+    if (levels.empty()) {
+        for (const Primitive& p : primitives) io::put_geometry(w, m, p.geometry, true, m.meshes[p.mesh].primitives[p.primitive]);
+    } else {
+        for (std::size_t i = 0; i < levels.size(); ++i)
+            for (std::size_t k = 0; k < primitives.size(); ++k) {
+                const Primitive& p = primitives[k];
+                io::put_geometry(w, m, *levels[i][k], true, m.meshes[i * n_meshes + p.mesh].primitives[p.primitive]);
+            }
+    }
     // Skins drive JOINTS/WEIGHTS the new vertices do not have; morph weights have no targets.
     for (tinygltf::Node& n : m.nodes) n.skin = -1;
     for (tinygltf::Mesh& mesh : m.meshes) {
