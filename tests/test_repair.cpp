@@ -1,6 +1,8 @@
 // The repair front end: exact counts on constructed defects, and clean results on dirty meshes.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <random>
 
 #include "pnsimp/io.h"
@@ -139,6 +141,18 @@ TEST(RepairRealMeshes, DirtyMeshesComeOutClean) {
     for (const char* name : {"dirty/boeing_cgal.off", "dirty/blobby_shuffled_cgal.off", "dirty/Wuson_assimp.ply",
                              "dirty/teapot_c3d.obj", "thingi10k/thingi10k_40921.stl", "thingi10k/thingi10k_74450.stl"}) {
         TriangleMesh m = read_mesh(std::string(PNSIMP_SHARED_DATA) + "/" + name).mesh;
+        if (!m.uvs.empty()) {
+            // With its texture coordinates, repair welds only equal (position, uv) pairs: the
+            // seams stay, every distinct pair a vertex.
+            TriangleMesh with_uv = m;
+            std::set<std::pair<std::array<double, 3>, Vec2>> pairs;
+            for (std::size_t v = 0; v < m.num_vertices(); ++v) pairs.insert({{m.positions[v].x, m.positions[v].y, m.positions[v].z}, m.uvs[v]});
+            const RepairReport ru = repair(with_uv);
+            EXPECT_EQ(with_uv.num_vertices(), pairs.size() + ru.split_vertices) << name;  // and the non-manifold copies
+        }
+        // The geometry's repair, as simplify runs it (its attributes kept aside).
+        m.uvs.clear();
+        m.colors.clear();
         const RepairReport r = repair(m);
         EXPECT_TRUE(r.changed()) << name;
         const MeshInfo i = compute_info(m);

@@ -3,7 +3,6 @@
 // of range; pnsimp must refuse both, naming the line (README, "Formats").
 #include <algorithm>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -160,57 +159,59 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
     if (lines) r.report.dropped.push_back(std::to_string(lines) + " polylines (l)");
     if (points) r.report.dropped.push_back(std::to_string(points) + " point statements (p)");
 
-    // Texture coordinates and normals are per corner in OBJ and per vertex here: a position used
-    // with several of them (a seam, a hard edge) becomes one vertex per combination.
+    // Texture coordinates are per corner in OBJ and per vertex here: a position used with several
+    // of them (a seam) becomes one vertex per pair. Normals are not split that way: a normal per
+    // corner that differs at a vertex (flat or hard-edged shading) is geometry the simplifier
+    // decides itself, so such normals are left out, with a line saying so.
     const bool uvs = std::any_of(corners.begin(), corners.end(), [](const Corner& k) { return k.vt >= 0; });
-    const bool normals = !file_normals.empty() && std::all_of(corners.begin(), corners.end(), [&](const Corner& k) {
-        return k.vn >= 0 && k.vn < (long long)file_normals.size();
-    });
-    if (!file_normals.empty() && !normals) r.report.dropped.push_back("normals (vn): not every face corner names one");
-    bool split_normals = false;  // a (position, uv) pair with two different normals
-    if (normals) {
-        std::unordered_map<std::uint64_t, long long> first;
-        for (const Corner& k : corners) {
-            const std::uint64_t key = std::uint64_t(k.v) << 32 | std::uint64_t(std::uint32_t(k.vt + 1));
-            const auto [it, fresh] = first.emplace(key, k.vn);
-            if (!fresh && it->second != k.vn && !(file_normals[std::size_t(it->second)] == file_normals[std::size_t(k.vn)])) {
-                split_normals = true;
-                break;
-            }
-        }
-    }
     std::vector<std::uint32_t> vertex_of(corners.size());
-    const std::vector<Vec3> positions = std::move(r.mesh.positions);
-    r.mesh.positions.clear();
-    if (any_color) file_colors.resize(positions.size(), Rgba{1, 1, 1, 1});
-    if (!uvs && !split_normals) {
+    if (any_color) file_colors.resize(r.mesh.positions.size(), Rgba{1, 1, 1, 1});
+    if (!uvs) {
         // One vertex per position, in the file's order (unreferenced ones too).
-        r.mesh.positions = positions;
         for (std::size_t k = 0; k < corners.size(); ++k) vertex_of[k] = corners[k].v;
         if (any_color) r.mesh.colors = std::move(file_colors);
-        if (normals) {
-            r.mesh.normals.assign(positions.size(), Vec3{0, 0, 1});  // unreferenced: +z
-            for (const Corner& k : corners) {
-                const Vec3 n = normalized(file_normals[std::size_t(k.vn)]);
-                r.mesh.normals[k.v] = squared_norm(n) == 0 ? Vec3{0, 0, 1} : n;
-            }
-        }
     } else {
-        std::map<std::array<long long, 3>, std::uint32_t> made;
+        const std::vector<Vec3> positions = std::move(r.mesh.positions);
+        r.mesh.positions.clear();
+        std::unordered_map<std::uint64_t, std::uint32_t> made;
         for (std::size_t k = 0; k < corners.size(); ++k) {
             const Corner& at = corners[k];
-            const std::array<long long, 3> key{at.v, at.vt, split_normals ? at.vn : -1};
+            const std::uint64_t key = std::uint64_t(at.v) << 32 | std::uint64_t(std::uint32_t(at.vt + 1));
             const auto [it, fresh] = made.emplace(key, std::uint32_t(r.mesh.positions.size()));
             if (fresh) {
                 r.mesh.positions.push_back(positions[at.v]);
-                if (uvs) r.mesh.uvs.push_back(at.vt >= 0 ? file_uvs[std::size_t(at.vt)] : Vec2{0, 0});
+                r.mesh.uvs.push_back(at.vt >= 0 ? file_uvs[std::size_t(at.vt)] : Vec2{0, 0});
                 if (any_color) r.mesh.colors.push_back(file_colors[at.v]);
-                if (normals) {
-                    const Vec3 n = normalized(file_normals[std::size_t(at.vn)]);
-                    r.mesh.normals.push_back(squared_norm(n) == 0 ? Vec3{0, 0, 1} : n);
-                }
             }
             vertex_of[k] = it->second;
+        }
+    }
+    // Per-corner normals become per-vertex normals when they agree at every vertex.
+    const std::size_t nv = r.mesh.positions.size();
+    if (!file_normals.empty()) {
+        std::vector<long long> normal_of(nv, -1);
+        bool all = true, agree = true;
+        for (std::size_t k = 0; k < corners.size(); ++k) {
+            const long long ni = corners[k].vn;
+            if (ni < 0 || ni >= (long long)file_normals.size()) {
+                all = false;
+                break;
+            }
+            long long& slot = normal_of[vertex_of[k]];
+            if (slot == -1) slot = ni;
+            else if (slot != ni && !(file_normals[std::size_t(slot)] == file_normals[std::size_t(ni)])) agree = false;
+        }
+        if (!all) {
+            r.report.dropped.push_back("normals (vn): not every face corner names one");
+        } else if (!agree) {
+            r.report.dropped.push_back("normals (vn): they differ between faces at a vertex (hard edges; simplify finds its own)");
+        } else {
+            r.mesh.normals.assign(nv, Vec3{0, 0, 1});  // unreferenced vertex or zero normal: +z
+            for (std::size_t v = 0; v < nv; ++v)
+                if (normal_of[v] >= 0) {
+                    const Vec3 n = normalized(file_normals[std::size_t(normal_of[v])]);
+                    if (squared_norm(n) > 0) r.mesh.normals[v] = n;
+                }
         }
     }
     // Faces, fan-triangulated, each with its polygon's material.
