@@ -93,6 +93,59 @@ Prepared prepare(TriangleMesh&& input, const Config& c, SimplifyReport& report) 
     return p;
 }
 
+// The input's attributes through a run (docs/method.md#attributes): kept aside as the source of
+// the output's while the geometry is simplified on its own, its seams kept as constraints.
+struct AttributeRun {
+    std::optional<AttributeSource> source;
+    std::vector<EdgePair> seams;   ///< in the engine's input
+    CornerAttributes corners;      ///< per face corner of the engine's input (attribute quadrics)
+    HeldPoints held;               ///< the seams' points in the run's frame
+
+    /// Before repair: the source, and the input left with its geometry only.
+    void take(TriangleMesh& input, SimplifyReport& rep) {
+        if (!input.has_attributes()) return;
+        const auto t = Clock::now();
+        rep.attributes = describe_attributes(input);
+        source.emplace(input);
+        TriangleMesh geometry;
+        geometry.positions = std::move(input.positions);
+        geometry.triangles = std::move(input.triangles);
+        geometry.normals = std::move(input.normals);
+        input = std::move(geometry);
+        rep.stages.push_back({"attribute source", "", 0, 0, true, seconds_since(t)});
+    }
+    /// After repair: the seams and corner values on the mesh the engine will have.
+    void constrain(TriangleMesh& input, const Config& c, SimplifyReport& rep) {
+        if (!source) return;
+        // The engine needs the sides of a seam joined: without repair, equal positions are still welded.
+        if (!c.repair) repair(input, RepairOptions{0, false, false, false, false, false});
+        seams = source->seams_of(input);
+        rep.attribute_seam_edges = seams.size();
+        if (c.attribute_weight > 0) {
+            corners.width = source->width();
+            corners.values = source->corner_values(input);
+        }
+    }
+    /// In the run's frame: every stage keeps the seams and their points.
+    void hold(const TriangleMesh& work, RunContext& ctx) {
+        ctx.seams = seams.empty() ? nullptr : &seams;
+        ctx.attributes = corners.width ? &corners : nullptr;
+        if (seams.empty()) return;
+        std::vector<Vec3> points;
+        for (const EdgePair& e : seams) points.push_back(work.positions[e[0]]), points.push_back(work.positions[e[1]]);
+        held = HeldPoints(points);
+        ctx.held = &held;
+        ctx.fit.held = &held;
+    }
+    /// The output base (model units) gets the input's attributes.
+    void give(TriangleMesh& base, int threads, SimplifyReport& rep) const {
+        if (!source) return;
+        const auto t = Clock::now();
+        rep.attribute_copies = source->transfer_to(base, threads);
+        rep.stages.push_back({"attributes", "", 0, 0, true, seconds_since(t)});
+    }
+};
+
 void record_measurement(const DistanceReport& d, double scale, SimplifyReport& r) {
     r.measured = true;
     r.measured_max = d.max * scale;
@@ -155,36 +208,10 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     SimplifyResult result;
     SimplifyReport& rep = result.report;
     describe_method(c, rep);
-    // Attributes: the input's are kept aside as the source of the output's, and the geometry is
-    // simplified on its own, its seams kept as constraints (docs/method.md#attributes).
-    std::optional<AttributeSource> attributes;
-    if (input.has_attributes()) {
-        const auto t = Clock::now();
-        rep.attributes = describe_attributes(input);
-        attributes.emplace(input);
-        input.uvs.clear();
-        input.uvs1.clear();
-        input.colors.clear();
-        input.face_materials.clear();
-        input.face_groups.clear();
-        input.groups.clear();
-        input.materials.clear();
-        input.material_libraries.clear();
-        rep.stages.push_back({"attribute source", "", 0, 0, true, seconds_since(t)});
-    }
+    AttributeRun attributes;
+    attributes.take(input, rep);
     repair_stage(input, c, rep);
-    std::vector<EdgePair> seams;
-    CornerAttributes corner_attributes;  // per face corner of the engine's input
-    if (attributes) {
-        // The engine needs the sides of a seam joined: without repair, equal positions are still welded.
-        if (!c.repair) repair(input, RepairOptions{0, false, false, false, false, false});
-        seams = attributes->seams_of(input);
-        rep.attribute_seam_edges = seams.size();
-        if (c.attribute_weight > 0) {
-            corner_attributes.width = attributes->width();
-            corner_attributes.values = attributes->corner_values(input);
-        }
-    }
+    attributes.constrain(input, c, rep);
     if (c.max_error_relative) {
         c.max_error *= bounding_box(input.positions).diagonal();
         c.max_error_relative = false;
@@ -202,16 +229,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     ctx.fit.threads = c.threads;
     ctx.flat.threads = c.threads;
     ctx.stages = &rep.stages;
-    ctx.seams = seams.empty() ? nullptr : &seams;
-    ctx.attributes = corner_attributes.width ? &corner_attributes : nullptr;
-    HeldPoints held;
-    if (!seams.empty()) {
-        std::vector<Vec3> points;
-        for (const EdgePair& e : seams) points.push_back(p.work.positions[e[0]]), points.push_back(p.work.positions[e[1]]);
-        held = HeldPoints(points);
-        ctx.held = &held;
-        ctx.fit.held = &held;
-    }
+    attributes.hold(p.work, ctx);
 
     // The input's normals outlive the move into the engine only where the error-bounded replay
     // starts from them again (without a reference they are the target's).
@@ -275,11 +293,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     if (error) record_measurement(*error, p.scale, rep);
     result.mesh = std::move(kept.mesh);
     for (Vec3& q : result.mesh.positions) q = q * p.scale + p.centre;
-    if (attributes) {
-        const auto t = Clock::now();
-        rep.attribute_copies = attributes->transfer_to(result.mesh, c.threads);
-        rep.stages.push_back({"attributes", "", 0, 0, true, seconds_since(t)});
-    }
+    attributes.give(result.mesh, c.threads, rep);
     rep.base_normals = c.fit && !rep.fit_skipped ? "fit" : c.surface ? "surface" : "carried";
     rep.output_vertices = result.mesh.num_vertices();
     rep.output_faces = result.mesh.num_faces();
