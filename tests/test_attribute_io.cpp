@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 #include "pnsimp/simplify.h"
 #include "test_util.h"
@@ -361,6 +362,29 @@ TEST(AttributeIO, LodOfAGltfSceneKeepsItsMaterialsAndTexturesInEveryLevel) {
     EXPECT_EQ(all.materials.size(), 2u);
     ASSERT_EQ(all.images.size(), 1u);
     EXPECT_EQ(all.images[0].image, load(tmp.file("in.glb")).images[0].image);  // the same bytes
+}
+
+}  // namespace
+}  // namespace pnsimp
+
+namespace pnsimp {
+namespace {
+
+TEST(AttributeIO, CompressedOrInstancedGltfIsRefusedByName) {
+    test::TempDir tmp;
+    for (const char* e : {"EXT_meshopt_compression", "KHR_draco_mesh_compression", "EXT_mesh_gpu_instancing"}) {
+        tinygltf::Model model = three_mesh_scene();
+        model.extensionsUsed.push_back(e);
+        tinygltf::TinyGLTF io;
+        ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("x.glb"), true, true, false, true));
+        try {
+            read_mesh(tmp.file("x.glb"));
+            ADD_FAILURE() << e << " was read";
+        } catch (const Error& err) {
+            EXPECT_EQ(err.kind(), ErrorKind::Unsupported);
+            EXPECT_NE(std::string(err.what()).find(e), std::string::npos) << err.what();
+        }
+    }
 }
 
 }  // namespace

@@ -218,6 +218,12 @@ tinygltf::Model load_model(std::string_view data, const std::string& source, con
         return msg;
     };
     if (!ok) throw Error(ErrorKind::Parse, source + ": " + one_line(err.empty() ? "cannot parse glTF" : err));
+    // Extensions that change where the geometry is (compressed buffers, instance attributes) are
+    // refused by name: read as plain accessors they would give garbage, or lose the instances.
+    for (const char* e : {"EXT_meshopt_compression", "KHR_draco_mesh_compression", "EXT_mesh_gpu_instancing"})
+        if (std::find(model.extensionsUsed.begin(), model.extensionsUsed.end(), e) != model.extensionsUsed.end())
+            throw Error(ErrorKind::Unsupported, source + ": uses " + e + ", which pnsimp does not read (decompress or "
+                                                "flatten it first, e.g. gltfpack without -c, -cc or -mi)");
     // A missing or refused image is only a warning to tinygltf: the mesh still reads, and says so.
     if (warnings && !warn.empty()) *warnings = one_line(warn);
     return model;
