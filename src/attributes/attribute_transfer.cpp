@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/triangle_geometry.h"
 #include "mesh/union_find.h"
 #include "pnsimp/errors.h"
 #include "mesh/vertex_attributes.h"
@@ -14,27 +15,6 @@ namespace pnsimp {
 namespace {
 
 std::array<double, 3> key_of(const Vec3& p) { return {p.x + 0.0, p.y + 0.0, p.z + 0.0}; }  // +0.0: −0 is 0
-
-// The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision Detection, 5.1.5).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const Vec3 bp = p - b;
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-    const Vec3 cp = p - c;
-    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    const double den = 1.0 / (va + vb + vc);
-    return a + ab * (vb * den) + ac * (vc * den);
-}
 
 constexpr std::size_t kMaxWidth = 8;
 using Values = std::array<double, kMaxWidth>;
@@ -231,13 +211,7 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
                 values(t[std::size_t(k)], out.data());
                 return;
             }
-        const Vec3 e0 = b - a, e1 = c - a, e2 = x - a;
-        const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(e2, e0), d21 = dot(e2, e1);
-        const double den = d00 * d11 - d01 * d01;
-        double wb = den > 0 ? (d11 * d20 - d01 * d21) / den : 0, wc = den > 0 ? (d00 * d21 - d01 * d20) / den : 0;
-        wb = std::clamp(wb, 0.0, 1.0);
-        wc = std::clamp(wc, 0.0, 1.0 - wb);
-        const double wa = 1.0 - wb - wc;
+        const auto [wa, wb, wc] = clamped_barycentric(a, b, c, x);
         Values va{}, vb{}, vc{};
         values(t[0], va.data());
         values(t[1], vb.data());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/triangle_geometry.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "util/parallel_ranges.h"
@@ -13,14 +14,7 @@ namespace {
 // Barycentric weights of point x on triangle f (clamped inside it).
 std::array<double, 3> weights(const TriangleMesh& m, std::uint32_t f, const Vec3& x) {
     const Triangle& t = m.triangles[f];
-    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-    const Vec3 e0 = b - a, e1 = c - a, e2 = x - a;
-    const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(e2, e0), d21 = dot(e2, e1);
-    const double den = d00 * d11 - d01 * d01;
-    if (!(den > 0)) return {1.0 / 3, 1.0 / 3, 1.0 / 3};
-    double wb = std::clamp((d11 * d20 - d01 * d21) / den, 0.0, 1.0);
-    double wc = std::clamp((d00 * d21 - d01 * d20) / den, 0.0, 1.0 - wb);
-    return {1.0 - wb - wc, wb, wc};
+    return clamped_barycentric(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], x);
 }
 
 template <class T>

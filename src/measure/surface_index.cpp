@@ -13,6 +13,7 @@
 #include <limits>
 #include <utility>
 
+#include "mesh/triangle_geometry.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 
@@ -53,28 +54,6 @@ struct FirstCornerOf : SlotMap<K::Point_3> {
 using Primitive = CGAL::AABB_primitive<std::uint32_t, TriangleOf, FirstCornerOf, CGAL::Tag_true, CGAL::Tag_false>;
 using Traits = CGAL::AABB_traits<K, Primitive>;
 using Tree = CGAL::AABB_tree<Traits>;
-
-// The point of triangle abc closest to p, by the Voronoi region of p: a corner, a side or the
-// interior. The triangle has positive area (the index leaves the others out).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const Vec3 bp = p - b;
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-    const Vec3 cp = p - c;
-    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double s = 1 / (va + vb + vc);
-    return a + (vb * s) * ab + (vc * s) * ac;
-}
 
 // Traversal traits for AABB_tree::traversal_with_priority: the closest triangle so far and its
 // squared distance; a box is entered only if it can hold a triangle as close. The answer is the
