@@ -16,6 +16,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 out=$here/bench/results/gltfpack.jsonl
 [ -d "$assets" ] || { echo "no ../shared/data/assets: nothing to compare" >&2; exit 1; }
+command -v npm >/dev/null || { echo "needs npm for gltfpack (Debian: apt-get install npm)" >&2; exit 1; }
 if [ ! -x "$work/node_modules/.bin/gltfpack" ]; then
   (cd "$work" && npm install --silent --no-audit --no-fund gltfpack@0.21 >/dev/null)
 fi

@@ -49,6 +49,10 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     if (j["degenerate_input_faces_dropped"].get<std::size_t>() || j["locked_vertices"].get<std::size_t>())
         fmt::print(out, "  input         {} degenerate faces dropped, {} non-manifold vertices locked\n",
                    j["degenerate_input_faces_dropped"].get<std::size_t>(), j["locked_vertices"].get<std::size_t>());
+    if (!j["attributes"].is_null())
+        fmt::print(out, "  attributes    {}: {} seam edges kept, {} vertex copies for the seams of the output\n",
+                   j["attributes"]["kinds"].get<std::string>(), j["attributes"]["seam_edges"].get<std::size_t>(),
+                   j["attributes"]["copies"].get<std::size_t>());
     if (j["fit"]["skipped"].get<bool>())
         fmt::print(out, "  fit           skipped: base over {} faces (surface placement only)\n", FitOptions{}.max_faces);
     else if (j["base_normals"].get<std::string>() == "fit") {
