@@ -64,6 +64,7 @@ add_library(pnsimp
   src/mesh/shapes.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
+  src/io/mtl.cpp
   src/io/off.cpp
   src/io/ply.cpp
   src/io/stl.cpp

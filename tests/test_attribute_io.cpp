@@ -389,3 +389,39 @@ TEST(AttributeIO, CompressedOrInstancedGltfIsRefusedByName) {
 
 }  // namespace
 }  // namespace pnsimp
+
+namespace pnsimp {
+namespace {
+
+// An OBJ's material library becomes glTF materials: its diffuse colour and its texture, the
+// image embedded in a GLB and named from the output's folder in a .gltf.
+TEST(AttributeIO, ObjMaterialsAndTexturesBecomeGltfMaterials) {
+    test::TempDir tmp;
+    const std::string png = "\x89PNG\r\n\x1a\nnot really an image";
+    test::write_text(tmp.file("tex.png"), png);
+    test::write_text(tmp.file("m.mtl"), "newmtl painted\nKd 0.5 0.25 1\nd 0.75\nmap_Kd tex.png\nnewmtl plain\nKd 1 0 0\n");
+    test::write_text(tmp.file("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                        "usemtl painted\nf 1/1 2/2 3/3\nusemtl plain\nf 1/1 3/3 4/4\n");
+    const TriangleMesh m = read_mesh(tmp.file("m.obj")).mesh;
+    fs::create_directories(tmp.path() / "out");
+    for (const char* name : {"out/a.glb", "out/a.gltf"}) {
+        SCOPED_TRACE(name);
+        const WriteReport w = write_mesh(tmp.file(name), m, {});
+        EXPECT_TRUE(w.not_written.empty());
+        const tinygltf::Model g = load(tmp.file(name));
+        ASSERT_EQ(g.materials.size(), 2u);
+        const tinygltf::Material& painted = g.materials[0].name == "painted" ? g.materials[0] : g.materials[1];
+        EXPECT_EQ(painted.pbrMetallicRoughness.baseColorFactor, (std::vector<double>{0.5, 0.25, 1, 0.75}));
+        EXPECT_EQ(painted.alphaMode, "BLEND");
+        ASSERT_GE(painted.pbrMetallicRoughness.baseColorTexture.index, 0);
+        ASSERT_EQ(g.images.size(), 1u);
+        if (std::string(name).ends_with(".glb")) {
+            EXPECT_EQ(std::string(g.images[0].image.begin(), g.images[0].image.end()), png);  // embedded
+        } else {
+            EXPECT_EQ(g.images[0].uri, "../tex.png");  // resolves from the output's folder
+        }
+    }
+}
+
+}  // namespace
+}  // namespace pnsimp

@@ -1,6 +1,7 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
 // Readers take the whole (decompressed) file in memory; writers return the file's bytes.
 #pragma once
+#include <array>
 #include <utility>
 #include <vector>
 #include <string>
@@ -23,9 +24,22 @@ std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, con
 std::string write_off(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_ply(const TriangleMesh& mesh, const WriteOptions& options);
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& options);
-std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bool binary);
+/// `output_dir` names external textures from the output's folder (.gltf); what cannot be written
+/// is appended to `not_written`.
+std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& options, bool binary, const std::string& output_dir,
+                       std::vector<std::string>& not_written);
 std::string write_gltf_meshes(const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes,
-                              const WriteOptions& options, bool binary);
+                              const WriteOptions& options, bool binary, const std::string& output_dir,
+                              std::vector<std::string>& not_written);
+
+/// What a glTF can hold of an OBJ material: diffuse colour and opacity, diffuse texture.
+struct MtlMaterial {
+    std::string name;
+    std::array<double, 4> color{1, 1, 1, 1};  ///< Kd, and d (or 1 − Tr)
+    std::string texture;                      ///< map_Kd, resolved against the library's folder; empty: none
+};
+/// The materials of these .mtl files, in order; a library that cannot be read is named in `problems`.
+std::vector<MtlMaterial> read_mtl_files(const std::vector<std::string>& libraries, std::vector<std::string>& problems);
 
 /// The bytes of a mesh file, decompressed if it ends in .gz; `extension` gets its inner extension
 /// (".obj", ...). Throws Error: Io, Unsupported (an unknown extension).

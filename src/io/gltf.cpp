@@ -11,6 +11,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -515,19 +516,61 @@ std::string serialise(tinygltf::Model& model, bool binary) {
 
 }  // namespace
 
-std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool binary) {
-    return write_gltf_meshes({{"pnsimp", &mesh}}, o, binary);
+std::string write_gltf(const TriangleMesh& mesh, const WriteOptions& o, bool binary, const std::string& output_dir,
+                       std::vector<std::string>& not_written) {
+    return write_gltf_meshes({{"pnsimp", &mesh}}, o, binary, output_dir, not_written);
 }
 
 std::string write_gltf_meshes(const std::vector<std::pair<std::string, const TriangleMesh*>>& meshes, const WriteOptions& o,
-                              bool binary) {
+                              bool binary, const std::string& output_dir, std::vector<std::string>& not_written) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "pnsimp";
     BufferWriter w(model);
     tinygltf::Scene scene;
-    // Materials by name, shared by the meshes (a flat mesh keeps only names: a default PBR material each).
+    // Materials by name, shared by the meshes: an OBJ's, from its material libraries, with their
+    // diffuse colour and texture (embedded in a GLB, named from the output's folder in a .gltf);
+    // any other name a default PBR material.
     std::map<std::string, int> material_of;
+    std::map<std::string, io::MtlMaterial> mtl;
+    std::map<std::string, int> texture_of;  // by image file
+    {
+        std::vector<std::string> libraries;
+        for (const auto& [name, mesh_ptr] : meshes)
+            for (const std::string& l : mesh_ptr->material_libraries)
+                if (std::find(libraries.begin(), libraries.end(), l) == libraries.end()) libraries.push_back(l);
+        for (io::MtlMaterial& m : io::read_mtl_files(libraries, not_written)) mtl.emplace(m.name, std::move(m));
+    }
+    auto texture = [&](const std::string& file) -> int {
+        if (const auto it = texture_of.find(file); it != texture_of.end()) return it->second;
+        std::string ext = std::filesystem::path(file).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        const char* mime = ext == ".png" ? "image/png" : (ext == ".jpg" || ext == ".jpeg") ? "image/jpeg" : nullptr;
+        int index = -1;
+        if (!mime) {
+            not_written.push_back("texture " + file + " (glTF takes PNG or JPEG)");
+        } else {
+            tinygltf::Image img;
+            img.mimeType = mime;
+            std::ifstream in(file, std::ios::binary);
+            std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            if (binary && !bytes.empty()) {
+                img.bufferView = w.view(bytes.data(), bytes.size(), 0);
+            } else {
+                if (bytes.empty()) not_written.push_back("texture " + file + " (cannot read it: referenced only)");
+                std::error_code ec;
+                const std::filesystem::path rel = std::filesystem::relative(file, output_dir, ec);
+                img.uri = ec || rel.empty() ? file : rel.generic_string();
+            }
+            model.images.push_back(img);
+            tinygltf::Texture tex;
+            tex.source = int(model.images.size() - 1);
+            model.textures.push_back(tex);
+            index = int(model.textures.size() - 1);
+        }
+        texture_of[file] = index;
+        return index;
+    };
     for (const auto& [name, mesh_ptr] : meshes) {
         const TriangleMesh& mesh = *mesh_ptr;
         tinygltf::Mesh m;
@@ -567,6 +610,13 @@ std::string write_gltf_meshes(const std::vector<std::pair<std::string, const Tri
                 if (fresh) {
                     tinygltf::Material mat;
                     mat.name = mname;
+                    if (const auto it_m = mtl.find(mname); it_m != mtl.end()) {
+                        const io::MtlMaterial& d = it_m->second;
+                        mat.pbrMetallicRoughness.baseColorFactor = {d.color[0], d.color[1], d.color[2], d.color[3]};
+                        mat.pbrMetallicRoughness.metallicFactor = 0;  // OBJ's diffuse model: not a metal
+                        if (d.color[3] < 1) mat.alphaMode = "BLEND";
+                        if (!d.texture.empty()) mat.pbrMetallicRoughness.baseColorTexture.index = texture(d.texture);
+                    }
                     model.materials.push_back(mat);
                 }
                 prim.material = it->second;

@@ -234,7 +234,8 @@ WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const 
     else if (ext == ".off") bytes = io::write_off(mesh, options);
     else if (ext == ".ply") bytes = io::write_ply(mesh, options);
     else if (ext == ".stl") bytes = io::write_stl(mesh, options);
-    else if (ext == ".gltf" || ext == ".glb") bytes = io::write_gltf(mesh, options, ext == ".glb");
+    else if (ext == ".gltf" || ext == ".glb")
+        bytes = io::write_gltf(mesh, options, ext == ".glb", fs::absolute(fs::path(path)).parent_path().string(), report.not_written);
     else
         throw Error(ErrorKind::Unsupported,
                     path + ": cannot write format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
@@ -250,7 +251,8 @@ void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std:
     if (ext != ".gltf" && ext != ".glb")
         throw Error(ErrorKind::Unsupported, path + ": several meshes in one file need .gltf or .glb, not '" + ext + "'");
     for (const auto& m : meshes) validate(*m.second, path + " (" + m.first + ")");
-    std::string bytes = io::write_gltf_meshes(meshes, options, ext == ".glb");
+    std::vector<std::string> not_written;  // the levels of `lod` carry what one mesh does
+    std::string bytes = io::write_gltf_meshes(meshes, options, ext == ".glb", fs::absolute(fs::path(path)).parent_path().string(), not_written);
     if (compressed) bytes = gzip(bytes);
     write_file_atomically(path, bytes);
 }
