@@ -67,7 +67,8 @@ struct WriteReport {
 /// Writes by extension: .obj .ply .off .stl .gltf .glb, optionally followed by .gz.
 /// Attributes: OBJ writes uv (vt), colours ("v x y z r g b"), materials (usemtl, and mtllib for
 /// the libraries the mesh was read with, named from the output's folder); PLY uv and colours;
-/// glTF all of them; what the format cannot hold is listed in the report.
+/// glTF all but groups, an OBJ library's materials (Kd, d, map_Kd) as glTF materials with their
+/// textures; what the format cannot hold is listed in the report.
 /// The data goes to a temporary file in the same folder that is renamed over `path` only when
 /// complete, so a failure never leaves a partial file nor touches an existing one.
 /// Throws Error: Io, Unsupported.
