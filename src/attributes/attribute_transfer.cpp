@@ -227,10 +227,13 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
             m = std::max({m, std::abs(v[0][j] - v[1][j]), std::abs(v[1][j] - v[2][j]), std::abs(v[0][j] - v[2][j])});
         return m;
     };
+    // The closest point to q on a chart, its face a source face.
     auto chart_hit = [&](std::uint32_t chart, const Vec3& q) {
         const SurfaceIndex* idx = chart_faces_.size() > 1 ? charts_->index[chart].get() : nullptr;
-        if (!idx) return charts_->all->closest(q).face;
-        return charts_->faces[chart][idx->closest(q).face];
+        if (!idx) return charts_->all->closest(q);
+        SurfaceIndex::Hit h = idx->closest(q);
+        h.face = charts_->faces[chart][h.face];
+        return h;
     };
 
     std::vector<std::uint32_t> face_chart(nf), face_material(nf), face_group(nf);
@@ -251,12 +254,10 @@ std::size_t AttributeSource::transfer_to(TriangleMesh& base, int threads) const 
                 // face found from a point inside this face (the right side of a seam the chart
                 // meets itself across, as a cylinder's does). Where they differ by more than the
                 // attributes change across a face, the vertex is on such a seam: the side's wins.
-                const std::uint32_t s1 = chart_hit(face_chart[f], p);
+                const SurfaceIndex::Hit h1 = chart_hit(face_chart[f], p);
                 Values a1{}, a2{};
-                const SurfaceIndex* idx = chart_faces_.size() > 1 ? charts_->index[face_chart[f]].get() : nullptr;
-                const Vec3 x1 = idx ? idx->closest(p).point : charts_->all->closest(p).point;
-                evaluate(s1, x1, a1);
-                const std::uint32_t s2 = chart_hit(face_chart[f], p + 0.1 * (centroid - p));
+                evaluate(h1.face, h1.point, a1);
+                const std::uint32_t s2 = chart_hit(face_chart[f], p + 0.1 * (centroid - p)).face;
                 const Triangle& st = source_.triangles[s2];
                 evaluate(s2, closest_on_triangle(p, source_.positions[st[0]], source_.positions[st[1]], source_.positions[st[2]]), a2);
                 const double tol = span(s2);

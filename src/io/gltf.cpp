@@ -838,7 +838,6 @@ void GltfScene::write_levels(const std::string& path, const std::vector<std::vec
             img.bufferView = view_map[std::size_t(img.bufferView)];
         } else if ((img.uri.empty() || binary) && !img.image.empty()) {
             img.bufferView = w.view(img.image.data(), img.image.size(), 0);
-            m.bufferViews[std::size_t(img.bufferView)] = m.bufferViews[std::size_t(img.bufferView)];
             if (img.mimeType.empty()) {
                 std::string e = std::filesystem::path(img.uri).extension().string();
                 for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));

@@ -42,6 +42,15 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         }
         return name;
     };
+    // The index of a material or group name, added at its first use ("default" for none).
+    auto named_index = [&](std::vector<std::string>& names) {
+        std::string name = rest_of_line();
+        if (name.empty()) name = "default";
+        const auto it = std::find(names.begin(), names.end(), name);
+        if (it != names.end()) return std::uint32_t(it - names.begin());
+        names.push_back(name);
+        return std::uint32_t(names.size() - 1);
+    };
 
     while (!c.at_end()) {
         c.skip_blanks();
@@ -76,11 +85,7 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
                 c.fail("expected texture v, found '" + std::string(tv.substr(0, 40)) + "'");
             file_uvs.push_back(t);
         } else if (kw == "usemtl") {
-            std::string name = rest_of_line();
-            if (name.empty()) name = "default";
-            const auto it = std::find(r.mesh.materials.begin(), r.mesh.materials.end(), name);
-            material = std::uint32_t(it - r.mesh.materials.begin());
-            if (it == r.mesh.materials.end()) r.mesh.materials.push_back(name);
+            material = named_index(r.mesh.materials);
         } else if (kw == "mtllib") {
             // File names may hold spaces only when there is one: the rest of the line.
             const std::string name = rest_of_line();
@@ -90,11 +95,7 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
             }
         } else if (kw == "g" || kw == "o") {
             // Groups and objects alike name the faces that follow (the part they belong to).
-            std::string name = rest_of_line();
-            if (name.empty()) name = "default";
-            const auto it = std::find(r.mesh.groups.begin(), r.mesh.groups.end(), name);
-            group = std::uint32_t(it - r.mesh.groups.begin());
-            if (it == r.mesh.groups.end()) r.mesh.groups.push_back(name);
+            group = named_index(r.mesh.groups);
         } else if (kw == "l") {
             ++lines;
         } else if (kw == "p") {
@@ -215,18 +216,16 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         }
     }
     // Faces, fan-triangulated, each with its polygon's material.
-    const bool materials = !r.mesh.materials.empty();
-    if (materials && std::find(polygon_material.begin(), polygon_material.end(), UINT32_MAX) != polygon_material.end()) {
-        r.mesh.materials.push_back("default");  // the faces before the first usemtl
-        for (auto& m : polygon_material)
-            if (m == UINT32_MAX) m = std::uint32_t(r.mesh.materials.size() - 1);
-    }
-    const bool groups = !r.mesh.groups.empty();
-    if (groups && std::find(polygon_group.begin(), polygon_group.end(), UINT32_MAX) != polygon_group.end()) {
-        r.mesh.groups.push_back("default");  // the faces before the first g or o
-        for (auto& g : polygon_group)
-            if (g == UINT32_MAX) g = std::uint32_t(r.mesh.groups.size() - 1);
-    }
+    // The faces before the first usemtl (or g/o) get a "default" of their own.
+    auto name_the_unnamed = [](std::vector<std::string>& names, std::vector<std::uint32_t>& index) {
+        if (names.empty() || std::find(index.begin(), index.end(), UINT32_MAX) == index.end()) return;
+        names.push_back("default");
+        for (auto& i : index)
+            if (i == UINT32_MAX) i = std::uint32_t(names.size() - 1);
+    };
+    const bool materials = !r.mesh.materials.empty(), groups = !r.mesh.groups.empty();
+    name_the_unnamed(r.mesh.materials, polygon_material);
+    name_the_unnamed(r.mesh.groups, polygon_group);
     std::vector<std::uint32_t> ids;
     for (std::size_t p = 0, k = 0; p < polygon_size.size(); k += polygon_size[p], ++p) {
         ids.assign(vertex_of.begin() + std::ptrdiff_t(k), vertex_of.begin() + std::ptrdiff_t(k + polygon_size[p]));
