@@ -84,6 +84,18 @@ TEST(MeshIO, RoundTripEveryFormat) {
     }
 }
 
+TEST(MeshIO, StlSaysItDropsTheNormalsThatDefineAPnSurface) {
+    test::TempDir tmp;
+    const TriangleMesh s = shapes::icosphere(1);
+    const WriteReport stl = write_mesh(tmp.file("a.stl"), s);
+    ASSERT_EQ(stl.not_written.size(), 1u);
+    EXPECT_NE(stl.not_written[0].find("vertex normals"), std::string::npos);
+    for (const char* kept : {"a.obj", "a.ply", "a.off", "a.glb"}) EXPECT_TRUE(write_mesh(tmp.file(kept), s).not_written.empty()) << kept;
+    WriteOptions no_normals;
+    no_normals.write_normals = false;
+    EXPECT_TRUE(write_mesh(tmp.file("b.stl"), s, no_normals).not_written.empty());
+}
+
 TEST(MeshIO, ObjPolygonsNegativeIndicesAndCornerForms) {
     TempDir tmp;
     pnsimp::test::write_text(tmp.file("q.obj"),

@@ -218,6 +218,8 @@ WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const 
     WriteReport report;
     // What the format cannot hold is named, never dropped in silence.
     const bool obj = ext == ".obj", ply = ext == ".ply", gltf = ext == ".gltf" || ext == ".glb";
+    if (mesh.has_normals() && options.write_normals && ext == ".stl")
+        report.not_written.push_back("vertex normals (.stl has none; a PN base's curved surface is defined by them)");
     if (!mesh.uvs.empty() && !(obj || ply || gltf)) report.not_written.push_back("texture coordinates (" + ext + " has none)");
     if (!mesh.uvs1.empty() && !gltf) report.not_written.push_back("second texture coordinates (only glTF has them)");
     if (!mesh.colors.empty() && !(obj || ply || gltf)) report.not_written.push_back("vertex colours (" + ext + " has none)");
