@@ -6,7 +6,7 @@ if(NOT DEFINED SRC)
   message(FATAL_ERROR "layering: -DSRC= is required")
 endif()
 # module: the internal modules and public headers it may include (besides its own).
-set(allowed_util "")
+set(allowed_util "pnsimp/errors.h")
 set(allowed_mesh "util;pnsimp/errors.h;pnsimp/mesh.h")
 set(allowed_pn "mesh;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_surface.h")
 set(allowed_tessellation "pn;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_surface.h")

@@ -2,8 +2,10 @@
 #include <CGAL/Simple_cartesian.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
+#include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
 #include "pnsimp/pn_surface.h"
@@ -225,4 +227,28 @@ TEST(Measure, RegionFiguresCoverOnlyTheRegion) {
     const DistanceReport z = measure_distance_in_region(a, b, none, small(20000));
     EXPECT_EQ(z.a_to_b.area_samples, 0u);
     EXPECT_EQ(z.mean, 0.0);
+}
+
+TEST(Measure, ProgressRisesToOneAndCancelsWithoutChangingTheFigures) {
+    const TriangleMesh a = shapes::torus(64, 32), b = shapes::torus(60, 30);
+    MeasureOptions o;
+    o.samples = 300000;  // about 10 chunks over both directions
+    const DistanceReport plain = measure_distance(a, b, o);
+    std::vector<double> seen;
+    o.progress = [&](double f) { seen.push_back(f); return true; };
+    const DistanceReport watched = measure_distance(a, b, o);
+    EXPECT_EQ(watched.rms, plain.rms);
+    EXPECT_EQ(watched.max, plain.max);
+    ASSERT_GE(seen.size(), 10u);
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_EQ(seen.front(), 0.0);  // the trees built
+    EXPECT_GT(seen[2], 0.0);
+    EXPECT_EQ(seen.back(), 1.0);
+    o.progress = [](double f) { return f < 0.6; };  // stops in B's samples
+    try {
+        measure_distance(a, b, o);
+        FAIL() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+    }
 }

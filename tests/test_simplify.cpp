@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
@@ -148,6 +149,36 @@ TEST(Simplify, RefusesImpossibleTargetsAndBadOptions) {
     o.target_ratio = 1.5;
     o.target_faces = 0;
     EXPECT_THROW(simplify(s, o), Error);
+}
+
+// Progress: the collapses' fraction, then 1 from every later stage, so that a cancel stops any of
+// them; watching changes nothing.
+TEST(Simplify, ProgressReachesOneAndACancelStopsEveryLaterStage) {
+    const TriangleMesh t = shapes::torus(32, 16);
+    SimplifyOptions o;
+    o.target_faces = 200;
+    const SimplifyResult plain = simplify(t, o);
+    std::vector<double> seen;
+    o.progress = [&](double f) { seen.push_back(f); return true; };
+    const SimplifyResult watched = simplify(t, o);
+    EXPECT_EQ(watched.mesh.positions, plain.mesh.positions);
+    EXPECT_EQ(watched.report.measured_rms, plain.report.measured_rms);
+    ASSERT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_GE(std::count_if(seen.begin(), seen.end(), [](double f) { return f < 1; }), 50);  // about every 1 %
+    const auto ones = std::size_t(std::count(seen.begin(), seen.end(), 1.0));
+    ASSERT_GE(ones, 5u) << "placement, fit, flat patches, measurement";
+    // Cancelled at the k-th call after the collapses: the first, one in the middle and the last
+    // stage's each stop the run.
+    for (std::size_t k : {std::size_t(1), ones / 2, ones}) {
+        std::size_t calls = 0;
+        o.progress = [&](double f) { return f < 1 || ++calls < k; };
+        try {
+            simplify(t, o);
+            ADD_FAILURE() << "not cancelled at call " << k;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        }
+    }
 }
 
 TEST(Simplify, StopsWhenNothingLegalIsLeft) {

@@ -304,7 +304,10 @@ Command add_simplify(CLI::App& app, bool all) {
                 throw Error(ErrorKind::InvalidArgument, "simplify: --tessellate and --pn-export take one mesh; a glTF scene "
                                                         "in and out is simplified primitive by primitive");
             if (o->no_repair) s.repair.reset();
-            else s.repair = RepairOptions{o->weld};
+            else {
+                s.repair.emplace();
+                s.repair->weld = o->weld;
+            }
             s.max_error = o->max_error;
             s.max_error_relative = !o->absolute_error;
             const nlohmann::json j = simplify_scene(o->in, o->out, s, expert, o->quiet || o->json);

@@ -1,6 +1,7 @@
 // pnsimp — Metro-style distance between two surfaces (Cignoni, Rocchini, Scopigno 1998; docs/method.md#measuring-the-output).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -66,6 +67,10 @@ struct MeasureOptions {
     double edge_sample_fraction = 0.1;
     std::uint64_t seed = 1;  ///< the same seed gives the same samples and the same report
     int threads = 0;         ///< 0 = all cores; the report does not depend on it
+    /// Called from the calling thread with 0 once each closest-point tree is built, then with the
+    /// fraction of the samples measured about every 65,000 samples (a fraction of a second);
+    /// return false to cancel (Error(Cancelled)).
+    std::function<bool(double)> progress;
 };
 
 /// Metro's samples of a surface: `area` area-uniform points on the faces (stratified over the

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -149,6 +150,9 @@ struct RepairOptions {
     bool split_non_manifold_vertices = true;  ///< one copy of the vertex per edge-connected fan of faces
     bool orient = true;  ///< orient each orientable component consistently (closed: outward)
     bool remove_unreferenced_vertices = true;
+    /// Called between the steps with the fraction of them done; return false to cancel
+    /// (Error(Cancelled)). Each step is one pass over the mesh (a fraction of a second a million faces).
+    std::function<bool(double)> progress;
 };
 
 struct RepairReport {

@@ -11,6 +11,7 @@
 #include "collapse/qem_cost.h"
 #include "pnsimp/errors.h"
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 
@@ -66,6 +67,8 @@ EngineStats CollapseEngine<Cost>::run() {
     EngineStats st;
     auto t0 = Clock::now();
     cost_.start();
+    // The set-up of a large mesh takes seconds: a cancel is seen between its steps.
+    report_progress(config_.progress, 0.0, "simplification");
     // Initial costs, in parallel (each edge independent), then one heap.
     std::vector<typename IndexedHeap<Entry, EntryAfter>::Node> items;
     items.reserve(heap_.keys());
@@ -75,6 +78,7 @@ EngineStats CollapseEngine<Cost>::run() {
     parallel_ranges(items.size(), config_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b, items[i].key).cost;
     });
+    report_progress(config_.progress, 0.0, "simplification");
     heap_.assign(std::move(items));
     st.time_queue = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -156,6 +160,7 @@ CollapseResult finish(CollapseMesh& mesh, Cost& cost, const EngineConfig& config
 CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals, const CreaseRules& creases,
                             const EngineConfig& config, const QemCostConfig& cost_config, TriangleMesh* release) {
     CollapseMesh mesh(input, std::move(normals), creases);
+    report_progress(config.progress, 0.0, "simplification");
     QemCost cost(mesh, cost_config);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);
@@ -165,6 +170,7 @@ CollapseResult collapse_pn(const TriangleMesh& input, std::vector<Vec3> normals,
                            const CreaseRules& creases, const EngineConfig& config, const PnCostConfig& cost_config,
                            TriangleMesh* release) {
     CollapseMesh mesh(input, std::move(normals), creases);
+    report_progress(config.progress, 0.0, "simplification");
     PnCost cost(mesh, std::move(weights), cost_config);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);

@@ -26,6 +26,7 @@
 #include "tessellation/patch_grid.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 namespace {
@@ -113,6 +114,7 @@ public:
         }
         double mu = 1e-3;
         for (int it = 0; it < o_.iterations; ++it) {
+            report_progress(o_.check.progress, 1.0, "fit");  // a step takes up to seconds: a cancel is seen between them
             ++rep.steps;
             const TriangleMesh saved = base_;
             if (!step(mu, rep)) break;

@@ -38,7 +38,8 @@ struct FitOptions {
     int check_factor = 4;         ///< the final check measures the tessellation at this factor
     /// The final check's measurement (run on `threads` threads); samples 0 = 20 per face of the
     /// larger of the original and the tessellation, at least 20,000 and at most 100,000 per direction.
-    MeasureOptions check{0};
+    /// Its progress callback is asked before each step too (a cancel stops the fit).
+    MeasureOptions check;
     /// β of a prior β·A_v·ℓ_v²·|n_v − n0_v|² that holds each normal near its starting one (A_v:
     /// a third of the area around v, ℓ_v²: its faces' mean squared side; a tilt θ moves the patch
     /// by about θℓ/6). 0 = pure distance fit, the default: the distance-optimal normals tilt a few

@@ -18,7 +18,7 @@ struct FlatPatchOptions {
     /// Two adjacent flat faces whose normals differ by less than this (radians) share their
     /// corners (one plane); otherwise the edge between them is a crease.
     double coplanar_angle = 1e-4;
-    MeasureOptions check{0};  ///< the final check (samples 0: as fit_pn_surface's check)
+    MeasureOptions check;  ///< the final check (samples 0: as fit_pn_surface's check)
     /// The check's RMS of `base` as given, if the caller has it already (fit_pn_surface's
     /// rms_after with the same check): not measured again. Unset: measured here.
     std::optional<double> rms_before;

@@ -6,6 +6,7 @@
 #include "pnsimp/errors.h"
 #include "util/huge_page_allocator.h"
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
 #include "pnsimp/measure.h"
 
 namespace pnsimp {
@@ -108,8 +109,9 @@ private:
 };
 
 // Samples per chunk of a streamed measurement: a multiple of closest_in_order's block, so the
-// blocks (and the result) are those of one pass over all samples.
-constexpr std::size_t kChunk = std::size_t(1) << 18;
+// blocks (and the result) are those of one pass over all samples; small enough that progress is
+// reported (and a cancel seen) a few times a second.
+constexpr std::size_t kChunk = std::size_t(1) << 16;
 
 }  // namespace
 
@@ -147,6 +149,8 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
     {
         BigVector<Vec3> pts(std::min(kChunk, std::max(n_area, n_edge)));
         BigVector<double> d(pts.size());
+        std::size_t done = 0;
+        const double all = double(n_area + n_edge);
         for (std::size_t n; (n = stream.area(pts.data(), nullptr, kChunk)) > 0;) {
             closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
             for (std::size_t i = 0; i < n; ++i) {
@@ -154,10 +158,12 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
                 sum2 += d[i] * d[i];
                 r.max = std::max(r.max, d[i]);
             }
+            report_progress(o.progress, double(done += n) / all, "measurement");
         }
         for (std::size_t n; (n = stream.edge(pts.data(), kChunk)) > 0;) {
             closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
             for (std::size_t i = 0; i < n; ++i) r.max = std::max(r.max, d[i]);
+            report_progress(o.progress, double(done += n) / all, "measurement");
         }
     }
     std::vector<double> vd = vertex_distances(from, to, o.threads);
@@ -240,16 +246,24 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
-    return measure_distance(a, SurfaceIndex(a), b, o);
+    const SurfaceIndex ia(a);
+    report_progress(o.progress, 0.0, "measurement");  // a tree takes seconds on millions of faces
+    return measure_distance(a, ia, b, o);
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
     const SurfaceIndex ib(b);
+    report_progress(o.progress, 0.0, "measurement");
     MeasureOptions oo = o;
     if (!oo.samples) oo.samples = default_sample_count(a.num_faces(), b.num_faces());
+    // Progress over both directions: A's samples the first half, B's the second.
+    MeasureOptions ob = oo;
+    if (o.progress) {
+        oo.progress = [&o](double f) { return o.progress(0.5 * f); };
+        ob.progress = [&o](double f) { return o.progress(0.5 + 0.5 * f); };
+    }
     DistanceReport r;
     r.a_to_b = one_sided_distance(a, ib, oo);
-    MeasureOptions ob = oo;
     ob.seed = oo.seed + 0x9E37;  // independent samples on B
     r.b_to_a = one_sided_distance(b, ia, ob);
     combine(r, a);

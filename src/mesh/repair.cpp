@@ -10,6 +10,7 @@
 #include "mesh/topology.h"
 #include "mesh/union_find.h"
 #include "mesh/vertex_attributes.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 namespace {
@@ -118,24 +119,30 @@ std::size_t split_non_manifold(TriangleMesh& m) {
     return added;
 }
 
-void orient(TriangleMesh& m, RepairReport& report) {
+void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(double)>& progress) {
     const std::size_t nf = m.triangles.size();
-    // Adjacency across manifold edges (two faces): (face, other face, same_direction).
+    // Adjacency across manifold edges (two faces): per face, (other face, same_direction), in
+    // CSR form, each face's list sorted (the order the search visits faces in).
     const MeshEdges E = mesh_edges(m.triangles);
     std::vector<std::uint32_t> start(nf + 1, 0);
-    std::vector<std::array<std::uint32_t, 3>> pairs;
-    for (std::size_t e = 0; e < E.num_edges(); ++e) {
-        if (E.edge_uses[e] != 2) continue;
-        const std::uint32_t sa = E.edge_slot_a[e], sb = E.edge_slot_b[e];
-        const std::uint32_t fa = E.faces[sa / 3], fb = E.faces[sb / 3];
-        // The same direction in both faces: inconsistent.
-        const std::uint32_t same = E.slot_forward(m.triangles, sa) == E.slot_forward(m.triangles, sb);
-        pairs.push_back({fa, fb, same});
-        pairs.push_back({fb, fa, same});
-    }
-    std::sort(pairs.begin(), pairs.end());
-    for (const auto& p : pairs) ++start[p[0] + 1];
+    for (std::size_t e = 0; e < E.num_edges(); ++e)
+        if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];
     std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::array<std::uint32_t, 2>> adjacent(start[nf]);
+    {
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t e = 0; e < E.num_edges(); ++e) {
+            if (E.edge_uses[e] != 2) continue;
+            const std::uint32_t sa = E.edge_slot_a[e], sb = E.edge_slot_b[e];
+            const std::uint32_t fa = E.faces[sa / 3], fb = E.faces[sb / 3];
+            // The same direction in both faces: inconsistent.
+            const std::uint32_t same = E.slot_forward(m.triangles, sa) == E.slot_forward(m.triangles, sb);
+            adjacent[fill[fa]++] = {fb, same};
+            adjacent[fill[fb]++] = {fa, same};
+        }
+        for (std::size_t f = 0; f < nf; ++f) std::sort(adjacent.begin() + start[f], adjacent.begin() + start[f + 1]);
+    }
+    report_progress(progress, 0.7, "repair");
 
     std::vector<int> flip(nf, -1);  // -1 unvisited, 0 keep, 1 flip
     std::vector<std::uint32_t> component, stack;
@@ -150,8 +157,8 @@ void orient(TriangleMesh& m, RepairReport& report) {
             stack.pop_back();
             component.push_back(f);
             for (std::uint32_t i = start[f]; i < start[f + 1]; ++i) {
-                const std::uint32_t g = pairs[i][1];
-                const int want = flip[f] ^ int(pairs[i][2]);
+                const std::uint32_t g = adjacent[i][0];
+                const int want = flip[f] ^ int(adjacent[i][1]);
                 if (flip[g] == -1) {
                     flip[g] = want;
                     stack.push_back(g);
@@ -220,6 +227,7 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
             for (Triangle& t : m.triangles)
                 for (auto& v : t) v = rep[v];
     }
+    report_progress(o.progress, 0.2, "repair");
     if (o.remove_degenerate_faces) {
         const std::size_t before = m.triangles.size();
         std::vector<char> keep(before);
@@ -242,8 +250,11 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
         keep_faces(m, keep);
         r.duplicate_faces = before - m.triangles.size();
     }
+    report_progress(o.progress, 0.4, "repair");
     if (o.split_non_manifold_vertices) r.split_vertices = split_non_manifold(m);
-    if (o.orient) orient(m, r);
+    report_progress(o.progress, 0.6, "repair");
+    if (o.orient) orient(m, r, o.progress);
+    report_progress(o.progress, 0.8, "repair");
     if (o.remove_unreferenced_vertices) {
         std::vector<std::uint32_t> remap(m.positions.size(), UINT32_MAX);
         for (const Triangle& t : m.triangles)

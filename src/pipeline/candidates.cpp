@@ -25,7 +25,7 @@ CollapseResult collapse_stage(const std::string& name, const TriangleMesh& work,
     ec.max_normal_change_deg = c.max_normal_change_deg;
     ec.threads = c.threads;
     ec.record_log = record_log;
-    ec.progress = c.progress;
+    ec.progress = ctx.progress;
     ec.attributes = ctx.attributes;
     ec.attribute_weight = c.attribute_weight;
     CreaseRules cr;
@@ -85,6 +85,7 @@ FlatReference flat_reference(const TriangleMesh& work, const Targets& targets, s
         const auto t = Clock::now();
         MeasureOptions fm = FitOptions{}.check;
         fm.threads = ctx.config.threads;
+        fm.progress = ctx.progress;
         fm.samples = check_samples(ctx.target.num_faces(), 16 * f.own.mesh.num_faces());  // as for its PN4 tessellation
         const DistanceReport d = measure_distance(ctx.target, *ctx.index, f.own.mesh, fm);
         f.rms = d.rms * ctx.scale;

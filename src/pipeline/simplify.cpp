@@ -15,6 +15,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/expert.h"
 #include "pnsimp/simplify.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 namespace {
@@ -34,7 +35,9 @@ struct Prepared {
 void repair_stage(TriangleMesh& input, const Config& c, SimplifyReport& report) {
     if (!c.repair) return;
     const auto t = Clock::now();
-    report.repair = repair(input, *c.repair);
+    RepairOptions o = *c.repair;
+    if (c.progress) o.progress = [&c](double) { return c.progress(0.0); };  // before the collapses: 0
+    report.repair = repair(input, o);
     report.repaired = true;
     StageReport s;
     s.name = "repair";
@@ -118,7 +121,12 @@ struct AttributeRun {
     void constrain(TriangleMesh& input, const Config& c, SimplifyReport& rep) {
         if (!source) return;
         // The engine needs the sides of a seam joined: without repair, equal positions are still welded.
-        if (!c.repair) repair(input, RepairOptions{0, false, false, false, false, false});
+        if (!c.repair) {
+            RepairOptions weld_only;
+            weld_only.remove_degenerate_faces = weld_only.remove_duplicate_faces = weld_only.split_non_manifold_vertices =
+                weld_only.orient = weld_only.remove_unreferenced_vertices = false;
+            repair(input, weld_only);
+        }
         seams = source->seams_of(input);
         rep.attribute_seam_edges = seams.size();
         if (c.attribute_weight > 0) {
@@ -205,12 +213,18 @@ void describe_method(const Config& c, SimplifyReport& r) {
 SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     const auto t_all = Clock::now();
     validate(input, "simplify input");
+    // Before the collapses: 0 between the set-up's steps (each up to a second on a large mesh),
+    // so that a cancel is seen there too.
+    const auto setup_step = [&c] { report_progress(c.progress, 0.0, "simplification"); };
+    setup_step();
     SimplifyResult result;
     SimplifyReport& rep = result.report;
     describe_method(c, rep);
     AttributeRun attributes;
     attributes.take(input, rep);
+    setup_step();
     repair_stage(input, c, rep);
+    setup_step();
     attributes.constrain(input, c, rep);
     if (c.max_error_relative) {
         c.max_error *= bounding_box(input.positions).diagonal();
@@ -221,6 +235,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     rep.input_faces = input.num_faces();
     check_targets(c, rep.input_faces, rep.input_vertices);
     Prepared p = prepare(std::move(input), c, rep);
+    setup_step();
     const TriangleMesh& target = c.reference ? p.reference_work : p.work;
     RunContext ctx{c, target, p.target_normals};
     ctx.scale = p.scale;
@@ -229,6 +244,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     ctx.fit.threads = c.threads;
     ctx.flat.threads = c.threads;
     ctx.stages = &rep.stages;
+    ctx.progress = c.progress;
     attributes.hold(p.work, ctx);
 
     // The input's normals outlive the move into the engine only where the error-bounded replay
@@ -243,6 +259,10 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     CollapseResult run = collapse_stage(c.collapse == Metric::PN ? "pn" : "qem", p.work, std::move(p.normals), std::move(p.weights), c.collapse, c.crease_angle_deg,
                                         targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
     rep.stop = run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
+    if (c.progress) {  // the collapses are done: every later stage reports 1 (and sees a cancel)
+        ctx.progress = [&c](double) { return c.progress(1.0); };
+        ctx.fit.check.progress = ctx.flat.check.progress = ctx.progress;
+    }
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;

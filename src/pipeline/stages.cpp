@@ -7,11 +7,13 @@
 #include "fit/surface_check.h"
 #include "mesh/creases.h"
 #include "pnsimp/pn_surface.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 
 void RunContext::record(std::string name, const std::string& candidate, double seconds, bool kept, double rms_before,
                         double rms_after) const {
+    report_progress(progress, 1.0, "simplification");
     if (!stages) return;
     StageReport s;
     s.name = std::move(name);
@@ -170,6 +172,7 @@ DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx
     MeasureOptions mo;
     mo.samples = samples;
     mo.threads = ctx.config.threads;
+    mo.progress = ctx.progress;
     if (ctx.config.output == Metric::QEM) return measure_distance(ctx.target, *ctx.index, placed, mo);
     return measure_distance(ctx.target, *ctx.index, tessellate(placed, ctx.config.error_factor, ctx.config.threads, 0.0), mo);
 }

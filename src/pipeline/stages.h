@@ -3,6 +3,7 @@
 // measurement of the output. Each records a StageReport.
 #pragma once
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -37,6 +38,10 @@ struct RunContext {
     const std::vector<EdgePair>* seams = nullptr;
     const HeldPoints* held = nullptr;  ///< the seams' points, in the frame: no stage moves them
     const CornerAttributes* attributes = nullptr;  ///< the input's per face corner (attribute quadrics)
+    /// The caller's progress (Config::progress) as the stages report it: the first engine's
+    /// fraction of its collapses, then 1 from every later stage and measurement, so that a cancel
+    /// is seen within a fraction of a second wherever the run is.
+    std::function<bool(double)> progress;
 
     /// The same run with another config (a candidate's creases and flat patches).
     RunContext with_config(const Config& c) const {
@@ -49,6 +54,7 @@ struct RunContext {
         r.seams = seams;
         r.held = held;
         r.attributes = attributes;
+        r.progress = progress;
         return r;
     }
 
