@@ -87,6 +87,7 @@ add_library(pnsimp
   src/measure/surface_index.cpp
   src/measure/measure_distance.cpp
   src/measure/attribute_deviation.cpp
+  src/measure/measure_json.cpp
   src/fit/move_to_surface.cpp
   src/fit/fit_pn_surface.cpp
   src/fit/flat_patches.cpp

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
@@ -251,4 +253,24 @@ TEST(Measure, ProgressRisesToOneAndCancelsWithoutChangingTheFigures) {
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
     }
+}
+
+TEST(Measure, JsonHasTheCommandLinesKeys) {
+    const TriangleMesh a = shapes::icosphere(2);
+    MeasureOptions o;
+    o.samples = 1000;
+    const DistanceReport r = measure_distance(a, a, o);
+    const nlohmann::json plain = nlohmann::json::parse(measure_json(r));
+    std::set<std::string> keys;
+    for (const auto& [k, v] : plain.items()) keys.insert(k);
+    EXPECT_EQ(keys, (std::set<std::string>{"diagonal", "a_to_b", "b_to_a", "symmetric"}));
+    EXPECT_EQ(plain["a_to_b"]["area_samples"], 1000);
+    EXPECT_EQ(plain["symmetric"]["rms_rel"], r.rms / r.diagonal);
+    AttributeDeviation ad;
+    ad.uv = true;
+    ad.uv_figures.p90 = 0.01;
+    const nlohmann::json with_uv = nlohmann::json::parse(measure_json(r, &ad, 512));
+    EXPECT_EQ(with_uv["uv"]["p90"], 0.01);
+    EXPECT_EQ(with_uv["uv_pixels"]["p90"], 0.01 * 512);
+    EXPECT_FALSE(with_uv.contains("colour"));
 }

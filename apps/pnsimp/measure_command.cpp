@@ -13,12 +13,6 @@
 namespace pnsimp::cli {
 namespace {
 
-nlohmann::json one_side(const OneSidedDistance& d, double diag) {
-    return {{"max", d.max}, {"mean", d.mean}, {"rms", d.rms}, {"max_rel", d.max / diag}, {"mean_rel", d.mean / diag},
-            {"rms_rel", d.rms / diag}, {"area_samples", d.area_samples}, {"edge_samples", d.edge_samples},
-            {"vertex_samples", d.vertex_samples}};
-}
-
 // A mesh as measured: itself, or its PN surface tessellated at `pn_factor` (defined by the
 // normals the file carries).
 TriangleMesh load_for_measure(const std::string& path, int pn_factor, double crease) {
@@ -76,9 +70,6 @@ Command add_measure(CLI::App& app, bool all) {
         mo.threads = o->threads;
         const DistanceReport r = measure_distance(A, B, mo);
         const AttributeDeviation ad = measure_attribute_deviation(A, B, mo);
-        auto figures = [&](const AttributeDeviation::Figures& f, double scale) {
-            return nlohmann::json{{"max", f.max * scale}, {"mean", f.mean * scale}, {"rms", f.rms * scale}, {"p90", f.p90 * scale}};
-        };
         const double diag = r.diagonal > 0 ? r.diagonal : 1.0;
         DistanceReport fr;
         if (o->feature_region) {
@@ -106,20 +97,15 @@ Command add_measure(CLI::App& app, bool all) {
             write_output(o->per_vertex, B, w);
         }
         if (o->json) {
-            nlohmann::json j = {{"a", o->a}, {"b", o->b}, {"pn_factor_a", o->fa}, {"pn_factor_b", o->fb},
-                                {"diagonal", r.diagonal}, {"a_to_b", one_side(r.a_to_b, diag)},
-                                {"b_to_a", one_side(r.b_to_a, diag)},
-                                {"symmetric", {{"max", r.max}, {"mean", r.mean}, {"rms", r.rms}, {"max_rel", r.max / diag},
-                                               {"mean_rel", r.mean / diag}, {"rms_rel", r.rms / diag}}}};
-            if (ad.uv) {
-                j["uv"] = figures(ad.uv_figures, 1.0);
-                if (o->texture_size > 0) j["uv_pixels"] = figures(ad.uv_figures, o->texture_size);
+            nlohmann::json j = nlohmann::json::parse(measure_json(r, &ad, o->texture_size));
+            j["a"] = o->a;
+            j["b"] = o->b;
+            j["pn_factor_a"] = o->fa;
+            j["pn_factor_b"] = o->fb;
+            if (o->feature_region) {
+                j["feature_region"] = nlohmann::json::parse(measure_json(fr));
+                j["feature_region"].erase("diagonal");
             }
-            if (ad.color) j["colour"] = figures(ad.color_figures, 1.0);
-            if (o->feature_region)
-                j["feature_region"] = {{"a_to_b", one_side(fr.a_to_b, diag)}, {"b_to_a", one_side(fr.b_to_a, diag)},
-                                       {"symmetric", {{"max", fr.max}, {"mean", fr.mean}, {"rms", fr.rms}, {"max_rel", fr.max / diag},
-                                                      {"mean_rel", fr.mean / diag}, {"rms_rel", fr.rms / diag}}}};
             fmt::print("{}\n", j.dump(2));
             return 0;
         }

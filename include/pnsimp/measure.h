@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pnsimp/mesh.h"
@@ -123,5 +124,12 @@ struct AttributeDeviation {
     std::size_t samples = 0;         ///< area samples per direction
 };
 AttributeDeviation measure_attribute_deviation(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& options = {});
+
+/// The figures as one JSON object, the keys `pnsimp measure --json` prints: "diagonal";
+/// "a_to_b" and "b_to_a" (max, mean, rms, their _rel to the diagonal, area/edge/vertex samples);
+/// "symmetric" (max, mean, rms and _rel); with `attributes`, "uv" and "colour" where measured
+/// (max, mean, rms, p90), and "uv_pixels" (the same × texture_size) where texture_size > 0.
+std::string measure_json(const DistanceReport& distance, const AttributeDeviation* attributes = nullptr,
+                         double texture_size = 0);
 
 }  // namespace pnsimp
