@@ -54,7 +54,7 @@ enum class Quality {
 struct SimplifyOptions {
     // Target: the first of these that is set (> 0) is used, in this order.
     std::size_t target_faces = 0;     ///< stop when #F ≤ this
-    double target_ratio = 0;          ///< (0, 1]: stop when #F ≤ ratio · input #F
+    double target_ratio = 0;          ///< (0, 1]: stop when #F ≤ ratio · input #F, rounded to the nearest integer
     std::size_t target_vertices = 0;  ///< stop when #V ≤ this
     /// Error bound (model units; 0 = none), alone or with a target (whichever stops first): the
     /// measured symmetric Hausdorff distance between the input and the output as it will be used
