@@ -13,6 +13,12 @@ option(PNSIMP_BUILD_BENCH "Build the Google Benchmark kernels and bench tools" O
 option(PNSIMP_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PNSIMP_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
 option(PNSIMP_TSAN "Build everything with ThreadSanitizer" OFF)
+option(PNSIMP_BUILD_PYTHON "Build the Python package (pybind11, numpy; python/)" ON)
+# Debian's interpreter, which sees Debian's python3-* packages (numpy, pytest); a python3 earlier
+# on PATH (pyenv, conda) may not.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
 
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -149,6 +155,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pnsimpConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pnsimp)
 
+# Not in the sanitizer builds: an instrumented module would need the sanitizer's runtime preloaded
+# into the interpreter.
+if(PNSIMP_BUILD_PYTHON AND NOT (PNSIMP_SANITIZE OR PNSIMP_TSAN OR PNSIMP_FUZZ))
+  add_subdirectory(python)
+endif()
 if(PNSIMP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

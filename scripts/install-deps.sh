@@ -21,6 +21,9 @@ packages=(
   libmeshoptimizer-dev # reference simplifier, linked only into the benchmarks
   libosmesa6-dev       # off-screen OpenGL (Mesa) for `pnsimp render` and `figure`, no display needed
   clang libclang-rt-14-dev  # libFuzzer for the fuzz targets (scripts/fuzz.sh)
+  pybind11-dev python3-dev  # the Python package (python/), for Debian's /usr/bin/python3
+  python3-numpy        # the Python package's arrays
+  python3-pytest       # the Python package's tests
 )
 
 missing=()

@@ -66,3 +66,12 @@ set_tests_properties(Layering.ModulesIncludeOnlyTheModulesBelowThem PROPERTIES L
 add_test(NAME DocAnchors.EveryCitedAnchorOfTheMethodExists
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/doc_anchors.cmake)
 set_tests_properties(DocAnchors.EveryCitedAnchorOfTheMethodExists PROPERTIES LABELS fast)
+
+# The Python package's pytest suite (tests/python), against the module in the build tree and this
+# build's CLI (for the report keys it must share).
+if(TARGET pnsimp_python)
+  add_test(NAME Python.Pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 900 LABELS python
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PNSIMP_CLI=$<TARGET_FILE:pnsimp_cli>;PNSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};PNSIMP_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endif()

@@ -1,0 +1,59 @@
+#!/usr/bin/python3
+# How long after Ctrl-C (SIGINT) a long pnsimp call from Python raises KeyboardInterrupt: a fresh
+# interpreter per point runs simplify (a generated torus, default options) or measure, and gets
+# SIGINT at each of several delays. Debian's python3 (it sees python3-numpy); the module from the
+# build tree:
+#   PYTHONPATH=build/python /usr/bin/python3 bench/python-interrupt.py [--faces 1000000]
+import argparse
+import os
+import platform
+import signal
+import subprocess
+import sys
+import time
+
+CHILD = """
+import sys, time, pnsimp
+what, nu = sys.argv[1], int(sys.argv[2])
+a = pnsimp.shapes.torus(nu, nu // 2)
+b = pnsimp.shapes.torus(nu - 8, nu // 2 - 4)
+print("started", flush=True)
+t = time.perf_counter()
+try:
+    if what == "simplify":
+        pnsimp.simplify(a, ratio=0.01)
+    else:
+        pnsimp.measure(a, b, samples=20 * a.num_faces)
+    print("finished", time.perf_counter() - t, flush=True)
+except KeyboardInterrupt:
+    print("interrupted", time.perf_counter() - t, flush=True)
+"""
+
+
+def one(what, nu, delay):
+    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(nu)], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(delay)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out = p.stdout.read().split()
+    p.wait()
+    return out[0], time.perf_counter() - sent
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--faces", type=int, default=1_000_000, help="faces of the generated torus (about)")
+    ap.add_argument("--delays", default="0.2,0.5,1,2,4,8,16", help="seconds into the call, comma-separated")
+    a = ap.parse_args()
+    nu = int((a.faces) ** 0.5)  # torus(nu, nu/2) has nu² faces
+    print(f"machine: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; torus of {nu * nu} faces")
+    print(f"{'call':<9} {'SIGINT at s':>11} {'outcome':<12} {'exit after s':>12}")
+    for what in ("simplify", "measure"):
+        for d in (float(x) for x in a.delays.split(",")):
+            outcome, latency = one(what, nu, d)
+            print(f"{what:<9} {d:>11.1f} {outcome:<12} {latency:>12.3f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

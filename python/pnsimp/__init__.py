@@ -1,0 +1,44 @@
+"""pnsimp: simplify dense triangle meshes into coarse meshes of curved PN triangles.
+
+    import pnsimp
+    m = pnsimp.read("scan.ply")
+    r = pnsimp.simplify(m, faces=2000)      # r.mesh: the base, r.report: what it did
+    pnsimp.write("base.obj", r.mesh)
+    smooth = pnsimp.tessellate(r.mesh, 4)   # its PN surface, 16 triangles per face
+
+Meshes hold numpy arrays the way trimesh does (Mesh.vertices (n, 3) float64, Mesh.faces
+(m, 3)), so trimesh.Trimesh(m.vertices, m.faces) works. Failures raise pnsimp.Error. The
+method and every option: docs/method.md and docs/python.md of the source tree.
+"""
+from ._pnsimp import (
+    Error,
+    Mesh,
+    Result,
+    __version__,
+    lod,
+    measure,
+    read,
+    shapes,
+    simplify,
+    tessellate,
+    write,
+)
+
+__all__ = [
+    "Error",
+    "Mesh",
+    "Result",
+    "__version__",
+    "lod",
+    "measure",
+    "read",
+    "shapes",
+    "simplify",
+    "tessellate",
+    "write",
+]
+
+# Tracebacks and repr name the package, not its extension module.
+for _public in (Error, Mesh, Result):
+    _public.__module__ = "pnsimp"
+del _public

@@ -1,0 +1,59 @@
+#include "python_calls.h"
+
+namespace pnsimp::python {
+
+std::function<bool(double)> Call::callback() {
+    return [this](double fraction) {
+        py::gil_scoped_acquire gil;
+        if (pending_) return false;
+        // Signals are handled in the main thread only; elsewhere this returns 0 at once.
+        if (PyErr_CheckSignals() != 0) {
+            pending_.emplace();  // takes the KeyboardInterrupt (or whatever the handler raised)
+            return false;
+        }
+        if (progress_.is_none()) return true;
+        try {
+            const py::object answer = progress_(fraction);
+            return !(py::isinstance<py::bool_>(answer) && !answer.cast<bool>());
+        } catch (py::error_already_set& e) {
+            pending_.emplace(std::move(e));
+            return false;
+        }
+    };
+}
+
+namespace {
+
+const char* kind_name(ErrorKind k) {
+    switch (k) {
+        case ErrorKind::Io: return "io";
+        case ErrorKind::Parse: return "parse";
+        case ErrorKind::InvalidMesh: return "invalid_mesh";
+        case ErrorKind::Unsupported: return "unsupported";
+        case ErrorKind::InvalidArgument: return "invalid_argument";
+        case ErrorKind::Cancelled: return "cancelled";
+    }
+    return "unknown";
+}
+
+}  // namespace
+
+void register_error(py::module_& m) {
+    static py::exception<Error> error(m, "Error");
+    error.doc() =
+        "What went wrong in a pnsimp call, in one line meant for a user (the command line's message; a file's\n"
+        "name first when a file is involved). .kind: 'io', 'parse', 'invalid_mesh', 'unsupported',\n"
+        "'invalid_argument' or 'cancelled'.";
+    error.attr("kind") = py::none();
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const Error& e) {
+            py::object instance = py::handle(error.ptr())(e.what());
+            instance.attr("kind") = kind_name(e.kind());
+            PyErr_SetObject(error.ptr(), instance.ptr());
+        }
+    });
+}
+
+}  // namespace pnsimp::python
