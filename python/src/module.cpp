@@ -170,6 +170,25 @@ views of the mesh's memory, not copies.)")
                 d["attributes"] = describe_attributes(s.mesh);
                 return d;
             }, "Topology and hygiene figures, as `pnsimp info` prints them (a dict).")
+        // Pickled as its arrays (multiprocessing, Dask): a copy each way, checked again on loading.
+        .def(py::pickle(
+            [](const py::object& self) {
+                const Mesh& s = self_mesh(self);
+                const py::object copy = py::module_::import("copy").attr("copy");
+                py::list arrays;
+                for (const char* name : {"vertices", "faces", "normals", "uvs", "uvs1", "colors", "face_materials"})
+                    arrays.append(copy(self.attr(name)));
+                return py::make_tuple(arrays, s.mesh.materials, self.attr("face_groups").is_none() ? py::none() : copy(self.attr("face_groups")),
+                                      s.mesh.groups, s.mesh.material_libraries);
+            },
+            [](const py::tuple& t) {
+                if (t.size() != 5) throw Error(ErrorKind::InvalidArgument, "Mesh: not a pickled pnsimp.Mesh");
+                const py::list a = t[0];
+                auto out = std::make_shared<Mesh>();
+                out->mesh = mesh_from_arrays(a[0], a[1], a[2], a[3], a[4], a[5], a[6], t[1], t[2], t[3]);
+                out->mesh.material_libraries = t[4].cast<std::vector<std::string>>();
+                return out;
+            }))
         .def("__repr__", [](const Mesh& s) {
             const std::string a = describe_attributes(s.mesh);
             return "<pnsimp.Mesh " + std::to_string(s.mesh.num_vertices()) + " vertices, " + std::to_string(s.mesh.num_faces()) +
@@ -180,6 +199,11 @@ views of the mesh's memory, not copies.)")
         .def_readonly("mesh", &Result::mesh)
         .def_readonly("report", &Result::report)
         .def("__iter__", [](const Result& r) { return py::iter(py::make_tuple(r.mesh, r.report)); })
+        .def(py::pickle([](const Result& r) { return py::make_tuple(r.mesh, r.report); },
+                        [](const py::tuple& t) {
+                            if (t.size() != 2) throw Error(ErrorKind::InvalidArgument, "Result: not a pickled pnsimp.Result");
+                            return Result{t[0], t[1].cast<py::dict>()};
+                        }))
         .def("__repr__", [](const Result& r) { return "<pnsimp.Result " + std::string(py::repr(r.mesh)) + ">"; });
 
     m.def("read", [](const py::object& path) {

@@ -104,3 +104,18 @@ def test_objects_with_vertices_and_faces_are_meshes_everywhere():
     assert r.mesh.num_faces == 200
     with pytest.raises(pnsimp.Error, match="simplify: expected a pnsimp.Mesh .* got str"):
         pnsimp.simplify("bunny.ply", faces=10)
+
+
+def test_meshes_and_results_pickle_for_process_pools():
+    import pickle
+
+    uv = np.arange(8, dtype=np.float64).reshape(4, 2) / 8
+    m = pnsimp.Mesh(TRI_V, TRI_F, normals=TRI_V - 0.25, uvs=uv, face_materials=[0, 1, 1, 0], materials=["a", "b"])
+    back = pickle.loads(pickle.dumps(m))
+    for name in ("vertices", "faces", "normals", "uvs", "face_materials"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(m, name))
+    assert back.materials == ["a", "b"] and back.colors is None and back.groups == []
+    r = pnsimp.simplify(pnsimp.shapes.icosphere(2), faces=60)
+    r2 = pickle.loads(pickle.dumps(r))
+    assert r2.report == r.report
+    np.testing.assert_array_equal(r2.mesh.vertices, r.mesh.vertices)
