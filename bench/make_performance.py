@@ -153,5 +153,14 @@ try:
 except ImportError:
     out += ["(matplotlib is not installed: no plot.)", ""]
 
+profile = os.path.join(res, "profile_default.txt")
+if os.path.exists(profile):
+    out += ["## Where the default's time goes", "",
+            "`bash bench/profile-default.sh`: the default run as a user runs it (`simplify IN -o OUT --ratio 0.01`, output "
+            "measured) under `perf record` at 299 Hz, every thread; the stages' seconds from the run's own report "
+            "(`collapse` sums every engine: the PN base's, flat QEM's reference and the candidates'; `not_kept` is the "
+            "time of stages whose result was not used), and the functions with the most samples (self time). "
+            "Its first line names the machine and the commit.", "", "```", open(profile).read().rstrip(), "```", ""]
+
 open(os.path.join(docs, "performance.md"), "w").write("\n".join(out) + "\n")
 print("\n".join(out[:60]))
