@@ -27,7 +27,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(CGAL REQUIRED)
+find_package(CGAL REQUIRED)  # the tests' and benchmarks' references (the library itself does not use it)
+find_package(embree 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # CHOLMOD (SuiteSparse 5.12 in Debian 12 ships neither a CMake package nor a .pc file).
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -115,7 +116,7 @@ target_include_directories(pnsimp
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_compile_options(pnsimp PRIVATE ${PNSIMP_WARNINGS})
 target_link_libraries(pnsimp PRIVATE TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json Eigen3::Eigen CGAL::CGAL ${CHOLMOD_LIBRARY})
+  nlohmann_json::nlohmann_json Eigen3::Eigen embree ${CHOLMOD_LIBRARY})
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Pictures (OpenGL through OSMesa): a library of its own so the core does not depend on GL.

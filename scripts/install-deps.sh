@@ -12,7 +12,8 @@ packages=(
   libtinygltf-dev      # glTF 2.0 / GLB reading and writing
   libstb-dev           # image headers tinygltf includes
   zlib1g-dev           # *.gz reading and writing
-  libcgal-dev          # AABB tree: exact closest-point queries for error measurement
+  libembree-dev        # BVH: closest-point queries of the measurement, the fit and the attribute transfer
+  libcgal-dev          # the tests' exact reference distances, the benchmarks' CGAL simplifiers
   libsuitesparse-dev   # CHOLMOD: the fit's sparse Cholesky factorization
   libopenblas0-serial  # BLAS under CHOLMOD's supernodes (serial: results independent of BLAS threads)
   libtbb-dev           # threads (tessellation, measurement, per-vertex passes)

@@ -10,7 +10,8 @@
 
 namespace pnsimp {
 
-/// Exact closest-point queries on a mesh's triangles through CGAL's AABB tree. Zero-area
+/// Exact closest-point queries on a mesh's triangles through Embree's BVH (the triangles
+/// projected in double precision, the tree's float culling kept conservative). Zero-area
 /// triangles are left out (they add no surface). Of several equally close triangles the one
 /// first in the mesh is returned. Safe to query from several threads at once.
 /// Throws Error(InvalidMesh) if the mesh has no triangle with area.

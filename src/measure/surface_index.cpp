@@ -1,17 +1,19 @@
-// Closest-point queries through CGAL's AABB tree (CGAL 3D Fast Intersection and Distance
-// Computation package). The tree is CGAL's (without its k-d tree of hints); the query walks it
-// nearest box first (CGAL's traversal_with_priority) with the squared radius kept as a number, and
-// projects onto a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection, §5.1.5)
-// instead of the kernel's general projection: the same closest point, about twice as fast.
-#include <CGAL/AABB_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/Simple_cartesian.h>
+// Closest-point queries through Embree's BVH (Intel Embree 3, rtcPointQuery) over the mesh's
+// triangles as user primitives. Embree walks its tree and culls by a sphere; every triangle it
+// hands over is projected here in double precision by its Voronoi regions (Ericson, Real-Time
+// Collision Detection, §5.1.5). Embree's boxes and radius are float: the boxes are rounded
+// outward and the radius up by more than the float query point's and Embree's own rounding, so
+// the culling never drops a triangle that could be the closest. The answer is therefore the least
+// (squared distance, triangle index) over all triangles, exactly as a walk over every triangle
+// would give it, whatever the tree's shape (which may depend on the build's threads).
+// Measured against CGAL's AABB tree on the same queries (docs/performance.md, "Closest points"):
+// the same answers, 1.7-2.3x faster.
+#include <embree3/rtcore.h>
 
-#include <boost/iterator/counting_iterator.hpp>
-#include <boost/property_map/property_map.hpp>
+#include <algorithm>
+#include <cmath>
 #include <limits>
-#include <utility>
+#include <string>
 
 #include "mesh/triangle_geometry.h"
 #include "pnsimp/errors.h"
@@ -19,91 +21,70 @@
 
 namespace pnsimp {
 namespace {
-using K = CGAL::Simple_cartesian<double>;
 
-// The index's own copy of the surface, compact: positions and the triangles with area. A
-// primitive of the tree is only a triangle's slot (4 bytes); the tree reads the triangle and its
-// reference point (first corner, as CGAL's triangle primitive) through these maps, shared by all
-// primitives. (CGAL's triangle primitive stores an iterator to a stored Triangle_3: 80 bytes
-// per triangle against 16 here.)
+// The index's own copy of the surface, compact: positions and the triangles with area.
 struct Surface {
     std::vector<Vec3> pos;
     std::vector<Triangle> tri;
 };
-template <class Value>  // a readable property map from a triangle's slot, by value
-struct SlotMap {
-    using key_type = std::uint32_t;
-    using value_type = Value;
-    using reference = Value;
-    using category = boost::readable_property_map_tag;
-    const Surface* s = nullptr;
-};
-struct TriangleOf : SlotMap<K::Triangle_3> {
-    friend K::Triangle_3 get(const TriangleOf& m, std::uint32_t slot) {
-        const Triangle& t = m.s->tri[slot];
-        const Vec3 &a = m.s->pos[t[0]], &b = m.s->pos[t[1]], &c = m.s->pos[t[2]];
-        return {K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z), K::Point_3(c.x, c.y, c.z)};
-    }
-};
-struct FirstCornerOf : SlotMap<K::Point_3> {
-    friend K::Point_3 get(const FirstCornerOf& m, std::uint32_t slot) {
-        const Vec3& a = m.s->pos[m.s->tri[slot][0]];
-        return {a.x, a.y, a.z};
-    }
-};
-using Primitive = CGAL::AABB_primitive<std::uint32_t, TriangleOf, FirstCornerOf, CGAL::Tag_true, CGAL::Tag_false>;
-using Traits = CGAL::AABB_traits<K, Primitive>;
-using Tree = CGAL::AABB_tree<Traits>;
 
-// Traversal traits for AABB_tree::traversal_with_priority: the closest triangle so far and its
-// squared distance; a box is entered only if it can hold a triangle as close. The answer is the
-// least (squared distance, triangle index) over all triangles, so it does not depend on the start
-// or on the order of the walk (but for a box whose distance rounds above a triangle's inside it):
-// the start only bounds the search, slightly widened so that the triangle of a start point on the
-// surface is not cut off by rounding.
-class Nearest {
-public:
-    using Priority = double;
-    Nearest(const Surface& s, const Vec3& q, double bound) : s_(&s), q_(q), bound_(bound) {}
+float round_down(double x) {
+    const float f = float(x);
+    return double(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+float round_up(double x) {
+    const float f = float(x);
+    return double(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
 
-    static constexpr bool go_further() { return true; }
-    void intersection(const K::Point_3&, const Primitive& pr) {
-        const Triangle& t = s_->tri[pr.id()];
-        const Vec3 c = closest_on_triangle(q_, s_->pos[t[0]], s_->pos[t[1]], s_->pos[t[2]]);
-        const double d = squared_norm(c - q_);
-        if (d > bound_ || (found_ && (d > best_ || (d == best_ && pr.id() > triangle_)))) return;
-        found_ = true, best_ = bound_ = d, point_ = c, triangle_ = pr.id();
-    }
-    template <class Node>
-    bool do_intersect(const K::Point_3&, const Node& n) const {
-        return box_distance(n.bbox()) <= bound_;
-    }
-    template <class Node>
-    std::pair<bool, Priority> do_intersect_with_priority(const K::Point_3&, const Node& n) const {
-        const double d = box_distance(n.bbox());
-        return {d <= bound_, -d};  // the nearer box first
-    }
+void triangle_bounds(const RTCBoundsFunctionArguments* a) {
+    const Surface& s = *static_cast<const Surface*>(a->geometryUserPtr);
+    const Triangle& t = s.tri[a->primID];
+    const Vec3 &p = s.pos[t[0]], &q = s.pos[t[1]], &r = s.pos[t[2]];
+    RTCBounds& b = *a->bounds_o;
+    b.lower_x = round_down(std::min({p.x, q.x, r.x}));
+    b.lower_y = round_down(std::min({p.y, q.y, r.y}));
+    b.lower_z = round_down(std::min({p.z, q.z, r.z}));
+    b.upper_x = round_up(std::max({p.x, q.x, r.x}));
+    b.upper_y = round_up(std::max({p.y, q.y, r.y}));
+    b.upper_z = round_up(std::max({p.z, q.z, r.z}));
+}
 
-    bool found() const { return found_; }
-    const Vec3& point() const { return point_; }
-    std::uint32_t triangle() const { return triangle_; }
+// One query: the best triangle so far, and the float radius that keeps every triangle that could
+// still beat it.
+struct Query {
+    const Surface* surface = nullptr;
+    Vec3 q;
+    double slack = 0;  // the float query point's distance from q, plus a margin for Embree's rounding
+    double bound = 0;  // squared: triangles further than this are not wanted
+    bool found = false;
+    double best = 0;
+    std::uint32_t triangle = 0;
+    Vec3 point;
 
-private:
-    double box_distance(const CGAL::Bbox_3& b) const {
-        double d = 0;
-        for (int k = 0; k < 3; ++k) {
-            const double lo = b.min(k), hi = b.max(k), x = q_[k];
-            if (x < lo) d += (lo - x) * (lo - x);
-            else if (x > hi) d += (x - hi) * (x - hi);
-        }
-        return d;
-    }
-    const Surface* s_;
-    Vec3 q_, point_;
-    double bound_, best_ = 0;
-    bool found_ = false;
-    std::uint32_t triangle_ = 0;
+    float radius(double squared) const { return round_up((std::sqrt(squared) + slack) * (1 + 1e-6)); }
 };
+
+bool visit(RTCPointQueryFunctionArguments* args) {
+    Query& Q = *static_cast<Query*>(args->userPtr);
+    const std::uint32_t id = args->primID;
+    const Triangle& t = Q.surface->tri[id];
+    const Vec3 c = closest_on_triangle(Q.q, Q.surface->pos[t[0]], Q.surface->pos[t[1]], Q.surface->pos[t[2]]);
+    const double d = squared_norm(c - Q.q);
+    if (d > Q.bound || (Q.found && (d > Q.best || (d == Q.best && id > Q.triangle)))) return false;
+    Q.found = true, Q.best = Q.bound = d, Q.point = c, Q.triangle = id;
+    const float r = Q.radius(d);
+    if (r >= args->query->radius) return false;
+    args->query->radius = r;
+    return true;  // the sphere shrank
+}
+
+[[noreturn]] void embree_failed(RTCDevice device, const char* what) {
+    const RTCError e = device ? rtcGetDeviceError(device) : RTC_ERROR_UNKNOWN;
+    if (e == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();
+    throw Error(ErrorKind::InvalidMesh, std::string("measure: closest-point index: ") + what + " failed (Embree error " +
+                                            std::to_string(int(e)) + ")");
+}
 
 }  // namespace
 
@@ -111,17 +92,33 @@ struct SurfaceIndex::Impl {
     Surface surface;
     std::vector<std::uint32_t> face;  // triangle slot → mesh face
     std::size_t faces = 0;            // of the mesh given
-    Tree tree;
+    RTCDevice device = nullptr;       // one per index: no state shared between indexes
+    RTCScene scene = nullptr;
 
-    // The closest point within squared distance `bound`; the whole tree if nothing lies that close.
+    ~Impl() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+
+    // The closest point within squared distance `bound`; the whole surface if nothing lies that close.
     Hit search(const Vec3& q, double bound) const {
-        Nearest walk(surface, q, bound);
-        tree.traversal_with_priority(K::Point_3(q.x, q.y, q.z), walk);
-        if (!walk.found()) {
-            walk = Nearest(surface, q, std::numeric_limits<double>::infinity());
-            tree.traversal_with_priority(K::Point_3(q.x, q.y, q.z), walk);
+        Query Q;
+        Q.surface = &surface;
+        Q.q = q;
+        Q.bound = bound;
+        RTCPointQuery p;
+        p.x = float(q.x), p.y = float(q.y), p.z = float(q.z), p.time = 0;
+        Q.slack = norm(q - Vec3{p.x, p.y, p.z}) + 1e-6 * (std::abs(q.x) + std::abs(q.y) + std::abs(q.z));
+        p.radius = std::isfinite(bound) ? Q.radius(bound) : std::numeric_limits<float>::infinity();
+        RTCPointQueryContext context;
+        rtcInitPointQueryContext(&context);
+        rtcPointQuery(scene, &p, &context, visit, &Q);
+        if (!Q.found) {
+            Q.bound = std::numeric_limits<double>::infinity();
+            p.radius = std::numeric_limits<float>::infinity();
+            rtcPointQuery(scene, &p, &context, visit, &Q);
         }
-        return {walk.point(), face[walk.triangle()], norm(walk.point() - q)};
+        return {Q.point, face[Q.triangle], norm(Q.point - q)};
     }
 };
 
@@ -139,14 +136,26 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Im
         I.face.push_back(std::uint32_t(f));
     }
     if (I.surface.tri.empty()) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
-    // The maps point into the Impl, which stays where it is when the index is moved.
-    const auto slots = std::uint32_t(I.surface.tri.size());
-    I.tree.insert(boost::counting_iterator<std::uint32_t>(0), boost::counting_iterator<std::uint32_t>(slots),
-                  TriangleOf{{&I.surface}}, FirstCornerOf{{&I.surface}});
-    I.tree.build();
-    // No k-d tree of hints: the nearest-first walk finds a close triangle by itself, and the
-    // k-d tree cost ~150 bytes per triangle, more than the AABB tree and its triangles together.
-    I.tree.do_not_accelerate_distance_queries();
+    for (const Vec3& p : I.surface.pos)
+        if (!(std::abs(p.x) < 1e38 && std::abs(p.y) < 1e38 && std::abs(p.z) < 1e38))
+            throw Error(ErrorKind::InvalidMesh, "measure: a coordinate is beyond float range (the index's boxes are float)");
+    I.device = rtcNewDevice(nullptr);
+    if (!I.device) embree_failed(nullptr, "creating a device");
+    I.scene = rtcNewScene(I.device);
+    if (!I.scene) embree_failed(I.device, "creating a scene");
+    rtcSetSceneBuildQuality(I.scene, RTC_BUILD_QUALITY_HIGH);  // queries dominate: the better tree pays
+    RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
+    if (!g) embree_failed(I.device, "creating the geometry");
+    rtcSetGeometryUserPrimitiveCount(g, unsigned(I.surface.tri.size()));
+    // The Impl stays where it is when the index is moved: the pointer stays valid.
+    rtcSetGeometryUserData(g, &I.surface);
+    rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
+    rtcSetGeometryPointQueryFunction(g, visit);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(I.scene, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(I.scene);
+    if (rtcGetDeviceError(I.device) != RTC_ERROR_NONE) embree_failed(I.device, "building the tree");
 }
 
 SurfaceIndex::~SurfaceIndex() = default;
@@ -155,7 +164,6 @@ SurfaceIndex::SurfaceIndex(SurfaceIndex&&) noexcept = default;
 SurfaceIndex& SurfaceIndex::operator=(SurfaceIndex&&) noexcept = default;
 
 SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& q) const {
-    // Nearest box first over the whole tree: the first leaves it reaches bound the rest.
     return impl_->search(q, std::numeric_limits<double>::infinity());
 }
 
