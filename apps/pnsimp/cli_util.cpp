@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "io/formats.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 
@@ -29,8 +30,7 @@ void write_output(const std::string& path, const TriangleMesh& mesh, const Write
 }
 
 bool is_gltf(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = io::lower_extension(path);
     return ext == ".gltf" || ext == ".glb";
 }
 

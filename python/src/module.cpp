@@ -36,6 +36,13 @@ void warn_each(const std::vector<std::string>& lines, const std::string& path, c
 
 const Mesh& self_mesh(const py::handle& self) { return self.cast<const Mesh&>(); }
 
+// A per-vertex array of the mesh (rows of Cols scalars) as a read-only view owned by `self`.
+template <class Scalar, std::size_t Cols, class Row>
+py::object rows_view(const py::object& self, const std::vector<Row>& rows, bool none_if_empty) {
+    static_assert(sizeof(Row) == Cols * sizeof(Scalar));
+    return matrix_view(reinterpret_cast<const Scalar*>(rows.data()), rows.size(), Cols, sizeof(Row), self, none_if_empty);
+}
+
 template <class T>
 py::object vector_view(const std::vector<T>& v, const py::handle& owner) {
     if (v.empty()) return py::none();
@@ -123,30 +130,12 @@ views of the mesh's memory, not copies.)")
              py::arg("vertices"), py::arg("faces"), py::arg("normals") = py::none(), py::arg("uvs") = py::none(),
              py::arg("uvs1") = py::none(), py::arg("colors") = py::none(), py::arg("face_materials") = py::none(),
              py::arg("materials") = py::none(), py::arg("face_groups") = py::none(), py::arg("groups") = py::none())
-        .def_property_readonly("vertices", [](const py::object& self) {
-                const auto& p = self_mesh(self).mesh.positions;
-                return matrix_view(reinterpret_cast<const double*>(p.data()), p.size(), 3, sizeof(Vec3), self, false);
-            }, "(n, 3) float64, read-only")
-        .def_property_readonly("faces", [](const py::object& self) {
-                const auto& t = self_mesh(self).mesh.triangles;
-                return matrix_view(reinterpret_cast<const std::uint32_t*>(t.data()), t.size(), 3, sizeof(Triangle), self, false);
-            }, "(m, 3) uint32, read-only; counter-clockwise faces are outward")
-        .def_property_readonly("normals", [](const py::object& self) {
-                const auto& n = self_mesh(self).mesh.normals;
-                return matrix_view(reinterpret_cast<const double*>(n.data()), n.size(), 3, sizeof(Vec3), self, true);
-            }, "(n, 3) float64 unit normals, or None. A base's normals define its PN surface.")
-        .def_property_readonly("uvs", [](const py::object& self) {
-                const auto& u = self_mesh(self).mesh.uvs;
-                return matrix_view(reinterpret_cast<const double*>(u.data()), u.size(), 2, sizeof(Vec2), self, true);
-            }, "(n, 2) float64 texture coordinates (v up), or None")
-        .def_property_readonly("uvs1", [](const py::object& self) {
-                const auto& u = self_mesh(self).mesh.uvs1;
-                return matrix_view(reinterpret_cast<const double*>(u.data()), u.size(), 2, sizeof(Vec2), self, true);
-            }, "(n, 2) float64 second texture coordinates, or None")
-        .def_property_readonly("colors", [](const py::object& self) {
-                const auto& c = self_mesh(self).mesh.colors;
-                return matrix_view(reinterpret_cast<const float*>(c.data()), c.size(), 4, sizeof(Rgba), self, true);
-            }, "(n, 4) float32 RGBA in [0, 1], or None")
+        .def_property_readonly("vertices", [](const py::object& self) { return rows_view<double, 3>(self, self_mesh(self).mesh.positions, false); }, "(n, 3) float64, read-only")
+        .def_property_readonly("faces", [](const py::object& self) { return rows_view<std::uint32_t, 3>(self, self_mesh(self).mesh.triangles, false); }, "(m, 3) uint32, read-only; counter-clockwise faces are outward")
+        .def_property_readonly("normals", [](const py::object& self) { return rows_view<double, 3>(self, self_mesh(self).mesh.normals, true); }, "(n, 3) float64 unit normals, or None. A base's normals define its PN surface.")
+        .def_property_readonly("uvs", [](const py::object& self) { return rows_view<double, 2>(self, self_mesh(self).mesh.uvs, true); }, "(n, 2) float64 texture coordinates (v up), or None")
+        .def_property_readonly("uvs1", [](const py::object& self) { return rows_view<double, 2>(self, self_mesh(self).mesh.uvs1, true); }, "(n, 2) float64 second texture coordinates, or None")
+        .def_property_readonly("colors", [](const py::object& self) { return rows_view<float, 4>(self, self_mesh(self).mesh.colors, true); }, "(n, 4) float32 RGBA in [0, 1], or None")
         .def_property_readonly("face_materials", [](const py::object& self) { return vector_view(self_mesh(self).mesh.face_materials, self); },
                                "(m,) uint32 indices into .materials, or None")
         .def_property_readonly("materials", [](const Mesh& s) { return s.mesh.materials; }, "material names (a copy)")

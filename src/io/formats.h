@@ -2,6 +2,8 @@
 // Readers take the whole (decompressed) file in memory; writers return the file's bytes.
 #pragma once
 #include <array>
+#include <cctype>
+#include <filesystem>
 #include <utility>
 #include <vector>
 #include <string>
@@ -10,6 +12,14 @@
 #include "pnsimp/io.h"
 
 namespace pnsimp::io {
+
+/// The path's last extension, lower-cased (".GLB" -> ".glb"; "" if it has none): formats and
+/// image types are chosen by it, in any case.
+inline std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
 
 /// `base_dir` resolves the material libraries an OBJ names.
 ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir);

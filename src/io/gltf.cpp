@@ -543,8 +543,7 @@ std::string write_gltf_meshes(const std::vector<std::pair<std::string, const Tri
     }
     auto texture = [&](const std::string& file) -> int {
         if (const auto it = texture_of.find(file); it != texture_of.end()) return it->second;
-        std::string ext = std::filesystem::path(file).extension().string();
-        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        const std::string ext = io::lower_extension(file);
         const char* mime = ext == ".png" ? "image/png" : (ext == ".jpg" || ext == ".jpeg") ? "image/jpeg" : nullptr;
         int index = -1;
         if (!mime) {
@@ -696,8 +695,7 @@ GltfScene::Counts GltfScene::counts() const {
 void GltfScene::write(const std::string& path) const { write_levels(path, {}); }
 
 void GltfScene::write_levels(const std::string& path, const std::vector<std::vector<const TriangleMesh*>>& levels) const {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = io::lower_extension(path);
     if (ext != ".gltf" && ext != ".glb") throw Error(ErrorKind::Unsupported, path + ": a glTF scene is written as .gltf or .glb");
     for (const auto& level : levels)
         if (level.size() != primitives.size())
@@ -839,8 +837,7 @@ void GltfScene::write_levels(const std::string& path, const std::vector<std::vec
         } else if ((img.uri.empty() || binary) && !img.image.empty()) {
             img.bufferView = w.view(img.image.data(), img.image.size(), 0);
             if (img.mimeType.empty()) {
-                std::string e = std::filesystem::path(img.uri).extension().string();
-                for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+                const std::string e = io::lower_extension(img.uri);
                 img.mimeType = e == ".png" ? "image/png" : "image/jpeg";
             }
             img.uri.clear();
