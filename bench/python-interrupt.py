@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 # How long after Ctrl-C (SIGINT) a long pnsimp call from Python raises KeyboardInterrupt: a fresh
 # interpreter per point runs simplify (a generated torus, default options) or measure, and gets
-# SIGINT at each of several delays. Debian's python3 (it sees python3-numpy); the module from the
-# build tree:
+# SIGINT at each of several delays. Since the signal is seen at the next progress point, the
+# longest interval between two progress calls over a whole call bounds the wait wherever the
+# signal comes: that is measured first, by one uninterrupted run of each call. Debian's python3
+# (it sees python3-numpy); the module from the build tree:
 #   PYTHONPATH=build/python /usr/bin/python3 bench/python-interrupt.py [--faces 1000000]
 import argparse
 import os
@@ -19,12 +21,21 @@ a = pnsimp.shapes.torus(nu, nu // 2)
 b = pnsimp.shapes.torus(nu - 8, nu // 2 - 4)
 print("started", flush=True)
 t = time.perf_counter()
+longest = [0.0, 0.0, t]  # interval, at (s into the call), last call's time
+def watch(fraction):
+    now = time.perf_counter()
+    if now - longest[2] > longest[0]:
+        longest[0], longest[1] = now - longest[2], longest[2] - t
+    longest[2] = now
+    return True
+progress = watch if len(sys.argv) > 3 else None
 try:
     if what == "simplify":
-        pnsimp.simplify(a, ratio=0.01)
+        pnsimp.simplify(a, ratio=0.01, progress=progress)
     else:
-        pnsimp.measure(a, b, samples=20 * a.num_faces)
-    print("finished", time.perf_counter() - t, flush=True)
+        pnsimp.measure(a, b, samples=20 * a.num_faces, progress=progress)
+    watch(1.0)
+    print("finished", time.perf_counter() - t, longest[0], longest[1], flush=True)
 except KeyboardInterrupt:
     print("interrupted", time.perf_counter() - t, flush=True)
 """
@@ -41,6 +52,12 @@ def one(what, nu, delay):
     return out[0], time.perf_counter() - sent
 
 
+def longest_interval(what, nu):
+    out = subprocess.run([sys.executable, "-c", CHILD, what, str(nu), "watch"], capture_output=True, text=True,
+                         check=True).stdout.split()
+    return float(out[2]), float(out[3]), float(out[4])  # call's time, longest interval, its start
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--faces", type=int, default=1_000_000, help="faces of the generated torus (about)")
@@ -48,6 +65,10 @@ def main():
     a = ap.parse_args()
     nu = int((a.faces) ** 0.5)  # torus(nu, nu/2) has nu² faces
     print(f"machine: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; torus of {nu * nu} faces")
+    print(f"{'call':<9} {'whole call s':>12} {'longest interval between progress calls s':>42} {'from s':>7}")
+    for what in ("simplify", "measure"):
+        whole, gap, at = longest_interval(what, nu)
+        print(f"{what:<9} {whole:>12.2f} {gap:>42.3f} {at:>7.2f}", flush=True)
     print(f"{'call':<9} {'SIGINT at s':>11} {'outcome':<12} {'exit after s':>12}")
     for what in ("simplify", "measure"):
         for d in (float(x) for x in a.delays.split(",")):

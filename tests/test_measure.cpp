@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
@@ -243,8 +245,8 @@ TEST(Measure, ProgressRisesToOneAndCancelsWithoutChangingTheFigures) {
     EXPECT_EQ(watched.max, plain.max);
     ASSERT_GE(seen.size(), 10u);
     EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
-    EXPECT_EQ(seen.front(), 0.0);  // the trees built
-    EXPECT_GT(seen[2], 0.0);
+    EXPECT_EQ(seen.front(), 0.0);  // the trees built (Embree's build reports 0 as it goes)
+    EXPECT_GE(std::count_if(seen.begin(), seen.end(), [](double f) { return f > 0 && f < 1; }), 8);
     EXPECT_EQ(seen.back(), 1.0);
     o.progress = [](double f) { return f < 0.6; };  // stops in B's samples
     try {
@@ -253,6 +255,28 @@ TEST(Measure, ProgressRisesToOneAndCancelsWithoutChangingTheFigures) {
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
     }
+}
+
+TEST(Measure, AnIndexBuildReportsOnTheCallingThreadAndStopsWhenAsked) {
+    const TriangleMesh m = shapes::torus(512, 256);  // 131,072 faces: a build Embree reports on
+    const std::thread::id caller = std::this_thread::get_id();
+    std::size_t calls = 0, elsewhere = 0;
+    const SurfaceIndex built(m, [&](double f) {
+        ++calls;
+        elsewhere += std::this_thread::get_id() != caller;
+        return f >= 0 && f <= 1;
+    });
+    EXPECT_GT(calls, 0u);
+    EXPECT_EQ(elsewhere, 0u);
+    EXPECT_EQ(built.closest(m.positions[7]).distance, 0.0);
+    try {
+        const SurfaceIndex stopped(m, [](double) { return false; });
+        FAIL() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+    }
+    // The callback's own exception reaches the caller as it is (e.g. Python's KeyboardInterrupt).
+    EXPECT_THROW(SurfaceIndex(m, [](double) -> bool { throw std::range_error("stop"); }), std::range_error);
 }
 
 TEST(Measure, JsonHasTheCommandLinesKeys) {

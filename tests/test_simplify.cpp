@@ -179,6 +179,22 @@ TEST(Simplify, ProgressReachesOneAndACancelStopsEveryLaterStage) {
             EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
         }
     }
+    // Cancelled at each of the set-up's points (repair, the engine's mesh, costs and queue, all
+    // at 0): every one stops the run, and the next run gives the same mesh.
+    const auto zeros = std::size_t(std::count(seen.begin(), seen.end(), 0.0));
+    ASSERT_GE(zeros, 10u);
+    for (std::size_t k = 1; k <= zeros; ++k) {
+        std::size_t calls = 0;
+        o.progress = [&](double f) { return f > 0 || ++calls < k; };
+        try {
+            simplify(t, o);
+            ADD_FAILURE() << "not cancelled at set-up point " << k;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        }
+    }
+    o.progress = nullptr;
+    EXPECT_EQ(simplify(t, o).mesh.positions, plain.mesh.positions);
 }
 
 TEST(Simplify, StopsWhenNothingLegalIsLeft) {

@@ -17,7 +17,10 @@ namespace pnsimp {
 /// Throws Error(InvalidMesh) if the mesh has no triangle with area.
 class SurfaceIndex {
 public:
-    explicit SurfaceIndex(const TriangleMesh& mesh);
+    /// `progress`, if set, is called on the calling thread during the build (which takes about a
+    /// second per million faces) with the fraction built; returning false stops the build with
+    /// Error(Cancelled), as does an exception it throws (which then reaches the caller).
+    explicit SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
     ~SurfaceIndex();
     SurfaceIndex(SurfaceIndex&&) noexcept;
     SurfaceIndex& operator=(SurfaceIndex&&) noexcept;
@@ -69,9 +72,9 @@ struct MeasureOptions {
     double edge_sample_fraction = 0.1;
     std::uint64_t seed = 1;  ///< the same seed gives the same samples and the same report
     int threads = 0;         ///< 0 = all cores; the report does not depend on it
-    /// Called from the calling thread with 0 once each closest-point tree is built, then with the
-    /// fraction of the samples measured about every 65,000 samples (a fraction of a second);
-    /// return false to cancel (Error(Cancelled)).
+    /// Called from the calling thread with 0 while each closest-point tree is built, then with
+    /// the fraction of the samples (and vertices) measured about every 65,000 of them (a fraction
+    /// of a second); return false to cancel (Error(Cancelled)).
     std::function<bool(double)> progress;
 };
 

@@ -89,9 +89,10 @@ struct SimplifyOptions {
     int error_factor = 4;  ///< PN: the tessellation factor at which the error is measured, [1, 64]
 
     int threads = 0;  ///< 0 = all cores; the result does not depend on it
-    /// Called from the calling thread with 0 between the set-up's steps (repair, the engine's
-    /// set-up), the fraction of the collapses done (about every 1 %), then 1 between and within the
-    /// later stages (fit, candidates, measurement: a few times a second); return false to cancel
+    /// Called from the calling thread with 0 between and within the set-up's steps (repair, the
+    /// engine's mesh, costs and queue), the fraction of the collapses done (every 1 % and at least
+    /// every quarter second), then 1 between and within the later stages (fit, candidates,
+    /// measurement): on 4M faces at most 0.97 s apart (docs/python.md); return false to cancel
     /// (simplify then throws Error(Cancelled)).
     std::function<bool(double)> progress;
 };

@@ -5,6 +5,7 @@
 
 #include "mesh/creases.h"
 #include "mesh/topology.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 namespace {
@@ -16,8 +17,10 @@ void erase_value(std::vector<T>& v, const T& x) {
 
 }  // namespace
 
-CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases)
+CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases,
+                           const std::function<bool(double)>& progress)
     : pos(mesh.positions.begin(), mesh.positions.end()), normal(normals.begin(), normals.end()) {
+    const auto step_done = [&] { report_progress(progress, 0.0, "simplification"); };
     const std::size_t nv = mesh.positions.size();
     tri.assign(mesh.triangles.begin(), mesh.triangles.end());
     faces_ = tri.size();
@@ -32,9 +35,11 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
     vertex_alive.assign(nv, 0);
     for (std::size_t v = 0; v < nv; ++v) vertex_alive[v] = !vertex_faces[v].empty();
     vertices_ = std::size_t(std::count(vertex_alive.begin(), vertex_alive.end(), 1));
+    step_done();
 
     // Undirected edges with their face counts; an edge's id is its index in (lo, hi) order.
     const MeshEdges E = mesh_edges(mesh.triangles);
+    step_done();
     num_edges_ = E.num_edges();
     neighbors.assign(nv, {});
     {
@@ -46,6 +51,7 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
         const std::vector<char> nm = non_manifold_vertex_flags(mesh);
         locked.assign(nm.begin(), nm.end());
     }
+    step_done();
     boundary.assign(nv, 0);
     for (std::uint32_t e = 0; e < num_edges_; ++e) {
         const std::uint32_t a = MeshEdges::lo(E.edges[e]), b = MeshEdges::hi(E.edges[e]);
@@ -54,6 +60,7 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
         if (E.edge_uses[e] == 1) boundary[a] = boundary[b] = 1;
         if (E.edge_uses[e] > 2) locked[a] = locked[b] = 1;  // non-manifold edge
     }
+    step_done();
     // Creases (docs/method.md#creases): the dihedral rule on the input, short lines pruned; and
     // the attribute seams (docs/method.md#attributes), which constrain collapses as creases do
     // but split no normal.
@@ -64,6 +71,7 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
         std::vector<char> flags = dihedral_creases(mesh.positions, mesh.triangles, E, creases.angle_deg);
         prune_crease_lines(mesh.positions, E, flags, {creases.min_edges, creases.min_length, creases.max_mean_turn_deg});
         for (std::uint32_t e = 0; e < num_edges_; ++e) crease_edge[e] = flags[e] ? kCrease : 0;
+        step_done();
     }
     for (const EdgePair& s : creases.seams) {
         const std::uint32_t e = edge_id(s[0], s[1]);

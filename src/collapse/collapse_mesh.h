@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pnsimp/mesh.h"
@@ -34,8 +35,10 @@ public:
     };
 
     /// `mesh` without degenerate faces; `normals` empty or #V unit normals, carried through the
-    /// collapses. Non-manifold edges and vertices are locked.
-    CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases);
+    /// collapses. Non-manifold edges and vertices are locked. `progress` (at 0) is asked between
+    /// the build's steps (a second each on millions of faces); false stops it with Error(Cancelled).
+    CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases,
+                 const std::function<bool(double)>& progress = {});
 
     std::size_t num_edges() const { return num_edges_; }
     std::size_t faces() const { return faces_; }        ///< alive

@@ -66,7 +66,7 @@ EngineStats CollapseEngine<Cost>::run() {
     using Clock = std::chrono::steady_clock;
     EngineStats st;
     auto t0 = Clock::now();
-    cost_.start();
+    cost_.start(config_.progress);
     // The set-up of a large mesh takes seconds: a cancel is seen between its steps.
     report_progress(config_.progress, 0.0, "simplification");
     // Initial costs, in parallel (each edge independent), then one heap.
@@ -75,10 +75,11 @@ EngineStats CollapseEngine<Cost>::run() {
     for (std::uint32_t a = 0; a < m_.neighbors.size(); ++a)
         for (const auto& n : m_.neighbors[a])
             if (a < n.v) items.push_back({{0.0, a, n.v}, n.edge});
-    parallel_ranges(items.size(), config_.threads, 1024, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b, items[i].key).cost;
-    });
-    report_progress(config_.progress, 0.0, "simplification");
+    parallel_ranges_in_slabs(
+        items.size(), config_.threads, 1024, std::size_t(1) << 16, [&] { report_progress(config_.progress, 0.0, "simplification"); },
+        [&](std::size_t lo, std::size_t hi) {
+            for (std::size_t i = lo; i < hi; ++i) items[i].e.cost = evaluate(items[i].e.a, items[i].e.b, items[i].key).cost;
+        });
     heap_.assign(std::move(items));
     st.time_queue = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -86,6 +87,7 @@ EngineStats CollapseEngine<Cost>::run() {
     const std::size_t start_faces = m_.faces();
     const std::size_t total = start_faces > config_.face_target ? start_faces - config_.face_target : 1;
     std::size_t next_report = 0;
+    auto last_report = Clock::now();
     std::vector<std::uint32_t> touched;
     st.stop = EngineStop::NoLegalCollapse;
     while (true) {
@@ -122,9 +124,14 @@ EngineStats CollapseEngine<Cost>::run() {
             for (const auto& n : m_.neighbors[keep]) touched.push_back(n.v);
         push_edges_of(touched);
         if (config_.progress) {
+            // Every 1 % of the collapses, and at least every quarter second (a collapse near the
+            // end of a large run can take milliseconds): a cancel is seen within that.
             const std::size_t done = start_faces - m_.faces();
-            if (done >= next_report) {
+            const bool due = done >= next_report ||
+                             (st.collapses % 256 == 0 && Clock::now() - last_report > std::chrono::milliseconds(250));
+            if (due) {
                 next_report = done + std::max<std::size_t>(1, total / 100);
+                last_report = Clock::now();
                 if (!config_.progress(std::min(1.0, double(done) / double(total))))
                     throw Error(ErrorKind::Cancelled, "simplification cancelled");
             }
@@ -159,9 +166,8 @@ CollapseResult finish(CollapseMesh& mesh, Cost& cost, const EngineConfig& config
 
 CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals, const CreaseRules& creases,
                             const EngineConfig& config, const QemCostConfig& cost_config, TriangleMesh* release) {
-    CollapseMesh mesh(input, std::move(normals), creases);
-    report_progress(config.progress, 0.0, "simplification");
-    QemCost cost(mesh, cost_config);
+    CollapseMesh mesh(input, std::move(normals), creases, config.progress);
+    QemCost cost(mesh, cost_config, config.progress);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);
 }
@@ -169,9 +175,8 @@ CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals
 CollapseResult collapse_pn(const TriangleMesh& input, std::vector<Vec3> normals, std::vector<double> weights,
                            const CreaseRules& creases, const EngineConfig& config, const PnCostConfig& cost_config,
                            TriangleMesh* release) {
-    CollapseMesh mesh(input, std::move(normals), creases);
-    report_progress(config.progress, 0.0, "simplification");
-    PnCost cost(mesh, std::move(weights), cost_config);
+    CollapseMesh mesh(input, std::move(normals), creases, config.progress);
+    PnCost cost(mesh, std::move(weights), cost_config, config.progress);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);
 }

@@ -10,6 +10,7 @@
 #include "pnsimp/errors.h"
 #include "quadric/pn_quadrics.h"
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 namespace {
@@ -19,12 +20,14 @@ double trace(const Quadric& q) { return q.a00 + q.a11 + q.a22; }
 
 }  // namespace
 
-PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig& config)
+PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig& config,
+               const std::function<bool(double)>& progress)
     : m_(m), config_(config), weight_(weights.begin(), weights.end()) {
     if (m.normal.size() != m.pos.size())
         throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
-    vertex_quadric_.assign(m.pos.size(), Quadric{});
-    edge_quadric_.assign(m.num_edges(), Quadric{});
+    const auto step_done = [&] { report_progress(progress, 0.0, "simplification"); };
+    assign_in_slabs(vertex_quadric_, m.pos.size(), Quadric{}, step_done);
+    assign_in_slabs(edge_quadric_, m.num_edges(), Quadric{}, step_done);
     // The four sub-triangle planes of each face's PN patch, computed on all threads and summed in
     // face order (the serial result bit for bit).
     parallel_compute_serial_consume<std::array<Quadric, 4>>(
@@ -45,15 +48,16 @@ PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig&
                 e += K[std::size_t((k + 1) % 3)];
                 e += K[3];
             }
-        });
+        },
+        step_done);
     add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/false);
 }
 
-void PnCost::start() {
+void PnCost::start(const std::function<bool(double)>& progress) {
     if (!config_.cache_midpoints) return;
     Quadric none;
     none.c = kNotCached;
-    midpoint_cache_.assign(edge_quadric_.size(), none);
+    assign_in_slabs(midpoint_cache_, edge_quadric_.size(), none, [&] { report_progress(progress, 0.0, "simplification"); });
 }
 
 Quadric PnCost::midpoint_terms(std::uint32_t a, std::uint32_t b, const Vec3& normal) const {

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "collapse/collapse_mesh.h"
@@ -33,8 +34,10 @@ public:
     static constexpr double kRegionCos = 0.25;
     static constexpr bool kNormalSide = true;
 
-    /// `mesh` must carry normals; `weights` empty or #V feature weights.
-    PnCost(CollapseMesh& mesh, std::vector<double> weights, const PnCostConfig& config);
+    /// `mesh` must carry normals; `weights` empty or #V feature weights. `progress` (at 0) is
+    /// asked between blocks of faces: the set-up takes seconds on millions of faces.
+    PnCost(CollapseMesh& mesh, std::vector<double> weights, const PnCostConfig& config,
+           const std::function<bool(double)>& progress = {});
 
     Vec3 collapse_normal(std::uint32_t a, std::uint32_t b) const { return m_.merged_normal(a, b); }
     /// λ1 Q_v + λ2 Q_w + λ3 Q_e of collapsing (a, b) with the new vertex's normal; `edge`: the
@@ -44,7 +47,8 @@ public:
     double scale(std::uint32_t a, std::uint32_t b, double cost) const {
         return weight_.empty() ? cost : cost * (weight_[a] + weight_[b]);
     }
-    void start();  ///< before the first evaluation: the midpoint cache
+    /// Before the first evaluation: the midpoint cache (`progress` at 0 asked as it is filled).
+    void start(const std::function<bool(double)>& progress);
     void before_collapse(std::uint32_t keep, std::uint32_t gone);
     void merge_edge(std::uint32_t into, std::uint32_t from) { edge_quadric_[into] += edge_quadric_[from]; }
     void after_collapse(std::uint32_t keep, std::uint32_t gone);

@@ -2,6 +2,7 @@
 #include "collapse/qem_cost.h"
 
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
 
 namespace pnsimp {
 
@@ -29,7 +30,8 @@ void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadr
     }
 }
 
-QemCost::QemCost(const CollapseMesh& m, const QemCostConfig& config) : m_(m) {
+QemCost::QemCost(const CollapseMesh& m, const QemCostConfig& config, const std::function<bool(double)>& progress)
+    : m_(m) {
     vertex_quadric_.assign(m.pos.size(), Quadric{});
     // Each face's plane, weighted by its area, computed on all threads and summed in face order
     // (the serial result bit for bit).
@@ -53,7 +55,8 @@ QemCost::QemCost(const CollapseMesh& m, const QemCostConfig& config) : m_(m) {
         [&](std::size_t f, const FacePlane& q) {
             if (!q.used) return;
             for (auto v : m.tri[f]) vertex_quadric_[v] += q.K;
-        });
+        },
+        [&] { report_progress(progress, 0.0, "simplification"); });
     add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/true);
 }
 

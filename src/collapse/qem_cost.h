@@ -2,6 +2,7 @@
 // of the flat input faces, summed per vertex, plus the boundary-preserving planes.
 #pragma once
 #include <cstdint>
+#include <functional>
 
 #include "collapse/collapse_mesh.h"
 #include "quadric/quadric.h"
@@ -31,7 +32,8 @@ public:
     static constexpr double kRegionCos = 0.0;
     static constexpr bool kNormalSide = false;
 
-    QemCost(const CollapseMesh& mesh, const QemCostConfig& config);
+    /// `progress` (at 0) is asked between blocks of faces.
+    QemCost(const CollapseMesh& mesh, const QemCostConfig& config, const std::function<bool(double)>& progress = {});
 
     /// The normal the new vertex carries (the lower end's, if the mesh carries normals).
     Vec3 collapse_normal(std::uint32_t a, std::uint32_t /*b*/) const { return m_.normal.empty() ? Vec3{} : m_.normal[a]; }
@@ -39,7 +41,7 @@ public:
         return vertex_quadric_[a] + vertex_quadric_[b];
     }
     double scale(std::uint32_t, std::uint32_t, double cost) const { return cost; }
-    void start() {}
+    void start(const std::function<bool(double)>&) {}
     void before_collapse(std::uint32_t, std::uint32_t) {}
     void merge_edge(std::uint32_t, std::uint32_t) {}
     void after_collapse(std::uint32_t keep, std::uint32_t gone) { vertex_quadric_[keep] += vertex_quadric_[gone]; }

@@ -114,7 +114,7 @@ public:
         }
         double mu = 1e-3;
         for (int it = 0; it < o_.iterations; ++it) {
-            report_progress(o_.check.progress, 1.0, "fit");  // a step takes up to seconds: a cancel is seen between them
+            checkpoint();
             ++rep.steps;
             const TriangleMesh saved = base_;
             if (!step(mu, rep)) break;
@@ -137,6 +137,11 @@ public:
     }
 
 private:
+    // A step takes seconds on a large base: its parallel loops run in slabs of kSlab faces (16×
+    // that of points) and see a cancel between them.
+    static constexpr std::size_t kSlab = 4096;
+    void checkpoint() const { report_progress(o_.check.progress, 1.0, "fit"); }
+
     void relayout() { refresh_layout(base_, o_.crease_angle_deg, layout_); }
 
     // FitOptions::crease_positions: copies of one point (a crease split into sectors) move as
@@ -275,7 +280,7 @@ private:
         foot_normal_.resize(nf * S);
         if (!tail_.empty()) forward_distance_.resize(nf * S);
         std::vector<double> face_energy(nf, 0.0);
-        parallel_ranges(nf, o_.threads, 64, [&](std::size_t b, std::size_t e) {
+        parallel_ranges_in_slabs(nf, o_.threads, 64, kSlab, [&] { checkpoint(); }, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const PNTriangle pn = patch(i);
                 const double w = weight_area(i) / double(S);
@@ -400,7 +405,7 @@ private:
                             trip.emplace_back(B.col[std::size_t(x)], B.col[std::size_t(y)], B.H[std::size_t(x * kMaxLocal + y)]);
                 }
             },
-            4096);
+            [&] { checkpoint(); }, 4096);
         for (std::size_t v = 0; v < nv; ++v) {  // the normal prior
             const int c = normal_col_[v];
             if (c < 0) continue;
@@ -421,7 +426,8 @@ private:
         // The pattern of H is the same at every step (the connectivity is fixed): SparseCholesky
         // computes its ordering and symbolic factorization once.
         Eigen::VectorXd delta;
-        if (!solver_.factorize(H) || !solver_.solve(-g, delta)) return false;
+        checkpoint();
+        if (!solver_.factorize(H, [&] { checkpoint(); }) || !solver_.solve(-g, delta)) return false;
         apply(delta, t1, t2, rep);
         return true;
     }
@@ -441,8 +447,8 @@ private:
         evaluate();  // fills forward_distance_ (the weights are still 1) and tess_ at check_factor
         std::vector<double> rev_d(original_.num_vertices(), 0.0);
         if (!tess_.triangles.empty()) {
-            const SurfaceIndex tess_index(tess_);
-            parallel_ranges(rev_d.size(), o_.threads, 256, [&](std::size_t b, std::size_t e) {
+            const SurfaceIndex tess_index(tess_, o_.check.progress);
+            parallel_ranges_in_slabs(rev_d.size(), o_.threads, 256, 16 * kSlab, [&] { checkpoint(); }, [&](std::size_t b, std::size_t e) {
                 for (std::size_t v = b; v < e; ++v) rev_d[v] = tess_index.closest(original_.positions[v]).distance;
             });
         }
@@ -522,8 +528,9 @@ private:
         });
         std::optional<SurfaceIndex> index;
         try {
-            index.emplace(tess);
-        } catch (const Error&) {  // no triangle with area: nothing to pull toward
+            index.emplace(tess, o_.check.progress);
+        } catch (const Error& e) {  // no triangle with area: nothing to pull toward
+            if (e.kind() != ErrorKind::InvalidMesh) throw;  // a cancel stops the fit
             rev_start_.clear();
             return 0;
         }
@@ -532,7 +539,7 @@ private:
         rev_lambda_.resize(rev_.size());
         rev_dir_.resize(rev_.size());
         std::vector<double> energy(rev_.size());
-        parallel_ranges(rev_.size(), o_.threads, 256, [&](std::size_t b, std::size_t e) {
+        parallel_ranges_in_slabs(rev_.size(), o_.threads, 256, 16 * kSlab, [&] { checkpoint(); }, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 const Vec3& x = rev_[k].x;
                 SurfaceIndex::Hit h;

@@ -18,11 +18,12 @@ SparseCholesky::SparseCholesky() {
     llt_.cholmod().print = 0;  // a failure (not positive definite) is reported by info(), not printed
 }
 
-bool SparseCholesky::factorize(const Matrix& H) {
+bool SparseCholesky::factorize(const Matrix& H, const std::function<void()>& between) {
     if (H.nonZeros() != analyzed_nonzeros_) {
         llt_.analyzePattern(H);
         analyzed_nonzeros_ = H.nonZeros();
     }
+    if (between) between();
     std::lock_guard<std::mutex> lock(blas_mutex());
     llt_.factorize(H);
     return llt_.info() == Eigen::Success;

@@ -14,6 +14,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
+#include <functional>
 
 namespace pnsimp {
 
@@ -27,8 +28,9 @@ public:
 
     // Factorizes the symmetric H from its upper triangle. The ordering and symbolic factorization
     // are computed again only when H's number of non-zeros changes (the fit's pattern is fixed).
-    // False if H is not positive definite.
-    bool factorize(const Matrix& H);
+    // False if H is not positive definite. `between` runs after the analysis (a cancel point:
+    // the analysis and the factorization take up to a second each on a large fit).
+    bool factorize(const Matrix& H, const std::function<void()>& between = {});
     // x = H⁻¹ b with the last factorization; false on failure or when x is not finite.
     bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 

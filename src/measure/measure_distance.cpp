@@ -126,16 +126,26 @@ SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std:
     return s;
 }
 
-std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceIndex& to, int threads) {
+namespace {
+
+// vertex_distances, with between() after each slab of vertices (a cancel point).
+template <class Between>
+std::vector<double> vertex_distances_in_slabs(const TriangleMesh& from, const SurfaceIndex& to, int threads, Between&& between) {
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
     std::vector<double> vd(from.num_vertices(), 0.0);
-    parallel_ranges(from.num_vertices(), threads, 4096, [&](std::size_t b, std::size_t en) {
+    parallel_ranges_in_slabs(from.num_vertices(), threads, 4096, kChunk, between, [&](std::size_t b, std::size_t en) {
         for (std::size_t i = b; i < en; ++i)
             if (used[i]) vd[i] = to.closest(from.positions[i]).distance;
     });
     return vd;
+}
+
+}  // namespace
+
+std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceIndex& to, int threads) {
+    return vertex_distances_in_slabs(from, to, threads, [] {});
 }
 
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
@@ -166,7 +176,8 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
             report_progress(o.progress, double(done += n) / all, "measurement");
         }
     }
-    std::vector<double> vd = vertex_distances(from, to, o.threads);
+    // Progress stays at the samples' end while the vertices are measured.
+    std::vector<double> vd = vertex_distances_in_slabs(from, to, o.threads, [&] { report_progress(o.progress, 1.0, "measurement"); });
     std::vector<char> used(from.num_vertices(), 0);
     for (const Triangle& t : from.triangles)
         for (auto v : t) used[v] = 1;
@@ -216,7 +227,7 @@ void combine(DistanceReport& r, const TriangleMesh& a) {
 DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleMesh& b, const std::vector<char>& region,
                                           const MeasureOptions& o) {
     if (region.size() != a.num_vertices()) throw Error(ErrorKind::InvalidArgument, "measure: region needs one flag per vertex of A");
-    const SurfaceIndex ia(a), ib(b);
+    const SurfaceIndex ia(a, progress_held_at(o.progress, 0.0)), ib(b, progress_held_at(o.progress, 0.0));
     const std::size_t n = o.samples ? o.samples : default_sample_count(a.num_faces(), b.num_faces());
     DistanceReport r;
     {  // A → B: the nearest corner of the sample's own face decides.
@@ -246,14 +257,12 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
-    const SurfaceIndex ia(a);
-    report_progress(o.progress, 0.0, "measurement");  // a tree takes seconds on millions of faces
+    const SurfaceIndex ia(a, progress_held_at(o.progress, 0.0));  // a tree takes seconds on millions of faces
     return measure_distance(a, ia, b, o);
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
-    const SurfaceIndex ib(b);
-    report_progress(o.progress, 0.0, "measurement");
+    const SurfaceIndex ib(b, progress_held_at(o.progress, 0.0));
     MeasureOptions oo = o;
     if (!oo.samples) oo.samples = default_sample_count(a.num_faces(), b.num_faces());
     // Progress over both directions: A's samples the first half, B's the second.

@@ -11,9 +11,12 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
+#include <thread>
 
 #include "mesh/triangle_geometry.h"
 #include "pnsimp/errors.h"
@@ -86,6 +89,31 @@ bool visit(RTCPointQueryFunctionArguments* args) {
                                             std::to_string(int(e)) + ")");
 }
 
+// Embree calls its progress monitor from whichever of its threads is building; the user's
+// callback runs only on the constructor's thread (a Python callback sees Ctrl-C only on the main
+// thread), the others just pass a cancel on. An exception the callback throws cannot cross
+// Embree's C frames: it is kept and rethrown after the build.
+struct BuildMonitor {
+    explicit BuildMonitor(const std::function<bool(double)>& p) : progress(&p) {}
+    const std::function<bool(double)>* progress;
+    std::thread::id caller = std::this_thread::get_id();
+    std::atomic<bool> cancelled{false};
+    std::exception_ptr thrown;
+
+    static bool call(void* ptr, double fraction) {
+        auto& M = *static_cast<BuildMonitor*>(ptr);
+        if (M.cancelled.load(std::memory_order_relaxed)) return false;
+        if (std::this_thread::get_id() != M.caller) return true;
+        try {
+            if ((*M.progress)(std::clamp(fraction, 0.0, 1.0))) return true;
+        } catch (...) {
+            M.thrown = std::current_exception();
+        }
+        M.cancelled = true;
+        return false;
+    }
+};
+
 }  // namespace
 
 struct SurfaceIndex::Impl {
@@ -122,7 +150,8 @@ struct SurfaceIndex::Impl {
     }
 };
 
-SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress)
+    : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
     I.faces = mesh.num_faces();
     I.surface.pos = mesh.positions;
@@ -154,8 +183,13 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh) : impl_(std::make_unique<Im
     rtcCommitGeometry(g);
     rtcAttachGeometry(I.scene, g);
     rtcReleaseGeometry(g);
+    BuildMonitor monitor(progress);
+    if (progress) rtcSetSceneProgressMonitorFunction(I.scene, BuildMonitor::call, &monitor);
     rtcCommitScene(I.scene);
+    if (monitor.thrown) std::rethrow_exception(monitor.thrown);
+    if (monitor.cancelled) throw Error(ErrorKind::Cancelled, "closest-point index build cancelled");
     if (rtcGetDeviceError(I.device) != RTC_ERROR_NONE) embree_failed(I.device, "building the tree");
+    if (progress) rtcSetSceneProgressMonitorFunction(I.scene, nullptr, nullptr);  // the monitor is local
 }
 
 SurfaceIndex::~SurfaceIndex() = default;

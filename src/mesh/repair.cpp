@@ -124,6 +124,7 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
     // Adjacency across manifold edges (two faces): per face, (other face, same_direction), in
     // CSR form, each face's list sorted (the order the search visits faces in).
     const MeshEdges E = mesh_edges(m.triangles);
+    report_progress(progress, 0.65, "repair");
     std::vector<std::uint32_t> start(nf + 1, 0);
     for (std::size_t e = 0; e < E.num_edges(); ++e)
         if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];

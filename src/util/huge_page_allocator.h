@@ -5,6 +5,7 @@
 // engine (docs/performance.md). Smaller blocks and other systems get plain malloc. Memory is
 // released with free() either way.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -52,5 +53,19 @@ struct HugePageAllocator {
 /// std::vector on huge pages when large.
 template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
+
+/// v = n copies of value, written 64 MB at a time with between() after each: the first touch of
+/// a large array (the kernel zeroing its pages) takes about a second per gigabyte here, and
+/// between() is a cancel point.
+template <class T, class Between>
+void assign_in_slabs(BigVector<T>& v, std::size_t n, const T& value, Between&& between) {
+    const std::size_t slab = std::max<std::size_t>(1, (std::size_t(64) << 20) / sizeof(T));
+    v.clear();
+    v.reserve(n);
+    while (v.size() < n) {
+        v.insert(v.end(), std::min(slab, n - v.size()), value);
+        between();
+    }
+}
 
 }  // namespace pnsimp

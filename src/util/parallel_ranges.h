@@ -26,16 +26,28 @@ void parallel_ranges(std::size_t n, int threads, std::size_t grain, F&& f) {
     });
 }
 
+/// parallel_ranges over [0, n) in slabs of `slab` indices, with between() called on the calling
+/// thread after each slab: a step of seconds sees a cancel (between() may throw) every slab.
+/// f sees the same index ranges' union and writes the same outputs.
+template <class Between, class F>
+void parallel_ranges_in_slabs(std::size_t n, int threads, std::size_t grain, std::size_t slab, Between&& between, F&& f) {
+    for (std::size_t b = 0; b < n; b += slab) {
+        const std::size_t e = std::min(n, b + slab);
+        parallel_ranges(e - b, threads, grain, [&](std::size_t lo, std::size_t hi) { f(b + lo, b + hi); });
+        between();
+    }
+}
+
 }  // namespace pnsimp
 
 namespace pnsimp {
 
 /// For i in [0, n): T value = compute(i) in parallel, then consume(i, value) serially in index
 /// order, in chunks (bounded scratch memory). Accumulations done in consume are bit-identical to
-/// the serial loop for any thread count.
-template <class T, class Compute, class Consume>
+/// the serial loop for any thread count. between() is called after each chunk (a cancel point).
+template <class T, class Compute, class Consume, class Between = void (*)()>
 void parallel_compute_serial_consume(std::size_t n, int threads, Compute&& compute, Consume&& consume,
-                                     std::size_t chunk = std::size_t(1) << 15) {
+                                     Between&& between = [] {}, std::size_t chunk = std::size_t(1) << 15) {
     BigVector<T> buffer(std::min(chunk, n));  // large: on huge pages
     for (std::size_t b = 0; b < n; b += chunk) {
         const std::size_t m = std::min(chunk, n - b);
@@ -43,6 +55,7 @@ void parallel_compute_serial_consume(std::size_t n, int threads, Compute&& compu
             for (std::size_t i = lo; i < hi; ++i) buffer[i] = compute(b + i);
         });
         for (std::size_t i = 0; i < m; ++i) consume(b + i, buffer[i]);
+        between();
     }
 }
 

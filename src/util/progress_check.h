@@ -14,4 +14,11 @@ inline void report_progress(const std::function<bool(double)>& progress, double 
     if (progress && !progress(fraction)) throw Error(ErrorKind::Cancelled, std::string(what) + " cancelled");
 }
 
+/// A callback for a step inside a stage whose progress stays at `fraction` (e.g. 0 while a
+/// tree is built before the samples): `progress` called with that fraction; empty if it is.
+inline std::function<bool(double)> progress_held_at(const std::function<bool(double)>& progress, double fraction) {
+    if (!progress) return {};
+    return [&progress, fraction](double) { return progress(fraction); };
+}
+
 }  // namespace pnsimp
