@@ -133,13 +133,21 @@ endif()
 add_executable(pnsimp_cli apps/pnsimp/main.cpp apps/pnsimp/cli_util.cpp apps/pnsimp/report.cpp apps/pnsimp/interrupt.cpp
   apps/pnsimp/info_command.cpp apps/pnsimp/simplify_command.cpp apps/pnsimp/lod_command.cpp
   apps/pnsimp/tessellate_command.cpp apps/pnsimp/measure_command.cpp apps/pnsimp/features_command.cpp
-  apps/pnsimp/render_util.cpp apps/pnsimp/render_command.cpp apps/pnsimp/figure_command.cpp apps/pnsimp/demo_command.cpp)
+  apps/pnsimp/render_util.cpp apps/pnsimp/render_command.cpp apps/pnsimp/figure_command.cpp apps/pnsimp/demo_command.cpp
+  apps/pnsimp/view_command.cpp ${CMAKE_BINARY_DIR}/generated/viewer_page.h)
+# `pnsimp view` writes one HTML file: the page and its script, embedded into the CLI.
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/viewer_page.h
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/viewer_page.h -DNAMES=kViewerHtml,kViewerJs
+          -DFILES=${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.html,${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS viewer/viewer.html viewer/viewer.js cmake/embed_text.cmake
+  COMMENT "Embedding the viewer page" VERBATIM)
 set_target_properties(pnsimp_cli PROPERTIES OUTPUT_NAME pnsimp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(pnsimp_cli PRIVATE pnsimp pnsimp_render pnsimp_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 # CLI11, JSON and fmt are parsed once for the command files, not once each.
 target_precompile_headers(pnsimp_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/core.h>)
 # The CLI's plumbing (atomic files, the fit's constants its help quotes) is internal.
-target_include_directories(pnsimp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(pnsimp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

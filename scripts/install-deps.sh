@@ -25,7 +25,13 @@ packages=(
   pybind11-dev python3-dev  # the Python package (python/), for Debian's /usr/bin/python3
   python3-numpy        # the Python package's arrays
   python3-pytest       # the Python package's tests
+  libboost-dev         # base64 of the data `pnsimp view` embeds in its page (Boost.Serialization's iterators)
+  chromium             # the viewer's browser test: a real browser, headless (tests/viewer)
 )
+# Node.js and npm run the viewer's browser test (puppeteer-core from npm drives Debian's chromium).
+# Debian's own only where none is installed: a NodeSource Node.js carries its npm and would
+# conflict with Debian's npm package.
+command -v npm >/dev/null || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -33,14 +39,21 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "install-deps: run as root (missing: ${missing[*]})" >&2; exit 1; }
+    SUDO=sudo
+  fi
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${packages[@]}"
 fi
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "install-deps: run as root (missing: ${missing[*]})" >&2; exit 1; }
-  SUDO=sudo
+
+# puppeteer-core, at the version tests/viewer/package-lock.json pins, into tests/viewer/node_modules.
+viewer="$(cd "$(dirname "$0")/../tests/viewer" && pwd)"
+if [ ! -f "$viewer/node_modules/puppeteer-core/package.json" ]; then
+  echo "install-deps: npm ci in tests/viewer (puppeteer-core, for the viewer's browser test)"
+  (cd "$viewer" && npm ci --no-audit --no-fund --loglevel=error)
 fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${packages[@]}"

@@ -22,6 +22,7 @@ add_executable(pnsimp_tests
   test_thread_safety.cpp
   test_attributes.cpp
   test_attribute_io.cpp
+  test_view.cpp
 )
 target_link_libraries(pnsimp_tests PRIVATE pnsimp pnsimp_render pnsimp_warnings GTest::gtest GTest::gtest_main)
 target_precompile_headers(pnsimp_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>)
@@ -74,4 +75,16 @@ if(TARGET pnsimp_python)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(Python.Pytest PROPERTIES TIMEOUT 900 LABELS python
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PNSIMP_CLI=$<TARGET_FILE:pnsimp_cli>;PNSIMP_BUILD_DIR=${PROJECT_BINARY_DIR};PNSIMP_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+endif()
+
+# The web viewer in a real browser (tests/viewer): Debian's chromium through puppeteer-core, both
+# installed by scripts/install-deps.sh. Skipped (return code 77, with a message) only where the
+# browser is missing.
+find_program(PNSIMP_NODE node)
+if(PNSIMP_NODE)
+  add_test(NAME Viewer.Browser
+    COMMAND ${PNSIMP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_test.mjs $<TARGET_FILE:pnsimp_cli> ${CMAKE_CURRENT_BINARY_DIR}/viewer-test)
+  set_tests_properties(Viewer.Browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS viewer)
+else()
+  message(WARNING "node not found: the viewer's browser test (Viewer.Browser) is not registered; scripts/install-deps.sh installs it")
 endif()

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace pnsimp {
 struct MeshInfo;
@@ -45,6 +47,13 @@ inline CLI::Validator number_at_least(double low, bool strict) {
 inline CLI::Validator non_negative_number() { return number_at_least(0, false); }
 inline CLI::Validator positive_number() { return number_at_least(0, true); }
 
+/// Writes `pnsimp view`'s page to `path`: `input` and the named bases (each with its normals),
+/// each base's PN surface (with `crease_angle_deg`'s rule) evaluated by the page, and its heat map
+/// (the input's vertices against the base tessellated at `heat_factor`). Returns the page's bytes.
+std::size_t write_view_page(const std::string& path, const std::string& input_name, const TriangleMesh& input,
+                            const std::vector<std::pair<std::string, const TriangleMesh*>>& bases, double crease_angle_deg,
+                            int heat_factor, int threads);
+
 /// Each adds its subcommand to `app`. With `all` (--help-all), the research options are listed
 /// in their own group; otherwise they are accepted but not shown by --help.
 Command add_info(CLI::App& app, bool all);
@@ -56,6 +65,7 @@ Command add_features(CLI::App& app, bool all);
 Command add_render(CLI::App& app, bool all);
 Command add_figure(CLI::App& app, bool all);
 Command add_demo(CLI::App& app, bool all);
+Command add_view(CLI::App& app, bool all);
 
 /// The group of an option shown only by --help-all.
 inline std::string research_group(bool all) { return all ? "Research options" : ""; }

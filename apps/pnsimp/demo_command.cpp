@@ -33,6 +33,7 @@ Command add_demo(CLI::App& app, bool /*all*/) {
             DistanceReport flat, pn;
         };
         std::vector<Row> rows;
+        std::vector<TriangleMesh> bases;
         MeasureOptions mo;
         mo.samples = 300000;
         // The paper's metric with its carried normals and λ, no feature weights (they raise the
@@ -62,6 +63,7 @@ Command add_demo(CLI::App& app, bool /*all*/) {
             const TriangleMesh t = tessellate(r.mesh, 4);  // the base carries its creases
             write_output(base, r.mesh, {});
             write_output(tess, t, {});
+            bases.push_back(r.mesh);
             rows.push_back({v.name, r.report, measure_distance(shape, r.mesh, mo), measure_distance(shape, t, mo)});
             fmt::print("\n{}: base -> {} ({} faces), PN tessellation N = 4 -> {} ({} faces)\n", v.name, base, r.mesh.num_faces(),
                        tess, t.num_faces());
@@ -78,6 +80,11 @@ Command add_demo(CLI::App& app, bool /*all*/) {
         fmt::print("\nqem: flat Garland-Heckbert QEM, used flat. pn-paper: the paper's PN metric with its carried normals.\n"
                    "fast, default, best: pnsimp's quality levels (--quality), used through their PN surface at\n"
                    "N = 4 (PN4 columns); best keeps the rim as a crease (split vertices: verts counts the copies).\n");
+        std::vector<std::pair<std::string, const TriangleMesh*>> named;
+        for (std::size_t i = 0; i < bases.size(); ++i) named.emplace_back(rows[i].name, &bases[i]);
+        const std::string page = (fs::path(*dir) / "view.html").string();
+        write_view_page(page, "dome_cylinder.ply", shape, named, 0, 4, 0);
+        fmt::print("\nEvery base and its PN surface, drawn by the GPU in a browser (WebGL2, no server): {}\n", page);
         return 0;
     };
 }

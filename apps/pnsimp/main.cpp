@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     reg(pnsimp::cli::add_features);
     reg(pnsimp::cli::add_render);
     reg(pnsimp::cli::add_figure);
+    reg(pnsimp::cli::add_view);
     reg(pnsimp::cli::add_demo);
     std::vector<const char*> cargs;
     for (const std::string& a : args) cargs.push_back(a.c_str());
