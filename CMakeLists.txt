@@ -72,6 +72,7 @@ add_library(pnsimp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/mtl.cpp
+  src/io/material_looks.cpp
   src/io/off.cpp
   src/io/ply.cpp
   src/io/stl.cpp

@@ -7,7 +7,7 @@
 // No library: WebGL2 directly. The page's data is the JSON in <script id="pnsimp-data">.
 'use strict';
 
-(function () {
+(async function () {
   const data = JSON.parse(document.getElementById('pnsimp-data').textContent);
 
   function bytes(b64) {
@@ -28,15 +28,25 @@
     if (header.scalar !== 'float32') throw new Error('the viewer reads float32 PN exports');
     const V = header.vertex_count, F = header.face_count;
     const vs = header.vertices.stride, fs = header.faces.stride;
-    // Vertex records: position, normal (then attributes). Texture: 2 RGBA texels per vertex.
-    const vertexTexels = new Float32Array(V * 8);
+    // Vertex records: position, normal, then the attributes `fields` lists (uv[2], uv1[2],
+    // color[4]). Texture: 4 RGBA texels per vertex: position, normal, (uv, uv1), colour.
+    const fields = header.vertices.fields.map((f) => f.split('[')[0]);
+    const at = {};
+    let offset = 0;
+    for (const [f, n] of fields.map((f) => [f, { position: 3, normal: 3, uv: 2, uv1: 2, color: 4 }[f] || 0])) { at[f] = offset; offset += 4 * n; }
+    const vertexTexels = new Float32Array(V * 16);
     for (let v = 0; v < V; ++v) {
-      const o = header.vertices.offset + v * vs;
+      const o = header.vertices.offset + v * vs, t = 16 * v;
       for (let c = 0; c < 3; ++c) {
-        vertexTexels[8 * v + c] = view.getFloat32(o + 4 * c, true);
-        vertexTexels[8 * v + 4 + c] = view.getFloat32(o + 12 + 4 * c, true);
+        vertexTexels[t + c] = view.getFloat32(o + 4 * c, true);
+        vertexTexels[t + 4 + c] = view.getFloat32(o + 12 + 4 * c, true);
       }
+      for (const [f, slot, n] of [['uv', 8, 2], ['uv1', 10, 2], ['color', 12, 4]])
+        for (let c = 0; c < n; ++c) vertexTexels[t + slot + c] = at[f] === undefined ? (f === 'color' ? 1 : 0) : view.getFloat32(o + at[f] + 4 * c, true);
     }
+    const faceMaterial = new Uint32Array(F);
+    if (header.face_materials)
+      for (let f = 0; f < F; ++f) faceMaterial[f] = view.getUint32(header.face_materials.offset + 4 * f, true);
     // Face records: 3 indices and flags, then 16 vec3s (one RGBA texel each).
     const faceInts = new Uint32Array(F * 4);
     const faceTexels = new Float32Array(F * 16 * 4);
@@ -47,8 +57,11 @@
       for (let k = 0; k < 16; ++k)
         for (let c = 0; c < 3; ++c) faceTexels[64 * f + 4 * k + c] = view.getFloat32(o + 16 + 12 * k + 4 * c, true);
     }
-    for (let v = 0; v < V; ++v) positions.push(vertexTexels[8 * v], vertexTexels[8 * v + 1], vertexTexels[8 * v + 2]);
-    return { header, V, F, vertexTexels, faceInts, faceTexels, positions: new Float32Array(positions) };
+    for (let v = 0; v < V; ++v) positions.push(vertexTexels[16 * v], vertexTexels[16 * v + 1], vertexTexels[16 * v + 2]);
+    return {
+      header, V, F, vertexTexels, faceInts, faceTexels, faceMaterial, positions: new Float32Array(positions),
+      hasUv: at.uv !== undefined, hasColor: at.color !== undefined, materials: header.materials || [],
+    };
   }
 
   // --- GL set-up. -------------------------------------------------------------------------
@@ -77,7 +90,7 @@
   }
 
   const kFacesPerRow = 256;     // 16 texels per face: rows of 4096 texels
-  const kVerticesPerRow = 2048; // 2 texels per vertex
+  const kVerticesPerRow = 1024; // 4 texels per vertex
 
   // The PN evaluation (docs/pn-export.md, "Evaluation rule"). Face f = gl_InstanceID; grid point
   // (i, j) at u = i/N, v = j/N, w = 1 - u - v; corner 0 at (0, 0), corner 1 at (N, 0), corner 2
@@ -89,6 +102,7 @@ precision highp int;
 precision highp sampler2D;
 precision highp usampler2D;
 layout(location = 0) in ivec2 a_ij;
+layout(location = 1) in uint a_face;  // per instance: the base face (the faces of one material at a time)
 uniform int u_N;
 uniform sampler2D u_control;
 uniform usampler2D u_face;
@@ -97,15 +111,18 @@ uniform mat4 u_matrix;
 out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_bary;
+out vec2 v_uv;
+out vec4 v_color;
 
 vec3 control(int f, int k) { return texelFetch(u_control, ivec2((f % ${kFacesPerRow}) * 16 + k, f / ${kFacesPerRow}), 0).xyz; }
-vec3 vertexPosition(uint v) { int i = int(v); return texelFetch(u_vertex, ivec2((i % ${kVerticesPerRow}) * 2, i / ${kVerticesPerRow}), 0).xyz; }
-vec3 vertexNormal(uint v) { int i = int(v); return texelFetch(u_vertex, ivec2((i % ${kVerticesPerRow}) * 2 + 1, i / ${kVerticesPerRow}), 0).xyz; }
+vec4 vertexTexel(uint v, int k) { int i = int(v); return texelFetch(u_vertex, ivec2((i % ${kVerticesPerRow}) * 4 + k, i / ${kVerticesPerRow}), 0); }
+vec3 vertexPosition(uint v) { return vertexTexel(v, 0).xyz; }
+vec3 vertexNormal(uint v) { return vertexTexel(v, 1).xyz; }
 vec3 unit(vec3 n) { float l = length(n); return l > 0.0 ? n * (1.0 / l) : vec3(0.0, 0.0, 1.0); }
 bool less(vec3 a, vec3 b) { return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z; }
 
 void main() {
-  int f = gl_InstanceID, N = u_N, i = a_ij.x, j = a_ij.y;
+  int f = int(a_face), N = u_N, i = a_ij.x, j = a_ij.y;
   uvec4 face = texelFetch(u_face, ivec2(f % 4096, f / 4096), 0);
   uint corner[3] = uint[3](face.x, face.y, face.z);
   uint flags = face.w;
@@ -144,6 +161,10 @@ void main() {
     n = unit((w * w) * control(f, 10) + (u * u) * control(f, 11) + (v * v) * control(f, 12) +
              (w * u) * control(f, 13) + (u * v) * control(f, 14) + (w * v) * control(f, 15));
   }
+  // Attributes are linear over the patch (docs/pn-export.md): the corners' values by (w, u, v).
+  vec3 bw = c == 0 ? vec3(1, 0, 0) : c == 1 ? vec3(0, 1, 0) : c == 2 ? vec3(0, 0, 1) : vec3(w, u, v);
+  v_uv = bw.x * vertexTexel(corner[0], 2).xy + bw.y * vertexTexel(corner[1], 2).xy + bw.z * vertexTexel(corner[2], 2).xy;
+  v_color = bw.x * vertexTexel(corner[0], 3) + bw.y * vertexTexel(corner[1], 3) + bw.z * vertexTexel(corner[2], 3);
   v_position = p;
   v_normal = n;
   gl_Position = u_matrix * vec4(p, 1.0);
@@ -154,16 +175,30 @@ precision highp float;
 in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_bary;
+in vec2 v_uv;
+in vec4 v_color;
 uniform vec3 u_eye;
 uniform vec3 u_color;
 uniform float u_wire;
+uniform int u_look;          // 1: the material's look (base colour, texture, vertex colours)
+uniform vec4 u_baseColor;
+uniform int u_hasTexture, u_hasColors;
+uniform sampler2D u_texture;
 uniform int u_shading;  // 0: lit; 1: RGB = (n + 1) / 2, unlit (as pnsimp render --color normals --no-lighting)
 out vec4 colour;
 void main() {
   vec3 n = normalize(v_normal);
   vec3 l = normalize(u_eye - v_position);
   float d = abs(dot(n, l));
-  vec3 c = u_shading == 1 ? 0.5 * (n + 1.0) : u_color * (0.25 + 0.75 * d);
+  vec3 albedo = u_color;
+  if (u_look == 1) {
+    vec4 a = u_baseColor;
+    if (u_hasTexture == 1) a *= texture(u_texture, v_uv);
+    if (u_hasColors == 1) a *= v_color;
+    albedo = a.rgb;
+  }
+  vec3 c = u_shading == 1 ? 0.5 * (n + 1.0) : albedo * (0.25 + 0.75 * d);
+  if (u_look == 1 && u_shading == 0) c = pow(c, vec3(1.0 / 2.2));  // linear colours and textures, shown in sRGB
   // The base's edges on the curved surface: where a barycentric coordinate is near 0.
   vec3 width = fwidth(v_bary);
   vec3 near = smoothstep(vec3(0.0), 1.5 * width, v_bary);
@@ -180,18 +215,30 @@ void main() { colour = vec4(1.0); }`;
 precision highp float;
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in float a_heat;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in vec4 a_color;
 uniform mat4 u_matrix;
 out vec3 v_position;
 out float v_heat;
-void main() { v_position = a_position; v_heat = a_heat; gl_Position = u_matrix * vec4(a_position, 1.0); }`;
+out vec2 v_uv;
+out vec4 v_color;
+void main() {
+  v_position = a_position; v_heat = a_heat; v_uv = a_uv; v_color = a_color;
+  gl_Position = u_matrix * vec4(a_position, 1.0);
+}`;
 
   const meshFragmentShader = `#version 300 es
 precision highp float;
 in vec3 v_position;
 in float v_heat;
+in vec2 v_uv;
+in vec4 v_color;
 uniform vec3 u_eye;
 uniform vec3 u_color;
 uniform float u_useHeat;
+uniform int u_look, u_hasTexture;
+uniform vec4 u_baseColor;
+uniform sampler2D u_texture;
 out vec4 colour;
 vec3 heat(float x) {  // blue (0) - green - red (max), as measure --per-vertex colours
   return vec3(clamp(2.0 * x - 1.0, 0.0, 1.0), 1.0 - abs(2.0 * x - 1.0), clamp(1.0 - 2.0 * x, 0.0, 1.0));
@@ -199,12 +246,18 @@ vec3 heat(float x) {  // blue (0) - green - red (max), as measure --per-vertex c
 void main() {
   vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));
   float d = abs(dot(n, normalize(u_eye - v_position)));
-  vec3 c = mix(u_color, heat(clamp(v_heat, 0.0, 1.0)), u_useHeat);
+  vec3 albedo = u_color;
+  if (u_look == 1) {  // linear colours and textures, shown in sRGB
+    vec4 a = u_baseColor * v_color;
+    if (u_hasTexture == 1) a *= texture(u_texture, v_uv);
+    albedo = pow(a.rgb, vec3(1.0 / 2.2));
+  }
+  vec3 c = mix(albedo, heat(clamp(v_heat, 0.0, 1.0)), u_useHeat);
   colour = vec4(c * (0.25 + 0.75 * d), 1.0);
 }`;
 
   const pnProgram = program(pnVertexShader, pnFragmentShader);
-  const feedbackProgram = program(pnVertexShader, feedbackFragmentShader, ['v_position']);
+  const feedbackProgram = program(pnVertexShader, feedbackFragmentShader, ['v_position', 'v_uv', 'v_color']);
   const meshProgram = program(meshVertexShader, meshFragmentShader);
 
   function texture(internal, format, type, texelsPerItem, itemsPerRow, array, channels) {
@@ -231,7 +284,7 @@ void main() {
     return { lo, hi };
   }
 
-  const input = (() => {
+  const input = await (async () => {
     const positions = new Float32Array(bytes(data.input.positions));
     const indices = new Uint32Array(bytes(data.input.indices));
     const vao = gl.createVertexArray();
@@ -246,23 +299,98 @@ void main() {
     gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(positions.length / 3), gl.DYNAMIC_DRAW);
     gl.enableVertexAttribArray(1);
     gl.vertexAttribPointer(1, 1, gl.FLOAT, false, 0, 0);
+    const V = positions.length / 3;
+    const attribute = (location, size, array, fallback) => {
+      if (!array) { gl.disableVertexAttribArray(location); gl.vertexAttrib4fv(location, fallback); return; }
+      const b = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, b);
+      gl.bufferData(gl.ARRAY_BUFFER, array, gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
+    };
+    attribute(2, 2, data.input.uvs ? new Float32Array(bytes(data.input.uvs)) : null, [0, 0, 0, 0]);
+    attribute(3, 4, data.input.colors ? new Float32Array(bytes(data.input.colors)) : null, [1, 1, 1, 1]);
+    // Triangles grouped by material (one draw each with its look), in file order within a group.
+    const F = indices.length / 3, material = data.input.face_materials ? new Uint32Array(bytes(data.input.face_materials)) : null;
+    const order = [...Array(F).keys()];
+    if (material) order.sort((a, b) => material[a] - material[b] || a - b);
+    const sorted = new Uint32Array(indices.length), ranges = [];
+    order.forEach((f, k) => {
+      sorted.set(indices.subarray(3 * f, 3 * f + 3), 3 * k);
+      const m = material ? material[f] : -1;
+      if (!ranges.length || ranges[ranges.length - 1].m !== m) ranges.push({ m, first: k, count: 0 });
+      ranges[ranges.length - 1].count += 1;
+    });
     const ib = gl.createBuffer();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ib);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, sorted, gl.STATIC_DRAW);
     gl.bindVertexArray(null);
-    return { name: data.input.name, positions, count: indices.length, vao, heat, box: box(positions) };
+    const looks = data.input.materials || [];
+    const draws = [];
+    for (const r of ranges) {
+      const look = looks[r.m] || null;
+      draws.push({ first: r.first, count: r.count, color: look ? look.color : [1, 1, 1, 1], texture: look && look.image ? await imageTexture(look) : null });
+    }
+    return {
+      name: data.input.name, positions, count: indices.length, vao, heat, box: box(positions), draws, V,
+      hasLook: !!data.input.colors || looks.length > 0, hasUv: !!data.input.uvs,
+    };
   })();
 
-  const bases = data.bases.map((b) => {
+  function faceBuffer(ids) {
+    const b = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, b);
+    gl.bufferData(gl.ARRAY_BUFFER, new Uint32Array(ids), gl.STATIC_DRAW);
+    return { buffer: b, count: ids.length };
+  }
+  // A material's base colour texture, from the image bytes the page carries (v up: the image's
+  // bottom row is t = 0, so it is flipped on upload).
+  async function imageTexture(look) {
+    const image = await createImageBitmap(new Blob([new Uint8Array(bytes(look.image))], { type: look.mime }), { imageOrientation: 'flipY' });
+    const t = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, t);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.SRGB8_ALPHA8, gl.RGBA, gl.UNSIGNED_BYTE, image);  // sampled as linear
+    gl.generateMipmap(gl.TEXTURE_2D);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.REPEAT);
+    return t;
+  }
+  const bases = [];
+  for (const b of data.bases) {
     const pn = readPnExport(bytes(b.pn));
-    return {
-      name: b.name, faces: pn.F, pn,
+    // Faces by material: one draw each with its look (one draw of all faces without materials).
+    const looks = b.materials || [];
+    const groups = new Map();
+    for (let f = 0; f < pn.F; ++f) {
+      const m = pn.header.face_materials ? pn.faceMaterial[f] : -1;
+      if (!groups.has(m)) groups.set(m, []);
+      groups.get(m).push(f);
+    }
+    const draws = [];
+    for (const [m, ids] of [...groups.entries()].sort((x, y) => x[0] - y[0])) {
+      const look = looks[m] || null;
+      draws.push({
+        faces: faceBuffer(ids), color: look ? look.color : [1, 1, 1, 1],
+        texture: look && look.image ? await imageTexture(look) : null,
+      });
+    }
+    bases.push({
+      name: b.name, faces: pn.F, pn, draws, all: faceBuffer([...Array(pn.F).keys()]),
+      hasLook: pn.hasColor || looks.length > 0,
       heat: b.heat ? new Float32Array(bytes(b.heat)) : null, heatMax: b.heat_max || 0,
       control: texture(gl.RGBA32F, gl.RGBA, gl.FLOAT, 16, kFacesPerRow, pn.faceTexels, 4),
       face: texture(gl.RGBA32UI, gl.RGBA_INTEGER, gl.UNSIGNED_INT, 1, 4096, pn.faceInts, 4),
-      vertex: texture(gl.RGBA32F, gl.RGBA, gl.FLOAT, 2, kVerticesPerRow, pn.vertexTexels, 4),
-    };
-  });
+      vertex: texture(gl.RGBA32F, gl.RGBA, gl.FLOAT, 4, kVerticesPerRow, pn.vertexTexels, 4),
+    });
+  }
+  // Binds the per-instance face ids of `faces` to attribute 1 (in the bound vertex array).
+  function bindFaces(faces) {
+    gl.bindBuffer(gl.ARRAY_BUFFER, faces.buffer);
+    gl.enableVertexAttribArray(1);
+    gl.vertexAttribIPointer(1, 1, gl.UNSIGNED_INT, 0, 0);
+    gl.vertexAttribDivisor(1, 1);
+  }
 
   // The barycentric grid at N: points (i, j) in the order docs/pn-export.md gives (j rows, i
   // within), and its N² triangles with the base face's winding.
@@ -374,6 +502,7 @@ void main() {
   const ui = {
     mode: document.getElementById('mode'), base: document.getElementById('base'), N: document.getElementById('factor'),
     Nlabel: document.getElementById('factor-value'), wire: document.getElementById('wire'), heat: document.getElementById('heat'),
+    look: document.getElementById('look'),
     status: document.getElementById('status'),
   };
   bases.forEach((b, k) => {
@@ -398,7 +527,16 @@ void main() {
     gl.uniform3fv(gl.getUniformLocation(meshProgram, 'u_eye'), m.eye);
     gl.uniform3fv(gl.getUniformLocation(meshProgram, 'u_color'), [0.78, 0.74, 0.66]);
     gl.uniform1f(gl.getUniformLocation(meshProgram, 'u_useHeat'), useHeat);
-    gl.drawElements(gl.TRIANGLES, input.count, gl.UNSIGNED_INT, 0);
+    const look = ui.look.checked && input.hasLook && !useHeat;
+    gl.uniform1i(gl.getUniformLocation(meshProgram, 'u_look'), look ? 1 : 0);
+    gl.uniform1i(gl.getUniformLocation(meshProgram, 'u_texture'), 3);
+    for (const d of look ? input.draws : [{ first: 0, count: input.count / 3, color: [1, 1, 1, 1], texture: null }]) {
+      gl.uniform4fv(gl.getUniformLocation(meshProgram, 'u_baseColor'), d.color);
+      gl.uniform1i(gl.getUniformLocation(meshProgram, 'u_hasTexture'), d.texture && input.hasUv ? 1 : 0);
+      gl.activeTexture(gl.TEXTURE3);
+      gl.bindTexture(gl.TEXTURE_2D, d.texture);
+      gl.drawElements(gl.TRIANGLES, 3 * d.count, gl.UNSIGNED_INT, 12 * d.first);
+    }
   }
   function drawPn(m, base, N) {
     bindPn(pnProgram, base, N);
@@ -409,7 +547,18 @@ void main() {
     gl.uniform3fv(gl.getUniformLocation(pnProgram, 'u_color'), N === 1 ? [0.62, 0.7, 0.8] : [0.55, 0.72, 0.9]);
     gl.uniform1f(gl.getUniformLocation(pnProgram, 'u_wire'), ui.wire.checked ? 1 : 0);
     gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_shading'), shading === 'normals' ? 1 : 0);
-    gl.drawElementsInstanced(gl.TRIANGLES, g.indices, gl.UNSIGNED_INT, 0, base.faces);
+    const look = ui.look.checked && base.hasLook;
+    gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_look'), look ? 1 : 0);
+    gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_hasColors'), base.pn.hasColor ? 1 : 0);
+    gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_texture'), 3);
+    for (const d of look ? base.draws : [{ faces: base.all, color: [1, 1, 1, 1], texture: null }]) {
+      gl.uniform4fv(gl.getUniformLocation(pnProgram, 'u_baseColor'), d.color);
+      gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_hasTexture'), d.texture && base.pn.hasUv ? 1 : 0);
+      gl.activeTexture(gl.TEXTURE3);
+      gl.bindTexture(gl.TEXTURE_2D, d.texture);
+      bindFaces(d.faces);
+      gl.drawElementsInstanced(gl.TRIANGLES, g.indices, gl.UNSIGNED_INT, 0, d.faces.count);
+    }
   }
 
   function draw() {
@@ -451,45 +600,57 @@ void main() {
     camera.distance = Math.max(0.05 * diagonal, Math.min(20 * diagonal, camera.distance * Math.exp(0.001 * e.deltaY)));
     draw();
   }, { passive: false });
-  for (const el of [ui.mode, ui.base, ui.N, ui.wire, ui.heat]) el.addEventListener('input', draw);
+  for (const el of [ui.mode, ui.base, ui.N, ui.wire, ui.heat, ui.look]) el.addEventListener('input', draw);
   window.addEventListener('resize', draw);
   window.addEventListener('keydown', (e) => {  // t: toggle between the input and the PN surface
     if (e.key === 't') { ui.mode.value = ui.mode.value === 'input' ? 'pn' : 'input'; draw(); }
   });
 
   // --- For tests and scripts: the points the shader evaluates, read back by transform feedback.
-  function evaluate(baseIndex, N) {
-    const base = bases[baseIndex], g = grid(N);
+  // The points, texture coordinates and colours the shader evaluates for every face of a base at
+  // N, face after face, grid point after grid point, read back by transform feedback.
+  function evaluateAll(baseIndex, N) {
+    const base = bases[baseIndex], g = grid(N), n = base.faces * g.points;
     bindPn(feedbackProgram, base, N);
     gl.bindVertexArray(g.vao);
-    const out = gl.createBuffer();
-    gl.bindBuffer(gl.TRANSFORM_FEEDBACK_BUFFER, out);
-    gl.bufferData(gl.TRANSFORM_FEEDBACK_BUFFER, base.faces * g.points * 12, gl.STATIC_READ);
+    bindFaces(base.all);
+    const sizes = [3, 2, 4];
+    const outs = sizes.map((k) => {
+      const b = gl.createBuffer();
+      gl.bindBuffer(gl.TRANSFORM_FEEDBACK_BUFFER, b);
+      gl.bufferData(gl.TRANSFORM_FEEDBACK_BUFFER, n * k * 4, gl.STATIC_READ);
+      return b;
+    });
     const tf = gl.createTransformFeedback();
     gl.bindTransformFeedback(gl.TRANSFORM_FEEDBACK, tf);
-    gl.bindBufferBase(gl.TRANSFORM_FEEDBACK_BUFFER, 0, out);
+    outs.forEach((b, k) => gl.bindBufferBase(gl.TRANSFORM_FEEDBACK_BUFFER, k, b));
     gl.enable(gl.RASTERIZER_DISCARD);
     gl.beginTransformFeedback(gl.POINTS);
     gl.drawArraysInstanced(gl.POINTS, 0, g.points, base.faces);
     gl.endTransformFeedback();
     gl.disable(gl.RASTERIZER_DISCARD);
-    gl.bindBufferBase(gl.TRANSFORM_FEEDBACK_BUFFER, 0, null);
+    outs.forEach((b, k) => gl.bindBufferBase(gl.TRANSFORM_FEEDBACK_BUFFER, k, null));
     gl.bindTransformFeedback(gl.TRANSFORM_FEEDBACK, null);
-    const result = new Float32Array(base.faces * g.points * 3);
-    gl.bindBuffer(gl.TRANSFORM_FEEDBACK_BUFFER, out);
-    gl.getBufferSubData(gl.TRANSFORM_FEEDBACK_BUFFER, 0, result);
+    const result = outs.map((b, k) => {
+      const a = new Float32Array(n * sizes[k]);
+      gl.bindBuffer(gl.TRANSFORM_FEEDBACK_BUFFER, b);
+      gl.getBufferSubData(gl.TRANSFORM_FEEDBACK_BUFFER, 0, a);
+      gl.deleteBuffer(b);
+      return a;
+    });
     gl.bindBuffer(gl.TRANSFORM_FEEDBACK_BUFFER, null);
-    gl.deleteBuffer(out);
     gl.deleteTransformFeedback(tf);
     gl.bindVertexArray(null);
-    return result;
+    return { position: result[0], uv: result[1], color: result[2] };
   }
+  function evaluate(baseIndex, N) { return evaluateAll(baseIndex, N).position; }
   function setView(v) {
     if (v.mode) ui.mode.value = v.mode;
     if (v.base !== undefined) ui.base.value = String(v.base);
     if (v.N) ui.N.value = String(v.N);
     if (v.wire !== undefined) ui.wire.checked = v.wire;
     if (v.heat !== undefined) ui.heat.checked = v.heat;
+    if (v.look !== undefined) ui.look.checked = v.look;
     if (v.yaw !== undefined) camera.yaw = v.yaw;
     if (v.pitch !== undefined) camera.pitch = v.pitch;
     if (v.distance !== undefined) camera.distance = v.distance * diagonal;
@@ -508,7 +669,13 @@ void main() {
     }
     draw();
   }
-  window.pnsimpView = { evaluate, setView, diagonal, bases: bases.map((b) => ({ name: b.name, faces: b.faces })) };
+  // Where a point is drawn in a single-pane view: CSS pixels from the canvas's top left.
+  function project(p) {
+    const m = matrices(canvas.width / canvas.height).matrix;
+    const clip = [0, 1, 2, 3].map((r) => m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]);
+    return [(0.5 + 0.5 * clip[0] / clip[3]) * canvas.clientWidth, (0.5 - 0.5 * clip[1] / clip[3]) * canvas.clientHeight];
+  }
+  window.pnsimpView = { evaluate, evaluateAll, setView, project, diagonal, bases: bases.map((b) => ({ name: b.name, faces: b.faces })) };
 
   draw();
   document.body.dataset.ready = '1';

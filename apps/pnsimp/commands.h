@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "pnsimp/io.h"
+
 namespace pnsimp {
 struct MeshInfo;
 struct ReadReport;
@@ -47,12 +49,19 @@ inline CLI::Validator number_at_least(double low, bool strict) {
 inline CLI::Validator non_negative_number() { return number_at_least(0, false); }
 inline CLI::Validator positive_number() { return number_at_least(0, true); }
 
-/// Writes `pnsimp view`'s page to `path`: `input` and the named bases (each with its normals),
-/// each base's PN surface (with `crease_angle_deg`'s rule) evaluated by the page, and its heat map
-/// (the input's vertices against the base tessellated at `heat_factor`). Returns the page's bytes.
-std::size_t write_view_page(const std::string& path, const std::string& input_name, const TriangleMesh& input,
-                            const std::vector<std::pair<std::string, const TriangleMesh*>>& bases, double crease_angle_deg,
-                            int heat_factor, int threads);
+/// A base for `pnsimp view`: its name, its mesh (with normals) and its materials' looks (one per
+/// entry of its `materials`, or none).
+struct ViewBase {
+    std::string name;
+    const TriangleMesh* mesh = nullptr;
+    std::vector<MaterialLook> looks;
+};
+/// Writes `pnsimp view`'s page to `path`: `input` (drawn as it is, with its uv, colours and
+/// looks) and the bases, each base's PN surface (with
+/// `crease_angle_deg`'s rule) evaluated by the page with its attributes and looks, and its heat
+/// map (the input's vertices against the base tessellated at `heat_factor`). Returns its bytes.
+std::size_t write_view_page(const ViewBase& input, const std::vector<ViewBase>& bases, const std::string& path,
+                            double crease_angle_deg, int heat_factor, int threads);
 
 /// Each adds its subcommand to `app`. With `all` (--help-all), the research options are listed
 /// in their own group; otherwise they are accepted but not shown by --help.

@@ -80,10 +80,10 @@ Command add_demo(CLI::App& app, bool /*all*/) {
         fmt::print("\nqem: flat Garland-Heckbert QEM, used flat. pn-paper: the paper's PN metric with its carried normals.\n"
                    "fast, default, best: pnsimp's quality levels (--quality), used through their PN surface at\n"
                    "N = 4 (PN4 columns); best keeps the rim as a crease (split vertices: verts counts the copies).\n");
-        std::vector<std::pair<std::string, const TriangleMesh*>> named;
-        for (std::size_t i = 0; i < bases.size(); ++i) named.emplace_back(rows[i].name, &bases[i]);
+        std::vector<ViewBase> named;
+        for (std::size_t i = 0; i < bases.size(); ++i) named.push_back({rows[i].name, &bases[i], {}});
         const std::string page = (fs::path(*dir) / "view.html").string();
-        write_view_page(page, "dome_cylinder.ply", shape, named, 0, 4, 0);
+        write_view_page({"dome_cylinder.ply", &shape, {}}, named, page, 0, 4, 0);
         fmt::print("\nEvery base and its PN surface, drawn by the GPU in a browser (WebGL2, no server): {}\n", page);
         return 0;
     };

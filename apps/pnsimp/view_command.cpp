@@ -36,6 +36,17 @@ std::string base64(const std::vector<T>& v) {
     return base64(v.data(), v.size() * sizeof(T));
 }
 
+// The looks of a mesh's materials as the page reads them (the images base64).
+nlohmann::json looks_json(const std::vector<MaterialLook>& looks) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const MaterialLook& m : looks) {
+        nlohmann::json l = {{"name", m.name}, {"color", m.color}};
+        if (!m.image.empty()) l["image"] = base64(m.image.data(), m.image.size()), l["mime"] = m.mime_type;
+        out.push_back(l);
+    }
+    return out;
+}
+
 // The viewer's files, as cmake/embed_text.cmake embedded them (UTF-8 bytes, zero-terminated).
 std::string embedded(const unsigned char* text) { return reinterpret_cast<const char*>(text); }
 
@@ -70,10 +81,10 @@ std::vector<std::string> manifest_levels(const std::string& path) {
 
 }  // namespace
 
-std::size_t write_view_page(const std::string& path, const std::string& input_name, const TriangleMesh& input,
-                            const std::vector<std::pair<std::string, const TriangleMesh*>>& bases, double crease_angle_deg,
-                            int heat_factor, int threads) {
-    if (input.num_faces() == 0) throw Error(ErrorKind::InvalidMesh, input_name + ": no faces to draw");
+std::size_t write_view_page(const ViewBase& in, const std::vector<ViewBase>& bases, const std::string& path,
+                            double crease_angle_deg, int heat_factor, int threads) {
+    const TriangleMesh& input = *in.mesh;
+    if (input.num_faces() == 0) throw Error(ErrorKind::InvalidMesh, in.name + ": no faces to draw");
     nlohmann::json data;
     {
         std::vector<float> p;
@@ -82,19 +93,31 @@ std::size_t write_view_page(const std::string& path, const std::string& input_na
         std::vector<std::uint32_t> t;
         t.reserve(3 * input.num_faces());
         for (const Triangle& f : input.triangles) t.insert(t.end(), f.begin(), f.end());
-        data["input"] = {{"name", input_name}, {"positions", base64(p)}, {"indices", base64(t)}};
+        data["input"] = {{"name", in.name}, {"positions", base64(p)}, {"indices", base64(t)}, {"materials", looks_json(in.looks)}};
+        if (!input.uvs.empty()) {
+            std::vector<float> uv;
+            for (const Vec2& x : input.uvs) uv.insert(uv.end(), {float(x[0]), float(x[1])});
+            data["input"]["uvs"] = base64(uv);
+        }
+        if (!input.colors.empty()) {
+            std::vector<float> c;
+            for (const Rgba& x : input.colors) c.insert(c.end(), x.begin(), x.end());
+            data["input"]["colors"] = base64(c);
+        }
+        if (!input.face_materials.empty()) data["input"]["face_materials"] = base64(input.face_materials);
     }
     data["bases"] = nlohmann::json::array();
-    for (const auto& [name, base] : bases) {
+    for (const ViewBase& b : bases) {
         PNExportOptions x;
         x.crease_angle_deg = crease_angle_deg;
-        const std::string pn = pn_export_bytes(*base, x);
+        const std::string pn = pn_export_bytes(*b.mesh, x);
         // The heat map: how far each input vertex is from this base's PN surface.
-        const TriangleMesh tess = tessellate(*base, heat_factor, threads, crease_angle_deg);
+        const TriangleMesh tess = tessellate(*b.mesh, heat_factor, threads, crease_angle_deg);
         const std::vector<double> d = vertex_distances(input, SurfaceIndex(tess), threads);
         const std::vector<float> heat(d.begin(), d.end());
-        data["bases"].push_back({{"name", name},
+        data["bases"].push_back({{"name", b.name},
                                  {"pn", base64(pn.data(), pn.size())},
+                                 {"materials", looks_json(b.looks)},
                                  {"heat", base64(heat)},
                                  {"heat_max", d.empty() ? 0.0 : *std::max_element(d.begin(), d.end())}});
     }
@@ -137,11 +160,27 @@ Command add_view(CLI::App& app, bool all) {
         std::vector<std::string> bases = o->bases;
         if (!o->lod.empty())
             for (const std::string& f : manifest_levels(o->lod)) bases.push_back(f);
-        const ReadResult input = read_input(o->in);
+        // Read as one mesh each, the scene's transforms applied: what the page draws. What it
+        // cannot draw of a file (TANGENT, skins, ...) is named; the materials' looks are read.
+        const auto read = [&](const std::string& path) {
+            ReadResult r = read_mesh(path);
+            if (!o->quiet)
+                for (const std::string& d : r.report.dropped)
+                    if (d.find("material definitions") == std::string::npos && d.find("the scene's") == std::string::npos)
+                        fmt::print(stderr, "warning: {}: not drawn: {}\n", path, d);
+            return r;
+        };
+        const auto looks_of = [&](const std::string& path, const TriangleMesh& mesh) {
+            MaterialLooks looks = read_material_looks(path, mesh);
+            if (!o->quiet)
+                for (const std::string& p : looks.problems) fmt::print(stderr, "warning: {}: not drawn: {}\n", path, p);
+            return std::move(looks.looks);
+        };
+        const ReadResult input = read(o->in);
         std::vector<TriangleMesh> meshes;
         meshes.reserve(bases.size());
         for (const std::string& path : bases) {
-            ReadResult r = read_input(path);
+            ReadResult r = read(path);
             if (!r.mesh.has_normals()) {
                 if (!o->quiet)
                     fmt::print(stderr, "warning: {}: no per-vertex normals: its PN surface is drawn with angle-weighted normals\n", path);
@@ -149,11 +188,12 @@ Command add_view(CLI::App& app, bool all) {
             }
             meshes.push_back(std::move(r.mesh));
         }
-        std::vector<std::pair<std::string, const TriangleMesh*>> named;
-        for (std::size_t i = 0; i < bases.size(); ++i) named.emplace_back(std::filesystem::path(bases[i]).filename().string(), &meshes[i]);
+        std::vector<ViewBase> named;
+        for (std::size_t i = 0; i < bases.size(); ++i)
+            named.push_back({std::filesystem::path(bases[i]).filename().string(), &meshes[i], looks_of(bases[i], meshes[i])});
         const TriangleMesh& A = input.mesh;
-        const std::size_t bytes = write_view_page(o->out, std::filesystem::path(o->in).filename().string(), A, named, o->crease,
-                                                  o->heat_factor, o->threads);
+        const ViewBase in{std::filesystem::path(o->in).filename().string(), &A, looks_of(o->in, A)};
+        const std::size_t bytes = write_view_page(in, named, o->out, o->crease, o->heat_factor, o->threads);
         if (!o->quiet)
             fmt::print("{}: the input ({} faces) and {} base{} in {:.1f} MB; open it in a browser with WebGL2\n", o->out,
                        A.num_faces(), bases.size(), bases.size() == 1 ? "" : "s", double(bytes) / 1e6);

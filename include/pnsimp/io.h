@@ -130,6 +130,23 @@ private:
     std::unique_ptr<Model> model_;
 };
 
+/// How a material looks, for a viewer: its base colour (glTF baseColorFactor; OBJ Kd and d) and,
+/// where it has one, its base colour texture as the file's encoded bytes (PNG or JPEG).
+struct MaterialLook {
+    std::string name;
+    std::array<double, 4> color{1, 1, 1, 1};
+    std::string image;      ///< encoded image bytes; empty: no texture
+    std::string mime_type;  ///< "image/png" or "image/jpeg" when `image` is set
+};
+struct MaterialLooks {
+    std::vector<MaterialLook> looks;    ///< one per entry of the mesh's `materials`, in order
+    std::vector<std::string> problems;  ///< what could not be read (a library, a texture), one line each
+};
+/// The looks of `mesh`'s materials, read from `path` (the file `mesh` was read from): a glTF's
+/// materials, an OBJ's material libraries. A material the file does not describe (a PLY's, a
+/// name with no definition) is white with no texture. Throws as read_mesh does for the file.
+MaterialLooks read_material_looks(const std::string& path, const TriangleMesh& mesh);
+
 struct PNExportOptions {
     /// The crease rule of the tessellation the data is for (`tessellate --crease-angle`); 0 = off.
     double crease_angle_deg = 0;

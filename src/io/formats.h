@@ -51,6 +51,19 @@ struct MtlMaterial {
 /// The materials of these .mtl files, in order; a library that cannot be read is named in `problems`.
 std::vector<MtlMaterial> read_mtl_files(const std::vector<std::string>& libraries, std::vector<std::string>& problems);
 
+/// "image/png" or "image/jpeg" by the bytes' signature (which a wrong extension or mimeType does
+/// not change); empty for anything else.
+inline std::string image_mime_type(const std::string& bytes) {
+    if (bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0) return "image/png";
+    if (bytes.rfind("\xff\xd8\xff", 0) == 0) return "image/jpeg";
+    return {};
+}
+
+/// The looks of a glTF's materials, named as read_gltf names them ("material_<i>" for a material
+/// without a name); images that are neither PNG nor JPEG, or cannot be read, go to `problems`.
+std::vector<MaterialLook> gltf_material_looks(std::string_view data, const std::string& source, const std::string& base_dir,
+                                              bool binary, std::vector<std::string>& problems);
+
 /// The bytes of a mesh file, decompressed if it ends in .gz; `extension` gets its inner extension
 /// (".obj", ...). Throws Error: Io, Unsupported (an unknown extension).
 std::string read_file_contents(const std::string& path, std::string& extension);

@@ -637,6 +637,35 @@ std::string write_gltf_meshes(const std::vector<std::pair<std::string, const Tri
     return serialise(model, binary);
 }
 
+std::vector<MaterialLook> gltf_material_looks(std::string_view data, const std::string& source, const std::string& base_dir,
+                                              bool binary, std::vector<std::string>& problems) {
+    std::string warnings;
+    const tinygltf::Model model = load_model(data, source, base_dir, binary, &warnings);
+    std::vector<MaterialLook> looks;
+    for (std::size_t i = 0; i < model.materials.size(); ++i) {
+        const tinygltf::Material& m = model.materials[i];
+        MaterialLook look;
+        look.name = m.name.empty() ? "material_" + std::to_string(i) : m.name;
+        const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+        for (std::size_t k = 0; k < 4 && k < f.size(); ++k) look.color[k] = f[k];
+        const int t = m.pbrMetallicRoughness.baseColorTexture.index;
+        if (t >= 0 && t < int(model.textures.size())) {
+            const int src = model.textures[std::size_t(t)].source;
+            const tinygltf::Image* img = src >= 0 && src < int(model.images.size()) ? &model.images[std::size_t(src)] : nullptr;
+            // The bytes as the file holds them (the loader keeps them encoded).
+            const std::string bytes = img ? std::string(img->image.begin(), img->image.end()) : std::string();
+            look.mime_type = image_mime_type(bytes);
+            if (look.mime_type.empty())
+                problems.push_back("material " + look.name + ": its texture " + (img && !img->uri.empty() ? img->uri : "") +
+                                   " is neither PNG nor JPEG, or could not be read");
+            else
+                look.image = bytes;
+        }
+        looks.push_back(std::move(look));
+    }
+    return looks;
+}
+
 }  // namespace pnsimp::io
 
 namespace pnsimp {

@@ -13,6 +13,7 @@
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
+import zlib from 'node:zlib';
 
 const [cli, work] = process.argv.slice(2);
 const browserPath = process.env.PNSIMP_CHROMIUM || '/usr/bin/chromium';
@@ -69,12 +70,65 @@ const box = path.join(work, 'box.obj');
     }
   fs.writeFileSync(box, lines.join('\n') + '\n');
 }
-const base = path.join(work, 'base.ply'), boxBase = path.join(work, 'box_base.ply');
+// An RGB PNG (for the textured plane below): zlib from Node, CRC-32 as the PNG spec gives it.
+function png(w, h, rgb) {
+  const crcTable = Array.from({ length: 256 }, (_, n) => { let c = n; for (let k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1; return c >>> 0; });
+  const crc = (buf) => { let c = 0xffffffff; for (const b of buf) c = crcTable[(c ^ b) & 0xff] ^ (c >>> 8); return (c ^ 0xffffffff) >>> 0; };
+  const chunk = (type, body) => {
+    const head = Buffer.alloc(4); head.writeUInt32BE(body.length);
+    const tail = Buffer.alloc(4); tail.writeUInt32BE(crc(Buffer.concat([Buffer.from(type), body])));
+    return Buffer.concat([head, Buffer.from(type), body, tail]);
+  };
+  const raw = Buffer.alloc((3 * w + 1) * h);
+  for (let y = 0; y < h; ++y) for (let x = 0; x < w; ++x) Buffer.from(rgb(x, y)).copy(raw, (3 * w + 1) * y + 1 + 3 * x);
+  const ihdr = Buffer.alloc(13); ihdr.writeUInt32BE(w, 0); ihdr.writeUInt32BE(h, 4); ihdr.set([8, 2, 0, 0, 0], 8);
+  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr), chunk('IDAT', zlib.deflateSync(raw)), chunk('IEND', Buffer.alloc(0))]);
+}
+// A bump over the unit square with uv = (x, y), vertex colours (0.6 + 0.4x, 0.6 + 0.4y, 1) and
+// a material whose texture has four quadrants (uv's v up): red, green (bottom), blue, yellow (top).
+const quadrants = { red: [220, 30, 30], green: [30, 200, 30], blue: [30, 30, 220], yellow: [220, 220, 30] };
+const plane = path.join(work, 'plane.obj');
+{
+  fs.writeFileSync(path.join(work, 'quadrants.png'), png(64, 64, (x, y) => {
+    const right = x >= 32, top = y < 32;  // image row 0 is the top: v = 1
+    return quadrants[top ? (right ? 'yellow' : 'blue') : (right ? 'green' : 'red')];
+  }));
+  fs.writeFileSync(path.join(work, 'plane.mtl'), 'newmtl quads\nKd 1 1 1\nmap_Kd quadrants.png\n');
+  const n = 24, lines = ['mtllib plane.mtl'];
+  for (let j = 0; j <= n; ++j)
+    for (let i = 0; i <= n; ++i) {
+      const x = i / n, y = j / n;
+      lines.push(`v ${x} ${y} ${0.15 * Math.sin(Math.PI * x) * Math.sin(Math.PI * y)} ${0.6 + 0.4 * x} ${0.6 + 0.4 * y} 1`);
+    }
+  for (let j = 0; j <= n; ++j) for (let i = 0; i <= n; ++i) lines.push(`vt ${i / n} ${j / n}`);
+  lines.push('usemtl quads');
+  const id = (i, j) => j * (n + 1) + i + 1;
+  for (let j = 0; j < n; ++j)
+    for (let i = 0; i < n; ++i) {
+      const [a, b, c, d] = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+      lines.push(`f ${a}/${a} ${b}/${b} ${c}/${c}`, `f ${a}/${a} ${c}/${c} ${d}/${d}`);
+    }
+  fs.writeFileSync(plane, lines.join('\n') + '\n');
+}
+const base = path.join(work, 'base.ply'), boxBase = path.join(work, 'box_base.ply'), planeBase = path.join(work, 'plane_base.obj');
 run('simplify', torus, '-o', base, '--faces', '300', '-q');
 run('simplify', box, '-o', boxBase, '--faces', '200', '-q');
-const page = path.join(work, 'view.html'), boxPage = path.join(work, 'box.html');
+run('simplify', plane, '-o', planeBase, '--faces', '150', '-q');
+const page = path.join(work, 'view.html'), boxPage = path.join(work, 'box.html'), planePage = path.join(work, 'plane.html');
 run('view', torus, base, '-o', page, '-q');
 run('view', box, boxBase, '-o', boxPage, '-q');
+run('view', plane, planeBase, '-o', planePage, '-q');
+// The vertices of an OBJ (x y z [r g b]) with the texture coordinates its faces give them.
+function readObj(file) {
+  const v = [], vt = [], uvOf = new Map();
+  for (const line of fs.readFileSync(file, 'utf8').split('\n')) {
+    const w = line.trim().split(/\s+/);
+    if (w[0] === 'v') v.push(w.slice(1).map(Number));
+    else if (w[0] === 'vt') vt.push(w.slice(1, 3).map(Number));
+    else if (w[0] === 'f') for (const c of w.slice(1)) { const [a, b] = c.split('/').map(Number); uvOf.set(a - 1, vt[b - 1]); }
+  }
+  return v.map((p, i) => ({ p: p.slice(0, 3), color: p.length >= 6 ? p.slice(3, 6) : null, uv: uvOf.get(i) }));
+}
 
 function readAsciiPly(file) {
   const text = fs.readFileSync(file, 'utf8');
@@ -215,6 +269,58 @@ try {
   await tab.goto('file://' + path.resolve(boxPage), { waitUntil: 'load' });
   await tab.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
   await samePoints('box with creases', boxBase);
+
+  // Attributes: the uv and colour the shader interpolates against tessellate's, point by point.
+  await tab.goto('file://' + path.resolve(planePage), { waitUntil: 'load' });
+  await tab.waitForSelector('body[data-ready="1"]', { timeout: 30000 });
+  for (const N of [3, 8]) {
+    const tess = path.join(work, `plane_tess${N}.obj`);
+    run('tessellate', planeBase, '-o', tess, '--factor', String(N), '-q');
+    const want = readObj(tess);
+    const got = await tab.evaluate((n) => {
+      const r = window.pnsimpView.evaluateAll(0, n);
+      return { position: Array.from(r.position), uv: Array.from(r.uv), color: Array.from(r.color) };
+    }, N);
+    // Each shader point's tessellate vertex: the nearest, within 1e-6 (cells of 1e-4).
+    const cell = 1e-4, grid = new Map(), at = (p, d) => p.map((x, c) => Math.floor(x / cell) + d[c]).join(',');
+    for (const w of want) { const k = at(w.p, [0, 0, 0]); if (!grid.has(k)) grid.set(k, []); grid.get(k).push(w); }
+    const nearest = (p) => {
+      let best = null, bd = 1e-6;
+      for (let dx = -1; dx <= 1; ++dx) for (let dy = -1; dy <= 1; ++dy) for (let dz = -1; dz <= 1; ++dz)
+        for (const w of grid.get(at(p, [dx, dy, dz])) || []) {
+          const d = Math.hypot(w.p[0] - p[0], w.p[1] - p[1], w.p[2] - p[2]);
+          if (d <= bd) { bd = d; best = w; }
+        }
+      return best;
+    };
+    let worstUv = 0, worstColor = 0, missing = 0;
+    for (let k = 0; k < got.position.length / 3; ++k) {
+      const w = nearest(got.position.slice(3 * k, 3 * k + 3));
+      if (!w || !w.uv || !w.color) { ++missing; continue; }
+      worstUv = Math.max(worstUv, Math.abs(w.uv[0] - got.uv[2 * k]), Math.abs(w.uv[1] - got.uv[2 * k + 1]));
+      for (let c = 0; c < 3; ++c) worstColor = Math.max(worstColor, Math.abs(w.color[c] - got.color[4 * k + c]));
+    }
+    check(missing === 0 && worstUv <= 1e-6 && worstColor <= 1e-6,
+      `textured plane, N = ${N}: shader uv within ${worstUv.toExponential(2)} and colours within ${worstColor.toExponential(2)} of tessellate's (bound 1e-6; ${missing} points unmatched)`);
+  }
+  // The texture, the right way up: from the front (+Z toward the viewer, +Y up), each quadrant's
+  // centre is drawn in that quadrant's colour (times the vertex colour, lit).
+  const dominant = { red: (c) => c[0] > 2 * c[1] && c[0] > 2 * c[2], green: (c) => c[1] > 2 * c[0] && c[1] > 2 * c[2],
+    blue: (c) => c[2] > 2 * c[0] && c[2] > 2 * c[1], yellow: (c) => c[0] > 2 * c[2] && c[1] > 2 * c[2] };
+  for (const mode of ['pn', 'input']) {
+  await tab.evaluate((m) => window.pnsimpView.setView({ mode: m, N: 6, wire: false, heat: false, look: true, render: { view: 'front', width: 400, height: 400 } }), mode);
+  await tab.screenshot({ path: path.join(work, `plane-textured-${mode}.png`) });
+  for (const [name, uv] of [['red', [0.25, 0.25]], ['green', [0.75, 0.25]], ['blue', [0.25, 0.75]], ['yellow', [0.75, 0.75]]]) {
+    const colour = await tab.evaluate((p) => {
+      const [x, y] = window.pnsimpView.project(p);
+      const c = document.getElementById('view'), g = c.getContext('webgl2'), px = new Uint8Array(4);
+      g.readPixels(Math.round(x), c.height - 1 - Math.round(y), 1, 1, g.RGBA, g.UNSIGNED_BYTE, px);
+      return Array.from(px.slice(0, 3));
+    }, [uv[0], uv[1], 0.15 * Math.sin(Math.PI * uv[0]) * Math.sin(Math.PI * uv[1])]);
+    check(dominant[name](colour), `textured plane, ${mode === 'pn' ? 'PN surface' : 'input'}: uv (${uv}) is drawn ${name} (${colour})`);
+  }
+  }
+  await tab.evaluate(() => window.pnsimpView.setView({ render: null }));
   await tab.evaluate(() => window.pnsimpView.setView({ mode: 'side', N: 6 }));
   await tab.screenshot({ path: path.join(work, 'box-side.png') });
   check(errors.length === 0, `no console error after every view${errors.length ? ': ' + errors.join(' | ') : ''}`);
