@@ -423,5 +423,47 @@ TEST(AttributeIO, ObjMaterialsAndTexturesBecomeGltfMaterials) {
     }
 }
 
+// read_material_looks: what a viewer draws of each material, from an OBJ's library and from
+// the glTF written from it, in the order of the mesh's materials.
+TEST(AttributeIO, MaterialLooksComeFromTheLibraryOrTheGltfWithTheirTextureBytes) {
+    test::TempDir tmp;
+    const std::string png = "\x89PNG\r\n\x1a\nnot really an image", gif = "GIF89a...";
+    test::write_text(tmp.file("tex.png"), png);
+    test::write_text(tmp.file("tex.gif"), gif);
+    test::write_text(tmp.file("m.mtl"), "newmtl painted\nKd 0.5 0.25 1\nd 0.75\nmap_Kd tex.png\nnewmtl gif\nKd 1 0 0\nmap_Kd tex.gif\n");
+    test::write_text(tmp.file("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                        "usemtl gif\nf 1/1 2/2 3/3\nusemtl painted\nf 1/1 3/3 4/4\nusemtl undefined\nf 1/1 2/2 4/4\n");
+    const TriangleMesh m = read_mesh(tmp.file("m.obj")).mesh;
+    ASSERT_EQ(m.materials, (std::vector<std::string>{"gif", "painted", "undefined"}));
+    const MaterialLooks obj = read_material_looks(tmp.file("m.obj"), m);
+    ASSERT_EQ(obj.looks.size(), 3u);
+    EXPECT_EQ(obj.looks[1].name, "painted");
+    EXPECT_EQ(obj.looks[1].color, (std::array<double, 4>{0.5, 0.25, 1, 0.75}));
+    EXPECT_EQ(obj.looks[1].image, png);
+    EXPECT_EQ(obj.looks[1].mime_type, "image/png");
+    EXPECT_EQ(obj.looks[0].color, (std::array<double, 4>{1, 0, 0, 1}));
+    EXPECT_TRUE(obj.looks[0].image.empty()) << "a GIF is no PNG or JPEG";
+    ASSERT_EQ(obj.problems.size(), 1u);
+    EXPECT_NE(obj.problems[0].find("tex.gif is neither PNG nor JPEG"), std::string::npos) << obj.problems[0];
+    EXPECT_EQ(obj.looks[2].color, (std::array<double, 4>{1, 1, 1, 1})) << "no definition: white";
+    // The GLB written from it embeds the PNG: its look carries the same bytes.
+    write_mesh(tmp.file("a.glb"), m, {});
+    const TriangleMesh g = read_mesh(tmp.file("a.glb")).mesh;
+    const MaterialLooks glb = read_material_looks(tmp.file("a.glb"), g);
+    ASSERT_EQ(glb.looks.size(), g.materials.size());
+    bool found = false;
+    for (const MaterialLook& l : glb.looks)
+        if (l.name == "painted") {
+            found = true;
+            EXPECT_EQ(l.color, (std::array<double, 4>{0.5, 0.25, 1, 0.75}));
+            EXPECT_EQ(l.image, png);
+            EXPECT_EQ(l.mime_type, "image/png");
+        }
+    EXPECT_TRUE(found);
+    // A mesh format without materials gives none.
+    write_mesh(tmp.file("p.ply"), shapes::icosphere(1));
+    EXPECT_TRUE(read_material_looks(tmp.file("p.ply"), read_mesh(tmp.file("p.ply")).mesh).looks.empty());
+}
+
 }  // namespace
 }  // namespace pnsimp
