@@ -170,6 +170,23 @@ void main() {
   gl_Position = u_matrix * vec4(p, 1.0);
 }`;
 
+  // Both surfaces' colour: a plain colour, or a material's look (base colour × texture × vertex
+  // colour, all linear; textures are uploaded as sRGB and so sampled linear), lit with a
+  // headlight, then shown in sRGB. A mesh without vertex colours passes white.
+  const shadingGlsl = `
+uniform vec3 u_eye;
+uniform vec3 u_color;
+uniform int u_look, u_hasTexture;
+uniform vec4 u_baseColor;
+uniform sampler2D u_texture;
+vec3 lit(vec3 n, vec3 position, vec2 uv, vec4 vertexColor) {
+  float d = abs(dot(n, normalize(u_eye - position)));
+  if (u_look == 0) return u_color * (0.25 + 0.75 * d);
+  vec4 a = u_baseColor * vertexColor;
+  if (u_hasTexture == 1) a *= texture(u_texture, uv);
+  return pow(a.rgb * (0.25 + 0.75 * d), vec3(1.0 / 2.2));
+}`;
+
   const pnFragmentShader = `#version 300 es
 precision highp float;
 in vec3 v_position;
@@ -177,28 +194,13 @@ in vec3 v_normal;
 in vec3 v_bary;
 in vec2 v_uv;
 in vec4 v_color;
-uniform vec3 u_eye;
-uniform vec3 u_color;
 uniform float u_wire;
-uniform int u_look;          // 1: the material's look (base colour, texture, vertex colours)
-uniform vec4 u_baseColor;
-uniform int u_hasTexture, u_hasColors;
-uniform sampler2D u_texture;
 uniform int u_shading;  // 0: lit; 1: RGB = (n + 1) / 2, unlit (as pnsimp render --color normals --no-lighting)
 out vec4 colour;
+${shadingGlsl}
 void main() {
   vec3 n = normalize(v_normal);
-  vec3 l = normalize(u_eye - v_position);
-  float d = abs(dot(n, l));
-  vec3 albedo = u_color;
-  if (u_look == 1) {
-    vec4 a = u_baseColor;
-    if (u_hasTexture == 1) a *= texture(u_texture, v_uv);
-    if (u_hasColors == 1) a *= v_color;
-    albedo = a.rgb;
-  }
-  vec3 c = u_shading == 1 ? 0.5 * (n + 1.0) : albedo * (0.25 + 0.75 * d);
-  if (u_look == 1 && u_shading == 0) c = pow(c, vec3(1.0 / 2.2));  // linear colours and textures, shown in sRGB
+  vec3 c = u_shading == 1 ? 0.5 * (n + 1.0) : lit(n, v_position, v_uv, v_color);
   // The base's edges on the curved surface: where a barycentric coordinate is near 0.
   vec3 width = fwidth(v_bary);
   vec3 near = smoothstep(vec3(0.0), 1.5 * width, v_bary);
@@ -233,27 +235,17 @@ in vec3 v_position;
 in float v_heat;
 in vec2 v_uv;
 in vec4 v_color;
-uniform vec3 u_eye;
-uniform vec3 u_color;
 uniform float u_useHeat;
-uniform int u_look, u_hasTexture;
-uniform vec4 u_baseColor;
-uniform sampler2D u_texture;
 out vec4 colour;
+${shadingGlsl}
 vec3 heat(float x) {  // blue (0) - green - red (max), as measure --per-vertex colours
   return vec3(clamp(2.0 * x - 1.0, 0.0, 1.0), 1.0 - abs(2.0 * x - 1.0), clamp(1.0 - 2.0 * x, 0.0, 1.0));
 }
 void main() {
   vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));
   float d = abs(dot(n, normalize(u_eye - v_position)));
-  vec3 albedo = u_color;
-  if (u_look == 1) {  // linear colours and textures, shown in sRGB
-    vec4 a = u_baseColor * v_color;
-    if (u_hasTexture == 1) a *= texture(u_texture, v_uv);
-    albedo = pow(a.rgb, vec3(1.0 / 2.2));
-  }
-  vec3 c = mix(albedo, heat(clamp(v_heat, 0.0, 1.0)), u_useHeat);
-  colour = vec4(c * (0.25 + 0.75 * d), 1.0);
+  vec3 c = u_useHeat > 0.5 ? heat(clamp(v_heat, 0.0, 1.0)) * (0.25 + 0.75 * d) : lit(n, v_position, v_uv, v_color);
+  colour = vec4(c, 1.0);
 }`;
 
   const pnProgram = program(pnVertexShader, pnFragmentShader);
@@ -549,7 +541,6 @@ void main() {
     gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_shading'), shading === 'normals' ? 1 : 0);
     const look = ui.look.checked && base.hasLook;
     gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_look'), look ? 1 : 0);
-    gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_hasColors'), base.pn.hasColor ? 1 : 0);
     gl.uniform1i(gl.getUniformLocation(pnProgram, 'u_texture'), 3);
     for (const d of look ? base.draws : [{ faces: base.all, color: [1, 1, 1, 1], texture: null }]) {
       gl.uniform4fv(gl.getUniformLocation(pnProgram, 'u_baseColor'), d.color);

@@ -307,6 +307,7 @@ try {
   // centre is drawn in that quadrant's colour (times the vertex colour, lit).
   const dominant = { red: (c) => c[0] > 2 * c[1] && c[0] > 2 * c[2], green: (c) => c[1] > 2 * c[0] && c[1] > 2 * c[2],
     blue: (c) => c[2] > 2 * c[0] && c[2] > 2 * c[1], yellow: (c) => c[0] > 2 * c[2] && c[1] > 2 * c[2] };
+  const seen = {};
   for (const mode of ['pn', 'input']) {
   await tab.evaluate((m) => window.pnsimpView.setView({ mode: m, N: 6, wire: false, heat: false, look: true, render: { view: 'front', width: 400, height: 400 } }), mode);
   await tab.screenshot({ path: path.join(work, `plane-textured-${mode}.png`) });
@@ -318,8 +319,12 @@ try {
       return Array.from(px.slice(0, 3));
     }, [uv[0], uv[1], 0.15 * Math.sin(Math.PI * uv[0]) * Math.sin(Math.PI * uv[1])]);
     check(dominant[name](colour), `textured plane, ${mode === 'pn' ? 'PN surface' : 'input'}: uv (${uv}) is drawn ${name} (${colour})`);
+    (seen[name] = seen[name] || []).push(colour);
   }
   }
+  // The same look on both: one shading for the input and the PN surface.
+  const apart = Math.max(...Object.values(seen).map(([a, b]) => Math.max(...a.map((x, c) => Math.abs(x - b[c])))));
+  check(apart <= 8, `textured plane: the input and the PN surface drawn alike at the quadrant centres (within ${apart}/255, bound 8)`);
   await tab.evaluate(() => window.pnsimpView.setView({ render: null }));
   await tab.evaluate(() => window.pnsimpView.setView({ mode: 'side', N: 6 }));
   await tab.screenshot({ path: path.join(work, 'box-side.png') });
