@@ -50,16 +50,14 @@
     // Face records: 3 indices and flags, then 16 vec3s (one RGBA texel each).
     const faceInts = new Uint32Array(F * 4);
     const faceTexels = new Float32Array(F * 16 * 4);
-    const positions = [];
     for (let f = 0; f < F; ++f) {
       const o = header.faces.offset + f * fs;
       for (let k = 0; k < 4; ++k) faceInts[4 * f + k] = view.getUint32(o + 4 * k, true);
       for (let k = 0; k < 16; ++k)
         for (let c = 0; c < 3; ++c) faceTexels[64 * f + 4 * k + c] = view.getFloat32(o + 16 + 12 * k + 4 * c, true);
     }
-    for (let v = 0; v < V; ++v) positions.push(vertexTexels[16 * v], vertexTexels[16 * v + 1], vertexTexels[16 * v + 2]);
     return {
-      header, V, F, vertexTexels, faceInts, faceTexels, faceMaterial, positions: new Float32Array(positions),
+      header, V, F, vertexTexels, faceInts, faceTexels, faceMaterial,
       hasUv: at.uv !== undefined, hasColor: at.color !== undefined, materials: header.materials || [],
     };
   }

@@ -12,14 +12,14 @@ namespace pnsimp {
 MaterialLooks read_material_looks(const std::string& path, const TriangleMesh& mesh) {
     MaterialLooks out;
     std::map<std::string, MaterialLook> by_name;
-    std::string ext;
-    if (const std::string e = io::lower_extension(path); e == ".gltf" || e == ".glb" || e == ".gz") {
+    // The format by the name (inside a .gz, the inner name's): only a glTF is read again.
+    const std::string named = io::lower_extension(path) == ".gz" ? std::filesystem::path(path).replace_extension().string() : path;
+    if (const std::string e = io::lower_extension(named); e == ".gltf" || e == ".glb") {
+        std::string ext;
         const std::string data = io::read_file_contents(path, ext);
-        if (ext == ".gltf" || ext == ".glb") {
-            const std::string folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
-            for (MaterialLook& m : io::gltf_material_looks(data, path, folder, ext == ".glb", out.problems))
-                by_name.emplace(m.name, std::move(m));
-        }
+        const std::string folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
+        for (MaterialLook& m : io::gltf_material_looks(data, path, folder, ext == ".glb", out.problems))
+            by_name.emplace(m.name, std::move(m));
     }
     if (!mesh.material_libraries.empty())
         for (const io::MtlMaterial& m : io::read_mtl_files(mesh.material_libraries, out.problems)) {

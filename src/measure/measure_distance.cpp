@@ -128,12 +128,19 @@ SurfaceSamples sample_surface(const TriangleMesh& from, std::size_t n_area, std:
 
 namespace {
 
-// vertex_distances, with between() after each slab of vertices (a cancel point).
-template <class Between>
-std::vector<double> vertex_distances_in_slabs(const TriangleMesh& from, const SurfaceIndex& to, int threads, Between&& between) {
-    std::vector<char> used(from.num_vertices(), 0);
-    for (const Triangle& t : from.triangles)
+// Per vertex: 1 if a face uses it.
+std::vector<char> used_vertices(const TriangleMesh& m) {
+    std::vector<char> used(m.num_vertices(), 0);
+    for (const Triangle& t : m.triangles)
         for (auto v : t) used[v] = 1;
+    return used;
+}
+
+// vertex_distances of the `used` vertices, with between() after each slab of vertices (a cancel
+// point).
+template <class Between>
+std::vector<double> vertex_distances_in_slabs(const TriangleMesh& from, const std::vector<char>& used, const SurfaceIndex& to,
+                                              int threads, Between&& between) {
     std::vector<double> vd(from.num_vertices(), 0.0);
     parallel_ranges_in_slabs(from.num_vertices(), threads, 4096, kChunk, between, [&](std::size_t b, std::size_t en) {
         for (std::size_t i = b; i < en; ++i)
@@ -145,7 +152,7 @@ std::vector<double> vertex_distances_in_slabs(const TriangleMesh& from, const Su
 }  // namespace
 
 std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceIndex& to, int threads) {
-    return vertex_distances_in_slabs(from, to, threads, [] {});
+    return vertex_distances_in_slabs(from, used_vertices(from), to, threads, [] {});
 }
 
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
@@ -177,10 +184,9 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
         }
     }
     // Progress stays at the samples' end while the vertices are measured.
-    std::vector<double> vd = vertex_distances_in_slabs(from, to, o.threads, [&] { report_progress(o.progress, 1.0, "measurement"); });
-    std::vector<char> used(from.num_vertices(), 0);
-    for (const Triangle& t : from.triangles)
-        for (auto v : t) used[v] = 1;
+    const std::vector<char> used = used_vertices(from);
+    std::vector<double> vd =
+        vertex_distances_in_slabs(from, used, to, o.threads, [&] { report_progress(o.progress, 1.0, "measurement"); });
     r.area_samples = n_area;
     r.edge_samples = n_edge;
     r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));

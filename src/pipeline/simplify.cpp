@@ -36,7 +36,7 @@ void repair_stage(TriangleMesh& input, const Config& c, SimplifyReport& report) 
     if (!c.repair) return;
     const auto t = Clock::now();
     RepairOptions o = *c.repair;
-    if (c.progress) o.progress = [&c](double) { return c.progress(0.0); };  // before the collapses: 0
+    o.progress = progress_held_at(c.progress, 0.0);  // before the collapses: 0
     report.repair = repair(input, o);
     report.repaired = true;
     StageReport s;
@@ -260,7 +260,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
                                         targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
     rep.stop = run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
     if (c.progress) {  // the collapses are done: every later stage reports 1 (and sees a cancel)
-        ctx.progress = [&c](double) { return c.progress(1.0); };
+        ctx.progress = progress_held_at(c.progress, 1.0);
         ctx.fit.check.progress = ctx.flat.check.progress = ctx.progress;
     }
     // The engine is gone: its mesh goes before the spatial index is built (the two would

@@ -148,24 +148,34 @@ function diagonalOf(p) {
   for (let i = 0; i < p.length; i += 3) for (let c = 0; c < 3; ++c) { lo[c] = Math.min(lo[c], p[i + c]); hi[c] = Math.max(hi[c], p[i + c]); }
   return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
 }
-// The farthest any point of `a` is from its nearest point of `b` (a grid of cell `cell`; only
-// distances below `cell` are resolved exactly, larger ones come out as Infinity).
-function farthestNearest(a, b, cell) {
-  const key = (x, y, z) => `${Math.floor(x / cell)},${Math.floor(y / cell)},${Math.floor(z / cell)}`;
+// A lookup of the points of `b` (flat x, y, z): nearest(p) gives the index (into b, a multiple
+// of 3) and distance of the nearest point within `cell`, or null (a grid of cell `cell`).
+function pointGrid(b, cell) {
+  const key = (p, d) => `${Math.floor(p[0] / cell) + d[0]},${Math.floor(p[1] / cell) + d[1]},${Math.floor(p[2] / cell) + d[2]}`;
   const grid = new Map();
   for (let i = 0; i < b.length; i += 3) {
-    const k = key(b[i], b[i + 1], b[i + 2]);
+    const k = key([b[i], b[i + 1], b[i + 2]], [0, 0, 0]);
     if (!grid.has(k)) grid.set(k, []);
     grid.get(k).push(i);
   }
+  return (p) => {
+    let best = null;
+    for (let dx = -1; dx <= 1; ++dx) for (let dy = -1; dy <= 1; ++dy) for (let dz = -1; dz <= 1; ++dz)
+      for (const j of grid.get(key(p, [dx, dy, dz])) || []) {
+        const d = Math.hypot(p[0] - b[j], p[1] - b[j + 1], p[2] - b[j + 2]);
+        if (!best || d < best.distance) best = { index: j, distance: d };
+      }
+    return best;
+  };
+}
+// The farthest any point of `a` is from its nearest point of `b` (only distances below `cell` are
+// resolved exactly, larger ones come out as Infinity).
+function farthestNearest(a, b, cell) {
+  const nearest = pointGrid(b, cell);
   let worst = 0;
   for (let i = 0; i < a.length; i += 3) {
-    let best = Infinity;
-    const cx = Math.floor(a[i] / cell), cy = Math.floor(a[i + 1] / cell), cz = Math.floor(a[i + 2] / cell);
-    for (let dx = -1; dx <= 1; ++dx) for (let dy = -1; dy <= 1; ++dy) for (let dz = -1; dz <= 1; ++dz)
-      for (const j of grid.get(`${cx + dx},${cy + dy},${cz + dz}`) || [])
-        best = Math.min(best, Math.hypot(a[i] - b[j], a[i + 1] - b[j + 1], a[i + 2] - b[j + 2]));
-    worst = Math.max(worst, best);
+    const n = nearest([a[i], a[i + 1], a[i + 2]]);
+    worst = Math.max(worst, n ? n.distance : Infinity);
   }
   return worst;
 }
@@ -282,16 +292,10 @@ try {
       return { position: Array.from(r.position), uv: Array.from(r.uv), color: Array.from(r.color) };
     }, N);
     // Each shader point's tessellate vertex: the nearest, within 1e-6 (cells of 1e-4).
-    const cell = 1e-4, grid = new Map(), at = (p, d) => p.map((x, c) => Math.floor(x / cell) + d[c]).join(',');
-    for (const w of want) { const k = at(w.p, [0, 0, 0]); if (!grid.has(k)) grid.set(k, []); grid.get(k).push(w); }
+    const nearestIndex = pointGrid(want.flatMap((w) => w.p), 1e-4);
     const nearest = (p) => {
-      let best = null, bd = 1e-6;
-      for (let dx = -1; dx <= 1; ++dx) for (let dy = -1; dy <= 1; ++dy) for (let dz = -1; dz <= 1; ++dz)
-        for (const w of grid.get(at(p, [dx, dy, dz])) || []) {
-          const d = Math.hypot(w.p[0] - p[0], w.p[1] - p[1], w.p[2] - p[2]);
-          if (d <= bd) { bd = d; best = w; }
-        }
-      return best;
+      const n = nearestIndex(p);
+      return n && n.distance <= 1e-6 ? want[n.index / 3] : null;
     };
     let worstUv = 0, worstColor = 0, missing = 0;
     for (let k = 0; k < got.position.length / 3; ++k) {
