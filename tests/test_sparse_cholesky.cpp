@@ -1,9 +1,11 @@
 // The fit's sparse Cholesky factorization (fit/sparse_cholesky.h): solutions of shifted grid
-// Laplacians against a known x, refusal of an indefinite matrix, a changed pattern, and two
-// threads factorizing at once getting the serial bits (Debian's serial OpenBLAS is not safe for
+// Laplacians against a known x, refusal of an indefinite matrix, a changed pattern, a
+// factorization on the helper thread (with a `between` callback) equal to one without, a cancel
+// leaving the object usable, and two threads factorizing at once getting the serial bits (Debian's serial OpenBLAS is not safe for
 // concurrent callers; without SparseCholesky's lock this test got wrong solutions).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -69,6 +71,45 @@ TEST(SparseCholesky, SolvesShiftedLaplaciansAndRefusesAnIndefiniteOne) {
     ASSERT_TRUE(llt.factorize(A));
     ASSERT_TRUE(llt.solve(A * known_x(A.rows()), x));
     EXPECT_LT((x - known_x(A.rows())).norm() / known_x(A.rows()).norm(), 1e-11);
+}
+
+struct Cancelled {};
+
+TEST(SparseCholesky, AFactorizationWithACallbackEqualsOneWithoutAndACancelLeavesItUsable) {
+    const Matrix A = grid_system(16, 0.01), B = grid_system(16, 0.5);
+    const Eigen::VectorXd b = known_x(A.rows());
+    Eigen::VectorXd inline_x, helper_x;
+    SparseCholesky plain, helped;
+    ASSERT_TRUE(plain.factorize(A));
+    ASSERT_TRUE(plain.solve(b, inline_x));
+    int calls = 0;
+    ASSERT_TRUE(helped.factorize(A, [&] { ++calls; }));
+    ASSERT_TRUE(helped.solve(b, helper_x));
+    EXPECT_GE(calls, 1);  // at least once, after the analysis
+    EXPECT_TRUE(helper_x == inline_x) << "the helper thread computes the same bits";
+
+    // A throw at the first call (before the helper starts) and at the second (while it runs, if
+    // it is still running 50 ms in: C, 32,768 unknowns, takes about 0.1 s) both leave
+    // factorize(); the object then works as if new while the abandoned helper finishes.
+    const Matrix C = grid_system(32, 0.01);
+    for (const int throw_at : {1, 2}) {
+        SparseCholesky llt;
+        int k = 0;
+        bool thrown = false;
+        try {
+            EXPECT_TRUE(llt.factorize(C, [&] {
+                if (++k == throw_at) throw Cancelled{};
+            }));
+        } catch (const Cancelled&) {
+            thrown = true;
+        }
+        EXPECT_TRUE(thrown || throw_at == 2) << "the first call always comes";
+        if (throw_at == 2) std::printf("[ info ] cancel at the second call: %s\n", thrown ? "thrown" : "finished first");
+        Eigen::VectorXd x;
+        ASSERT_TRUE(llt.factorize(B, [] {}));
+        ASSERT_TRUE(llt.solve(B * b, x));
+        EXPECT_LT((x - b).norm() / b.norm(), 1e-11) << throw_at;
+    }
 }
 
 TEST(SparseCholesky, ConcurrentFactorizationsEqualSerialOnes) {

@@ -427,7 +427,7 @@ private:
         // computes its ordering and symbolic factorization once.
         Eigen::VectorXd delta;
         checkpoint();
-        if (!solver_.factorize(H, [&] { checkpoint(); }) || !solver_.solve(-g, delta)) return false;
+        if (!solver_.factorize(std::move(H), [&] { checkpoint(); }) || !solver_.solve(-g, delta)) return false;
         apply(delta, t1, t2, rep);
         return true;
     }

@@ -5,16 +5,24 @@
 // Why the lock: the supernodes are dense BLAS/LAPACK calls, and the BLAS install-deps.sh installs
 // (Debian's libopenblas0-serial, chosen so that the result does not depend on a BLAS thread count)
 // is built without OpenBLAS's USE_LOCKING: its buffer pool is not safe for two callers at once.
-// Two fits factorizing in two threads got wrong solutions (2026-12-18: a 10,648-unknown system,
-// solution off by a norm of up to 60, in 20 of 20 rounds). factorize() and solve() therefore hold
-// one process-wide mutex; the symbolic analysis (ordering) calls no BLAS and runs unlocked.
+// Two fits factorizing in two threads got wrong solutions (a 10,648-unknown system, solution off
+// by a norm of up to 60, in 20 of 20 rounds). factorize() and solve() therefore hold one
+// process-wide mutex; the symbolic analysis (ordering) calls no BLAS and runs unlocked.
 // Other code of the same process that calls that BLAS from another thread at the same time is
 // not covered by this lock.
+//
+// Why a helper thread: one numeric factorization of the largest fit (a 60,000-face base, 150,000
+// unknowns, 1.2·10¹⁰ flops) runs for 1.0–1.4 s in CHOLMOD, which has no cancel point inside.
+// With a `between` callback, the factorization runs on a thread of its own while the caller runs
+// `between` every 50 ms; if `between` throws (a cancel), the caller leaves at once and the helper
+// finishes on its own, on data it shares ownership of, and frees it. Process exit waits for such
+// a helper (an atexit hook), so that it never runs while the BLAS library is being torn down.
 #pragma once
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 #include <functional>
+#include <memory>
 
 namespace pnsimp {
 
@@ -28,17 +36,17 @@ public:
 
     // Factorizes the symmetric H from its upper triangle. The ordering and symbolic factorization
     // are computed again only when H's number of non-zeros changes (the fit's pattern is fixed).
-    // False if H is not positive definite. `between` runs after the analysis (a cancel point:
-    // the analysis and the factorization take up to a second each on a large fit).
-    bool factorize(const Matrix& H, const std::function<void()>& between = {});
+    // False if H is not positive definite. `between`, if given, runs after the analysis and then
+    // every 50 ms on the calling thread while the factorization runs on a helper thread; what it
+    // throws leaves factorize() at once (see above), and the object is then as if new.
+    bool factorize(Matrix H, const std::function<void()>& between = {});
     // x = H⁻¹ b with the last factorization; false on failure or when x is not finite.
     bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 
 private:
-    // Supernodal: dense BLAS on the supernodes. On a 40k-face base (99,855 unknowns) one
-    // factorization took 4.7 s with Eigen's SimplicialLDLT and 0.6 s here (serial OpenBLAS).
-    Eigen::CholmodSupernodalLLT<Matrix, Eigen::Upper> llt_;
-    Eigen::Index analyzed_nonzeros_ = -1;
+    // What a factorization reads and writes, owned jointly by this object and a helper thread.
+    struct State;
+    std::shared_ptr<State> state_;
 };
 
 }  // namespace pnsimp
