@@ -3,9 +3,11 @@
 # interpreter per point runs simplify (a generated torus, default options) or measure, and gets
 # SIGINT at each of several delays. Since the signal is seen at the next progress point, the
 # longest interval between two progress calls over a whole call bounds the wait wherever the
-# signal comes: that is measured first, by one uninterrupted run of each call. Debian's python3
+# signal comes: that is measured first, by one uninterrupted run of each call. Then the time to
+# the KeyboardInterrupt, and to the process's exit (which also waits for a fit's factorization
+# that the cancel left running: sparse_cholesky.h). Debian's python3
 # (it sees python3-numpy); the module from the build tree:
-#   PYTHONPATH=build/python /usr/bin/python3 bench/python-interrupt.py [--faces 1000000]
+#   PYTHONPATH=build/python /usr/bin/python3 bench/python-interrupt.py [--faces 1000000] [--target F]
 import argparse
 import os
 import platform
@@ -16,7 +18,7 @@ import time
 
 CHILD = """
 import sys, time, pnsimp
-what, nu = sys.argv[1], int(sys.argv[2])
+what, nu, target = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 a = pnsimp.shapes.torus(nu, nu // 2)
 b = pnsimp.shapes.torus(nu - 8, nu // 2 - 4)
 print("started", flush=True)
@@ -28,10 +30,11 @@ def watch(fraction):
         longest[0], longest[1] = now - longest[2], longest[2] - t
     longest[2] = now
     return True
-progress = watch if len(sys.argv) > 3 else None
+progress = watch if len(sys.argv) > 4 else None
 try:
     if what == "simplify":
-        pnsimp.simplify(a, ratio=0.01, progress=progress)
+        if target: pnsimp.simplify(a, faces=target, progress=progress)
+        else: pnsimp.simplify(a, ratio=0.01, progress=progress)
     else:
         pnsimp.measure(a, b, samples=20 * a.num_faces, progress=progress)
     watch(1.0)
@@ -41,19 +44,22 @@ except KeyboardInterrupt:
 """
 
 
-def one(what, nu, delay):
-    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(nu)], stdout=subprocess.PIPE, text=True)
+def one(what, nu, target, delay):
+    """The outcome, the seconds from SIGINT to KeyboardInterrupt in the child, and to its exit."""
+    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(nu), str(target)], stdout=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "started"
     time.sleep(delay)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out = p.stdout.read().split()
+    out = p.stdout.readline().split()
+    raised = time.perf_counter() - sent
+    p.stdout.read()
     p.wait()
-    return out[0], time.perf_counter() - sent
+    return out[0], raised, time.perf_counter() - sent
 
 
-def longest_interval(what, nu):
-    out = subprocess.run([sys.executable, "-c", CHILD, what, str(nu), "watch"], capture_output=True, text=True,
+def longest_interval(what, nu, target):
+    out = subprocess.run([sys.executable, "-c", CHILD, what, str(nu), str(target), "watch"], capture_output=True, text=True,
                          check=True).stdout.split()
     return float(out[2]), float(out[3]), float(out[4])  # call's time, longest interval, its start
 
@@ -61,19 +67,22 @@ def longest_interval(what, nu):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--faces", type=int, default=1_000_000, help="faces of the generated torus (about)")
+    ap.add_argument("--target", type=int, default=0,
+                    help="simplify to this many faces (default: 1 %%); 60000, the fit's largest base, has its largest factorization")
     ap.add_argument("--delays", default="0.2,0.5,1,2,4,8,16", help="seconds into the call, comma-separated")
     a = ap.parse_args()
     nu = int((a.faces) ** 0.5)  # torus(nu, nu/2) has nu² faces
-    print(f"machine: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; torus of {nu * nu} faces")
+    print(f"machine: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; torus of {nu * nu} faces"
+          f" simplified to {a.target or '1 %'}{' faces' if a.target else ''}")
     print(f"{'call':<9} {'whole call s':>12} {'longest interval between progress calls s':>42} {'from s':>7}")
     for what in ("simplify", "measure"):
-        whole, gap, at = longest_interval(what, nu)
+        whole, gap, at = longest_interval(what, nu, a.target)
         print(f"{what:<9} {whole:>12.2f} {gap:>42.3f} {at:>7.2f}", flush=True)
-    print(f"{'call':<9} {'SIGINT at s':>11} {'outcome':<12} {'exit after s':>12}")
+    print(f"{'call':<9} {'SIGINT at s':>11} {'outcome':<12} {'raised after s':>14} {'exit after s':>12}")
     for what in ("simplify", "measure"):
         for d in (float(x) for x in a.delays.split(",")):
-            outcome, latency = one(what, nu, d)
-            print(f"{what:<9} {d:>11.1f} {outcome:<12} {latency:>12.3f}", flush=True)
+            outcome, raised, exited = one(what, nu, a.target, d)
+            print(f"{what:<9} {d:>11.1f} {outcome:<12} {raised:>14.3f} {exited:>12.3f}", flush=True)
 
 
 if __name__ == "__main__":

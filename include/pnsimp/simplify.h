@@ -92,9 +92,8 @@ struct SimplifyOptions {
     /// Called from the calling thread with 0 between and within the set-up's steps (repair, the
     /// engine's mesh, costs and queue), the fraction of the collapses done (every 1 % and at least
     /// every quarter second), then 1 between and within the later stages (fit, candidates,
-    /// measurement): on 4M faces at most 0.97 s apart, with a 60,000-face base 1.3 s (one sparse
-    /// factorization of the fit; docs/python.md); return false to cancel
-    /// (simplify then throws Error(Cancelled)).
+    /// measurement): on 4M faces at most 0.74 s apart, with a 60,000-face base 0.51 s
+    /// (docs/python.md); return false to cancel (simplify then throws Error(Cancelled)).
     std::function<bool(double)> progress;
 };
 
