@@ -104,6 +104,18 @@ if t:
     rate = t["out_triangles_per_s"]
     out.append(f"| `tessellate` ≥ 50 M output triangles/s per core | {rate / 1e6:.1f} M/s (1 core, reused buffers) | "
                f"{'yes' if rate >= 50e6 else 'no'} |")
+bounded = os.path.join(res, "max_error.txt")
+bounded_rows = []
+if os.path.exists(bounded):
+    for line in open(bounded):
+        cols = [c.split() for c in line.split("|")]
+        if len(cols) >= 4 and len(cols[0]) == 2 and cols[3] and cols[3][0] != "ratio":
+            bounded_rows.append((cols[0][0], cols[0][1], float(cols[3][0])))
+if bounded_rows:
+    worst = max(bounded_rows, key=lambda r: r[2])
+    out.append(f"| `--max-error E` ≤ 3× the time of a run to the face count it finds | "
+               f"{min(r[2] for r in bounded_rows):.1f}–{worst[2]:.1f}× (worst: {short(worst[0])}, E = {worst[1]}) | "
+               f"{'yes' if worst[2] <= 3 else 'no'} |")
 ms = kernel("BM_MeasureSamples/2/")
 if ms:
     rate = ms["samples_per_s"]
@@ -152,6 +164,13 @@ try:
     out += ["## Time per input face", "", "![time per input face](img/time_per_face.png)", ""]
 except ImportError:
     out += ["(matplotlib is not installed: no plot.)", ""]
+
+if bounded_rows:
+    out += ["## The error-bounded search", "",
+            "`bash bench/max-error.sh build/pnsimp`: `simplify IN -o OUT --max-error E` (E a fraction of the "
+            "diagonal; defaults, output measured, as a user runs it) against `simplify IN -o OUT --faces K` with the "
+            "K it found, each timed once; `probes` is the number of outputs the search placed, fitted and measured. "
+            "Its first line names the machine and the commit.", "", "```", open(bounded).read().rstrip(), "```", ""]
 
 profile = os.path.join(res, "profile_default.txt")
 if os.path.exists(profile):

@@ -48,4 +48,6 @@ for m in qem pn; do
   done
 done
 echo "]" >> bench/results/memory.json
+echo "== the error-bounded search against a run to the faces it finds =="
+PNSIMP_DATA="$DATA" bash bench/max-error.sh build/pnsimp | tee bench/results/max_error.txt
 "$PY" bench/make_performance.py bench/results docs
