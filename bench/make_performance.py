@@ -180,6 +180,10 @@ if os.path.exists(profile):
             "(`collapse` sums every engine: the PN base's, flat QEM's reference and the candidates'; `not_kept` is the "
             "time of stages whose result was not used), and the functions with the most samples (self time). "
             "Its first line names the machine and the commit.", "", "```", open(profile).read().rstrip(), "```", ""]
+    before = os.path.join(res, "profile_default_before.txt")
+    if os.path.exists(before):
+        out += ["Before the speed work (closest points through CGAL's AABB tree; bench/results/profile_default_before.txt):",
+                "", "```", open(before).read().rstrip(), "```", ""]
 
 open(os.path.join(docs, "performance.md"), "w").write("\n".join(out) + "\n")
 print("\n".join(out[:60]))
