@@ -1,8 +1,9 @@
 // The fit's sparse Cholesky factorization (fit/sparse_cholesky.h): solutions of shifted grid
 // Laplacians against a known x, refusal of an indefinite matrix, a changed pattern, a
 // factorization on the helper thread (with a `between` callback) equal to one without, a cancel
-// leaving the object usable, and two threads factorizing at once getting the serial bits (Debian's serial OpenBLAS is not safe for
-// concurrent callers; without SparseCholesky's lock this test got wrong solutions).
+// leaving the object usable, and two threads factorizing at once getting the serial bits
+// (Debian's serial OpenBLAS is not safe for concurrent callers; without SparseCholesky's lock
+// this test got wrong solutions).
 #include <gtest/gtest.h>
 
 #include <cstdio>
