@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <vector>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
@@ -375,4 +377,80 @@ TEST(MeshIO, CliTessellateWritesExactCounts) {
     EXPECT_EQ(t.mesh.num_faces(), 80u * 16u);
     EXPECT_EQ(t.mesh.num_vertices(), 42u + 120u * 3u + 80u * 3u);
     EXPECT_TRUE(t.report.file_normals);
+}
+
+// Progress and cancel points of reading and writing: a writer reports every 65,536 records (so
+// exactly floor(records / 65,536) times, with a rising share of them) and then before each 32 MiB
+// it writes, a reader through its lines or records; a cancel throws Error(Cancelled), and a cancelled write leaves an existing
+// file as it was and no temporary file beside it.
+TEST(MeshIO, ReadAndWriteReportProgressAndStopWhenAsked) {
+    TempDir tmp;
+    const TriangleMesh m = shapes::torus(300, 300, 1.0, 0.3);  // 90,000 vertices with normals, 180,000 faces
+    ASSERT_EQ(m.num_vertices(), 90000u);
+    struct Case {
+        const char* name;
+        bool ascii;
+        std::size_t records;
+    } cases[] = {
+        {"big.obj", false, 90000 + 90000 + 180000},  // v, vn, f
+        {"big.off", false, 90000 + 180000},
+        {"big.ply", false, 90000 + 180000},
+        {"big_ascii.ply", true, 90000 + 180000},
+        {"big.stl", false, 180000},
+        {"big_ascii.stl", true, 180000},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const std::string path = tmp.file(c.name);
+        std::vector<double> seen;
+        WriteOptions o;
+        o.ascii = c.ascii;
+        o.progress = [&](double f) {
+            seen.push_back(f);
+            return true;
+        };
+        write_mesh(path, m, o);
+        // Then 1 before each 32 MiB of the file written.
+        const std::size_t formatted = c.records / 65536, slabs = (pnsimp::test::read_text(path).size() >> 25) + 1;
+        ASSERT_EQ(seen.size(), formatted + slabs);
+        for (std::size_t k = 0; k < formatted; ++k) EXPECT_DOUBLE_EQ(seen[k], double(65536 * (k + 1)) / double(c.records));
+        for (std::size_t k = formatted; k < seen.size(); ++k) EXPECT_EQ(seen[k], 1.0);
+
+        seen.clear();
+        const ReadResult r = read_mesh(path, [&](double f) {
+            seen.push_back(f);
+            return true;
+        });
+        EXPECT_EQ(r.mesh.num_faces(), m.num_faces());
+        ASSERT_GE(seen.size(), 4u);  // 0 before and after decompression, then at least two in the data
+        EXPECT_EQ(seen[0], 0.0);
+        for (std::size_t k = 1; k < seen.size(); ++k) {
+            EXPECT_GE(seen[k], seen[k - 1]);
+            EXPECT_LE(seen[k], 1.0);
+        }
+        EXPECT_GT(seen.back(), 0.5);
+
+        const std::string before = pnsimp::test::read_text(path);
+        int calls = 0;
+        o.progress = [&](double) { return ++calls < 2; };
+        try {
+            write_mesh(path, m, o);
+            ADD_FAILURE() << "the write was not cancelled";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        }
+        EXPECT_EQ(calls, 2);
+        EXPECT_TRUE(pnsimp::test::read_text(path) == before) << "a cancelled write changed the file";
+        calls = 0;
+        try {
+            read_mesh(path, [&](double) { return ++calls < 3; });
+            ADD_FAILURE() << "the read was not cancelled";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        }
+        EXPECT_EQ(calls, 3);
+    }
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(tmp.file(""))) ++files;
+    EXPECT_EQ(files, std::size(cases)) << "no temporary file is left beside the outputs";
 }

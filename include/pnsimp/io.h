@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -40,11 +41,15 @@ struct ReadResult {
 /// Throws Error: Io (cannot open/read), Unsupported (extension or format feature), Parse
 /// (malformed or truncated: the message names the file and the line or element), InvalidMesh
 /// (NaN/Inf coordinate, index out of range or negative, face with < 3 corners, no face at all).
-ReadResult read_mesh(const std::string& path);
+/// `progress`, if set, is called on the calling thread with 0 between slabs of the file's bytes
+/// and of decompression, then with the fraction of the file parsed every 65,536 lines or records
+/// (OBJ, OFF, PLY, STL); returning false cancels (Error(Cancelled)).
+ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress = {});
 
 /// The same from bytes in memory: `name` picks the format by its extension (as for read_mesh)
 /// and names the data in messages; a .gltf's external buffers resolve against its folder.
-ReadResult read_mesh_from_memory(std::string_view data, const std::string& name);
+ReadResult read_mesh_from_memory(std::string_view data, const std::string& name,
+                                 const std::function<bool(double)>& progress = {});
 
 /// A named float per vertex, written as a PLY vertex property (other formats ignore it).
 struct VertexProperty {
@@ -57,6 +62,11 @@ struct WriteOptions {
     bool write_normals = true;   ///< write mesh.normals where the format has normals
     std::vector<VertexProperty> vertex_properties;                ///< PLY only
     std::vector<std::array<std::uint8_t, 3>> vertex_colors;       ///< PLY only: empty or #V RGB
+    /// Called on the calling thread with the share of the records formatted, every 65,536 of
+    /// them (OBJ, OFF, PLY, STL), then with 1 between slabs of compression and of the file's
+    /// bytes; returning false cancels (Error(Cancelled)): the temporary file is removed, and an
+    /// existing file at the path stays as it was.
+    std::function<bool(double)> progress;
 };
 
 /// What a writer could not put in its format, one line each ("vertex colours (.stl has none)").

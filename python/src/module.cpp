@@ -195,39 +195,42 @@ views of the mesh's memory, not copies.)")
                         }))
         .def("__repr__", [](const Result& r) { return "<pnsimp.Result " + std::string(py::repr(r.mesh)) + ">"; });
 
-    m.def("read", [](const py::object& path) {
+    m.def("read", [](const py::object& path, const py::object& progress) {
             const std::string p = path_argument(path, "read");
-            ReadResult r;
-            {
-                py::gil_scoped_release released;
-                r = read_mesh(p);
-            }
+            require_callable(progress, "read");
+            Call call(progress);
+            const auto callback = call.callback();
+            ReadResult r = call.run([&] { return read_mesh(p, callback); });
             warn_each(r.report.dropped, p, "not kept");
             return wrap(std::move(r.mesh));
-        }, py::arg("path"), R"(Reads a mesh: .obj .ply .off .stl .gltf .glb, each optionally .gz (by extension).
+        }, py::arg("path"), py::arg("progress") = py::none(),
+        R"(Reads a mesh: .obj .ply .off .stl .gltf .glb, each optionally .gz (by extension).
 
 Keeps normals, uvs, colours, materials and groups the file carries; what it cannot keep is named
 in a UserWarning. A glTF gives every triangle of its default scene in one mesh, node transforms
 applied. Raises pnsimp.Error naming the file (and the line or element) for a missing, malformed
-or unsupported file.)");
+or unsupported file. progress=callable(fraction): the share of the file parsed, every 65,536
+lines or records; returning False cancels (pnsimp.Error, kind 'cancelled'). Ctrl-C raises
+KeyboardInterrupt there.)");
 
-    m.def("write", [](const py::object& path, const py::object& mesh, const py::object& ascii) {
+    m.def("write", [](const py::object& path, const py::object& mesh, const py::object& ascii, const py::object& progress) {
             const std::string p = path_argument(path, "write");
             const auto mh = mesh_argument(mesh, "write");
             WriteOptions w;
             w.ascii = bool_argument(ascii, "write", "ascii", false);
-            WriteReport r;
-            {
-                py::gil_scoped_release released;
-                r = write_mesh(p, mh->mesh, w);
-            }
+            require_callable(progress, "write");
+            Call call(progress);
+            w.progress = call.callback();
+            const WriteReport r = call.run([&] { return write_mesh(p, mh->mesh, w); });
             warn_each(r.not_written, p, "not written");
-        }, py::arg("path"), py::arg("mesh"), py::arg("ascii") = false,
+        }, py::arg("path"), py::arg("mesh"), py::arg("ascii") = false, py::arg("progress") = py::none(),
         R"(Writes a mesh by extension: .obj .ply .off .stl .gltf .glb, each optionally .gz.
 
 What the format cannot hold (uv in STL, ...) is named in a UserWarning. The file is written to a
 temporary name and renamed when complete: a failure leaves no partial file and the old file
-as it was. ascii: PLY and STL as text. Raises pnsimp.Error naming the file.)");
+as it was. ascii: PLY and STL as text. Raises pnsimp.Error naming the file.
+progress=callable(fraction): the share of the records formatted, every 65,536 of them; returning
+False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.)");
 
     m.def("simplify", [](const py::object& mesh, const py::object& faces, const py::object& ratio, const py::object& vertices,
                          const py::object& max_error, const py::object& metric, const py::object& quality,

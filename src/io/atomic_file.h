@@ -1,13 +1,15 @@
 // Files written whole or not at all (internal; the CLI's interrupt handler uses the prefix).
 #pragma once
+#include <functional>
 #include <string>
 
 namespace pnsimp {
 
 /// Writes bytes to `path` through a temporary file in the same folder and a rename, so that a
 /// failure never leaves a partial file nor touches an existing one. Every writer uses it.
-/// Throws Error(Io) naming the path.
-void write_file_atomically(const std::string& path, const std::string& bytes);
+/// `progress`, if set, is called with 1 between slabs of 32 MiB: a cancel point (what it throws
+/// removes the temporary file). Throws Error(Io) naming the path.
+void write_file_atomically(const std::string& path, const std::string& bytes, const std::function<bool(double)>& progress = {});
 
 /// Every temporary file this process makes for `path` starts with this (same folder, hidden,
 /// with the process id): an interrupted program removes them by this prefix.

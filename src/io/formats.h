@@ -4,12 +4,14 @@
 #include <array>
 #include <cctype>
 #include <filesystem>
+#include <functional>
 #include <utility>
 #include <vector>
 #include <string>
 #include <string_view>
 
 #include "pnsimp/io.h"
+#include "util/progress_check.h"
 
 namespace pnsimp::io {
 
@@ -21,13 +23,32 @@ inline std::string lower_extension(const std::string& path) {
     return ext;
 }
 
+/// `progress` as read_mesh's (a cancel point every 65,536 lines or records).
+using ReadProgress = std::function<bool(double)>;
 /// `base_dir` resolves the material libraries an OBJ names.
-ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir);
-ReadResult read_off(std::string_view data, const std::string& source);
-ReadResult read_ply(std::string_view data, const std::string& source);
-ReadResult read_stl(std::string_view data, const std::string& source);
+ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
+                    const ReadProgress& progress = {});
+ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress = {});
+ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress = {});
+ReadResult read_stl(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);
+
+/// The cancel points of a writer's loops: item() once per vertex, face or other record written,
+/// and every 65,536 items WriteOptions::progress gets the share of `total` done (a cancel throws
+/// Error(Cancelled) before any byte reaches the disk).
+class WriteCheckpoints {
+public:
+    WriteCheckpoints(const WriteOptions& o, std::size_t total) : progress_(o.progress), total_(double(total ? total : 1)) {}
+    void item() {
+        if ((++done_ & 0xFFFF) == 0 && progress_) report_progress(progress_, double(done_) / total_, "writing");
+    }
+
+private:
+    const std::function<bool(double)>& progress_;
+    double total_;
+    std::size_t done_ = 0;
+};
 
 /// `output_dir`: the folder the file goes to, from which its material libraries are named.
 std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, const std::string& output_dir);

@@ -13,6 +13,7 @@
 
 #include "io/formats.h"
 #include "io/atomic_file.h"
+#include "util/progress_check.h"
 #include "pnsimp/errors.h"
 
 namespace pnsimp {
@@ -32,7 +33,11 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 // Largest decompressed size accepted: a guard against gzip bombs (documented in the README).
 constexpr std::size_t kMaxInflated = std::size_t(8) << 30;
 
-std::string read_whole_file(const std::string& path) {
+// Long reads, writes and (de)compressions go in slabs of this size with a cancel point between
+// them: about 0.1 s each on this project's machine.
+constexpr std::size_t kIoSlab = std::size_t(32) << 20;
+
+std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress = {}) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a mesh file");
     std::ifstream in(path, std::ios::binary);
@@ -41,18 +46,27 @@ std::string read_whole_file(const std::string& path) {
     in.seekg(0, std::ios::end);
     const auto size = in.tellg();
     if (size < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
-    data.resize(std::size_t(size));
+    // Reserved, then grown a slab at a time: resizing it whole at once would clear every byte
+    // first, a long step with no cancel point on a large file.
+    const auto total = std::size_t(size);
+    data.reserve(total);
     in.seekg(0);
-    in.read(data.data(), size);
-    if (!in) throw Error(ErrorKind::Io, path + ": read failed");
+    for (std::size_t done = 0; done < total; done += kIoSlab) {
+        report_progress(progress, 0, "reading");
+        const std::size_t n = std::min(kIoSlab, total - done);
+        data.resize(done + n);
+        in.read(data.data() + done, std::streamsize(n));
+        if (!in) throw Error(ErrorKind::Io, path + ": read failed");
+    }
     return data;
 }
 
-std::string gunzip(const std::string& data, const std::string& path) {
+std::string gunzip(const std::string& data, const std::string& path, const std::function<bool(double)>& progress = {}) {
     z_stream zs{};
     if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
     std::string out;
-    out.resize(std::max<std::size_t>(data.size() * 4, 1 << 16));
+    // Reserved, and grown a slab at a time (each with a cancel point) rather than cleared whole.
+    out.reserve(std::max<std::size_t>(data.size() * 4, 1 << 16));
     zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
     zs.avail_in = uInt(data.size());
     int rc = Z_OK;
@@ -63,11 +77,17 @@ std::string gunzip(const std::string& data, const std::string& path) {
                 inflateEnd(&zs);
                 throw Error(ErrorKind::Parse, path + ": decompresses to more than 8 GiB; refused");
             }
-            out.resize(std::min(out.size() * 2, kMaxInflated));
+            out.resize(std::min(out.size() + kIoSlab, kMaxInflated));
         }
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        zs.avail_out = uInt(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        zs.avail_out = uInt(std::min<std::size_t>(out.size() - produced, kIoSlab));
         const uInt before = zs.avail_out;
+        try {
+            report_progress(progress, 0, "reading");
+        } catch (...) {
+            inflateEnd(&zs);
+            throw;
+        }
         rc = inflate(&zs, Z_NO_FLUSH);
         produced += before - zs.avail_out;
         if (rc == Z_STREAM_END) {
@@ -93,16 +113,31 @@ std::string gunzip(const std::string& data, const std::string& path) {
     return out;
 }
 
-std::string gzip(const std::string& data) {
+// The input goes in in slabs (deflate's output is the same however its input is cut), each with a
+// cancel point; the output buffer holds the whole of deflateBound, so no call runs out of room.
+std::string gzip(const std::string& data, const std::function<bool(double)>& progress) {
     z_stream zs{};
     deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
     std::string out;
     out.resize(deflateBound(&zs, uLong(data.size())) + 64);
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-    zs.avail_in = uInt(data.size());
     zs.next_out = reinterpret_cast<Bytef*>(out.data());
     zs.avail_out = uInt(out.size());
-    deflate(&zs, Z_FINISH);
+    const std::size_t slab = kIoSlab / 8;  // deflate is about 8 times slower than a copy
+    for (std::size_t done = 0;;) {
+        try {
+            report_progress(progress, 1, "writing");
+        } catch (...) {
+            deflateEnd(&zs);
+            throw;
+        }
+        const std::size_t n = std::min(slab, data.size() - done);
+        zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + done));
+        zs.avail_in = uInt(n);
+        done += n;
+        const bool last = done == data.size();
+        deflate(&zs, last ? Z_FINISH : Z_NO_FLUSH);
+        if (last) break;
+    }
     out.resize(zs.total_out);
     deflateEnd(&zs);
     return out;
@@ -131,14 +166,16 @@ std::string known_extension(const std::string& name, bool& compressed) {
     return ext;
 }
 
-ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed) {
-    if (compressed) data = gunzip(data, name);
+ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed,
+                 const io::ReadProgress& progress) {
+    if (compressed) data = gunzip(data, name, progress);
+    report_progress(progress, 0, "reading");
     ReadResult r;
     const std::string dir = fs::absolute(fs::path(name)).parent_path().string();
-    if (ext == ".obj") r = io::read_obj(data, name, dir);
-    else if (ext == ".off") r = io::read_off(data, name);
-    else if (ext == ".ply") r = io::read_ply(data, name);
-    else if (ext == ".stl") r = io::read_stl(data, name);
+    if (ext == ".obj") r = io::read_obj(data, name, dir, progress);
+    else if (ext == ".off") r = io::read_off(data, name, progress);
+    else if (ext == ".ply") r = io::read_ply(data, name, progress);
+    else if (ext == ".stl") r = io::read_stl(data, name, progress);
     else r = io::read_gltf(data, name, dir, ext == ".glb");
     r.report.compressed = compressed;
     if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, name + ": the file contains no faces");
@@ -161,16 +198,16 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 
 }  // namespace io
 
-ReadResult read_mesh(const std::string& path) {
+ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
-    return parse(read_whole_file(path), path, ext, compressed);
+    return parse(read_whole_file(path, progress), path, ext, compressed, progress);
 }
 
-ReadResult read_mesh_from_memory(std::string_view data, const std::string& name) {
+ReadResult read_mesh_from_memory(std::string_view data, const std::string& name, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(name, compressed);
-    return parse(std::string(data), name, ext, compressed);
+    return parse(std::string(data), name, ext, compressed, progress);
 }
 
 std::string temporary_path_prefix(const std::string& path) {
@@ -182,7 +219,7 @@ std::string temporary_path_prefix(const std::string& path) {
     return (dir / name).string();
 }
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
+void write_file_atomically(const std::string& path, const std::string& bytes, const std::function<bool(double)>& progress) {
     const fs::path target(path);
     std::error_code ec;
     if (fs::is_directory(target, ec)) throw Error(ErrorKind::Io, path + ": is a directory");
@@ -195,7 +232,16 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");
-        out.write(bytes.data(), std::streamsize(bytes.size()));
+        for (std::size_t done = 0; done < bytes.size() && out; done += kIoSlab) {
+            try {
+                report_progress(progress, 1, "writing");
+            } catch (...) {
+                out.close();
+                fs::remove(tmp, ec);
+                throw;
+            }
+            out.write(bytes.data() + done, std::streamsize(std::min(kIoSlab, bytes.size() - done)));
+        }
         out.flush();
         if (!out) {
             out.close();
@@ -241,8 +287,8 @@ WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const 
     else
         throw Error(ErrorKind::Unsupported,
                     path + ": cannot write format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
-    if (compressed) bytes = gzip(bytes);
-    write_file_atomically(path, bytes);
+    if (compressed) bytes = gzip(bytes, options.progress);
+    write_file_atomically(path, bytes, options.progress);
     return report;
 }
 
@@ -255,8 +301,8 @@ void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std:
     for (const auto& m : meshes) validate(*m.second, path + " (" + m.first + ")");
     std::vector<std::string> not_written;  // the levels of `lod` carry what one mesh does
     std::string bytes = io::write_gltf_meshes(meshes, options, ext == ".glb", fs::absolute(fs::path(path)).parent_path().string(), not_written);
-    if (compressed) bytes = gzip(bytes);
-    write_file_atomically(path, bytes);
+    if (compressed) bytes = gzip(bytes, options.progress);
+    write_file_atomically(path, bytes, options.progress);
 }
 
 namespace io {

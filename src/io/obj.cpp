@@ -12,10 +12,11 @@
 
 namespace pnsimp::io {
 
-ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir) {
+ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
+                    const ReadProgress& progress) {
     ReadResult r;
     r.report.format = "obj";
-    TextCursor c(data, source);
+    TextCursor c(data, source, &progress);
     std::vector<Vec3> file_normals;
     std::vector<Vec2> file_uvs;
     std::vector<Rgba> file_colors;  // "v x y z r g b": per position, or none
@@ -256,7 +257,10 @@ std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, con
             append_number(out, p[k]);
         }
     };
+    WriteCheckpoints check(options, mesh.positions.size() + mesh.uvs.size() + (normals ? mesh.normals.size() : 0) +
+                                             mesh.triangles.size());
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        check.item();
         vec("v", mesh.positions[v]);
         if (colors)
             for (int k = 0; k < 3; ++k) {
@@ -266,6 +270,7 @@ std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, con
         out += '\n';
     }
     for (const Vec2& t : mesh.uvs) {
+        check.item();
         out += "vt ";
         append_number(out, t[0]);
         out += ' ';
@@ -274,11 +279,13 @@ std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, con
     }
     if (normals)
         for (const Vec3& n : mesh.normals) {
+            check.item();
             vec("vn", n);
             out += '\n';
         }
     std::uint32_t material = UINT32_MAX, group = UINT32_MAX;
     for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        check.item();
         if (!mesh.face_groups.empty() && mesh.face_groups[f] != group) {
             group = mesh.face_groups[f];
             out += "g " + mesh.groups[group] + "\n";

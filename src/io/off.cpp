@@ -6,10 +6,10 @@
 
 namespace pnsimp::io {
 
-ReadResult read_off(std::string_view data, const std::string& source) {
+ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress) {
     ReadResult r;
     r.report.format = "off";
-    TextCursor c(data, source);
+    TextCursor c(data, source, &progress);
     std::string_view head = c.any_token(true);
     if (head.size() < 3 || head.substr(head.size() - 3) != "OFF")
         c.fail("not an OFF file (first word is '" + std::string(head.substr(0, 20)) + "', expected OFF)");
@@ -77,7 +77,9 @@ std::string write_off(const TriangleMesh& mesh, const WriteOptions& options) {
     const bool normals = options.write_normals && mesh.has_normals();
     std::string out = normals ? "NOFF\n" : "OFF\n";
     out += std::to_string(mesh.positions.size()) + " " + std::to_string(mesh.triangles.size()) + " 0\n";
+    WriteCheckpoints check(options, mesh.positions.size() + mesh.triangles.size());
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        check.item();
         for (int k = 0; k < 3; ++k) {
             if (k) out += ' ';
             append_number(out, mesh.positions[i][k]);
@@ -89,8 +91,10 @@ std::string write_off(const TriangleMesh& mesh, const WriteOptions& options) {
             }
         out += '\n';
     }
-    for (const Triangle& t : mesh.triangles)
+    for (const Triangle& t : mesh.triangles) {
+        check.item();
         out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+    }
     return out;
 }
 

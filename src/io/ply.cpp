@@ -58,6 +58,7 @@ class BinaryReader {
 public:
     BinaryReader(std::string_view d, std::size_t pos, bool swap, const std::string& src)
         : d_(d), pos_(pos), swap_(swap), src_(src) {}
+    std::size_t offset() const { return pos_; }
     double read(Type t, const Element& e, std::size_t index) {
         const std::size_t n = type_size(t);
         if (pos_ + n > d_.size())
@@ -148,9 +149,9 @@ Header read_header(TextCursor& c) {
 
 }  // namespace
 
-ReadResult read_ply(std::string_view data, const std::string& source) {
+ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress) {
     ReadResult r;
-    TextCursor c(data, source);
+    TextCursor c(data, source, &progress);
     const Header header = read_header(c);
     const Format format = header.format;
     const std::vector<Element>& elements = header.elements;
@@ -236,6 +237,9 @@ ReadResult read_ply(std::string_view data, const std::string& source) {
         values.resize(e.props.size());
         const std::size_t nv = r.mesh.positions.size();
         for (std::size_t i = 0; i < e.count; ++i) {
+            if ((i & 0xFFFF) == 0xFFFF)  // a cancel point of a long read (ASCII lines have their own)
+                report_progress(progress, double(format == Format::Ascii ? c.offset() : bin.offset()) / double(data.size()),
+                                "reading");
             if (format == Format::Ascii) c.skip_space(false);
             if (format == Format::Ascii && c.at_end())
                 throw Error(ErrorKind::Parse, source + ": element '" + e.name + "' " + std::to_string(i + 1) + " of " +
@@ -331,7 +335,9 @@ std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {
             out.append(b, 4);
         }
     };
+    WriteCheckpoints check(o, mesh.positions.size() + mesh.triangles.size());
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        check.item();
         for (int k = 0; k < 3; ++k) put_f(float(mesh.positions[i][k]));
         if (normals)
             for (int k = 0; k < 3; ++k) put_f(float(mesh.normals[i][k]));
@@ -349,6 +355,7 @@ std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {
         if (o.ascii) out.back() = '\n';
     }
     for (const Triangle& t : mesh.triangles) {
+        check.item();
         if (o.ascii) {
             out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
         } else {

@@ -45,7 +45,7 @@ private:
     std::unordered_map<Key, std::uint32_t, KeyHash> map_;
 };
 
-ReadResult read_binary(std::string_view d, const std::string& source) {
+ReadResult read_binary(std::string_view d, const std::string& source, const ReadProgress& progress) {
     ReadResult r;
     r.report.format = "stl-binary";
     std::uint32_t n;
@@ -56,6 +56,7 @@ ReadResult read_binary(std::string_view d, const std::string& source) {
     Welder w(r.mesh, n);
     r.mesh.triangles.reserve(n);
     for (std::uint32_t i = 0; i < n; ++i) {
+        if ((i & 0xFFFF) == 0xFFFF) report_progress(progress, double(i) / double(n), "reading");  // a cancel point
         const char* f = d.data() + 84 + 50ull * i + 12;
         std::uint32_t c[3];
         for (int k = 0; k < 3; ++k) {
@@ -71,10 +72,10 @@ ReadResult read_binary(std::string_view d, const std::string& source) {
     return r;
 }
 
-ReadResult read_ascii(std::string_view d, const std::string& source) {
+ReadResult read_ascii(std::string_view d, const std::string& source, const ReadProgress& progress) {
     ReadResult r;
     r.report.format = "stl-ascii";
-    TextCursor c(d, source);
+    TextCursor c(d, source, &progress);
     c.any_token(false);  // "solid"
     c.skip_line();       // its name
     Welder w(r.mesh, d.size() / 200);
@@ -108,17 +109,17 @@ ReadResult read_ascii(std::string_view d, const std::string& source) {
 
 }  // namespace
 
-ReadResult read_stl(std::string_view d, const std::string& source) {
+ReadResult read_stl(std::string_view d, const std::string& source, const ReadProgress& progress) {
     if (d.size() >= 84) {
         std::uint32_t n;
         std::memcpy(&n, d.data() + 80, 4);
-        if (84 + 50ull * n == d.size()) return read_binary(d, source);
+        if (84 + 50ull * n == d.size()) return read_binary(d, source, progress);
     }
     std::size_t i = 0;
     while (i < d.size() && std::isspace((unsigned char)d[i])) ++i;
-    if (d.substr(i, 5) == "solid" && d.find("facet", i) != std::string_view::npos) return read_ascii(d, source);
+    if (d.substr(i, 5) == "solid" && d.find("facet", i) != std::string_view::npos) return read_ascii(d, source, progress);
     if (d.size() < 84) throw Error(ErrorKind::Parse, source + ": too short for a binary STL (" + std::to_string(d.size()) + " bytes) and not ASCII STL");
-    return read_binary(d, source);  // reports the size mismatch
+    return read_binary(d, source, progress);  // reports the size mismatch
 }
 
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& o) {
@@ -126,9 +127,11 @@ std::string write_stl(const TriangleMesh& mesh, const WriteOptions& o) {
     auto face_normal = [&](const Triangle& t) {
         return normalized(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
     };
+    WriteCheckpoints check(o, mesh.triangles.size());
     if (o.ascii) {
         out = "solid pnsimp\n";
         for (const Triangle& t : mesh.triangles) {
+            check.item();
             const Vec3 n = face_normal(t);
             out += "facet normal ";
             for (int k = 0; k < 3; ++k) append_number(out, float(n[k])), out += k < 2 ? " " : "\n";
@@ -147,6 +150,7 @@ std::string write_stl(const TriangleMesh& mesh, const WriteOptions& o) {
     const auto n = std::uint32_t(mesh.triangles.size());
     out.append(reinterpret_cast<const char*>(&n), 4);
     for (const Triangle& t : mesh.triangles) {
+        check.item();
         float buf[12];
         const Vec3 fn = face_normal(t);
         for (int k = 0; k < 3; ++k) buf[k] = float(fn[k]);

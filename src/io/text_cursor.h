@@ -7,12 +7,16 @@
 #include <string_view>
 
 #include "pnsimp/errors.h"
+#include "util/progress_check.h"
 
 namespace pnsimp::io {
 
 class TextCursor {
 public:
-    TextCursor(std::string_view text, std::string source) : s_(text), source_(std::move(source)) {}
+    /// `progress`, if set, is called with the fraction of the text passed every 65,536 lines
+    /// (some 20 ms of parsing): a cancel point of a long read.
+    TextCursor(std::string_view text, std::string source, const std::function<bool(double)>* progress = nullptr)
+        : s_(text), source_(std::move(source)), progress_(progress && *progress ? progress : nullptr) {}
 
     bool at_end() const { return pos_ >= s_.size(); }
     std::size_t line() const { return line_; }
@@ -27,8 +31,8 @@ public:
         while (pos_ < s_.size()) {
             const char c = s_[pos_];
             if (c == '\n') {
-                ++line_;
                 ++pos_;
+                next_line();
             } else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
                 ++pos_;
             } else if (comments && c == '#') {
@@ -47,7 +51,7 @@ public:
         while (pos_ < s_.size() && s_[pos_] != '\n') ++pos_;
         if (pos_ < s_.size()) {
             ++pos_;
-            ++line_;
+            next_line();
         }
     }
     /// The next blank-separated token on this line (empty at line end).
@@ -99,10 +103,14 @@ public:
     std::size_t remaining() const { return s_.size() - pos_; }
 
 private:
+    void next_line() {
+        if ((++line_ & 0xFFFF) == 0 && progress_) report_progress(*progress_, double(pos_) / double(s_.size()), "reading");
+    }
     static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
     std::string_view s_;
     std::string source_;
     std::size_t pos_ = 0, line_ = 1;
+    const std::function<bool(double)>* progress_;
 };
 
 }  // namespace pnsimp::io

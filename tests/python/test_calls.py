@@ -1,6 +1,8 @@
 # simplify, tessellate, measure and lod from Python: exact counts, closed-form values, the
 # command line's report keys, progress, and pnsimp.Error for every bad argument.
 import json
+import os
+import signal
 import subprocess
 
 import numpy as np
@@ -122,6 +124,34 @@ def test_progress_is_reported_and_can_cancel(torus):
     measured = []
     pnsimp.measure(torus, torus, samples=300000, progress=measured.append)
     assert measured == sorted(measured) and measured[-1] == 1.0 and len(measured) >= 4
+
+
+def test_read_and_write_report_progress_and_stop_at_ctrl_c(tmp_path):
+    big = pnsimp.shapes.torus(300, 300)  # 90,000 vertices, 180,000 faces: several cancel points
+    path = tmp_path / "big.obj"
+    written = []
+    pnsimp.write(path, big, progress=written.append)
+    formatted = (90000 + 90000 + 180000) // 65536  # v, vn, f records; then 1 before each 32 MiB written
+    assert len(written) == formatted + 1 and written == sorted(written) and written[-1] == 1.0
+    read = []
+    assert pnsimp.read(path, progress=read.append).num_faces == 180000
+    assert read[0] == 0.0 and read == sorted(read) and read[-1] <= 1.0 and len(read) >= 4
+
+    # Ctrl-C at the first cancel point (the callback raises the signal in its own process): the
+    # call stops there, with KeyboardInterrupt; a write creates no file.
+    def interrupt(calls):
+        def progress(fraction):
+            calls.append(fraction)
+            os.kill(os.getpid(), signal.SIGINT)
+        return progress
+
+    for call in (lambda p: pnsimp.read(path, progress=p), lambda p: pnsimp.write(tmp_path / "new.ply", big, progress=p)):
+        calls = []
+        with pytest.raises(KeyboardInterrupt):
+            call(interrupt(calls))
+        assert len(calls) == 1
+    assert not (tmp_path / "new.ply").exists()
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["big.obj"]  # no temporary file left
 
 
 def test_an_exception_in_progress_reaches_the_caller(torus):
