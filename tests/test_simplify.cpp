@@ -168,16 +168,24 @@ TEST(Simplify, ProgressReachesOneAndACancelStopsEveryLaterStage) {
     const auto ones = std::size_t(std::count(seen.begin(), seen.end(), 1.0));
     ASSERT_GE(ones, 5u) << "placement, fit, flat patches, measurement";
     // Cancelled at the k-th call after the collapses: the first, one in the middle and the last
-    // stage's each stop the run.
+    // stage's each stop the run. The fit also reports every 50 ms while a factorization runs, so
+    // the number of calls depends on the machine's speed: a run that ends with fewer than k calls
+    // is run again with k set to its own count, which makes its last call the one that cancels.
     for (std::size_t k : {std::size_t(1), ones / 2, ones}) {
-        std::size_t calls = 0;
-        o.progress = [&](double f) { return f < 1 || ++calls < k; };
-        try {
-            simplify(t, o);
-            ADD_FAILURE() << "not cancelled at call " << k;
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        bool cancelled = false;
+        for (int attempt = 0; attempt < 5 && !cancelled; ++attempt) {
+            std::size_t calls = 0;
+            o.progress = [&](double f) { return f < 1 || ++calls < k; };
+            try {
+                simplify(t, o);
+                ASSERT_LT(calls, k) << "a run that saw its k-th call finished";
+                k = calls;
+            } catch (const Error& e) {
+                EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+                cancelled = true;
+            }
         }
+        EXPECT_TRUE(cancelled) << "not cancelled at call " << k;
     }
     // Cancelled at each of the set-up's points (repair, the engine's mesh, costs and queue, all
     // at 0): every one stops the run, and the next run gives the same mesh.
