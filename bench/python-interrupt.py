@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 # How long after Ctrl-C (SIGINT) a long pnsimp call from Python raises KeyboardInterrupt: a fresh
-# interpreter per point runs simplify (a generated torus, default options) or measure, and gets
+# interpreter per point runs simplify (a generated torus, default options), measure or tessellate
+# (the torus at --factor), and gets
 # SIGINT at each of several delays. Since the signal is seen at the next progress point, the
 # longest interval between two progress calls over a whole call bounds the wait wherever the
 # signal comes: that is measured first, by one uninterrupted run of each call. Then the time to
@@ -8,6 +9,7 @@
 # that the cancel left running: sparse_cholesky.h). Debian's python3
 # (it sees python3-numpy); the module from the build tree:
 #   PYTHONPATH=build/python /usr/bin/python3 bench/python-interrupt.py [--faces 1000000] [--target F]
+#       [--calls simplify,measure,tessellate] [--factor 16]
 import argparse
 import os
 import platform
@@ -18,7 +20,7 @@ import time
 
 CHILD = """
 import sys, time, pnsimp
-what, nu, target = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+what, nu, target = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])  # target: faces, or tessellate's factor
 a = pnsimp.shapes.torus(nu, nu // 2)
 b = pnsimp.shapes.torus(nu - 8, nu // 2 - 4)
 print("started", flush=True)
@@ -35,6 +37,8 @@ try:
     if what == "simplify":
         if target: pnsimp.simplify(a, faces=target, progress=progress)
         else: pnsimp.simplify(a, ratio=0.01, progress=progress)
+    elif what == "tessellate":
+        pnsimp.tessellate(a, target, progress=progress)
     else:
         pnsimp.measure(a, b, samples=20 * a.num_faces, progress=progress)
     watch(1.0)
@@ -46,7 +50,10 @@ except KeyboardInterrupt:
 
 def one(what, nu, target, delay):
     """The outcome, the seconds from SIGINT to KeyboardInterrupt in the child, and to its exit."""
-    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(nu), str(target)], stdout=subprocess.PIPE, text=True)
+    # A background job of a non-interactive shell inherits SIGINT ignored, and Python then keeps
+    # it so: the child gets the default back, so that Python installs its KeyboardInterrupt handler.
+    p = subprocess.Popen([sys.executable, "-c", CHILD, what, str(nu), str(target)], stdout=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert p.stdout.readline().strip() == "started"
     time.sleep(delay)
     sent = time.perf_counter()
@@ -70,19 +77,23 @@ def main():
     ap.add_argument("--target", type=int, default=0,
                     help="simplify to this many faces (default: 1 %%); 60000, the fit's largest base, has its largest factorization")
     ap.add_argument("--delays", default="0.2,0.5,1,2,4,8,16", help="seconds into the call, comma-separated")
+    ap.add_argument("--calls", default="simplify,measure,tessellate", help="which calls, comma-separated")
+    ap.add_argument("--factor", type=int, default=16, help="tessellate's factor N (N² triangles per face of the torus)")
     a = ap.parse_args()
+    calls = a.calls.split(",")
+    arg = {"simplify": a.target, "measure": 0, "tessellate": a.factor}
     nu = int((a.faces) ** 0.5)  # torus(nu, nu/2) has nu² faces
     print(f"machine: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; torus of {nu * nu} faces"
-          f" simplified to {a.target or '1 %'}{' faces' if a.target else ''}")
-    print(f"{'call':<9} {'whole call s':>12} {'longest interval between progress calls s':>42} {'from s':>7}")
-    for what in ("simplify", "measure"):
-        whole, gap, at = longest_interval(what, nu, a.target)
-        print(f"{what:<9} {whole:>12.2f} {gap:>42.3f} {at:>7.2f}", flush=True)
-    print(f"{'call':<9} {'SIGINT at s':>11} {'outcome':<12} {'raised after s':>14} {'exit after s':>12}")
-    for what in ("simplify", "measure"):
+          f" simplified to {a.target or '1 %'}{' faces' if a.target else ''}, tessellated at N = {a.factor}")
+    print(f"{'call':<10} {'whole call s':>12} {'longest interval between progress calls s':>42} {'from s':>7}")
+    for what in calls:
+        whole, gap, at = longest_interval(what, nu, arg[what])
+        print(f"{what:<10} {whole:>12.2f} {gap:>42.3f} {at:>7.2f}", flush=True)
+    print(f"{'call':<10} {'SIGINT at s':>11} {'outcome':<12} {'raised after s':>14} {'exit after s':>12}")
+    for what in calls:
         for d in (float(x) for x in a.delays.split(",")):
-            outcome, raised, exited = one(what, nu, a.target, d)
-            print(f"{what:<9} {d:>11.1f} {outcome:<12} {raised:>14.3f} {exited:>12.3f}", flush=True)
+            outcome, raised, exited = one(what, nu, arg[what], d)
+            print(f"{what:<10} {d:>11.1f} {outcome:<12} {raised:>14.3f} {exited:>12.3f}", flush=True)
 
 
 if __name__ == "__main__":

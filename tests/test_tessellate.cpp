@@ -64,6 +64,35 @@ TEST(Tessellate, SameOutputForAnyThreadCount) {
     EXPECT_EQ(a.normals, c.normals);
 }
 
+// Progress: from 0 to 1 in order, watching changes nothing, and a cancel at any call stops the
+// work. At N = 128 a face makes 16,384 triangles, so the 80 faces fill more than one slab of about
+// a million points, and the uvs' pass adds its own calls.
+TEST(Tessellate, ProgressRisesToOneAndACancelAtAnyCallStopsIt) {
+    TriangleMesh base = shapes::icosphere(1);
+    for (const Vec3& p : base.positions) base.uvs.push_back({float(p.x), float(p.y)});
+    const TriangleMesh plain = tessellate(base, 128, 0, 0.0);
+    std::vector<double> seen;
+    const TriangleMesh watched = tessellate(base, 128, 0, 0.0, [&](double f) { seen.push_back(f); return true; });
+    EXPECT_EQ(watched.positions, plain.positions);
+    EXPECT_EQ(watched.triangles, plain.triangles);
+    EXPECT_EQ(watched.uvs, plain.uvs);
+    ASSERT_GE(seen.size(), 6u) << "0, the edges, two slabs of patches, two of uvs";
+    EXPECT_EQ(seen.front(), 0.0);
+    EXPECT_EQ(seen.back(), 1.0);
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_GT(std::count_if(seen.begin(), seen.end(), [](double f) { return f > 0 && f < 1; }), 1);
+    for (std::size_t k : {std::size_t(1), seen.size() / 2, seen.size()}) {  // the first, a patch slab, the uvs' last
+        std::size_t calls = 0;
+        try {
+            tessellate(base, 128, 0, 0.0, [&](double) { return ++calls < k; });
+            ADD_FAILURE() << "not cancelled at call " << k;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+            EXPECT_EQ(calls, k);
+        }
+    }
+}
+
 TEST(Tessellate, FlatMeshStaysFlat) {
     const TriangleMesh t = tessellate(shapes::plane_grid(4), 6);
     for (const Vec3& p : t.positions) EXPECT_EQ(p.z, 0.0);

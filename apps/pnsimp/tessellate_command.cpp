@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "report.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 #include "pnsimp/measure.h"
@@ -74,7 +75,9 @@ Command add_tessellate(CLI::App& app, bool all) {
             fmt::print(stderr, "warning: {}: {} of {} faces have a repeated corner and are skipped (no patch to draw)\n",
                        o->in, skipped, r.mesh.num_faces());
         const auto t0 = Clock::now();
-        const TriangleMesh out = tessellate(r.mesh, n, o->threads, o->crease);
+        ProgressLine progress(!o->quiet, "tessellating");
+        const TriangleMesh out = tessellate(r.mesh, n, o->threads, o->crease, [&](double share) { return progress.update(share); });
+        progress.finish();
         const double dt = seconds_since(t0);
         WriteOptions w;
         w.ascii = o->ascii;

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pnsimp/mesh.h"
@@ -115,12 +116,17 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 0);
 /// angle-weighted normal of the faces between two creases), so that both sides of the crease
 /// are bent by their own tangent plane. Still watertight: a non-crease edge has the same sector
 /// at each end in both of its faces. Output normals stay one per vertex (for shading).
-TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, double crease_angle_deg);
+/// `progress` (if set) is called on the calling thread with the share of the output written,
+/// from 0 to 1, about every million output points (0.1 s on two cores); returning
+/// false stops the work with Error(Cancelled). Watching changes nothing in the output.
+TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, double crease_angle_deg,
+                        const std::function<bool(double)>& progress = {});
 
 /// The same, into `out`, reusing its storage: re-tessellating into the same mesh (a level-of-
-/// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`.
+/// detail loop) allocates nothing once the buffers are large enough. `out` must not be `base`;
+/// after a cancel its contents are unspecified.
 void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads = 0,
-                     double crease_angle_deg = 0);
+                     double crease_angle_deg = 0, const std::function<bool(double)>& progress = {});
 
 /// Where the base edges went in the output of `tessellate(base, factor, ...)`: for every unique
 /// edge of a non-degenerate base face, the factor + 1 output vertex indices along it, from its

@@ -89,7 +89,9 @@ def simplify(
     threads: int = 0,
     progress: Optional[Progress] = None,
 ) -> Result: ...
-def tessellate(mesh: MeshLike, factor: int, crease_angle: float = 0.0, threads: int = 0) -> Mesh: ...
+def tessellate(
+    mesh: MeshLike, factor: int, crease_angle: float = 0.0, threads: int = 0, progress: Optional[Progress] = None
+) -> Mesh: ...
 def measure(
     a: MeshLike,
     b: MeshLike,

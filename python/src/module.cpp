@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -291,7 +292,8 @@ Returns Result: .mesh, the base (its normals define the PN surface; tessellate()
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).
 The input is not modified (the library works on its own copy of it).)");
 
-    m.def("tessellate", [](const py::object& mesh, const py::object& factor, const py::object& crease_angle, const py::object& threads) {
+    m.def("tessellate", [](const py::object& mesh, const py::object& factor, const py::object& crease_angle, const py::object& threads,
+                           const py::object& progress) {
             const std::string fn = "tessellate";
             const auto mh = mesh_argument(mesh, fn);
             const int n = int_argument(factor, fn, "factor", 4, 1, 1024);
@@ -299,17 +301,17 @@ The input is not modified (the library works on its own copy of it).)");
             const int t = int_argument(threads, fn, "threads", 0, 0, 4096);
             if (!mh->mesh.has_normals())
                 throw Error(ErrorKind::InvalidArgument, "tessellate: the mesh has no normals (they define its PN surface)");
-            TriangleMesh out;
-            {
-                py::gil_scoped_release released;
-                out = pnsimp::tessellate(mh->mesh, n, t, crease);
-            }
-            return wrap(std::move(out));
+            require_callable(progress, fn);
+            Call call(progress);
+            const auto watch = call.callback();
+            return wrap(call.run([&] { return pnsimp::tessellate(mh->mesh, n, t, crease, watch); }));
         }, py::arg("mesh"), py::arg("factor"), py::arg("crease_angle") = 0.0, py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
         R"(The PN surface of a base mesh (it needs normals), with `factor` N segments per edge: N²
 triangles per face, watertight, unit normals from the normal patch; uvs and colours interpolated,
 materials kept. A base from simplify() draws its creases with no angle; crease_angle (degrees)
-adds the crease rule for other meshes.)");
+adds the crease rule for other meshes. progress: called with the share of the output written;
+False cancels. Ctrl-C raises KeyboardInterrupt within a fraction of a second; the GIL is released.adds the crease rule for other meshes.)");
 
     m.def("measure", [](const py::object& a, const py::object& b, const py::object& samples, const py::object& pn_factor_a,
                         const py::object& pn_factor_b, const py::object& crease_angle, const py::object& seed,
@@ -332,8 +334,11 @@ adds the crease rule for other meshes.)");
             Call call(progress);
             mo.progress = call.callback();
             auto [distance, deviation] = call.run([&] {
-                const TriangleMesh ta = fa > 1 ? pnsimp::tessellate(ma->mesh, fa, mo.threads, crease) : TriangleMesh{};
-                const TriangleMesh tb = fb > 1 ? pnsimp::tessellate(mb->mesh, fb, mo.threads, crease) : TriangleMesh{};
+                // The tessellations come before any sample: they report 0.
+                std::function<bool(double)> before;
+                if (mo.progress) before = [&](double) { return mo.progress(0.0); };
+                const TriangleMesh ta = fa > 1 ? pnsimp::tessellate(ma->mesh, fa, mo.threads, crease, before) : TriangleMesh{};
+                const TriangleMesh tb = fb > 1 ? pnsimp::tessellate(mb->mesh, fb, mo.threads, crease, before) : TriangleMesh{};
                 const TriangleMesh& A = fa > 1 ? ta : ma->mesh;
                 const TriangleMesh& B = fb > 1 ? tb : mb->mesh;
                 return std::pair{measure_distance(A, B, mo), measure_attribute_deviation(A, B, mo)};

@@ -174,7 +174,7 @@ DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx
     mo.threads = ctx.config.threads;
     mo.progress = ctx.progress;
     if (ctx.config.output == Metric::QEM) return measure_distance(ctx.target, *ctx.index, placed, mo);
-    return measure_distance(ctx.target, *ctx.index, tessellate(placed, ctx.config.error_factor, ctx.config.threads, 0.0), mo);
+    return measure_distance(ctx.target, *ctx.index, tessellate(placed, ctx.config.error_factor, ctx.config.threads, 0.0, ctx.progress), mo);
 }
 
 }  // namespace pnsimp

@@ -11,6 +11,8 @@
 #include "mesh/creases.h"
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
+#include "util/progress_check.h"
+#include "util/resize_in_slabs.h"
 
 namespace pnsimp {
 
@@ -33,12 +35,19 @@ std::vector<std::uint32_t> tessellation_edge_paths(const TriangleMesh& base, int
 
 namespace {
 
+// A slab holds about this many output points (or triangles), so that the checkpoint between two
+// slabs comes about every 0.1 s on two cores at any factor: a face makes N² triangles, an edge N − 1
+// points.
+constexpr std::size_t kPointsPerSlab = std::size_t(1) << 20;
+
+std::size_t slab_of(std::size_t points_per_item) { return std::max<std::size_t>(1, kPointsPerSlab / points_per_item); }
+
 // Attributes over the patches (docs/method.md#attributes): linear in the barycentric grid, as a
 // GPU interpolates them, so the two sides of a seam keep their own values along the same curve;
 // each sub-triangle is drawn with its base face's material.
 template <class T>
 void lerp_attribute(const std::vector<T>& in, std::vector<T>& out, const PNLayout& layout, const TriangleMesh& base,
-                    std::size_t N, int threads) {
+                    std::size_t N, int threads, const std::function<void()>& between) {
     out.clear();
     if (in.empty()) return;
     const std::size_t nv = base.positions.size(), ne = layout.edges.size(), nf = layout.faces.size();
@@ -58,7 +67,7 @@ void lerp_attribute(const std::vector<T>& in, std::vector<T>& out, const PNLayou
             out[nv + i * per_edge + (k - 1)] = mix(in[lo], 1.0 - t, in[hi], t, in[hi], 0.0);
         }
     }
-    parallel_ranges(nf, threads, 128, [&](std::size_t b, std::size_t e) {
+    parallel_ranges_in_slabs(nf, threads, 128, slab_of(N * N), between, [&](std::size_t b, std::size_t e) {
         for (std::size_t fi = b; fi < e; ++fi) {
             const Triangle& t = base.triangles[layout.faces[fi]];
             std::size_t o = nv + ne * per_edge + fi * per_face;
@@ -71,10 +80,11 @@ void lerp_attribute(const std::vector<T>& in, std::vector<T>& out, const PNLayou
     });
 }
 
-void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std::size_t N, int threads, TriangleMesh& out) {
-    lerp_attribute(base.uvs, out.uvs, layout, base, N, threads);
-    lerp_attribute(base.uvs1, out.uvs1, layout, base, N, threads);
-    lerp_attribute(base.colors, out.colors, layout, base, N, threads);
+void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std::size_t N, int threads,
+                           const std::function<void()>& between, TriangleMesh& out) {
+    lerp_attribute(base.uvs, out.uvs, layout, base, N, threads, between);
+    lerp_attribute(base.uvs1, out.uvs1, layout, base, N, threads, between);
+    lerp_attribute(base.colors, out.colors, layout, base, N, threads, between);
     out.face_materials.clear();
     if (!base.face_materials.empty()) {
         out.face_materials.resize(layout.faces.size() * N * N);
@@ -100,13 +110,15 @@ TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     return out;
 }
 
-TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, double crease_angle_deg) {
+TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads, double crease_angle_deg,
+                        const std::function<bool(double)>& progress) {
     TriangleMesh out;
-    tessellate_into(base, factor, out, threads, crease_angle_deg);
+    tessellate_into(base, factor, out, threads, crease_angle_deg, progress);
     return out;
 }
 
-void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads, double crease_angle_deg) {
+void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, int threads, double crease_angle_deg,
+                     const std::function<bool(double)>& progress) {
     if (&base == &out) throw Error(ErrorKind::InvalidArgument, "tessellate_into: output must differ from the base mesh");
     if (factor < 1 || factor > 1024)
         throw Error(ErrorKind::InvalidArgument, "tessellation factor must be between 1 and 1024, got " + std::to_string(factor));
@@ -126,19 +138,33 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
 
     const std::size_t total_v = nv + ne * per_edge + nf * per_face;
-    out.positions.resize(total_v);
-    out.normals.resize(total_v);
+    // Progress is the share of the edge points and patches written; the attributes' passes, which
+    // come last and are cheaper, report 1.
+    const double work = double(ne * per_edge) + double(nf * N * N);
+    std::size_t edges_done = 0, faces_done = 0;
+    const auto checkpoint = [&](std::size_t& count, std::size_t slab, std::size_t n) {
+        count = std::min(n, count + slab);
+        const double written = double(edges_done * per_edge) + double(faces_done * N * N);
+        report_progress(progress, work > 0 ? written / work : 1.0, "tessellation");
+    };
+    const auto at_zero = [&] { report_progress(progress, 0.0, "tessellation"); };
+    at_zero();
+    // Gigabytes of output take seconds to allocate and clear: in slabs, each a cancel point.
+    resize_in_slabs(out.positions, total_v, 4 * kPointsPerSlab, at_zero);
+    resize_in_slabs(out.normals, total_v, 4 * kPointsPerSlab, at_zero);
     std::copy(base.positions.begin(), base.positions.end(), out.positions.begin());
     // A vanishing normal (a patch whose normal sum cancels, or a zero base normal) is written as +z.
     const auto nonzero = [](const Vec3& n) { return squared_norm(n) == 0 ? Vec3{0, 0, 1} : n; };
     std::transform(base.normals.begin(), base.normals.end(), out.normals.begin(), nonzero);
-    out.triangles.resize(nf * N * N);
+    resize_in_slabs(out.triangles, nf * N * N, 4 * kPointsPerSlab, at_zero);
     const auto& P = base.positions;
 
     // Edge points: the boundary cubic and quadratic normal of edge (lo, hi) depend only on it
     // (and on the corner normals at its ends, which both of its faces share), evaluated from lo,
     // with the corner normals of the first face that lists it (docs/pn-export.md).
-    parallel_ranges(ne, threads, 128, [&](std::size_t b, std::size_t e) {
+    const std::size_t edge_slab = slab_of(std::max<std::size_t>(1, per_edge));
+    const auto edge_points_done = [&] { checkpoint(edges_done, edge_slab, ne); };
+    parallel_ranges_in_slabs(ne, threads, 128, edge_slab, edge_points_done, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
             const auto lo = std::uint32_t(edges[i] >> 32), hi = std::uint32_t(edges[i]);
             const std::uint32_t s0 = edge_first[i], s1 = s0 - s0 % 3 + (s0 % 3 + 1) % 3;  // the edge's two corners
@@ -166,7 +192,9 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     interior.reserve(per_face);
     for (std::size_t j = 1; j < N; ++j)
         for (std::size_t i = 1; i + j < N; ++i) interior.push_back(PNTriangle::Weights::at(double(i) / double(N), double(j) / double(N)));
-    parallel_ranges(nf, threads, 128, [&](std::size_t b, std::size_t e) {
+    const std::size_t face_slab = slab_of(N * N);
+    const auto patches_done = [&] { checkpoint(faces_done, face_slab, nf); };
+    parallel_ranges_in_slabs(nf, threads, 128, face_slab, patches_done, [&](std::size_t b, std::size_t e) {
         std::vector<std::uint32_t> grid((N + 1) * (N + 2) / 2);
         for (std::size_t fi = b; fi < e; ++fi) {
             const Triangle& t = base.triangles[faces[fi]];
@@ -200,7 +228,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
             for (const auto& l : local_triangles) *tri++ = {grid[l[0]], grid[l[1]], grid[l[2]]};
         }
     });
-    tessellate_attributes(base, layout, N, threads, out);
+    tessellate_attributes(base, layout, N, threads, [&] { report_progress(progress, 1.0, "tessellation"); }, out);
 }
 
 }  // namespace pnsimp

@@ -126,6 +126,27 @@ def test_progress_is_reported_and_can_cancel(torus):
     assert measured == sorted(measured) and measured[-1] == 1.0 and len(measured) >= 4
 
 
+def test_tessellate_reports_progress_and_stops_at_ctrl_c():
+    base = pnsimp.shapes.icosphere(1)  # 80 faces at N = 128: 1.3M triangles, several cancel points
+    seen = []
+    t = pnsimp.tessellate(base, 128, progress=seen.append)
+    assert t.num_faces == 80 * 128 * 128
+    assert seen[0] == 0.0 and seen == sorted(seen) and seen[-1] == 1.0 and len(seen) >= 4
+    np.testing.assert_array_equal(t.vertices, pnsimp.tessellate(base, 128).vertices)  # watching changes nothing
+    with pytest.raises(pnsimp.Error, match="cancelled") as e:
+        pnsimp.tessellate(base, 128, progress=lambda f: f < 0.5)
+    assert e.value.kind == "cancelled"
+    calls = []
+
+    def interrupt(fraction):  # Ctrl-C at the first cancel point, raised in this process
+        calls.append(fraction)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        pnsimp.tessellate(base, 128, progress=interrupt)
+    assert calls == [0.0]
+
+
 def test_read_and_write_report_progress_and_stop_at_ctrl_c(tmp_path):
     big = pnsimp.shapes.torus(300, 300)  # 90,000 vertices, 180,000 faces: several cancel points
     path = tmp_path / "big.obj"
