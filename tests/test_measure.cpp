@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "measure/measure_within.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
@@ -255,6 +256,34 @@ TEST(Measure, ProgressRisesToOneAndCancelsWithoutChangingTheFigures) {
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
     }
+}
+
+// The bounded measurement answers as the full one does, bit for bit, and stops early when the
+// bound is broken: far beyond it, after the first chunk of samples.
+TEST(Measure, WithinABoundAgreesWithTheFullMeasurementAndStopsEarlyBeyondIt) {
+    const TriangleMesh a = shapes::torus(64, 32), b = shapes::torus(60, 30);
+    const SurfaceIndex ia(a);
+    MeasureOptions o;
+    o.samples = 300000;  // about 5 chunks per direction
+    const DistanceReport full = measure_distance(a, ia, b, o);
+    const std::optional<DistanceReport> at = measure_distance_within(a, ia, b, o, full.max);
+    ASSERT_TRUE(at.has_value());
+    EXPECT_EQ(at->max, full.max);
+    EXPECT_EQ(at->rms, full.rms);
+    EXPECT_EQ(at->mean, full.mean);
+    EXPECT_EQ(at->a_to_b.max, full.a_to_b.max);
+    EXPECT_EQ(at->b_to_a.rms, full.b_to_a.rms);
+    EXPECT_EQ(at->b_to_a.vertex_samples, full.b_to_a.vertex_samples);
+    EXPECT_FALSE(measure_distance_within(a, ia, b, o, std::nextafter(full.max, 0.0)).has_value());
+    // Progress counts the chunks measured: all of them within the bound, one beyond a bound of 0.
+    std::size_t calls = 0;
+    o.progress = [&](double f) { calls += f > 0; return true; };
+    ASSERT_TRUE(measure_distance_within(a, ia, b, o, full.max).has_value());
+    const std::size_t all = calls;
+    EXPECT_GE(all, 10u);
+    calls = 0;
+    EXPECT_FALSE(measure_distance_within(a, ia, b, o, 0.0).has_value());
+    EXPECT_EQ(calls, 0u) << "the first chunk breaks the bound before its progress call";
 }
 
 TEST(Measure, AnIndexBuildReportsOnTheCallingThreadAndStopsWhenAsked) {

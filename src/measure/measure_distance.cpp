@@ -2,12 +2,17 @@
 // simplified surfaces", CGF 1998; docs/method.md#measuring-the-output).
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <utility>
 
 #include "pnsimp/errors.h"
 #include "util/huge_page_allocator.h"
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
 #include "pnsimp/measure.h"
+#include "measure/measure_within.h"
 
 namespace pnsimp {
 namespace {
@@ -155,8 +160,12 @@ std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceInde
     return vertex_distances_in_slabs(from, used_vertices(from), to, threads, [] {});
 }
 
-OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
-                                    std::vector<double>* vertex_distances_out) {
+namespace {
+
+// one_sided_distance, stopped (returning nothing) as soon as a chunk of samples, or the vertices,
+// hold a distance above `stop_above`: the full measurement's max would be above it too.
+std::optional<OneSidedDistance> one_sided_below(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
+                                                double stop_above, std::vector<double>* vertex_distances_out) {
     const std::size_t n_area = o.samples ? o.samples : default_sample_count(from.num_faces(), to.num_faces());
     const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
     SampleStream stream(from, n_area, n_edge, o.seed);
@@ -175,11 +184,13 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
                 sum2 += d[i] * d[i];
                 r.max = std::max(r.max, d[i]);
             }
+            if (r.max > stop_above) return std::nullopt;
             report_progress(o.progress, double(done += n) / all, "measurement");
         }
         for (std::size_t n; (n = stream.edge(pts.data(), kChunk)) > 0;) {
             closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
             for (std::size_t i = 0; i < n; ++i) r.max = std::max(r.max, d[i]);
+            if (r.max > stop_above) return std::nullopt;
             report_progress(o.progress, double(done += n) / all, "measurement");
         }
     }
@@ -191,10 +202,18 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex
     r.edge_samples = n_edge;
     r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));
     for (double x : vd) r.max = std::max(r.max, x);
+    if (r.max > stop_above) return std::nullopt;
     r.mean = sum / double(n_area);
     r.rms = std::sqrt(sum2 / double(n_area));
     if (vertex_distances_out) *vertex_distances_out = std::move(vd);
     return r;
+}
+
+}  // namespace
+
+OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
+                                    std::vector<double>* vertex_distances_out) {
+    return *one_sided_below(from, to, o, std::numeric_limits<double>::infinity(), vertex_distances_out);
 }
 
 namespace {
@@ -267,20 +286,50 @@ DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, co
     return measure_distance(a, ia, b, o);
 }
 
+namespace {
+
+// The options of the two directions: the same sample count, independent samples on B, and
+// progress over both, the first direction measured in the first half.
+std::pair<MeasureOptions, MeasureOptions> direction_options(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o,
+                                                            bool b_first) {
+    MeasureOptions oa = o;
+    if (!oa.samples) oa.samples = default_sample_count(a.num_faces(), b.num_faces());
+    MeasureOptions ob = oa;
+    ob.seed = oa.seed + 0x9E37;
+    if (o.progress) {
+        const auto first = [&o](double f) { return o.progress(0.5 * f); };
+        const auto second = [&o](double f) { return o.progress(0.5 + 0.5 * f); };
+        oa.progress = b_first ? std::function<bool(double)>(second) : std::function<bool(double)>(first);
+        ob.progress = b_first ? std::function<bool(double)>(first) : std::function<bool(double)>(second);
+    }
+    return {oa, ob};
+}
+
+}  // namespace
+
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
     const SurfaceIndex ib(b, progress_held_at(o.progress, 0.0));
-    MeasureOptions oo = o;
-    if (!oo.samples) oo.samples = default_sample_count(a.num_faces(), b.num_faces());
-    // Progress over both directions: A's samples the first half, B's the second.
-    MeasureOptions ob = oo;
-    if (o.progress) {
-        oo.progress = [&o](double f) { return o.progress(0.5 * f); };
-        ob.progress = [&o](double f) { return o.progress(0.5 + 0.5 * f); };
-    }
+    const auto [oa, ob] = direction_options(a, b, o, false);
     DistanceReport r;
-    r.a_to_b = one_sided_distance(a, ib, oo);
-    ob.seed = oo.seed + 0x9E37;  // independent samples on B
+    r.a_to_b = one_sided_distance(a, ib, oa);
     r.b_to_a = one_sided_distance(b, ia, ob);
+    combine(r, a);
+    return r;
+}
+
+std::optional<DistanceReport> measure_distance_within(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
+                                                      const MeasureOptions& o, double bound) {
+    const SurfaceIndex ib(b, progress_held_at(o.progress, 0.0));
+    // B's samples against A's index first: when B is a coarse output and A the dense input, that
+    // direction is the cheap one (A's tree culls well), and it is as likely to break the bound.
+    const auto [oa, ob] = direction_options(a, b, o, true);
+    DistanceReport r;
+    auto ba = one_sided_below(b, ia, ob, bound, nullptr);
+    if (!ba) return std::nullopt;
+    auto ab = one_sided_below(a, ib, oa, bound, nullptr);
+    if (!ab) return std::nullopt;
+    r.a_to_b = *ab;
+    r.b_to_a = *ba;
     combine(r, a);
     return r;
 }

@@ -9,7 +9,9 @@ namespace {
 struct Probe {
     TriangleMesh mesh;
     PlacementReport placement;
-    DistanceReport error;
+    // Measured in full when within the bound; empty when the measurement stopped at the first
+    // samples beyond it (the search needs only that answer of most probes).
+    std::optional<DistanceReport> error;
 };
 
 }  // namespace
@@ -29,71 +31,76 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
         std::vector<EdgePair> creases;
         TriangleMesh m = replay(start, log, k, &run.input_creases, &creases);
         p.mesh = place_base(std::move(m), creases, quiet, "", p.placement, both_orders);
-        p.error = measure_as_used(p.mesh, quiet, c.error_samples);
+        p.error = measure_as_used_within(p.mesh, quiet, c.error_samples, bound);
         ++report.error_probes;
         return p;
     };
+    // A probe beyond the bound whose figures are reported: measured in full, once.
+    auto in_full = [&](Probe& p) -> const DistanceReport& {
+        if (!p.error) p.error = measure_as_used(p.mesh, quiet, c.error_samples);
+        return *p.error;
+    };
     std::size_t lo = 0, hi = log.size();
     Probe best = probe(hi);
-    if (best.error.max <= bound) {
+    if (best.error) {
         lo = hi;
         report.error_bound_stop = "the face target or the last legal collapse came first";
     } else {
         std::optional<Probe> within;
-        report.next_collapse_error = best.error.max * scale;
+        Probe over = std::move(best);  // the probe at hi: the fewest collapses known to break the bound
         for (std::size_t step = 1;; step *= 2) {
             const std::size_t k = hi > step ? hi - step : 0;
             if (k == 0) break;
             Probe p = probe(k);
-            if (p.error.max <= bound) {
+            if (p.error) {
                 lo = k;
                 within = std::move(p);
                 break;
             }
             hi = k;
-            report.next_collapse_error = p.error.max * scale;
+            over = std::move(p);
         }
         if (!within) {
             Probe unsimplified = probe(0);
-            if (unsimplified.error.max <= bound) within = std::move(unsimplified);
+            if (unsimplified.error) within = std::move(unsimplified);
             else best = std::move(unsimplified);
         }
         if (within) {
             while (hi - lo > 1) {
                 const std::size_t mid = lo + (hi - lo) / 2;
                 Probe p = probe(mid);
-                if (p.error.max <= bound) {
+                if (p.error) {
                     lo = mid;
                     within = std::move(p);
                 } else {
                     hi = mid;
-                    report.next_collapse_error = p.error.max * scale;
+                    over = std::move(p);
                 }
             }
             best = std::move(*within);
             report.error_bound_stop = "one more collapse breaks the bound";
         } else {
+            in_full(best);
             report.error_bound_stop = "the input itself, as used, is not within the bound";
         }
+        report.next_collapse_error = in_full(over).max * scale;
         report.stop = StopReason::ErrorBound;
     }
-    if (c.fit && c.flat_patches && best.error.max <= bound) {
+    if (c.fit && c.flat_patches && best.error->max <= bound) {
         // Flat patches before the fit, on the chosen prefix only (each probe above placed fit
         // first): taken when the fit's check prefers it and it still holds the bound.
         Probe both;
         std::vector<EdgePair> creases;
         TriangleMesh m = replay(start, log, lo, &run.input_creases, &creases);
         both.mesh = place_base(std::move(m), creases, quiet, "", both.placement, /*both_orders=*/true);
-        bool take = false;
         if (both.placement.flat_first) {
-            both.error = measure_as_used(both.mesh, quiet, c.error_samples);
+            both.error = measure_as_used_within(both.mesh, quiet, c.error_samples, bound);
             ++report.error_probes;
-            take = both.error.max <= bound;
         }
-        if (take) best = std::move(both);
+        if (both.error) best = std::move(both);
         else best.placement.flat_rms_flat_first = both.placement.flat_rms_flat_first;
     }
-    ctx.record("error-bounded search", c.collapse == Metric::PN ? "pn" : "qem", seconds_since(t0), true, 0, best.error.rms);
+    ctx.record("error-bounded search", c.collapse == Metric::PN ? "pn" : "qem", seconds_since(t0), true, 0, best.error->rms);
     Candidate out;
     out.name = c.collapse == Metric::PN ? "pn" : "qem";
     out.mesh = std::move(best.mesh);
@@ -102,8 +109,8 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
     out.engine.collapses = lo;
     out.locked_vertices = run.locked_vertices;
     out.crease_edges = run.input_creases.size();
-    report.max_error_met = best.error.max <= bound;
-    error = best.error;
+    report.max_error_met = best.error->max <= bound;
+    error = *best.error;
     return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include "fit/move_to_surface.h"
 #include "fit/surface_check.h"
+#include "measure/measure_within.h"
 #include "mesh/creases.h"
 #include "pnsimp/pn_surface.h"
 #include "util/progress_check.h"
@@ -168,13 +169,33 @@ void record_pass(const Pass& p, double scale, SimplifyReport& s) {
     s.hausdorff_rms_after = hr.rms_after * scale;
 }
 
-DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples) {
+namespace {
+
+// f(target, its index, the surface as used, options): the measurement's inputs as both
+// measure_as_used forms give them.
+template <class F>
+auto measured_as_used(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples, F&& f) {
     MeasureOptions mo;
     mo.samples = samples;
     mo.threads = ctx.config.threads;
     mo.progress = ctx.progress;
-    if (ctx.config.output == Metric::QEM) return measure_distance(ctx.target, *ctx.index, placed, mo);
-    return measure_distance(ctx.target, *ctx.index, tessellate(placed, ctx.config.error_factor, ctx.config.threads, 0.0, ctx.progress), mo);
+    if (ctx.config.output == Metric::QEM) return f(ctx.target, *ctx.index, placed, mo);
+    return f(ctx.target, *ctx.index, tessellate(placed, ctx.config.error_factor, ctx.config.threads, 0.0, ctx.progress), mo);
+}
+
+}  // namespace
+
+DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples) {
+    return measured_as_used(placed, ctx, samples, [](const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
+                                                     const MeasureOptions& mo) { return measure_distance(a, ia, b, mo); });
+}
+
+std::optional<DistanceReport> measure_as_used_within(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples,
+                                                     double bound) {
+    return measured_as_used(placed, ctx, samples, [bound](const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
+                                                          const MeasureOptions& mo) {
+        return measure_distance_within(a, ia, b, mo, bound);
+    });
 }
 
 }  // namespace pnsimp
