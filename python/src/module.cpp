@@ -311,7 +311,7 @@ The input is not modified (the library works on its own copy of it).)");
 triangles per face, watertight, unit normals from the normal patch; uvs and colours interpolated,
 materials kept. A base from simplify() draws its creases with no angle; crease_angle (degrees)
 adds the crease rule for other meshes. progress: called with the share of the output written;
-False cancels. Ctrl-C raises KeyboardInterrupt within a fraction of a second; the GIL is released.adds the crease rule for other meshes.)");
+False cancels. Ctrl-C raises KeyboardInterrupt within a fraction of a second; the GIL is released.)");
 
     m.def("measure", [](const py::object& a, const py::object& b, const py::object& samples, const py::object& pn_factor_a,
                         const py::object& pn_factor_b, const py::object& crease_angle, const py::object& seed,
