@@ -12,7 +12,7 @@
 #include "tessellation/pn_layout.h"
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
-#include "util/resize_in_slabs.h"
+#include "util/huge_page_allocator.h"
 
 namespace pnsimp {
 
@@ -52,7 +52,7 @@ void lerp_attribute(const std::vector<T>& in, std::vector<T>& out, const PNLayou
     if (in.empty()) return;
     const std::size_t nv = base.positions.size(), ne = layout.edges.size(), nf = layout.faces.size();
     const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
-    out.resize(nv + ne * per_edge + nf * per_face);
+    resize_in_slabs(out, nv + ne * per_edge + nf * per_face, 4 * kPointsPerSlab, between);
     std::copy(in.begin(), in.end(), out.begin());
     auto mix = [](const T& a, double wa, const T& b, double wb, const T& c, double wc) {
         T r{};
@@ -149,7 +149,8 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     };
     const auto at_zero = [&] { report_progress(progress, 0.0, "tessellation"); };
     at_zero();
-    // Gigabytes of output take seconds to allocate and clear: in slabs, each a cancel point.
+    // Gigabytes of output take seconds to allocate and clear: on huge pages, in slabs, each a
+    // cancel point.
     resize_in_slabs(out.positions, total_v, 4 * kPointsPerSlab, at_zero);
     resize_in_slabs(out.normals, total_v, 4 * kPointsPerSlab, at_zero);
     std::copy(base.positions.begin(), base.positions.end(), out.positions.begin());

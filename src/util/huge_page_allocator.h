@@ -54,6 +54,42 @@ struct HugePageAllocator {
 template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
 
+/// Marks the whole 2 MiB pages inside [p, p + bytes) for transparent huge pages (advice only):
+/// for storage that std::allocator gave (a TriangleMesh's arrays) and nothing has touched yet.
+inline void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr std::uintptr_t huge = HugePageAllocator<char>::huge_page;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) / huge * huge;
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / huge * huge;
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+/// v.resize(n) for a large std::vector, with between() (which may throw) after every `slab` new
+/// elements: value-initialising gigabytes takes seconds, most of it the kernel faulting in fresh
+/// pages, so fresh storage is reserved once and marked for huge pages before it is touched. A
+/// vector already large enough (a buffer reused) is resized at once. A throw from between()
+/// leaves v valid, at some size between its old one and n.
+template <class Vector, class Between>
+void resize_in_slabs(Vector& v, std::size_t n, std::size_t slab, Between&& between) {
+    if (n <= v.size()) {
+        v.resize(n);
+        return;
+    }
+    if (n > v.capacity()) {
+        v.reserve(n);
+        using T = typename Vector::value_type;
+        const std::size_t fresh = (v.capacity() - v.size()) * sizeof(T);
+        if (fresh >= HugePageAllocator<T>::threshold) advise_huge_pages(v.data() + v.size(), fresh);
+    }
+    while (v.size() < n) {
+        v.resize(std::min(n, v.size() + slab));
+        between();
+    }
+}
+
 /// v = n copies of value, written 64 MB at a time with between() after each: the first touch of
 /// a large array (the kernel zeroing its pages) takes about a second per gigabyte here, and
 /// between() is a cancel point.
