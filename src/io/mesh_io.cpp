@@ -13,6 +13,7 @@
 
 #include "io/formats.h"
 #include "io/atomic_file.h"
+#include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
 #include "pnsimp/errors.h"
 
@@ -49,7 +50,7 @@ std::string read_whole_file(const std::string& path, const std::function<bool(do
     // Reserved, then grown a slab at a time: resizing it whole at once would clear every byte
     // first, a long step with no cancel point on a large file.
     const auto total = std::size_t(size);
-    data.reserve(total);
+    reserve_on_huge_pages(data, total);
     in.seekg(0);
     for (std::size_t done = 0; done < total; done += kIoSlab) {
         report_progress(progress, 0, "reading");
@@ -66,7 +67,7 @@ std::string gunzip(const std::string& data, const std::string& path, const std::
     if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
     std::string out;
     // Reserved, and grown a slab at a time (each with a cancel point) rather than cleared whole.
-    out.reserve(std::max<std::size_t>(data.size() * 4, 1 << 16));
+    reserve_on_huge_pages(out, std::max<std::size_t>(data.size() * 4, 1 << 16));
     zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
     zs.avail_in = uInt(data.size());
     int rc = Z_OK;

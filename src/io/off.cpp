@@ -3,6 +3,7 @@
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
+#include "util/huge_page_allocator.h"
 
 namespace pnsimp::io {
 
@@ -31,8 +32,9 @@ ReadResult read_off(std::string_view data, const std::string& source, const Read
     if ((unsigned long long)nv > c.remaining() / 6 + 1 || (unsigned long long)nf > c.remaining() / 8 + 1)
         c.fail("header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                " faces, more than the file can hold (truncated?)");
+    reserve_on_huge_pages(r.mesh.positions, std::size_t(nv));  // on huge pages: see ply.cpp
     r.mesh.positions.resize(std::size_t(nv));
-    if (has_normals) r.mesh.normals.resize(std::size_t(nv));
+    if (has_normals) reserve_on_huge_pages(r.mesh.normals, std::size_t(nv)), r.mesh.normals.resize(std::size_t(nv));
     c.skip_line();
     for (long long i = 0; i < nv; ++i) {
         c.skip_space(true);

@@ -10,6 +10,7 @@
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
+#include "util/huge_page_allocator.h"
 
 namespace pnsimp::io {
 namespace {
@@ -224,15 +225,17 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
             seen_vertex = true;
             if (ix < 0 || iy < 0 || iz < 0)
                 throw Error(ErrorKind::Parse, source + ": element 'vertex' has no x, y, z properties");
+            // Arrays of millions: on huge pages (their first touch is most of a binary read).
+            reserve_on_huge_pages(r.mesh.positions, e.count);
             r.mesh.positions.resize(e.count);
-            if (inx >= 0 && iny >= 0 && inz >= 0) r.mesh.normals.resize(e.count);
-            if (has_uv) r.mesh.uvs.resize(e.count);
-            if (has_color) r.mesh.colors.resize(e.count);
+            if (inx >= 0 && iny >= 0 && inz >= 0) reserve_on_huge_pages(r.mesh.normals, e.count), r.mesh.normals.resize(e.count);
+            if (has_uv) reserve_on_huge_pages(r.mesh.uvs, e.count), r.mesh.uvs.resize(e.count);
+            if (has_color) reserve_on_huge_pages(r.mesh.colors, e.count), r.mesh.colors.resize(e.count);
         }
         if (is_face) {
             seen_face = true;
             if (iidx < 0) throw Error(ErrorKind::Parse, source + ": element 'face' has no vertex_indices list");
-            r.mesh.triangles.reserve(e.count);
+            reserve_on_huge_pages(r.mesh.triangles, e.count);
         }
         values.resize(e.props.size());
         const std::size_t nv = r.mesh.positions.size();

@@ -67,9 +67,20 @@ inline void advise_huge_pages(void* p, std::size_t bytes) noexcept {
 #endif
 }
 
+/// v.reserve(n); storage it allocates for a large vector (a std::vector, whose allocator gives
+/// 4 KiB pages) is advised onto huge pages before anything touches it.
+template <class Vector>
+void reserve_on_huge_pages(Vector& v, std::size_t n) {
+    if (n <= v.capacity()) return;
+    v.reserve(n);
+    using T = typename Vector::value_type;
+    const std::size_t fresh = (v.capacity() - v.size()) * sizeof(T);
+    if (fresh >= HugePageAllocator<T>::threshold) advise_huge_pages(v.data() + v.size(), fresh);
+}
+
 /// v.resize(n) for a large std::vector, with between() (which may throw) after every `slab` new
 /// elements: value-initialising gigabytes takes seconds, most of it the kernel faulting in fresh
-/// pages, so fresh storage is reserved once and marked for huge pages before it is touched. A
+/// pages, so fresh storage is reserved once on huge pages (reserve_on_huge_pages). A
 /// vector already large enough (a buffer reused) is resized at once. A throw from between()
 /// leaves v valid, at some size between its old one and n.
 template <class Vector, class Between>
@@ -78,12 +89,7 @@ void resize_in_slabs(Vector& v, std::size_t n, std::size_t slab, Between&& betwe
         v.resize(n);
         return;
     }
-    if (n > v.capacity()) {
-        v.reserve(n);
-        using T = typename Vector::value_type;
-        const std::size_t fresh = (v.capacity() - v.size()) * sizeof(T);
-        if (fresh >= HugePageAllocator<T>::threshold) advise_huge_pages(v.data() + v.size(), fresh);
-    }
+    reserve_on_huge_pages(v, n);
     while (v.size() < n) {
         v.resize(std::min(n, v.size() + slab));
         between();
