@@ -3,7 +3,8 @@
 // (madvise(MADV_HUGEPAGE)), so the kernel maps them 2 MiB at a time instead of faulting in every
 // 4 KiB page on first touch: page faults had been a fifth of the time of setting up the collapse
 // engine (docs/performance.md). Smaller blocks and other systems get plain malloc. Memory is
-// released with free() either way.
+// released with free() either way. A std::vector's fresh storage gets the same advice before its
+// first touch (reserve_on_huge_pages), for the arrays of a TriangleMesh.
 #pragma once
 #include <algorithm>
 #include <cstddef>
@@ -17,6 +18,19 @@
 #endif
 
 namespace pnsimp {
+
+/// Marks the whole 2 MiB pages inside [p, p + bytes) for transparent huge pages (advice only):
+/// for storage nothing has touched yet (a TriangleMesh's arrays come from std::allocator).
+inline void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) / huge * huge;
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / huge * huge;
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
 
 template <class T>
 struct HugePageAllocator {
@@ -35,9 +49,7 @@ struct HugePageAllocator {
         if (bytes >= threshold) {
             const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
             p = std::aligned_alloc(huge_page, rounded);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-            if (p) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure changes nothing
-#endif
+            if (p) advise_huge_pages(p, rounded);
         } else {
             p = std::malloc(bytes ? bytes : 1);
         }
@@ -53,19 +65,6 @@ struct HugePageAllocator {
 /// std::vector on huge pages when large.
 template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
-
-/// Marks the whole 2 MiB pages inside [p, p + bytes) for transparent huge pages (advice only):
-/// for storage that std::allocator gave (a TriangleMesh's arrays) and nothing has touched yet.
-inline void advise_huge_pages(void* p, std::size_t bytes) noexcept {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr std::uintptr_t huge = HugePageAllocator<char>::huge_page;
-    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) / huge * huge;
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / huge * huge;
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-    (void)p, (void)bytes;
-#endif
-}
 
 /// v.reserve(n); storage it allocates for a large vector (a std::vector, whose allocator gives
 /// 4 KiB pages) is advised onto huge pages before anything touches it.
