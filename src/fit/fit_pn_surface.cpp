@@ -25,6 +25,7 @@
 #include "pnsimp/pn_surface.h"
 #include "tessellation/patch_grid.h"
 #include "tessellation/pn_layout.h"
+#include "util/huge_page_allocator.h"
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
 
@@ -323,7 +324,18 @@ private:
         };
         // Blocks are computed on all threads a chunk at a time and summed in face order (the
         // result does not depend on the thread count); only the upper triangle is kept.
-        std::vector<Eigen::Triplet<double>> trip;
+        std::vector<Eigen::Triplet<double>>& trip = triplets_;
+        trip.clear();
+        if (trip.capacity() == 0) {  // the first step: room for every face's upper triangle and the prior
+            std::size_t bound = 2 * nv;
+            for (std::size_t i = 0; i < nf; ++i) {
+                std::size_t n = 0;
+                for (std::uint32_t v : base_.triangles[layout_.faces[i]])
+                    n += (normal_col_[v] >= 0 ? 2 : 0) + (position_col_[v] >= 0 ? 3 : 0);
+                bound += n * (n + 1) / 2;
+            }
+            reserve_on_huge_pages(trip, bound);
+        }
         Eigen::VectorXd g = Eigen::VectorXd::Zero(unknowns_);
         parallel_compute_serial_consume<Block>(
             nf, o_.threads,
@@ -650,6 +662,9 @@ private:
     const FitOptions& o_;
     double diagonal_;  // of the original
     SparseCholesky solver_;
+    // H's entries as step() gathers them, kept between steps: the pattern, and so their number,
+    // is the same at every step, and growing tens of MB afresh each time was mostly page faults.
+    std::vector<Eigen::Triplet<double>> triplets_;
     std::vector<std::array<double, 3>> grid_;  // barycentric (corner 0, 1, 2) of the sample points
     VertexFaces faces_of_;  // the non-degenerate faces around each vertex
     std::vector<char> boundary_;

@@ -58,8 +58,8 @@ public:
         : m_(from), n_area_(n_area), n_edge_(n_edge), area_rng_{seed * 0x2545F4914F6CDD1Dull + 1} {
         // Cumulative face areas and side lengths, for area- and length-uniform sampling. Every
         // face side is an edge candidate (an interior edge twice: no bias in the maximum).
-        area_cdf_.reserve(from.num_faces());
-        edge_cdf_.reserve(3 * from.num_faces());
+        reserve_on_huge_pages(area_cdf_, from.num_faces());  // fresh for every measurement: on huge pages
+        reserve_on_huge_pages(edge_cdf_, 3 * from.num_faces());
         for (const Triangle& t : from.triangles) {
             const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
             total_area_ += 0.5 * norm(cross(b - a, c - a));
