@@ -41,7 +41,7 @@ class WriteCheckpoints {
 public:
     WriteCheckpoints(const WriteOptions& o, std::size_t total) : progress_(o.progress), total_(double(total ? total : 1)) {}
     void item() {
-        if ((++done_ & 0xFFFF) == 0 && progress_) report_progress(progress_, double(done_) / total_, "writing");
+        if (is_checkpoint_item(done_++) && progress_) report_progress(progress_, double(done_) / total_, "writing");
     }
 
 private:

@@ -240,7 +240,7 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
         values.resize(e.props.size());
         const std::size_t nv = r.mesh.positions.size();
         for (std::size_t i = 0; i < e.count; ++i) {
-            if ((i & 0xFFFF) == 0xFFFF)  // a cancel point of a long read (ASCII lines have their own)
+            if (is_checkpoint_item(i))  // a cancel point of a long read (ASCII lines have their own)
                 report_progress(progress, double(format == Format::Ascii ? c.offset() : bin.offset()) / double(data.size()),
                                 "reading");
             if (format == Format::Ascii) c.skip_space(false);

@@ -56,7 +56,7 @@ ReadResult read_binary(std::string_view d, const std::string& source, const Read
     Welder w(r.mesh, n);
     r.mesh.triangles.reserve(n);
     for (std::uint32_t i = 0; i < n; ++i) {
-        if ((i & 0xFFFF) == 0xFFFF) report_progress(progress, double(i) / double(n), "reading");  // a cancel point
+        if (is_checkpoint_item(i)) report_progress(progress, double(i) / double(n), "reading");  // a cancel point
         const char* f = d.data() + 84 + 50ull * i + 12;
         std::uint32_t c[3];
         for (int k = 0; k < 3; ++k) {

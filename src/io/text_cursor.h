@@ -104,7 +104,7 @@ public:
 
 private:
     void next_line() {
-        if ((++line_ & 0xFFFF) == 0 && progress_) report_progress(*progress_, double(pos_) / double(s_.size()), "reading");
+        if (is_checkpoint_item(line_++) && progress_) report_progress(*progress_, double(pos_) / double(s_.size()), "reading");
     }
     static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
     std::string_view s_;

@@ -67,7 +67,8 @@ template <class T>
 using BigVector = std::vector<T, HugePageAllocator<T>>;
 
 /// v.reserve(n); storage it allocates for a large vector (a std::vector, whose allocator gives
-/// 4 KiB pages) is advised onto huge pages before anything touches it.
+/// 4 KiB pages) is advised onto huge pages before anything touches it (a BigVector's storage is
+/// advised already: once more costs one system call).
 template <class Vector>
 void reserve_on_huge_pages(Vector& v, std::size_t n) {
     if (n <= v.capacity()) return;
@@ -77,36 +78,30 @@ void reserve_on_huge_pages(Vector& v, std::size_t n) {
     if (fresh >= HugePageAllocator<T>::threshold) advise_huge_pages(v.data() + v.size(), fresh);
 }
 
-/// v.resize(n) for a large std::vector, with between() (which may throw) after every `slab` new
-/// elements: value-initialising gigabytes takes seconds, most of it the kernel faulting in fresh
-/// pages, so fresh storage is reserved once on huge pages (reserve_on_huge_pages). A
-/// vector already large enough (a buffer reused) is resized at once. A throw from between()
-/// leaves v valid, at some size between its old one and n.
+/// v.resize(n, value) for a large vector, with between() (which may throw) after every `slab` new
+/// elements: initialising gigabytes takes seconds, most of it the kernel faulting in fresh pages,
+/// so fresh storage is reserved once on huge pages (reserve_on_huge_pages). A vector already large
+/// enough (a buffer reused) is resized at once. A throw from between() leaves v valid, at some
+/// size between its old one and n.
 template <class Vector, class Between>
-void resize_in_slabs(Vector& v, std::size_t n, std::size_t slab, Between&& between) {
+void resize_in_slabs(Vector& v, std::size_t n, std::size_t slab, Between&& between,
+                     const typename Vector::value_type& value = {}) {
     if (n <= v.size()) {
-        v.resize(n);
+        v.resize(n, value);
         return;
     }
     reserve_on_huge_pages(v, n);
     while (v.size() < n) {
-        v.resize(std::min(n, v.size() + slab));
+        v.resize(std::min(n, v.size() + slab), value);
         between();
     }
 }
 
-/// v = n copies of value, written 64 MB at a time with between() after each: the first touch of
-/// a large array (the kernel zeroing its pages) takes about a second per gigabyte here, and
-/// between() is a cancel point.
+/// v = n copies of value, written 64 MB at a time with between() (a cancel point) after each.
 template <class T, class Between>
 void assign_in_slabs(BigVector<T>& v, std::size_t n, const T& value, Between&& between) {
-    const std::size_t slab = std::max<std::size_t>(1, (std::size_t(64) << 20) / sizeof(T));
     v.clear();
-    v.reserve(n);
-    while (v.size() < n) {
-        v.insert(v.end(), std::min(slab, n - v.size()), value);
-        between();
-    }
+    resize_in_slabs(v, n, std::max<std::size_t>(1, (std::size_t(64) << 20) / sizeof(T)), between, value);
 }
 
 }  // namespace pnsimp

@@ -44,14 +44,10 @@ namespace pnsimp {
 
 /// For i in [0, n): T value = compute(i) in parallel, then consume(i, value) serially in index
 /// order, in chunks (bounded scratch memory). Accumulations done in consume are bit-identical to
-/// the serial loop for any thread count and chunk size. between() is called after each chunk (a
-/// cancel point). A chunk holds at most 4 MiB of values: a large T (the fit's 2 KB blocks) would
-/// otherwise make a fresh 64 MiB buffer per call, faulted in page by page, and the consume pass
-/// reads its chunk back from cache.
+/// the serial loop for any thread count. between() is called after each chunk (a cancel point).
 template <class T, class Compute, class Consume, class Between = void (*)()>
 void parallel_compute_serial_consume(std::size_t n, int threads, Compute&& compute, Consume&& consume,
                                      Between&& between = [] {}, std::size_t chunk = std::size_t(1) << 15) {
-    chunk = std::min(chunk, std::max<std::size_t>(512, (std::size_t(4) << 20) / sizeof(T)));
     BigVector<T> buffer(std::min(chunk, n));  // large: on huge pages
     for (std::size_t b = 0; b < n; b += chunk) {
         const std::size_t m = std::min(chunk, n - b);
