@@ -19,6 +19,7 @@ add_executable(pnsimp_tests
   test_indexed_heap.cpp
   test_sparse_cholesky.cpp
   test_collapse.cpp
+  test_tiles.cpp
   test_thread_safety.cpp
   test_attributes.cpp
   test_attribute_io.cpp

@@ -41,13 +41,13 @@ struct Research {
         crease_max_turn, attribute_weight;
     std::optional<std::size_t> crease_min_edges;
     bool features = false, no_features = false, file_normals = false, fit_positions = false, flat_patches = false,
-         no_flat_patches = false, qem_trial = false, hausdorff_pass = false;
+         no_flat_patches = false, qem_trial = false, hausdorff_pass = false, no_tiles = false;
 
     bool any() const {
         return !preset.empty() || !rule.empty() || !inherit.empty() || !normals.empty() || !lambda_mix.empty() ||
                !lambda.empty() || feature_scale || feature_percentile || max_change || boundary_weight ||
                crease_min_base_edges || crease_max_turn || attribute_weight || crease_min_edges || features || no_features || file_normals || fit_positions ||
-               flat_patches || no_flat_patches || qem_trial || hausdorff_pass;
+               flat_patches || no_flat_patches || qem_trial || hausdorff_pass || no_tiles;
     }
 };
 
@@ -94,6 +94,8 @@ void add_research_options(CLI::App* cmd, Research& r, const std::string& group) 
                       fmt::format("A last fit weighing the furthest points up to {:g}x more, kept if the maximum falls for "
                                   "at most {:g} % more RMS (part of --quality best)",
                                   kHausdorffPassWeight, 100 * FitOptions{}.tail_rms_rise)));
+    opt(cmd->add_flag("--no-tiles", r.no_tiles,
+                      "One greedy run over the whole mesh, also where a large input would collapse in tiles on all cores"));
     opt(cmd->add_option("--max-normal-change", r.max_change, "Refuse collapses that turn a face by more than this (degrees, default 60)"));
     opt(cmd->add_option("--boundary-weight", r.boundary_weight,
                         "Weight of the boundary planes relative to one face plane (default 10 for qem, 30 for pn)")
@@ -146,6 +148,7 @@ ExpertOptions expert_from(const Research& r, SimplifyOptions& s) {
     if (r.qem_trial) e.qem_trial = true;
     if (r.hausdorff_pass) e.hausdorff_pass = true;
     if (r.max_change) e.max_normal_change_deg = *r.max_change;
+    if (r.no_tiles) e.tiles = false;
     if (r.boundary_weight) e.boundary_weight = *r.boundary_weight;
     if (r.crease_min_edges) e.crease_min_edges = *r.crease_min_edges;
     if (r.crease_min_base_edges) e.crease_min_base_edges = *r.crease_min_base_edges;

@@ -84,6 +84,10 @@ struct ExpertOptions {
     bool adaptive = false;
     /// A collapse is refused if a face around the new vertex turns by more than this (degrees).
     double max_normal_change_deg = 60.0;
+    /// Inputs of 2^18 faces or more collapse in spatial tiles, on all cores at once, then once more
+    /// over the stitched tiles (docs/method.md#tiles); false: one greedy run over the whole mesh.
+    /// Not with creases, attribute seams or attribute costs, which always run whole.
+    bool tiles = true;
     /// Crease lines of fewer input edges than this are dropped as noise (0 or 1: none dropped).
     std::size_t crease_min_edges = 5;
     /// ... and lines shorter than this many edges of the base at its target (0: not by length).

@@ -104,6 +104,11 @@ public:
     std::vector<std::vector<std::uint32_t>> vertex_faces;
     std::vector<std::vector<Neighbor>> neighbors;
     BigVector<std::uint32_t> mark;  ///< scratch marks per vertex (next_mark)
+    /// Empty, or per vertex: 1 where no collapse may touch the vertex, neither removing nor
+    /// keeping it (set before the cost model is built). A tile's vertices shared with other tiles
+    /// are frozen, so that its run changes nothing another tile sees (docs/method.md#tiles).
+    BigVector<char> frozen;
+    bool is_frozen(std::uint32_t v) const { return !frozen.empty() && frozen[v]; }
 
 private:
     void update_crease_degree(std::uint32_t v);

@@ -9,6 +9,7 @@
 #include "collapse/placement.h"
 #include "collapse/pn_cost.h"
 #include "collapse/qem_cost.h"
+#include "collapse/tiles.h"
 #include "pnsimp/errors.h"
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
@@ -50,6 +51,7 @@ void CollapseEngine<Cost>::push_edges_of(const std::vector<std::uint32_t>& vs) {
     for (auto v : vs)
         for (const auto& n : m_.neighbors[v]) {
             if (m_.mark[n.v] == round && n.v < v) continue;  // pushed from the other end
+            if (m_.is_frozen(v) || m_.is_frozen(n.v)) continue;  // never collapses: not queued
             heap_.prefetch_position(n.edge);
             pushes_.push_back({{0.0, std::min(v, n.v), std::max(v, n.v)}, n.edge});
         }
@@ -74,7 +76,7 @@ EngineStats CollapseEngine<Cost>::run() {
     items.reserve(heap_.keys());
     for (std::uint32_t a = 0; a < m_.neighbors.size(); ++a)
         for (const auto& n : m_.neighbors[a])
-            if (a < n.v) items.push_back({{0.0, a, n.v}, n.edge});
+            if (a < n.v && !m_.is_frozen(a) && !m_.is_frozen(n.v)) items.push_back({{0.0, a, n.v}, n.edge});
     parallel_ranges_in_slabs(
         items.size(), config_.threads, 1024, std::size_t(1) << 16, [&] { report_progress(config_.progress, 0.0, "simplification"); },
         [&](std::size_t lo, std::size_t hi) {
@@ -166,6 +168,7 @@ CollapseResult finish(CollapseMesh& mesh, Cost& cost, const EngineConfig& config
 
 CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals, const CreaseRules& creases,
                             const EngineConfig& config, const QemCostConfig& cost_config, TriangleMesh* release) {
+    if (runs_in_tiles(input, creases, config)) return collapse_qem_in_tiles(input, std::move(normals), config, cost_config, release);
     CollapseMesh mesh(input, std::move(normals), creases, config.progress);
     QemCost cost(mesh, cost_config, config.progress);
     if (release) *release = TriangleMesh{};
@@ -175,6 +178,8 @@ CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals
 CollapseResult collapse_pn(const TriangleMesh& input, std::vector<Vec3> normals, std::vector<double> weights,
                            const CreaseRules& creases, const EngineConfig& config, const PnCostConfig& cost_config,
                            TriangleMesh* release) {
+    if (runs_in_tiles(input, creases, config))
+        return collapse_pn_in_tiles(input, std::move(normals), std::move(weights), config, cost_config, release);
     CollapseMesh mesh(input, std::move(normals), creases, config.progress);
     PnCost cost(mesh, std::move(weights), cost_config, config.progress);
     if (release) *release = TriangleMesh{};

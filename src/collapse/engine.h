@@ -17,6 +17,10 @@
 
 namespace pnsimp {
 
+/// About this many input faces per tile of a tiled run (docs/method.md#tiles): a tile's engine
+/// state (some 150 B per face for the PN metric) then stays within a few tens of MiB.
+inline constexpr std::size_t kFacesPerTile = std::size_t(1) << 17;
+
 struct EngineConfig {
     /// Stop condition: when #F ≤ face_target or #V ≤ vertex_target (0: as far as legal).
     std::size_t face_target = 0, vertex_target = 0;
@@ -29,6 +33,9 @@ struct EngineConfig {
     /// in the cost (docs/method.md#attribute-quadrics).
     const CornerAttributes* attributes = nullptr;
     double attribute_weight = 1;
+    /// Inputs of two tiles' worth or more run in tiles of about this many faces where they can
+    /// (collapse/tiles.h, docs/method.md#tiles); 0: one run over the whole mesh.
+    std::size_t faces_per_tile = kFacesPerTile;
 };
 
 enum class EngineStop { Target, NoLegalCollapse };

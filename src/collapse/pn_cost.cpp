@@ -50,7 +50,19 @@ PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig&
             }
         },
         step_done);
-    add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/false);
+    add_own_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/false);
+}
+
+PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig& config, CarriedQuadrics carried)
+    : m_(m),
+      config_(config),
+      weight_(weights.begin(), weights.end()),
+      vertex_quadric_(std::move(carried.vertex)),
+      edge_quadric_(std::move(carried.edge)) {
+    if (m.normal.size() != m.pos.size())
+        throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
+    add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/false, OpenEdges::OnlyBetweenFrozen,
+                        &carried.was_frozen);
 }
 
 void PnCost::start(const std::function<bool(double)>& progress) {

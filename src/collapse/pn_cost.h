@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "collapse/collapse_mesh.h"
+#include "collapse/qem_cost.h"
 #include "quadric/quadric.h"
 
 namespace pnsimp {
@@ -38,6 +39,8 @@ public:
     /// asked between blocks of faces: the set-up takes seconds on millions of faces.
     PnCost(CollapseMesh& mesh, std::vector<double> weights, const PnCostConfig& config,
            const std::function<bool(double)>& progress = {});
+    /// From the quadrics a tiled run's tiles carried (one per vertex and one per edge id).
+    PnCost(CollapseMesh& mesh, std::vector<double> weights, const PnCostConfig& config, CarriedQuadrics carried);
 
     Vec3 collapse_normal(std::uint32_t a, std::uint32_t b) const { return m_.merged_normal(a, b); }
     /// λ1 Q_v + λ2 Q_w + λ3 Q_e of collapsing (a, b) with the new vertex's normal; `edge`: the
@@ -64,6 +67,10 @@ public:
         double max_relative_error = 0;
     };
     CacheCheck check_midpoint_cache() const;
+
+    const BigVector<Quadric>& vertex_quadrics() const { return vertex_quadric_; }
+    const BigVector<Quadric>& edge_quadrics() const { return edge_quadric_; }
+    const BigVector<double>& weights() const { return weight_; }
 
 private:
     Quadric midpoint_terms(std::uint32_t a, std::uint32_t b, const Vec3& normal) const;

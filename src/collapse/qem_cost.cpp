@@ -6,7 +6,8 @@
 
 namespace pnsimp {
 
-void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadric, double weight, bool by_squared_length) {
+void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadric, double weight, bool by_squared_length,
+                         OpenEdges which, const BigVector<char>* frozen) {
     for (std::size_t f = 0; f < m.tri.size(); ++f) {
         const Triangle& t = m.tri[f];
         const Vec3 fn = normalized(cross(m.pos[t[1]] - m.pos[t[0]], m.pos[t[2]] - m.pos[t[0]]));
@@ -14,6 +15,7 @@ void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadr
         for (int k = 0; k < 3; ++k) {
             const std::uint32_t i = t[std::size_t(k)], j = t[std::size_t((k + 1) % 3)];
             if (!m.boundary[i] || !m.boundary[j]) continue;
+            if (which != OpenEdges::All && ((*frozen)[i] && (*frozen)[j]) != (which == OpenEdges::OnlyBetweenFrozen)) continue;
             int uses = 0;
             for (auto g : m.vertex_faces[i]) {
                 const Triangle& u = m.tri[g];
@@ -57,7 +59,13 @@ QemCost::QemCost(const CollapseMesh& m, const QemCostConfig& config, const std::
             for (auto v : m.tri[f]) vertex_quadric_[v] += q.K;
         },
         [&] { report_progress(progress, 0.0, "simplification"); });
-    add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/true);
+    add_own_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/true);
+}
+
+QemCost::QemCost(const CollapseMesh& m, const QemCostConfig& config, CarriedQuadrics carried)
+    : m_(m), vertex_quadric_(std::move(carried.vertex)) {
+    add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/true, OpenEdges::OnlyBetweenFrozen,
+                        &carried.was_frozen);
 }
 
 }  // namespace pnsimp

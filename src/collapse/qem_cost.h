@@ -13,7 +13,29 @@ namespace pnsimp {
 /// through each open edge, perpendicular to its face, times `weight` and, with
 /// `by_squared_length`, the edge's squared length (a face plane of that size; PN's planes are
 /// unweighted, so it weighs one like a sub-triangle plane).
-void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadric, double weight, bool by_squared_length);
+///
+/// Which open edges get one: all; none between two vertices flagged in `frozen` (a tile, where
+/// such an edge may be a cut between tiles rather than a boundary); or only those (the stitched
+/// mesh of a tiled run, where the cuts are closed again; docs/method.md#tiles).
+enum class OpenEdges { All, NotBetweenFrozen, OnlyBetweenFrozen };
+void add_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadric, double weight, bool by_squared_length,
+                         OpenEdges which = OpenEdges::All, const BigVector<char>* frozen = nullptr);
+/// The boundary planes a cost model's own constructor adds: every open edge's, except those
+/// between frozen vertices where the mesh has some.
+inline void add_own_boundary_planes(const CollapseMesh& m, BigVector<Quadric>& vertex_quadric, double weight,
+                                    bool by_squared_length) {
+    if (m.frozen.empty()) add_boundary_planes(m, vertex_quadric, weight, by_squared_length);
+    else add_boundary_planes(m, vertex_quadric, weight, by_squared_length, OpenEdges::NotBetweenFrozen, &m.frozen);
+}
+
+/// What a tiled run's tiles hand on to the run on their stitched mesh (docs/method.md#tiles),
+/// per vertex and per edge id of that mesh: the quadrics its vertices and edges have summed so
+/// far (edges: PN only), and which vertices were frozen (their open edges get boundary planes
+/// only now).
+struct CarriedQuadrics {
+    BigVector<Quadric> vertex, edge;
+    BigVector<char> was_frozen;
+};
 
 struct QemCostConfig {
     double boundary_weight = 10;  ///< relative to a face plane of the edge's squared length
@@ -34,6 +56,8 @@ public:
 
     /// `progress` (at 0) is asked between blocks of faces.
     QemCost(const CollapseMesh& mesh, const QemCostConfig& config, const std::function<bool(double)>& progress = {});
+    /// From the quadrics a tiled run's tiles carried (`carried.vertex`: one per vertex).
+    QemCost(const CollapseMesh& mesh, const QemCostConfig& config, CarriedQuadrics carried);
 
     /// The normal the new vertex carries (the lower end's, if the mesh carries normals).
     Vec3 collapse_normal(std::uint32_t a, std::uint32_t /*b*/) const { return m_.normal.empty() ? Vec3{} : m_.normal[a]; }
@@ -49,6 +73,8 @@ public:
     double cost_at(std::uint32_t a, std::uint32_t b, const Vec3& position) const {
         return quadric(a, b, {}, UINT32_MAX).evaluate(position);
     }
+
+    const BigVector<Quadric>& vertex_quadrics() const { return vertex_quadric_; }
 
 private:
     const CollapseMesh& m_;

@@ -106,6 +106,7 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
     c.candidate_flat_patches = e.flat_patches.value_or(c.candidate_crease_angle_deg > 0);
     c.crease_max_turn_deg = e.crease_max_turn_deg.value_or(0.0);
     c.max_normal_change_deg = e.max_normal_change_deg;
+    c.tiles = e.tiles;
     c.crease_min_edges = e.crease_min_edges;
     c.crease_min_base_edges = e.crease_min_base_edges;
     c.boundary_weight = e.boundary_weight;

@@ -65,6 +65,7 @@ struct Config {
     double candidate_crease_max_turn_deg = 0;
     bool candidate_flat_patches = true;      ///< ... and flat patches
     double max_normal_change_deg = 60;
+    bool tiles = true;
     double crease_angle_deg = 0;
     std::size_t crease_min_edges = 5;
     double crease_max_turn_deg = 0;

@@ -1,0 +1,397 @@
+// Tiled collapses: the plan, the tiles' runs and the stitched run (docs/method.md#tiles).
+#include "collapse/tiles.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <numeric>
+#include <system_error>
+
+#include "collapse/pn_cost.h"
+#include "collapse/qem_cost.h"
+#include "util/progress_check.h"
+
+namespace pnsimp {
+
+std::size_t tile_count(std::size_t faces, std::size_t faces_per_tile) {
+    if (faces_per_tile == 0 || faces < 2 * faces_per_tile) return 1;
+    std::size_t t = 2;
+    while (t * faces_per_tile < faces) t *= 2;
+    return t;
+}
+
+TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles) {
+    const std::size_t nf = mesh.triangles.size();
+    std::vector<std::array<float, 3>> centroid(nf);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const Triangle& t = mesh.triangles[f];
+        const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) * (1.0 / 3.0);
+        for (int k = 0; k < 3; ++k) centroid[f][std::size_t(k)] = std::isfinite(c[k]) ? float(c[k]) : 0.0f;
+    }
+    TilePlan plan;
+    plan.faces.resize(nf);
+    std::iota(plan.faces.begin(), plan.faces.end(), 0u);
+    plan.start.assign(1, 0);
+    // Halves at the median, by (coordinate, face index): a total order, so the split is the same
+    // whatever nth_element's implementation does with equal coordinates.
+    const auto split = [&](auto& self, std::size_t lo, std::size_t hi, std::size_t n) -> void {
+        if (n <= 1 || hi - lo < 2) {
+            for (std::size_t k = 0; k < n; ++k) plan.start.push_back(std::uint32_t(k + 1 == n ? hi : lo));
+            std::sort(plan.faces.begin() + std::ptrdiff_t(lo), plan.faces.begin() + std::ptrdiff_t(hi));
+            return;
+        }
+        std::array<float, 3> a = centroid[plan.faces[lo]], b = a;
+        for (std::size_t i = lo; i < hi; ++i)
+            for (std::size_t k = 0; k < 3; ++k) {
+                a[k] = std::min(a[k], centroid[plan.faces[i]][k]);
+                b[k] = std::max(b[k], centroid[plan.faces[i]][k]);
+            }
+        std::size_t axis = 0;
+        for (std::size_t k = 1; k < 3; ++k)
+            if (b[k] - a[k] > b[axis] - a[axis]) axis = k;
+        const std::size_t mid = lo + (hi - lo) / 2;
+        std::nth_element(plan.faces.begin() + std::ptrdiff_t(lo), plan.faces.begin() + std::ptrdiff_t(mid),
+                         plan.faces.begin() + std::ptrdiff_t(hi), [&](std::uint32_t x, std::uint32_t y) {
+                             const float cx = centroid[x][axis], cy = centroid[y][axis];
+                             return cx < cy || (cx == cy && x < y);
+                         });
+        self(self, lo, mid, n / 2);
+        self(self, mid, hi, n - n / 2);
+    };
+    split(split, 0, nf, std::max<std::size_t>(1, tiles));
+    return plan;
+}
+
+bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const EngineConfig& config) {
+    const bool attributes = config.attributes && config.attributes->width > 0 && config.attribute_weight > 0;
+    return tile_count(mesh.num_faces(), config.faces_per_tile) > 1 && creases.angle_deg <= 0 && creases.seams.empty() &&
+           !config.record_log && !attributes;
+}
+
+namespace {
+
+constexpr double kTileShareMargin = 3.0;
+
+using Clock = std::chrono::steady_clock;
+
+// Vertices used by the faces of more than one tile: frozen in each.
+std::vector<char> shared_vertices(const TriangleMesh& mesh, const TilePlan& plan) {
+    std::vector<std::uint32_t> owner(mesh.positions.size(), UINT32_MAX);
+    std::vector<char> shared(mesh.positions.size(), 0);
+    for (std::uint32_t t = 0; t < plan.tiles(); ++t)
+        for (std::uint32_t i = plan.start[t]; i < plan.start[t + 1]; ++i)
+            for (auto v : mesh.triangles[plan.faces[i]]) {
+                if (owner[v] == UINT32_MAX) owner[v] = t;
+                else if (owner[v] != t) shared[v] = 1;
+            }
+    return shared;
+}
+
+// One tile of the input: its faces, and its vertices in increasing input index (so a local edge
+// a < b is an input edge a < b too).
+struct Tile {
+    TriangleMesh mesh;
+    std::vector<Vec3> normals;
+    std::vector<double> weights;
+    std::vector<std::uint32_t> vertex, face;  // local → input index
+    BigVector<char> frozen;
+    // Faces with two frozen corners: each of their edges has a frozen end, so no collapse of the
+    // tile removes them.
+    std::size_t band = 0;
+};
+
+Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const std::vector<double>& weights,
+              const TilePlan& plan, const std::vector<char>& shared, std::size_t t) {
+    Tile tile;
+    tile.face.assign(plan.faces.begin() + plan.start[t], plan.faces.begin() + plan.start[t + 1]);
+    for (auto f : tile.face) tile.vertex.insert(tile.vertex.end(), in.triangles[f].begin(), in.triangles[f].end());
+    std::sort(tile.vertex.begin(), tile.vertex.end());
+    tile.vertex.erase(std::unique(tile.vertex.begin(), tile.vertex.end()), tile.vertex.end());
+    const std::size_t nv = tile.vertex.size();
+    tile.mesh.positions.resize(nv);
+    tile.frozen.resize(nv);
+    if (!normals.empty()) tile.normals.resize(nv);
+    if (!weights.empty()) tile.weights.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i) {
+        const std::uint32_t g = tile.vertex[i];
+        tile.mesh.positions[i] = in.positions[g];
+        tile.frozen[i] = shared[g];
+        if (!normals.empty()) tile.normals[i] = normals[g];
+        if (!weights.empty()) tile.weights[i] = weights[g];
+    }
+    tile.mesh.triangles.resize(tile.face.size());
+    for (std::size_t i = 0; i < tile.face.size(); ++i) {
+        int frozen = 0;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t g = in.triangles[tile.face[i]][std::size_t(k)];
+            const auto local = std::uint32_t(std::lower_bound(tile.vertex.begin(), tile.vertex.end(), g) - tile.vertex.begin());
+            tile.mesh.triangles[i][std::size_t(k)] = local;
+            frozen += tile.frozen[local] != 0;
+        }
+        tile.band += frozen >= 2;
+    }
+    return tile;
+}
+
+// What a tile's run leaves, in input indices: its alive vertices (increasing) with their state,
+// its alive faces (increasing) and, for the PN metric, its alive edges with their quadrics.
+struct TileResult {
+    std::vector<std::uint32_t> vertex;
+    std::vector<Vec3> pos, normal, region;
+    std::vector<Quadric> quadric;
+    std::vector<double> weight;
+    std::vector<char> locked;
+    std::vector<std::uint32_t> face;
+    std::vector<Triangle> tri;
+    std::vector<EdgePair> edge;
+    std::vector<Quadric> edge_quadric;
+    EngineStats stats;
+};
+
+// The two cost models as the tiled run builds them: from the tile, or from what the tiles carried.
+struct QemModel {
+    using Cost = QemCost;
+    static constexpr bool kEdges = false;
+    QemCostConfig config;
+    QemCost make(CollapseMesh& m, std::vector<double>) const { return QemCost(m, config); }
+    QemCost make(CollapseMesh& m, std::vector<double>, CarriedQuadrics c) const { return QemCost(m, config, std::move(c)); }
+};
+struct PnModel {
+    using Cost = PnCost;
+    static constexpr bool kEdges = true;
+    PnCostConfig config;
+    PnCost make(CollapseMesh& m, std::vector<double> w) const { return PnCost(m, std::move(w), config); }
+    PnCost make(CollapseMesh& m, std::vector<double> w, CarriedQuadrics c) const {
+        return PnCost(m, std::move(w), config, std::move(c));
+    }
+};
+
+// Runs tile t to kTileShareMargin × its share of `goal` faces (0: as far as legal) plus its band,
+// which it cannot remove: the stitched run takes the band down with the rest.
+template <class Model>
+TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const std::vector<double>& weights,
+                    const TilePlan& plan, const std::vector<char>& shared, std::size_t t, double goal, EngineConfig ec,
+                    const Model& model) {
+    Tile tile = cut_tile(in, normals, weights, plan, shared, t);
+    const double share = goal * double(tile.face.size()) / double(in.num_faces());
+    ec.face_target = goal > 0 ? tile.band + std::size_t(std::ceil(kTileShareMargin * share)) : 0;
+    ec.vertex_target = 0;
+    CollapseMesh cm(tile.mesh, std::move(tile.normals), CreaseRules{});
+    tile.mesh = TriangleMesh{};
+    cm.frozen = std::move(tile.frozen);
+    auto cost = model.make(cm, std::move(tile.weights));
+    CollapseEngine<typename Model::Cost> engine(cm, cost, ec);
+    TileResult r;
+    r.stats = engine.run();
+    const auto& vq = cost.vertex_quadrics();
+    for (std::uint32_t v = 0; v < cm.pos.size(); ++v) {
+        if (!cm.vertex_alive[v]) continue;
+        r.vertex.push_back(tile.vertex[v]);
+        r.pos.push_back(cm.pos[v]);
+        if (!cm.normal.empty()) r.normal.push_back(cm.normal[v]);
+        r.region.push_back(cm.region_normal[v]);
+        r.quadric.push_back(vq[v]);
+        r.locked.push_back(cm.locked[v] && !cm.is_frozen(v));  // a frozen vertex may be a fan cut in two
+        if constexpr (Model::kEdges) {
+            if (!cost.weights().empty()) r.weight.push_back(cost.weights()[v]);
+            for (const auto& n : cm.neighbors[v])
+                if (v < n.v) {
+                    r.edge.push_back({tile.vertex[v], tile.vertex[n.v]});
+                    r.edge_quadric.push_back(cost.edge_quadrics()[n.edge]);
+                }
+        }
+    }
+    for (std::size_t f = 0; f < cm.tri.size(); ++f) {
+        if (!cm.face_alive[f]) continue;
+        r.face.push_back(tile.face[f]);
+        r.tri.push_back({tile.vertex[cm.tri[f][0]], tile.vertex[cm.tri[f][1]], tile.vertex[cm.tri[f][2]]});
+    }
+    return r;
+}
+
+// The tiles' results as one mesh, in input order of vertices and faces, with what they carried:
+// a shared vertex's quadric and region normal summed over its tiles (each summed its own faces),
+// its position, normal and weight as every tile left it (untouched).
+struct Stitched {
+    TriangleMesh mesh;
+    std::vector<Vec3> normals;
+    std::vector<double> weights;
+    BigVector<Vec3> region;
+    CarriedQuadrics carried;
+    std::vector<std::uint32_t> compact;  // input index → stitched index (UINT32_MAX: gone)
+    std::vector<char> locked;            // locked in its tile
+};
+
+Stitched stitch(const std::vector<TileResult>& tiles, std::size_t input_vertices) {
+    Stitched s;
+    s.compact.assign(input_vertices, UINT32_MAX);
+    for (const TileResult& r : tiles)
+        for (auto g : r.vertex) s.compact[g] = 0;
+    std::uint32_t n = 0;
+    for (auto& c : s.compact)
+        if (c != UINT32_MAX) c = n++;
+    const bool normals = !tiles.empty() && !tiles[0].normal.empty(), weights = !tiles.empty() && !tiles[0].weight.empty();
+    s.mesh.positions.resize(n);
+    if (normals) s.normals.resize(n);
+    if (weights) s.weights.resize(n);
+    s.region.assign(n, Vec3{});
+    s.carried.vertex.assign(n, Quadric{});
+    s.carried.was_frozen.assign(n, 0);
+    std::vector<char> seen(n, 0);
+    s.locked.assign(n, 0);
+    std::vector<std::pair<std::uint32_t, Triangle>> faces;
+    for (const TileResult& r : tiles) {
+        for (std::size_t i = 0; i < r.vertex.size(); ++i) {
+            const std::uint32_t c = s.compact[r.vertex[i]];
+            if (seen[c]) s.carried.was_frozen[c] = 1;
+            seen[c] = 1;
+            s.mesh.positions[c] = r.pos[i];
+            if (normals) s.normals[c] = r.normal[i];
+            if (weights) s.weights[c] = r.weight[i];
+            s.region[c] += r.region[i];
+            s.carried.vertex[c] += r.quadric[i];
+            s.locked[c] = char(s.locked[c] | r.locked[i]);
+        }
+        for (std::size_t i = 0; i < r.face.size(); ++i) {
+            const Triangle& t = r.tri[i];
+            faces.push_back({r.face[i], {s.compact[t[0]], s.compact[t[1]], s.compact[t[2]]}});
+        }
+    }
+    std::sort(faces.begin(), faces.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    s.mesh.triangles.reserve(faces.size());
+    for (const auto& f : faces) s.mesh.triangles.push_back(f.second);
+    return s;
+}
+
+template <class Model>
+CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, std::vector<double> weights,
+                                 const EngineConfig& config, const Model& model, TriangleMesh* release) {
+    const auto t0 = Clock::now();
+    const TilePlan plan = plan_tiles(in, tile_count(in.num_faces(), config.faces_per_tile));
+    const std::vector<char> shared = shared_vertices(in, plan);
+    const std::size_t nt = plan.tiles(), input_vertices = in.positions.size();
+    const double goal = config.face_target ? double(config.face_target) : 2.0 * double(config.vertex_target);
+    std::vector<TileResult> results(nt);
+    // The tiles run on worker threads and see a cancel through `stop`; the calling thread alone
+    // calls the user's progress (which may be Python's), every 50 ms, with the share of the input's
+    // faces the tiles have done, up to 0.9 (the stitched run does the rest).
+    std::vector<std::atomic<double>> done(nt);
+    std::atomic<bool> stop{false};
+    Model tile_model = model;
+    tile_model.config.threads = 1;  // the tiles are the parallelism
+    const auto run_one = [&](std::size_t t) {
+        EngineConfig ec;
+        ec.max_normal_change_deg = config.max_normal_change_deg;
+        ec.threads = 1;
+        ec.progress = [&done, &stop, t](double f) {
+            done[t].store(f, std::memory_order_relaxed);
+            return !stop.load(std::memory_order_relaxed);
+        };
+        results[t] = run_tile(in, normals, weights, plan, shared, t, goal, ec, tile_model);
+        done[t].store(1.0, std::memory_order_relaxed);
+    };
+    const auto all_tiles = [&] {
+        tbb::task_arena arena(config.threads <= 0 ? tbb::task_arena::automatic : config.threads);
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 1),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t t = r.begin(); t < r.end(); ++t) run_one(t);
+                              },
+                              tbb::simple_partitioner());
+        });
+    };
+    const auto fraction = [&] {
+        double f = 0;
+        for (std::size_t t = 0; t < nt; ++t) f += done[t].load(std::memory_order_relaxed) * (plan.start[t + 1] - plan.start[t]);
+        return 0.9 * f / double(in.num_faces());
+    };
+    std::future<void> work;
+    if (config.progress) {
+        try {
+            work = std::async(std::launch::async, all_tiles);
+        } catch (const std::system_error&) {  // no thread to be had: the tiles run here, unwatched
+        }
+    }
+    if (work.valid()) {
+        try {
+            while (work.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
+                report_progress(config.progress, fraction(), "simplification");
+        } catch (...) {
+            stop = true;
+            work.wait();  // the tiles stop at their next progress check
+            throw;
+        }
+        work.get();
+    } else {
+        all_tiles();
+    }
+    if (release) *release = TriangleMesh{};  // `in` may be it: not read from here on
+    std::vector<Vec3>().swap(normals);
+    std::vector<double>().swap(weights);
+
+    Stitched s = stitch(results, input_vertices);
+    EngineStats total;
+    for (const TileResult& r : results) {
+        total.collapses += r.stats.collapses;
+        total.rejected_link += r.stats.rejected_link;
+        total.rejected_flip += r.stats.rejected_flip;
+        total.rejected_boundary += r.stats.rejected_boundary;
+        total.rejected_locked += r.stats.rejected_locked;
+        total.max_cost = std::max(total.max_cost, r.stats.max_cost);
+    }
+    CollapseMesh cm(s.mesh, std::move(s.normals), CreaseRules{});
+    cm.region_normal = std::move(s.region);
+    if constexpr (Model::kEdges) {
+        s.carried.edge.assign(cm.num_edges(), Quadric{});
+        for (const TileResult& r : results)
+            for (std::size_t i = 0; i < r.edge.size(); ++i) {
+                const std::uint32_t e = cm.edge_id(s.compact[r.edge[i][0]], s.compact[r.edge[i][1]]);
+                if (e != UINT32_MAX) s.carried.edge[e] += r.edge_quadric[i];
+            }
+    }
+    results = {};
+    s.compact = {};
+    std::size_t locked = 0;  // in a tile or in the stitched mesh
+    for (std::size_t v = 0; v < s.locked.size(); ++v) locked += s.locked[v] || cm.locked[v];
+    auto cost = model.make(cm, std::move(s.weights), std::move(s.carried));
+    EngineConfig fc = config;
+    if (config.progress) fc.progress = [&config](double f) { return config.progress(0.9 + 0.1 * f); };
+    CollapseEngine<typename Model::Cost> engine(cm, cost, fc);
+    const EngineStats last = engine.run();
+    total.collapses += last.collapses;
+    total.rejected_link += last.rejected_link;
+    total.rejected_flip += last.rejected_flip;
+    total.rejected_boundary += last.rejected_boundary;
+    total.rejected_locked += last.rejected_locked;
+    total.max_cost = std::max(total.max_cost, last.max_cost);
+    total.stop = last.stop;
+    total.time_queue = last.time_queue;
+    total.time_collapse = std::chrono::duration<double>(Clock::now() - t0).count() - last.time_queue;
+    CollapseResult out;
+    out.stats = total;
+    out.mesh = cm.extract();
+    out.locked_vertices = locked;
+    return out;
+}
+
+}  // namespace
+
+CollapseResult collapse_qem_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
+                                     const QemCostConfig& cost, TriangleMesh* release) {
+    return collapse_in_tiles(mesh, std::move(normals), {}, config, QemModel{cost}, release);
+}
+
+CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
+                                    const EngineConfig& config, const PnCostConfig& cost, TriangleMesh* release) {
+    return collapse_in_tiles(mesh, std::move(normals), std::move(weights), config, PnModel{cost}, release);
+}
+
+}  // namespace pnsimp

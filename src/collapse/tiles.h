@@ -1,0 +1,40 @@
+// Tiled collapses (internal; docs/method.md#tiles). A large input is cut into spatial tiles of
+// about kFacesPerTile faces. Each tile runs the engine on its own, with its vertices that other
+// tiles share frozen (neither removed nor kept by a collapse), so that no tile changes anything
+// another tile sees: the tiles run at the same time, on as many threads as asked, and each one's
+// working set is a tile's rather than the whole mesh's. The stitched result then runs once more,
+// to the target, from the quadrics the tiles summed, with the cuts open again.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "collapse/engine.h"
+
+namespace pnsimp {
+
+/// How many tiles a run on `faces` faces is cut into: the power of two nearest above
+/// faces / faces_per_tile, and 1 (no tiles) below two tiles' worth or with faces_per_tile 0. It
+/// depends on the input alone, so the output does not depend on the thread count.
+std::size_t tile_count(std::size_t faces, std::size_t faces_per_tile);
+
+/// The faces of each tile: split at the median of their centroids along the longest side of
+/// their bounding box, then each half again, `tiles` (a power of two) in all.
+struct TilePlan {
+    std::vector<std::uint32_t> start;  ///< tile t's faces are faces[start[t] .. start[t + 1])
+    std::vector<std::uint32_t> faces;  ///< face indices, in mesh order within each tile
+    std::size_t tiles() const { return start.size() - 1; }
+};
+TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles);
+
+/// Whether collapse_qem / collapse_pn cut a run into tiles: an input of two tiles' worth or more,
+/// run without creases, seams, attributes or a collapse log (which need the whole mesh at once).
+bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const EngineConfig& config);
+
+/// collapse_qem and collapse_pn in tiles (their contract; runs_in_tiles() must hold).
+CollapseResult collapse_qem_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
+                                     const QemCostConfig& cost, TriangleMesh* release);
+CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
+                                    const EngineConfig& config, const PnCostConfig& cost, TriangleMesh* release);
+
+}  // namespace pnsimp

@@ -1,0 +1,199 @@
+// Tiled collapses (docs/method.md#tiles): the plan, frozen vertices, and tiled runs against the
+// whole mesh's run. Tiles are made small here (a few thousand faces) so that the same code runs in
+// the sanitizer builds in seconds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <thread>
+
+#include "collapse/engine.h"
+#include "collapse/pn_cost.h"
+#include "collapse/qem_cost.h"
+#include "collapse/tiles.h"
+#include "mesh/topology.h"
+#include "pnsimp/errors.h"
+#include "pnsimp/measure.h"
+#include "pnsimp/mesh.h"
+
+using namespace pnsimp;
+
+namespace {
+
+EngineConfig tiled_config(std::size_t faces, std::size_t faces_per_tile, int threads = 1) {
+    EngineConfig c;
+    c.face_target = faces;
+    c.threads = threads;
+    c.faces_per_tile = faces_per_tile;
+    return c;
+}
+
+TriangleMesh unit_torus(int nu, int nv) {
+    TriangleMesh m = shapes::torus(nu, nv);
+    for (Vec3& p : m.positions) p = p / 3.0;  // within the unit-diagonal frame, like simplify's
+    m.normals = angle_weighted_normals(m);
+    return m;
+}
+
+// Every edge of two faces, and V − E + F = 0: a closed manifold torus.
+void expect_closed_torus(const TriangleMesh& m) {
+    const MeshEdges e = mesh_edges(m.triangles);
+    for (auto uses : e.edge_uses) ASSERT_EQ(uses, 2u);
+    EXPECT_EQ(std::int64_t(m.num_vertices()) - std::int64_t(e.num_edges()) + std::int64_t(m.num_faces()), 0);
+}
+
+}  // namespace
+
+TEST(Tiles, TileCountIsThePowerOfTwoAboveTheInputsTilesFromTwoTilesWorth) {
+    EXPECT_EQ(tile_count(2 * kFacesPerTile - 1, kFacesPerTile), 1u);
+    EXPECT_EQ(tile_count(2 * kFacesPerTile, kFacesPerTile), 2u);
+    EXPECT_EQ(tile_count(2 * kFacesPerTile + 1, kFacesPerTile), 4u);
+    EXPECT_EQ(tile_count(871414, kFacesPerTile), 8u);
+    EXPECT_EQ(tile_count(4000000, kFacesPerTile), 32u);
+    EXPECT_EQ(tile_count(4000000, 0), 1u);
+}
+
+// A grid three times as long in x as in y: each split is along x, so four tiles are four strips
+// of equal face counts, in order of x.
+TEST(Tiles, PlanSplitsTheFacesIntoEqualTilesAlongTheLongestSide) {
+    TriangleMesh m = shapes::plane_grid(32, 1.0);  // 2048 faces
+    for (Vec3& p : m.positions) p[0] *= 3;
+    const TilePlan plan = plan_tiles(m, 4);
+    ASSERT_EQ(plan.tiles(), 4u);
+    std::vector<int> seen(m.num_faces(), 0);
+    double previous_max = -1;
+    for (std::size_t t = 0; t < 4; ++t) {
+        EXPECT_EQ(plan.start[t + 1] - plan.start[t], 512u);
+        EXPECT_TRUE(std::is_sorted(plan.faces.begin() + plan.start[t], plan.faces.begin() + plan.start[t + 1]));
+        double lo = 1e9, hi = -1e9;
+        for (auto i = plan.start[t]; i < plan.start[t + 1]; ++i) {
+            const Triangle& f = m.triangles[plan.faces[i]];
+            const double x = (m.positions[f[0]][0] + m.positions[f[1]][0] + m.positions[f[2]][0]) / 3;
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+            ++seen[plan.faces[i]];
+        }
+        EXPECT_GE(lo, previous_max) << "tile " << t;
+        previous_max = hi;
+    }
+    for (int s : seen) ASSERT_EQ(s, 1);
+}
+
+// With half the torus frozen and the engine run as far as it goes, every frozen vertex is where
+// it was with its normal, and every face with two frozen corners (each of its edges has a frozen
+// end) is still there with them. A face with one may go: its edge between two free vertices may
+// collapse.
+TEST(Tiles, FrozenVerticesAreNeitherRemovedNorMovedAndKeepTheirFaces) {
+    const TriangleMesh m = unit_torus(40, 20);
+    CollapseMesh cm(m, m.normals, CreaseRules{});
+    cm.frozen.assign(m.num_vertices(), 0);
+    for (std::size_t v = 0; v < m.num_vertices(); ++v) cm.frozen[v] = v / 20 < 20;  // rings 0 … 19 of 40
+    PnCost cost(cm, {}, PnCostConfig{});
+    EngineConfig ec;
+    ec.threads = 1;
+    CollapseEngine<PnCost> engine(cm, cost, ec);
+    const EngineStats st = engine.run();
+    EXPECT_GT(st.collapses, 300u);
+    for (std::uint32_t v = 0; v < m.num_vertices(); ++v) {
+        if (!cm.frozen[v]) continue;
+        ASSERT_TRUE(cm.vertex_alive[v]);
+        EXPECT_EQ(cm.pos[v], m.positions[v]);
+        EXPECT_EQ(cm.normal[v], m.normals[v]);
+    }
+    std::size_t two_frozen = 0, one_frozen_gone = 0;
+    for (std::size_t f = 0; f < m.num_faces(); ++f) {
+        const Triangle& t = m.triangles[f];
+        const int frozen = cm.frozen[t[0]] + cm.frozen[t[1]] + cm.frozen[t[2]];
+        if (frozen == 1 && !cm.face_alive[f]) ++one_frozen_gone;
+        if (frozen < 2) continue;
+        ++two_frozen;
+        ASSERT_TRUE(cm.face_alive[f]);
+        for (auto v : t) {
+            if (cm.frozen[v]) {
+                EXPECT_TRUE(cm.tri[f][0] == v || cm.tri[f][1] == v || cm.tri[f][2] == v);
+            }
+        }
+    }
+    // The 19 strips of 40 faces between the frozen rings, and 20 faces of each strip beside them.
+    EXPECT_EQ(two_frozen, 19u * 40u + 2u * 20u);
+    EXPECT_GT(one_frozen_gone, 0u);
+}
+
+// A flat open square collapses to its two triangles at no cost, tiled as whole: every collapse
+// lies in the plane and along the boundary lines. A boundary plane left at a cut between tiles, or
+// one missing at a boundary edge between two frozen vertices, would cost or move a vertex off the
+// square's outline.
+TEST(Tiles, AFlatSquareInTilesCollapsesToItsTwoTrianglesAtNoCost) {
+    const TriangleMesh m = shapes::plane_grid(64, 1.0);  // 8192 faces: 8 tiles of 1024
+    const CollapseResult r = collapse_qem(m, {}, {}, tiled_config(2, 1024), QemCostConfig{});
+    ASSERT_EQ(r.mesh.num_faces(), 2u);
+    ASSERT_EQ(r.mesh.num_vertices(), 4u);
+    EXPECT_LT(r.stats.max_cost, 1e-20);
+    std::set<std::pair<double, double>> corners;
+    for (const Vec3& p : r.mesh.positions) corners.insert({p[0], p[1]});
+    EXPECT_EQ(corners, (std::set<std::pair<double, double>>{{0, 0}, {0, 1}, {1, 0}, {1, 1}}));
+}
+
+// The tiled run reaches its exact target with a closed torus, gives the same output on one thread
+// and two, and measures within a few per cent of the whole mesh's greedy run.
+template <class Run>
+void expect_tiled_like_whole(Run run, double max_ratio) {
+    const TriangleMesh m = unit_torus(256, 64);  // 32,768 faces: 8 tiles of 4096
+    const CollapseResult whole = run(m, tiled_config(1000, 0));
+    const CollapseResult tiled = run(m, tiled_config(1000, 4096));
+    const CollapseResult tiled2 = run(m, tiled_config(1000, 4096, 2));
+    ASSERT_EQ(whole.mesh.num_faces(), 1000u);
+    ASSERT_EQ(tiled.mesh.num_faces(), 1000u);
+    expect_closed_torus(tiled.mesh);
+    EXPECT_EQ(tiled.mesh.positions, tiled2.mesh.positions);
+    EXPECT_EQ(tiled.mesh.triangles, tiled2.mesh.triangles);
+    EXPECT_EQ(tiled.stats.collapses, std::size_t(m.num_vertices()) - tiled.mesh.num_vertices());
+    MeasureOptions mo;
+    mo.samples = 200000;
+    const double rw = measure_distance(m, whole.mesh, mo).rms, rt = measure_distance(m, tiled.mesh, mo).rms;
+    EXPECT_LT(rt, max_ratio * rw) << "tiled " << rt << ", whole " << rw;
+}
+
+TEST(Tiles, ATiledQemRunIsClosedExactAndWithinTheWholeRunsError) {
+    expect_tiled_like_whole(
+        [](const TriangleMesh& m, const EngineConfig& c) { return collapse_qem(m, {}, {}, c, QemCostConfig{}); }, 1.05);
+}
+
+TEST(Tiles, ATiledPnRunIsClosedExactAndWithinTheWholeRunsError) {
+    expect_tiled_like_whole(
+        [](const TriangleMesh& m, const EngineConfig& c) { return collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{}); },
+        1.05);
+}
+
+// A tiled run calls progress on the calling thread only, rising to 1; a cancel while the tiles
+// run (or in the stitched run) throws Cancelled.
+TEST(Tiles, ProgressRisesOnTheCallingThreadAndACancelStopsATiledRun) {
+    const TriangleMesh m = unit_torus(256, 64);
+    const std::thread::id caller = std::this_thread::get_id();
+    std::vector<double> seen;
+    bool other_thread = false;
+    EngineConfig c = tiled_config(1000, 4096, 2);
+    c.progress = [&](double f) {
+        other_thread = other_thread || std::this_thread::get_id() != caller;
+        seen.push_back(f);
+        return true;
+    };
+    const CollapseResult r = collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{});
+    EXPECT_EQ(r.mesh.num_faces(), 1000u);
+    EXPECT_FALSE(other_thread);
+    ASSERT_GE(seen.size(), 2u);
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_LE(seen.back(), 1.0);
+    EXPECT_GE(seen.back(), 0.9);
+    for (const std::size_t stop_at : {std::size_t(0), seen.size() / 2, seen.size() - 1}) {
+        std::size_t calls = 0;
+        c.progress = [&](double) { return calls++ < stop_at; };
+        try {
+            collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{});
+            ADD_FAILURE() << "not cancelled at call " << stop_at;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+        }
+    }
+}
