@@ -2,9 +2,10 @@
 // in-memory input, alternating A B C A B C, excluding file I/O; measures each output's
 // symmetric error against the input with pnsimp's Metro-style measure.
 //
-//   pnsimp_compare [--runs K] [--samples N] [--pn-features] [--json FILE] --targets 1000,5000,1% MESH...
+//   pnsimp_compare [--runs K] [--samples N] [--pn-features] [--whole] [--json FILE] --targets 1000,5000,1% MESH...
 // MESH is a file, or gen:torus:F (a generated smooth torus of about F faces). --pn-features
-// runs the PN metric with the paper's feature weights. The PN output is measured both flat and
+// runs the PN metric with the paper's feature weights. --whole also runs both metrics without
+// tiles (ExpertOptions::tiles = false, docs/method.md#tiles), in the same alternation. The PN output is measured both flat and
 // as its PN surface tessellated at N = 4 (how it is meant to be used).
 
 #include <algorithm>
@@ -51,9 +52,9 @@ int run(int argc, char** argv) {
     int runs = 3;
     std::size_t samples = 1000000;
     std::string json_path, targets_arg = "1%";
-    bool pn_features = false;
+    bool pn_features = false, whole = false;
     std::vector<std::string> meshes;
-    const char* usage = "usage: pnsimp_compare [--runs K] [--samples N] [--pn-features] [--json FILE] --targets 1000,1% MESH...\n"
+    const char* usage = "usage: pnsimp_compare [--runs K] [--samples N] [--pn-features] [--whole] [--json FILE] --targets 1000,1% MESH...\n"
                         "MESH: a mesh file, or gen:torus:F (a generated torus of about F faces); bench/README.md\n";
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -66,6 +67,7 @@ int run(int argc, char** argv) {
         else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
         else if (a == "--targets" && i + 1 < argc) targets_arg = argv[++i];
         else if (a == "--pn-features") pn_features = true;
+        else if (a == "--whole") whole = true;
         else if (a.rfind("--", 0) == 0) {
             std::fprintf(stderr, "pnsimp_compare: unknown option or missing value: %s\n", a.c_str());
             std::fputs(usage, stderr);
@@ -91,26 +93,32 @@ int run(int argc, char** argv) {
             start = end + 1;
         }
         for (std::size_t target : targets) {
-            std::vector<double> tq, tp, tm;
-            TriangleMesh oq, op, om;
-            for (int r = 0; r < runs; ++r) {  // alternating A B C
+            std::vector<double> tq, tp, tm, tqw, tpw;
+            TriangleMesh oq, op, om, oqw, opw;
+            const auto timed = [](std::vector<double>& times, auto&& f) {
+                const auto t0 = Clock::now();
+                auto out = f();
+                times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                return out;
+            };
+            for (int r = 0; r < runs; ++r) {  // alternating A B C (D E)
                 SimplifyOptions o;
                 o.target_faces = target;
-                o.metric = Metric::QEM;
-                o.repair.reset();  // the same in-memory input for all three
-                o.measure = false;  // measured below, the same way for all three
-                auto t0 = Clock::now();
-                oq = simplify(in, o).mesh;
-                tq.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                o.repair.reset();  // the same in-memory input for all
+                o.measure = false;  // measured below, the same way for all
+                SimplifyOptions q = o;
+                q.metric = Metric::QEM;
                 o.metric = Metric::PN;
                 ExpertOptions x;
                 x.features = pn_features;
-                t0 = Clock::now();
-                op = simplify(in, o, x).mesh;
-                tp.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-                t0 = Clock::now();
-                om = bench::meshopt_simplify_to(in, target);
-                tm.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                oq = timed(tq, [&] { return simplify(in, q).mesh; });
+                op = timed(tp, [&] { return simplify(in, o, x).mesh; });
+                om = timed(tm, [&] { return bench::meshopt_simplify_to(in, target); });
+                if (!whole) continue;
+                ExpertOptions xq = expert_options(q), xw = x;
+                xq.tiles = xw.tiles = false;
+                oqw = timed(tqw, [&] { return simplify(in, q, xq).mesh; });
+                opw = timed(tpw, [&] { return simplify(in, o, xw).mesh; });
             }
             MeasureOptions mo;
             mo.samples = samples;
@@ -129,6 +137,16 @@ int run(int argc, char** argv) {
                            {"pn_features", pn_features}, {"times", {{"qem", tq}, {"pn", tp}, {"meshopt", tm}}},
                            {"meshopt", {{"seconds", mm}, {"faces", om.num_faces()}, {"rms_rel", em.rms / d}, {"mean_rel", em.mean / d}, {"max_rel", em.max / d}}},
                            {"runs", runs}});
+            if (whole) {
+                const DistanceReport ew = measure_distance(in, oqw, mo), ew4 = measure_distance(in, tessellate(opw, 4, 0), mo);
+                std::printf("%-28s %8s %8s | %9.3f %9.3f %9s | %7.2f %7.2f | %11.5f %11s %11.5f   (without tiles)\n", "", "", "",
+                            median(tqw), median(tpw), "", median(tqw) / mm, median(tpw) / mm, 100 * ew.rms / d, "",
+                            100 * ew4.rms / d);
+                std::fflush(stdout);
+                all.back()["whole"] = {{"qem", {{"seconds", median(tqw)}, {"rms_rel", ew.rms / d}, {"max_rel", ew.max / d}}},
+                                       {"pn_n4", {{"seconds", median(tpw)}, {"rms_rel", ew4.rms / d}, {"max_rel", ew4.max / d}}},
+                                       {"times", {{"qem", tqw}, {"pn", tpw}}}};
+            }
         }
     }
     if (!json_path.empty()) std::ofstream(json_path) << all.dump(2) << "\n";

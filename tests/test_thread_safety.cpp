@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include "collapse/engine.h"
+#include "collapse/pn_cost.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
 #include "pnsimp/pn_surface.h"
@@ -13,6 +15,26 @@
 
 namespace pnsimp {
 namespace {
+
+// The tiles of one run on two threads, watched by a progress callback on the calling thread
+// (docs/method.md#tiles): the output of one thread, bit for bit.
+TEST(ThreadSafety, TilesOnTwoThreadsEqualOneThreadsRun) {
+    TriangleMesh m = shapes::torus(128, 64);  // 16,384 faces: 8 tiles of 2048
+    m.normals = angle_weighted_normals(m);
+    auto run = [&](int threads) {
+        EngineConfig c;
+        c.face_target = 800;
+        c.threads = threads;
+        c.faces_per_tile = 2048;
+        c.progress = [](double) { return true; };
+        return collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{}).mesh;
+    };
+    const TriangleMesh one = run(1), two = run(2);
+    EXPECT_EQ(one.num_faces(), 800u);
+    EXPECT_EQ(one.positions, two.positions);
+    EXPECT_EQ(one.triangles, two.triangles);
+    EXPECT_EQ(one.normals, two.normals);
+}
 
 TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {
     // Four jobs, both metrics, each single-threaded inside, run serially and then all at once.

@@ -1,9 +1,6 @@
 // Tiled collapses: the plan, the tiles' runs and the stitched run (docs/method.md#tiles).
 #include "collapse/tiles.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -11,9 +8,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <future>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <numeric>
 #include <system_error>
+#include <thread>
 
 #include "collapse/pn_cost.h"
 #include "collapse/qem_cost.h"
@@ -271,6 +272,66 @@ Stitched stitch(const std::vector<TileResult>& tiles, std::size_t input_vertices
     return s;
 }
 
+// Runs job(0 … n − 1) on up to `threads` threads (≤ 0: all cores), each taking the next index
+// until `stop` is set. With `watch`, the calling thread calls it every 50 ms until every job is
+// done; what it throws sets `stop` (a job sees it at its next progress check), and is rethrown
+// once the threads are joined. Without, the calling thread runs jobs too. A job's exception sets
+// `stop` and is rethrown. std::thread rather than TBB: their start and join are hand-overs that
+// ThreadSanitizer sees, so the suite checks the tiles' results for races.
+void run_jobs(std::size_t n, int threads, std::atomic<bool>& stop, const std::function<void(std::size_t)>& job,
+              const std::function<void()>& watch) {
+    const std::size_t cores = std::size_t(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
+    const std::size_t want = std::max<std::size_t>(1, std::min(n, cores));
+    std::atomic<std::size_t> next{0};
+    std::mutex m;
+    std::condition_variable all_done;
+    std::size_t finished = 0;
+    std::exception_ptr error;
+    const auto worker = [&] {
+        for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < n;) {
+            try {
+                job(i);
+            } catch (...) {
+                const std::lock_guard<std::mutex> lock(m);
+                if (!error) error = std::current_exception();
+                stop = true;
+            }
+        }
+        const std::lock_guard<std::mutex> lock(m);
+        ++finished;
+        all_done.notify_all();
+    };
+    std::vector<std::thread> pool;
+    const auto join = [&] {
+        for (std::thread& t : pool) t.join();
+    };
+    for (std::size_t k = 0; k < (watch ? want : want - 1); ++k) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {  // no more threads to be had: fewer workers
+            break;
+        }
+    }
+    if (watch && !pool.empty()) {
+        try {
+            std::unique_lock<std::mutex> lock(m);
+            while (!all_done.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished == pool.size(); })) {
+                lock.unlock();
+                watch();
+                lock.lock();
+            }
+        } catch (...) {
+            stop = true;
+            join();
+            throw;
+        }
+    } else {
+        worker();  // also when no thread could be started
+    }
+    join();
+    if (error) std::rethrow_exception(error);
+}
+
 template <class Model>
 CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, std::vector<double> weights,
                                  const EngineConfig& config, const Model& model, TriangleMesh* release) {
@@ -298,41 +359,14 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
         results[t] = run_tile(in, normals, weights, plan, shared, t, goal, ec, tile_model);
         done[t].store(1.0, std::memory_order_relaxed);
     };
-    const auto all_tiles = [&] {
-        tbb::task_arena arena(config.threads <= 0 ? tbb::task_arena::automatic : config.threads);
-        arena.execute([&] {
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 1),
-                              [&](const tbb::blocked_range<std::size_t>& r) {
-                                  for (std::size_t t = r.begin(); t < r.end(); ++t) run_one(t);
-                              },
-                              tbb::simple_partitioner());
-        });
-    };
     const auto fraction = [&] {
         double f = 0;
         for (std::size_t t = 0; t < nt; ++t) f += done[t].load(std::memory_order_relaxed) * (plan.start[t + 1] - plan.start[t]);
         return 0.9 * f / double(in.num_faces());
     };
-    std::future<void> work;
-    if (config.progress) {
-        try {
-            work = std::async(std::launch::async, all_tiles);
-        } catch (const std::system_error&) {  // no thread to be had: the tiles run here, unwatched
-        }
-    }
-    if (work.valid()) {
-        try {
-            while (work.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
-                report_progress(config.progress, fraction(), "simplification");
-        } catch (...) {
-            stop = true;
-            work.wait();  // the tiles stop at their next progress check
-            throw;
-        }
-        work.get();
-    } else {
-        all_tiles();
-    }
+    std::function<void()> watch;
+    if (config.progress) watch = [&] { report_progress(config.progress, fraction(), "simplification"); };
+    run_jobs(nt, config.threads, stop, run_one, watch);
     if (release) *release = TriangleMesh{};  // `in` may be it: not read from here on
     std::vector<Vec3>().swap(normals);
     std::vector<double>().swap(weights);
