@@ -3,8 +3,9 @@
 // symmetric error against the input with pnsimp's Metro-style measure.
 //
 //   pnsimp_compare [--runs K] [--samples N] [--pn-features] [--whole] [--json FILE] --targets 1000,5000,1% MESH...
-// MESH is a file, or gen:torus:F (a generated smooth torus of about F faces). --pn-features
-// runs the PN metric with the paper's feature weights. --whole also runs both metrics without
+// MESH is a file, or gen:torus:F (a generated smooth torus of about F faces). pn is the default
+// (`simplify` without options: Quality::Default's knobs); --pn-features adds the paper's feature
+// weights to it. --whole also runs both metrics without
 // tiles (ExpertOptions::tiles = false, docs/method.md#tiles), in the same alternation. The PN output is measured both flat and
 // as its PN surface tessellated at N = 4 (how it is meant to be used).
 
@@ -109,7 +110,7 @@ int run(int argc, char** argv) {
                 SimplifyOptions q = o;
                 q.metric = Metric::QEM;
                 o.metric = Metric::PN;
-                ExpertOptions x;
+                ExpertOptions x = expert_options(o);
                 x.features = pn_features;
                 oq = timed(tq, [&] { return simplify(in, q).mesh; });
                 op = timed(tp, [&] { return simplify(in, o, x).mesh; });

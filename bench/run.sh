@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The performance benchmark in one command (bench/README.md): pnsimp (qem, and pn with feature
-# weights) against meshoptimizer 0.18 on the same in-memory inputs, alternating, excluding file
+# The performance benchmark in one command (bench/README.md): pnsimp (qem, and pn: the default)
+# against meshoptimizer 0.18 on the same in-memory inputs, alternating, excluding file
 # I/O, with each output's error; the Google Benchmark kernels; peak memory of `pnsimp simplify`.
 # Writes bench/results/perf_*.json, kernels.json, memory.json, docs/performance.md and
 # docs/img/time_per_face.png. About 20 minutes on this 2-core machine.
@@ -18,12 +18,12 @@ mkdir -p bench/results docs/img
 files=()
 for f in scan/bunny_closed_pmp.off scan/armadillo_igl.obj; do [ -f "$DATA/$f" ] && files+=("$DATA/$f"); done
 echo "== simplification: medians of 3 alternating runs (inputs up to 400k faces) =="
-./build/bench/pnsimp_compare --runs 3 --targets 10%,1% --pn-features --json bench/results/perf_small.json \
+./build/bench/pnsimp_compare --runs 3 --targets 10%,1% --json bench/results/perf_small.json \
   "${files[@]}" gen:torus:100000 gen:torus:400000
 large=()
 [ -f "$DATA/large/dragon_vrip.ply.gz" ] && large+=("$DATA/large/dragon_vrip.ply.gz")
 echo "== simplification: one run each (inputs of 871k to 4M faces) =="
-./build/bench/pnsimp_compare --runs 1 --targets 10%,1% --pn-features --json bench/results/perf_large.json \
+./build/bench/pnsimp_compare --runs 1 --targets 10%,1% --json bench/results/perf_large.json \
   "${large[@]}" gen:torus:1600000 gen:torus:4000000
 echo "== kernels (Google Benchmark) =="
 ./build/bench/pnsimp_bench --benchmark_format=json --benchmark_out=bench/results/kernels.json \

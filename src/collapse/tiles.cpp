@@ -79,6 +79,11 @@ bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const E
 
 namespace {
 
+// A tile stops at three times its share of the target (plus its band), so that the stitched run,
+// which sees every tile at once, makes the last two thirds of the collapses in the whole mesh's
+// cost order. At the share itself the tiles' borders decide too much: on a torus cut into 8 tiles
+// of 125 target faces each, flat QEM measured 12 % more RMS than the whole run at the share, 3 %
+// at twice it and 0.1 % at three times (docs/method.md#tiles).
 constexpr double kTileShareMargin = 3.0;
 
 using Clock = std::chrono::steady_clock;

@@ -29,6 +29,9 @@ TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles);
 
 /// Whether collapse_qem / collapse_pn cut a run into tiles: an input of two tiles' worth or more,
 /// run without creases, seams, attributes or a collapse log (which need the whole mesh at once).
+/// collapse_pn also runs whole with feature weights: they gather the target's faces where the
+/// features are, more unevenly than a tile's share allows (the dragon at 1 %: 14 % more RMS in
+/// tiles, docs/method.md#tiles).
 bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const EngineConfig& config);
 
 /// collapse_qem and collapse_pn in tiles (their contract; runs_in_tiles() must hold).
