@@ -173,6 +173,9 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
     I.scene = rtcNewScene(I.device);
     if (!I.scene) embree_failed(I.device, "creating a scene");
     rtcSetSceneBuildQuality(I.scene, RTC_BUILD_QUALITY_HIGH);  // queries dominate: the better tree pays
+    // A smaller tree (the default run's peak is in its fit, where this tree is the largest part), at
+    // the same query speed on this machine (docs/performance.md, "A compact closest-point tree").
+    rtcSetSceneFlags(I.scene, RTC_SCENE_FLAG_COMPACT);
     RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
     if (!g) embree_failed(I.device, "creating the geometry");
     rtcSetGeometryUserPrimitiveCount(g, unsigned(I.surface.tri.size()));
