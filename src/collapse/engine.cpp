@@ -179,7 +179,7 @@ CollapseResult collapse_pn(const TriangleMesh& input, std::vector<Vec3> normals,
                            const CreaseRules& creases, const EngineConfig& config, const PnCostConfig& cost_config,
                            TriangleMesh* release) {
     if (weights.empty() && runs_in_tiles(input, creases, config))
-        return collapse_pn_in_tiles(input, std::move(normals), std::move(weights), config, cost_config, release);
+        return collapse_pn_in_tiles(input, std::move(normals), config, cost_config, release);
     CollapseMesh mesh(input, std::move(normals), creases, config.progress);
     PnCost cost(mesh, std::move(weights), cost_config, config.progress);
     if (release) *release = TriangleMesh{};

@@ -70,7 +70,6 @@ public:
 
     const BigVector<Quadric>& vertex_quadrics() const { return vertex_quadric_; }
     const BigVector<Quadric>& edge_quadrics() const { return edge_quadric_; }
-    const BigVector<double>& weights() const { return weight_; }
 
 private:
     Quadric midpoint_terms(std::uint32_t a, std::uint32_t b, const Vec3& normal) const;

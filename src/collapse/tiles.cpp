@@ -106,7 +106,6 @@ std::vector<char> shared_vertices(const TriangleMesh& mesh, const TilePlan& plan
 struct Tile {
     TriangleMesh mesh;
     std::vector<Vec3> normals;
-    std::vector<double> weights;
     std::vector<std::uint32_t> vertex, face;  // local → input index
     BigVector<char> frozen;
     // Faces with two frozen corners: each of their edges has a frozen end, so no collapse of the
@@ -114,8 +113,7 @@ struct Tile {
     std::size_t band = 0;
 };
 
-Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const std::vector<double>& weights,
-              const TilePlan& plan, const std::vector<char>& shared, std::size_t t) {
+Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const TilePlan& plan, const std::vector<char>& shared, std::size_t t) {
     Tile tile;
     tile.face.assign(plan.faces.begin() + plan.start[t], plan.faces.begin() + plan.start[t + 1]);
     for (auto f : tile.face) tile.vertex.insert(tile.vertex.end(), in.triangles[f].begin(), in.triangles[f].end());
@@ -125,13 +123,11 @@ Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const st
     tile.mesh.positions.resize(nv);
     tile.frozen.resize(nv);
     if (!normals.empty()) tile.normals.resize(nv);
-    if (!weights.empty()) tile.weights.resize(nv);
     for (std::size_t i = 0; i < nv; ++i) {
         const std::uint32_t g = tile.vertex[i];
         tile.mesh.positions[i] = in.positions[g];
         tile.frozen[i] = shared[g];
         if (!normals.empty()) tile.normals[i] = normals[g];
-        if (!weights.empty()) tile.weights[i] = weights[g];
     }
     tile.mesh.triangles.resize(tile.face.size());
     for (std::size_t i = 0; i < tile.face.size(); ++i) {
@@ -153,7 +149,6 @@ struct TileResult {
     std::vector<std::uint32_t> vertex;
     std::vector<Vec3> pos, normal, region;
     std::vector<Quadric> quadric;
-    std::vector<double> weight;
     std::vector<char> locked;
     std::vector<std::uint32_t> face;
     std::vector<Triangle> tri;
@@ -162,38 +157,36 @@ struct TileResult {
     EngineStats stats;
 };
 
-// The two cost models as the tiled run builds them: from the tile, or from what the tiles carried.
+// The two cost models as the tiled run builds them, without feature weights (which run whole):
+// from the tile, or from what the tiles carried.
 struct QemModel {
     using Cost = QemCost;
     static constexpr bool kEdges = false;
     QemCostConfig config;
-    QemCost make(CollapseMesh& m, std::vector<double>) const { return QemCost(m, config); }
-    QemCost make(CollapseMesh& m, std::vector<double>, CarriedQuadrics c) const { return QemCost(m, config, std::move(c)); }
+    QemCost make(CollapseMesh& m) const { return QemCost(m, config); }
+    QemCost make(CollapseMesh& m, CarriedQuadrics c) const { return QemCost(m, config, std::move(c)); }
 };
 struct PnModel {
     using Cost = PnCost;
     static constexpr bool kEdges = true;
     PnCostConfig config;
-    PnCost make(CollapseMesh& m, std::vector<double> w) const { return PnCost(m, std::move(w), config); }
-    PnCost make(CollapseMesh& m, std::vector<double> w, CarriedQuadrics c) const {
-        return PnCost(m, std::move(w), config, std::move(c));
-    }
+    PnCost make(CollapseMesh& m) const { return PnCost(m, {}, config); }
+    PnCost make(CollapseMesh& m, CarriedQuadrics c) const { return PnCost(m, {}, config, std::move(c)); }
 };
 
 // Runs tile t to kTileShareMargin × its share of `goal` faces (0: as far as legal) plus its band,
 // which it cannot remove: the stitched run takes the band down with the rest.
 template <class Model>
-TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const std::vector<double>& weights,
-                    const TilePlan& plan, const std::vector<char>& shared, std::size_t t, double goal, EngineConfig ec,
+TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const TilePlan& plan, const std::vector<char>& shared, std::size_t t, double goal, EngineConfig ec,
                     const Model& model) {
-    Tile tile = cut_tile(in, normals, weights, plan, shared, t);
+    Tile tile = cut_tile(in, normals, plan, shared, t);
     const double share = goal * double(tile.face.size()) / double(in.num_faces());
     ec.face_target = goal > 0 ? tile.band + std::size_t(std::ceil(kTileShareMargin * share)) : 0;
     ec.vertex_target = 0;
     CollapseMesh cm(tile.mesh, std::move(tile.normals), CreaseRules{});
     tile.mesh = TriangleMesh{};
     cm.frozen = std::move(tile.frozen);
-    auto cost = model.make(cm, std::move(tile.weights));
+    auto cost = model.make(cm);
     CollapseEngine<typename Model::Cost> engine(cm, cost, ec);
     TileResult r;
     r.stats = engine.run();
@@ -207,7 +200,6 @@ TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, co
         r.quadric.push_back(vq[v]);
         r.locked.push_back(cm.locked[v] && !cm.is_frozen(v));  // a frozen vertex may be a fan cut in two
         if constexpr (Model::kEdges) {
-            if (!cost.weights().empty()) r.weight.push_back(cost.weights()[v]);
             for (const auto& n : cm.neighbors[v])
                 if (v < n.v) {
                     r.edge.push_back({tile.vertex[v], tile.vertex[n.v]});
@@ -225,11 +217,10 @@ TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, co
 
 // The tiles' results as one mesh, in input order of vertices and faces, with what they carried:
 // a shared vertex's quadric and region normal summed over its tiles (each summed its own faces),
-// its position, normal and weight as every tile left it (untouched).
+// its position and normal as every tile left it (untouched).
 struct Stitched {
     TriangleMesh mesh;
     std::vector<Vec3> normals;
-    std::vector<double> weights;
     BigVector<Vec3> region;
     CarriedQuadrics carried;
     std::vector<std::uint32_t> compact;  // input index → stitched index (UINT32_MAX: gone)
@@ -244,10 +235,9 @@ Stitched stitch(const std::vector<TileResult>& tiles, std::size_t input_vertices
     std::uint32_t n = 0;
     for (auto& c : s.compact)
         if (c != UINT32_MAX) c = n++;
-    const bool normals = !tiles.empty() && !tiles[0].normal.empty(), weights = !tiles.empty() && !tiles[0].weight.empty();
+    const bool normals = !tiles.empty() && !tiles[0].normal.empty();
     s.mesh.positions.resize(n);
     if (normals) s.normals.resize(n);
-    if (weights) s.weights.resize(n);
     s.region.assign(n, Vec3{});
     s.carried.vertex.assign(n, Quadric{});
     s.carried.was_frozen.assign(n, 0);
@@ -261,7 +251,6 @@ Stitched stitch(const std::vector<TileResult>& tiles, std::size_t input_vertices
             seen[c] = 1;
             s.mesh.positions[c] = r.pos[i];
             if (normals) s.normals[c] = r.normal[i];
-            if (weights) s.weights[c] = r.weight[i];
             s.region[c] += r.region[i];
             s.carried.vertex[c] += r.quadric[i];
             s.locked[c] = char(s.locked[c] | r.locked[i]);
@@ -337,9 +326,18 @@ void run_jobs(std::size_t n, int threads, std::atomic<bool>& stop, const std::fu
     if (error) std::rethrow_exception(error);
 }
 
+// The collapses and refusals of `run` added to `total`, and its largest cost.
+void add_runs(EngineStats& total, const EngineStats& run) {
+    total.collapses += run.collapses;
+    total.rejected_link += run.rejected_link;
+    total.rejected_flip += run.rejected_flip;
+    total.rejected_boundary += run.rejected_boundary;
+    total.rejected_locked += run.rejected_locked;
+    total.max_cost = std::max(total.max_cost, run.max_cost);
+}
+
 template <class Model>
-CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, std::vector<double> weights,
-                                 const EngineConfig& config, const Model& model, TriangleMesh* release) {
+CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, const EngineConfig& config, const Model& model, TriangleMesh* release) {
     const auto t0 = Clock::now();
     const TilePlan plan = plan_tiles(in, tile_count(in.num_faces(), config.faces_per_tile));
     const std::vector<char> shared = shared_vertices(in, plan);
@@ -361,7 +359,7 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
             done[t].store(f, std::memory_order_relaxed);
             return !stop.load(std::memory_order_relaxed);
         };
-        results[t] = run_tile(in, normals, weights, plan, shared, t, goal, ec, tile_model);
+        results[t] = run_tile(in, normals, plan, shared, t, goal, ec, tile_model);
         done[t].store(1.0, std::memory_order_relaxed);
     };
     const auto fraction = [&] {
@@ -374,18 +372,10 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     run_jobs(nt, config.threads, stop, run_one, watch);
     if (release) *release = TriangleMesh{};  // `in` may be it: not read from here on
     std::vector<Vec3>().swap(normals);
-    std::vector<double>().swap(weights);
 
     Stitched s = stitch(results, input_vertices);
     EngineStats total;
-    for (const TileResult& r : results) {
-        total.collapses += r.stats.collapses;
-        total.rejected_link += r.stats.rejected_link;
-        total.rejected_flip += r.stats.rejected_flip;
-        total.rejected_boundary += r.stats.rejected_boundary;
-        total.rejected_locked += r.stats.rejected_locked;
-        total.max_cost = std::max(total.max_cost, r.stats.max_cost);
-    }
+    for (const TileResult& r : results) add_runs(total, r.stats);
     CollapseMesh cm(s.mesh, std::move(s.normals), CreaseRules{});
     cm.region_normal = std::move(s.region);
     if constexpr (Model::kEdges) {
@@ -400,17 +390,12 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     s.compact = {};
     std::size_t locked = 0;  // in a tile or in the stitched mesh
     for (std::size_t v = 0; v < s.locked.size(); ++v) locked += s.locked[v] || cm.locked[v];
-    auto cost = model.make(cm, std::move(s.weights), std::move(s.carried));
+    auto cost = model.make(cm, std::move(s.carried));
     EngineConfig fc = config;
     if (config.progress) fc.progress = [&config](double f) { return config.progress(0.9 + 0.1 * f); };
     CollapseEngine<typename Model::Cost> engine(cm, cost, fc);
     const EngineStats last = engine.run();
-    total.collapses += last.collapses;
-    total.rejected_link += last.rejected_link;
-    total.rejected_flip += last.rejected_flip;
-    total.rejected_boundary += last.rejected_boundary;
-    total.rejected_locked += last.rejected_locked;
-    total.max_cost = std::max(total.max_cost, last.max_cost);
+    add_runs(total, last);
     total.stop = last.stop;
     total.time_queue = last.time_queue;
     total.time_collapse = std::chrono::duration<double>(Clock::now() - t0).count() - last.time_queue;
@@ -425,12 +410,12 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
 
 CollapseResult collapse_qem_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
                                      const QemCostConfig& cost, TriangleMesh* release) {
-    return collapse_in_tiles(mesh, std::move(normals), {}, config, QemModel{cost}, release);
+    return collapse_in_tiles(mesh, std::move(normals), config, QemModel{cost}, release);
 }
 
-CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
-                                    const EngineConfig& config, const PnCostConfig& cost, TriangleMesh* release) {
-    return collapse_in_tiles(mesh, std::move(normals), std::move(weights), config, PnModel{cost}, release);
+CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
+                                    const PnCostConfig& cost, TriangleMesh* release) {
+    return collapse_in_tiles(mesh, std::move(normals), config, PnModel{cost}, release);
 }
 
 }  // namespace pnsimp

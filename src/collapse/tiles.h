@@ -34,10 +34,11 @@ TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles);
 /// tiles, docs/method.md#tiles).
 bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const EngineConfig& config);
 
-/// collapse_qem and collapse_pn in tiles (their contract; runs_in_tiles() must hold).
+/// collapse_qem and collapse_pn in tiles (their contract; runs_in_tiles() must hold, and for the
+/// PN metric there are no feature weights).
 CollapseResult collapse_qem_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
                                      const QemCostConfig& cost, TriangleMesh* release);
-CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, std::vector<double> weights,
-                                    const EngineConfig& config, const PnCostConfig& cost, TriangleMesh* release);
+CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
+                                    const PnCostConfig& cost, TriangleMesh* release);
 
 }  // namespace pnsimp
