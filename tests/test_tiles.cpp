@@ -167,7 +167,7 @@ TEST(Tiles, ATiledPnRunIsClosedExactAndWithinTheWholeRunsError) {
 }
 
 // A tiled run calls progress on the calling thread only, rising to 1; a cancel while the tiles
-// run (or in the stitched run) throws Cancelled.
+// run or in the stitched run throws Cancelled.
 TEST(Tiles, ProgressRisesOnTheCallingThreadAndACancelStopsATiledRun) {
     const TriangleMesh m = unit_torus(256, 64);
     const std::thread::id caller = std::this_thread::get_id();
@@ -186,12 +186,14 @@ TEST(Tiles, ProgressRisesOnTheCallingThreadAndACancelStopsATiledRun) {
     EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
     EXPECT_LE(seen.back(), 1.0);
     EXPECT_GE(seen.back(), 0.9);
-    for (const std::size_t stop_at : {std::size_t(0), seen.size() / 2, seen.size() - 1}) {
-        std::size_t calls = 0;
-        c.progress = [&](double) { return calls++ < stop_at; };
+    // How many calls come while the tiles run depends on the machine's speed (one every 50 ms), so
+    // the cancels are placed by what a call reports: at the first call, at the stitched run's
+    // first (0.9) and halfway through it.
+    for (const double stop_from : {0.0, 0.9, 0.95}) {
+        c.progress = [stop_from](double f) { return f < stop_from; };
         try {
             collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{});
-            ADD_FAILURE() << "not cancelled at call " << stop_at;
+            ADD_FAILURE() << "not cancelled from " << stop_from;
         } catch (const Error& e) {
             EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
         }
