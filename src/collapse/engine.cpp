@@ -23,7 +23,7 @@ CollapseEngine<Cost>::CollapseEngine(CollapseMesh& mesh, Cost& cost, const Engin
       config_(config),
       rules_{std::cos(config.max_normal_change_deg * std::numbers::pi / 180.0), Cost::kRegionCos, Cost::kNormalSide},
       heap_(mesh.num_edges()) {
-    if (config.attributes && config.attributes->width > 0 && config.attribute_weight > 0)
+    if (has_attribute_costs(config))
         attributes_.emplace(mesh, *config.attributes, config.attribute_weight);
 }
 

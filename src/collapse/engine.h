@@ -38,6 +38,11 @@ struct EngineConfig {
     std::size_t faces_per_tile = kFacesPerTile;
 };
 
+/// Whether `config` adds the attributes' error to the collapse cost (AttributeQuadrics).
+inline bool has_attribute_costs(const EngineConfig& config) {
+    return config.attributes && config.attributes->width > 0 && config.attribute_weight > 0;
+}
+
 enum class EngineStop { Target, NoLegalCollapse };
 
 struct EngineStats {

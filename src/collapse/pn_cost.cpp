@@ -18,13 +18,17 @@ namespace {
 constexpr double kNotCached = std::numeric_limits<double>::quiet_NaN();
 double trace(const Quadric& q) { return q.a00 + q.a11 + q.a22; }
 
+void require_normals(const CollapseMesh& m) {
+    if (m.normal.size() != m.pos.size())
+        throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
+}
+
 }  // namespace
 
 PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig& config,
                const std::function<bool(double)>& progress)
     : m_(m), config_(config), weight_(weights.begin(), weights.end()) {
-    if (m.normal.size() != m.pos.size())
-        throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
+    require_normals(m);
     const auto step_done = [&] { report_progress(progress, 0.0, "simplification"); };
     assign_in_slabs(vertex_quadric_, m.pos.size(), Quadric{}, step_done);
     assign_in_slabs(edge_quadric_, m.num_edges(), Quadric{}, step_done);
@@ -59,8 +63,7 @@ PnCost::PnCost(CollapseMesh& m, std::vector<double> weights, const PnCostConfig&
       weight_(weights.begin(), weights.end()),
       vertex_quadric_(std::move(carried.vertex)),
       edge_quadric_(std::move(carried.edge)) {
-    if (m.normal.size() != m.pos.size())
-        throw Error(ErrorKind::InvalidArgument, "collapse engine: the PN metric needs one normal per vertex");
+    require_normals(m);
     add_boundary_planes(m, vertex_quadric_, config.boundary_weight, /*by_squared_length=*/false, OpenEdges::OnlyBetweenFrozen,
                         &carried.was_frozen);
 }

@@ -72,9 +72,8 @@ TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles) {
 }
 
 bool runs_in_tiles(const TriangleMesh& mesh, const CreaseRules& creases, const EngineConfig& config) {
-    const bool attributes = config.attributes && config.attributes->width > 0 && config.attribute_weight > 0;
     return tile_count(mesh.num_faces(), config.faces_per_tile) > 1 && creases.angle_deg <= 0 && creases.seams.empty() &&
-           !config.record_log && !attributes;
+           !config.record_log && !has_attribute_costs(config);
 }
 
 namespace {

@@ -5,7 +5,6 @@ namespace pnsimp {
 
 Veto veto(const CollapseMesh& m, std::uint32_t a, std::uint32_t b, const Vec3& position, const Vec3& normal,
           const VetoRules& rules) {
-    if (m.is_frozen(a) || m.is_frozen(b)) return Veto::Locked;
     {
         const bool crease = m.is_crease(a, b);
         if (!m.removable(a, crease) && !m.removable(b, crease)) return Veto::Locked;

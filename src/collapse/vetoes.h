@@ -15,7 +15,7 @@ struct VetoRules {
 };
 
 /// Why collapsing (a, b) to `position` (with `normal`, for normal_side) is refused, or None:
-/// both ends must stay, or one is frozen (Locked); a non-manifold edge, or the link condition (the common
+/// both ends must stay (Locked; an edge with a frozen end is never queued); a non-manifold edge, or the link condition (the common
 /// neighbours of a and b are exactly the edge's opposite vertices, and the result keeps enough
 /// neighbours) fails (Link); two boundaries would be joined through the interior (Boundary); a
 /// surviving face would lose its area, turn too far, leave its input region's cone or, with
