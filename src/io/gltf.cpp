@@ -17,7 +17,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/atomic_file.h"
+#include "util/atomic_file.h"
 #include "io/formats.h"
 #include "pnsimp/errors.h"
 

@@ -8,11 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
-#include <unistd.h>
 
 #include "io/formats.h"
-#include "io/atomic_file.h"
+#include "util/atomic_file.h"
 #include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
 #include "pnsimp/errors.h"
@@ -209,53 +207,6 @@ ReadResult read_mesh_from_memory(std::string_view data, const std::string& name,
     bool compressed = false;
     const std::string ext = known_extension(name, compressed);
     return parse(std::string(data), name, ext, compressed, progress);
-}
-
-std::string temporary_path_prefix(const std::string& path) {
-    const fs::path target(path);
-    fs::path dir = target.parent_path();
-    if (dir.empty()) dir = ".";
-    std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on the chained form
-    name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid())).append("-");
-    return (dir / name).string();
-}
-
-void write_file_atomically(const std::string& path, const std::string& bytes, const std::function<bool(double)>& progress) {
-    const fs::path target(path);
-    std::error_code ec;
-    if (fs::is_directory(target, ec)) throw Error(ErrorKind::Io, path + ": is a directory");
-    fs::path dir = target.parent_path();
-    if (dir.empty()) dir = ".";
-    if (!fs::is_directory(dir, ec)) throw Error(ErrorKind::Io, path + ": folder " + dir.string() + " does not exist");
-    std::string tmp_name = temporary_path_prefix(path);
-    tmp_name.append(std::to_string(std::random_device{}()));
-    const fs::path tmp(tmp_name);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");
-        for (std::size_t done = 0; done < bytes.size() && out; done += kIoSlab) {
-            try {
-                report_progress(progress, 1, "writing");
-            } catch (...) {
-                out.close();
-                fs::remove(tmp, ec);
-                throw;
-            }
-            out.write(bytes.data() + done, std::streamsize(std::min(kIoSlab, bytes.size() - done)));
-        }
-        out.flush();
-        if (!out) {
-            out.close();
-            fs::remove(tmp, ec);
-            throw Error(ErrorKind::Io, path + ": write failed (disk full?)");
-        }
-    }
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        std::error_code ec2;
-        fs::remove(tmp, ec2);
-        throw Error(ErrorKind::Io, path + ": cannot rename temporary file into place (" + ec.message() + ")");
-    }
 }
 
 WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
