@@ -93,6 +93,7 @@ add_library(pnsimp
   src/collapse/attribute_quadrics.cpp
   src/collapse/engine.cpp
   src/collapse/tiles.cpp
+  src/collapse/tile_files.cpp
   src/collapse/collapse_log.cpp
   src/measure/surface_index.cpp
   src/measure/measure_distance.cpp

@@ -11,3 +11,8 @@ endforeach()
 add_executable(fuzz_pipeline fuzz_pipeline.cpp)
 target_link_libraries(fuzz_pipeline PRIVATE pnsimp pnsimp_warnings)
 target_link_options(fuzz_pipeline PRIVATE -fsanitize=fuzzer)
+# Tile files: internal, so this one target sees src/.
+add_executable(fuzz_tile fuzz_tile.cpp)
+target_include_directories(fuzz_tile PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fuzz_tile PRIVATE pnsimp pnsimp_warnings Eigen3::Eigen)
+target_link_options(fuzz_tile PRIVATE -fsanitize=fuzzer)

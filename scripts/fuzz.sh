@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzing: builds the libFuzzer targets with clang (ASan + UBSan) in build-fuzz/, replays every
 # committed regression input of tests/fuzz-regressions/, then fuzzes each target for SECONDS.
-#   bash scripts/fuzz.sh SECONDS [TARGET...]     (targets: obj ply off stl gltf gz pipeline)
+#   bash scripts/fuzz.sh SECONDS [TARGET...]     (targets: obj ply off stl gltf gz pipeline tile)
 #   bash scripts/fuzz.sh 0                       (replay the regressions only)
 # Corpora grow in build-fuzz/corpus/TARGET (seeded from fuzz/seeds/TARGET and, when present, the
 # small files of ../shared/data). A crash leaves its input in build-fuzz/crashes/TARGET/ and the
@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 SECONDS_PER=${1:?usage: fuzz.sh SECONDS [TARGET...]}
 shift
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(obj ply off stl gltf gz pipeline)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(obj ply off stl gltf gz pipeline tile)
 bash scripts/install-deps.sh
 command -v clang++ >/dev/null || { echo "fuzz: clang++ is missing (install clang and libclang-rt-14-dev)" >&2; exit 1; }
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DPNSIMP_FUZZ=ON -DPNSIMP_BUILD_TESTS=OFF -DPNSIMP_BUILD_BENCH=OFF \

@@ -13,7 +13,7 @@ set(allowed_tessellation "pn;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_s
 set(allowed_quadric "pn;mesh;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_surface.h")
 set(allowed_curvature "mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/expert.h")
 set(allowed_measure "mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/measure.h")
-set(allowed_collapse "quadric;mesh;util;pnsimp/errors.h;pnsimp/mesh.h")
+set(allowed_collapse "quadric;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/tile_runner.h")
 set(allowed_fit "tessellation;pn;measure;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_surface.h;pnsimp/measure.h")
 set(allowed_io "tessellation;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/io.h;pnsimp/pn_surface.h")
 set(allowed_attributes "measure;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/measure.h")

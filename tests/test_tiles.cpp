@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <thread>
+
+#include <unistd.h>
 
 #include "collapse/engine.h"
 #include "collapse/pn_cost.h"
@@ -16,6 +20,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
+#include "pnsimp/tile_runner.h"
 
 using namespace pnsimp;
 
@@ -198,4 +203,111 @@ TEST(Tiles, ProgressRisesOnTheCallingThreadAndACancelStopsATiledRun) {
             EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
         }
     }
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh, empty folder for one test's tile folders, removed afterwards.
+struct ScratchFolder {
+    fs::path path;
+    explicit ScratchFolder(const std::string& name) : path(fs::temp_directory_path() / ("pnsimp-test-" + name + "-" + std::to_string(::getpid()))) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~ScratchFolder() { fs::remove_all(path); }
+    bool empty() const { return fs::is_empty(path); }
+};
+
+CollapseResult pn_run(const TriangleMesh& m, const EngineConfig& c) { return collapse_pn(m, m.normals, {}, {}, c, PnCostConfig{}); }
+
+}  // namespace
+
+// Tiles run from their files (as another process would run them) give the same output, byte for
+// byte, as tiles run on threads, for both metrics; each tile's folder is gone afterwards, and a
+// tile run twice (a lost worker's task run again) changes nothing.
+TEST(Tiles, TilesRunFromFilesGiveTheThreadsOutputAndLeaveNoFile) {
+    const TriangleMesh m = unit_torus(256, 64);  // 8 tiles of 4096
+    const ScratchFolder scratch("runner");
+    std::size_t calls = 0, tiles = 0;
+    TileRunner runner;
+    runner.folder = scratch.path.string();
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        ++calls;
+        tiles += in.size();
+        ASSERT_EQ(in.size(), out.size());
+        for (std::size_t k = in.size(); k-- > 0;) run_tile_file(in[k], out[k]);  // any order
+        run_tile_file(in[0], out[0]);                                            // twice
+    };
+    EngineConfig c = tiled_config(1000, 4096, 2);
+    const CollapseResult on_threads_pn = pn_run(m, c);
+    const CollapseResult on_threads_qem = collapse_qem(m, {}, {}, c, QemCostConfig{});
+    c.tile_runner = &runner;
+    const CollapseResult from_files_pn = pn_run(m, c);
+    const CollapseResult from_files_qem = collapse_qem(m, {}, {}, c, QemCostConfig{});
+    EXPECT_EQ(calls, 2u);
+    EXPECT_EQ(tiles, 16u);
+    EXPECT_TRUE(scratch.empty());
+    EXPECT_EQ(from_files_pn.mesh.positions, on_threads_pn.mesh.positions);
+    EXPECT_EQ(from_files_pn.mesh.normals, on_threads_pn.mesh.normals);
+    EXPECT_EQ(from_files_pn.mesh.triangles, on_threads_pn.mesh.triangles);
+    EXPECT_EQ(from_files_qem.mesh.positions, on_threads_qem.mesh.positions);
+    EXPECT_EQ(from_files_qem.mesh.triangles, on_threads_qem.mesh.triangles);
+    EXPECT_EQ(from_files_pn.stats.collapses, on_threads_pn.stats.collapses);
+}
+
+// What a runner gets wrong is an error naming the file, and the tile folder is removed all the
+// same: a missing result, a result of another tile, a truncated file, a folder that is not there,
+// and the runner's own exception.
+TEST(Tiles, ARunnersMistakeIsAClearErrorAndLeavesNoFile) {
+    const TriangleMesh m = unit_torus(128, 64);  // 16,384 faces: 4 tiles of 4096
+    const ScratchFolder scratch("runner-errors");
+    EngineConfig c = tiled_config(500, 4096);
+    TileRunner runner;
+    runner.folder = scratch.path.string();
+    c.tile_runner = &runner;
+    const auto expect_error = [&](ErrorKind kind, const std::string& words) {
+        try {
+            pn_run(m, c);
+            ADD_FAILURE() << "no error; expected " << words;
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), kind) << e.what();
+            EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+        }
+        EXPECT_TRUE(scratch.empty());
+    };
+    const auto run_all = [](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        for (std::size_t k = 0; k < in.size(); ++k) run_tile_file(in[k], out[k]);
+    };
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        for (std::size_t k = 1; k < in.size(); ++k) run_tile_file(in[k], out[k]);
+    };
+    expect_error(ErrorKind::Io, "tile-00000.result: cannot open");
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        run_all(in, out);
+        fs::copy_file(out[1], out[0], fs::copy_options::overwrite_existing);
+    };
+    expect_error(ErrorKind::Parse, "the result of another tile");
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        run_all(in, out);
+        fs::resize_file(out[2], fs::file_size(out[2]) / 2);
+    };
+    expect_error(ErrorKind::Parse, "tile-00002.result: truncated");
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        fs::resize_file(in[3], fs::file_size(in[3]) - 1);
+        run_all(in, out);
+    };
+    expect_error(ErrorKind::Parse, "tile-00003.tile: truncated");
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+        { std::ofstream(in[0], std::ios::binary | std::ios::trunc) << "not a tile"; }
+        run_all(in, out);
+    };
+    expect_error(ErrorKind::Parse, "tile-00000.tile: not a pnsimp tile file");
+    runner.run = [&](const std::vector<std::string>&, const std::vector<std::string>&) {
+        throw Error(ErrorKind::Cancelled, "the cluster went away");
+    };
+    expect_error(ErrorKind::Cancelled, "the cluster went away");
+    runner.folder = (scratch.path / "not-there").string();
+    expect_error(ErrorKind::Io, "does not exist");
 }

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "pnsimp/mesh.h"
+#include "pnsimp/tile_runner.h"
 
 namespace pnsimp {
 
@@ -95,6 +96,9 @@ struct SimplifyOptions {
     /// measurement): on 4M faces at most 0.74 s apart, with a 60,000-face base 0.51 s
     /// (docs/python.md); return false to cancel (simplify then throws Error(Cancelled)).
     std::function<bool(double)> progress;
+    /// Where the tiles of a large input run (pnsimp/tile_runner.h). Unset: on this process's
+    /// threads. Set, the output is the same; `progress` then holds still while the runner works.
+    std::optional<TileRunner> tile_runner;
 };
 
 enum class StopReason { Target, NoLegalCollapse, ErrorBound };

@@ -14,6 +14,7 @@
 #include "collapse/collapse_mesh.h"
 #include "collapse/indexed_heap.h"
 #include "collapse/vetoes.h"
+#include "pnsimp/tile_runner.h"
 
 namespace pnsimp {
 
@@ -36,6 +37,8 @@ struct EngineConfig {
     /// Inputs of two tiles' worth or more run in tiles of about this many faces where they can
     /// (collapse/tiles.h, docs/method.md#tiles); 0: one run over the whole mesh.
     std::size_t faces_per_tile = kFacesPerTile;
+    /// Where those tiles run (pnsimp/tile_runner.h); null: on `threads` threads of this process.
+    const TileRunner* tile_runner = nullptr;
 };
 
 /// Whether `config` adds the attributes' error to the collapse cost (AttributeQuadrics).

@@ -15,9 +15,10 @@
 #include <numeric>
 #include <system_error>
 #include <thread>
+#include <type_traits>
 
-#include "collapse/pn_cost.h"
-#include "collapse/qem_cost.h"
+#include "collapse/tile.h"
+#include "collapse/tile_files.h"
 #include "util/progress_check.h"
 
 namespace pnsimp {
@@ -100,18 +101,6 @@ std::vector<char> shared_vertices(const TriangleMesh& mesh, const TilePlan& plan
     return shared;
 }
 
-// One tile of the input: its faces, and its vertices in increasing input index (so a local edge
-// a < b is an input edge a < b too).
-struct Tile {
-    TriangleMesh mesh;
-    std::vector<Vec3> normals;
-    std::vector<std::uint32_t> vertex, face;  // local → input index
-    BigVector<char> frozen;
-    // Faces with two frozen corners: each of their edges has a frozen end, so no collapse of the
-    // tile removes them.
-    std::size_t band = 0;
-};
-
 Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const TilePlan& plan, const std::vector<char>& shared, std::size_t t) {
     Tile tile;
     tile.face.assign(plan.faces.begin() + plan.start[t], plan.faces.begin() + plan.start[t + 1]);
@@ -142,20 +131,6 @@ Tile cut_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const Ti
     return tile;
 }
 
-// What a tile's run leaves, in input indices: its alive vertices (increasing) with their state,
-// its alive faces (increasing) and, for the PN metric, its alive edges with their quadrics.
-struct TileResult {
-    std::vector<std::uint32_t> vertex;
-    std::vector<Vec3> pos, normal, region;
-    std::vector<Quadric> quadric;
-    std::vector<char> locked;
-    std::vector<std::uint32_t> face;
-    std::vector<Triangle> tri;
-    std::vector<EdgePair> edge;
-    std::vector<Quadric> edge_quadric;
-    EngineStats stats;
-};
-
 // The two cost models as the tiled run builds them, without feature weights (which run whole):
 // from the tile, or from what the tiles carried.
 struct QemModel {
@@ -173,15 +148,22 @@ struct PnModel {
     PnCost make(CollapseMesh& m, CarriedQuadrics c) const { return PnCost(m, {}, config, std::move(c)); }
 };
 
-// Runs tile t to kTileShareMargin × its share of `goal` faces (0: as far as legal) plus its band,
-// which it cannot remove: the stitched run takes the band down with the rest.
+// A tile's settings: the run's, with a stop at kTileShareMargin × its share of `goal` faces (0: as
+// far as legal) plus its band, which it cannot remove: the stitched run takes the band down with
+// the rest.
+TileSettings settings_for(const Tile& tile, TileSettings s, double goal, std::size_t input_faces) {
+    const double share = goal * double(tile.face.size()) / double(input_faces);
+    s.face_target = goal > 0 ? tile.band + std::size_t(std::ceil(kTileShareMargin * share)) : 0;
+    return s;
+}
+
 template <class Model>
-TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, const TilePlan& plan, const std::vector<char>& shared, std::size_t t, double goal, EngineConfig ec,
-                    const Model& model) {
-    Tile tile = cut_tile(in, normals, plan, shared, t);
-    const double share = goal * double(tile.face.size()) / double(in.num_faces());
-    ec.face_target = goal > 0 ? tile.band + std::size_t(std::ceil(kTileShareMargin * share)) : 0;
-    ec.vertex_target = 0;
+TileResult run_tile_with(Tile tile, const TileSettings& s, const Model& model, const std::function<bool(double)>& progress) {
+    EngineConfig ec;
+    ec.face_target = s.face_target;
+    ec.max_normal_change_deg = s.max_normal_change_deg;
+    ec.threads = 1;
+    ec.progress = progress;
     CollapseMesh cm(tile.mesh, std::move(tile.normals), CreaseRules{});
     tile.mesh = TriangleMesh{};
     cm.frozen = std::move(tile.frozen);
@@ -212,6 +194,13 @@ TileResult run_tile(const TriangleMesh& in, const std::vector<Vec3>& normals, co
         r.tri.push_back({tile.vertex[cm.tri[f][0]], tile.vertex[cm.tri[f][1]], tile.vertex[cm.tri[f][2]]});
     }
     return r;
+}
+
+// f(the settings' cost model).
+template <class F>
+auto with_model(const TileSettings& s, F&& f) {
+    if (s.pn) return f(PnModel{s.pn_cost});
+    return f(QemModel{s.qem});
 }
 
 // The tiles' results as one mesh, in input order of vertices and faces, with what they carried:
@@ -335,40 +324,63 @@ void add_runs(EngineStats& total, const EngineStats& run) {
     total.max_cost = std::max(total.max_cost, run.max_cost);
 }
 
-template <class Model>
-CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, const EngineConfig& config, const Model& model, TriangleMesh* release) {
+// Each tile's result, from tile files written into a new subfolder of the runner's folder
+// (removed again however this ends) and the results the runner had made of them.
+void run_elsewhere(const TileRunner& runner, std::size_t n, const std::function<Tile(std::size_t)>& cut, const TileSettings& base,
+                   double goal, std::size_t input_vertices, std::size_t input_faces, const std::function<bool(double)>& progress,
+                   std::vector<TileResult>& results) {
+    const TileFolder folder(runner.folder);
+    std::vector<std::string> inputs(n), outputs(n);
+    for (std::size_t t = 0; t < n; ++t) {
+        report_progress(progress, 0, "simplification");
+        const Tile tile = cut(t);
+        inputs[t] = folder.path(t, ".tile");
+        outputs[t] = folder.path(t, ".result");
+        write_tile_file(inputs[t], tile, settings_for(tile, base, goal, input_faces), {folder.key(), std::uint32_t(t)});
+    }
+    runner.run(inputs, outputs);
+    for (std::size_t t = 0; t < n; ++t) {
+        report_progress(progress, 0.9 * double(t) / double(n), "simplification");
+        results[t] = read_result_file(outputs[t], {folder.key(), std::uint32_t(t)}, input_vertices, input_faces);
+    }
+}
+
+CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, const EngineConfig& config, TileSettings base, TriangleMesh* release) {
     const auto t0 = Clock::now();
     const TilePlan plan = plan_tiles(in, tile_count(in.num_faces(), config.faces_per_tile));
     const std::vector<char> shared = shared_vertices(in, plan);
-    const std::size_t nt = plan.tiles(), input_vertices = in.positions.size();
+    const std::size_t nt = plan.tiles(), input_vertices = in.positions.size(), input_faces = in.num_faces();
     const double goal = config.face_target ? double(config.face_target) : 2.0 * double(config.vertex_target);
+    base.max_normal_change_deg = config.max_normal_change_deg;
+    base.qem.threads = base.pn_cost.threads = 1;  // the tiles are the parallelism
+    const auto cut = [&](std::size_t t) { return cut_tile(in, normals, plan, shared, t); };
     std::vector<TileResult> results(nt);
-    // The tiles run on worker threads and see a cancel through `stop`; the calling thread alone
-    // calls the user's progress (which may be Python's), every 50 ms, with the share of the input's
-    // faces the tiles have done, up to 0.9 (the stitched run does the rest).
-    std::vector<std::atomic<double>> done(nt);
-    std::atomic<bool> stop{false};
-    Model tile_model = model;
-    tile_model.config.threads = 1;  // the tiles are the parallelism
-    const auto run_one = [&](std::size_t t) {
-        EngineConfig ec;
-        ec.max_normal_change_deg = config.max_normal_change_deg;
-        ec.threads = 1;
-        ec.progress = [&done, &stop, t](double f) {
-            done[t].store(f, std::memory_order_relaxed);
-            return !stop.load(std::memory_order_relaxed);
+    if (config.tile_runner) {
+        run_elsewhere(*config.tile_runner, nt, cut, base, goal, input_vertices, input_faces, config.progress, results);
+    } else {
+        // The tiles run on worker threads and see a cancel through `stop`; the calling thread
+        // alone calls the user's progress (which may be Python's), every 50 ms, with the share of
+        // the input's faces the tiles have done, up to 0.9 (the stitched run does the rest).
+        std::vector<std::atomic<double>> done(nt);
+        std::atomic<bool> stop{false};
+        const auto run_one = [&](std::size_t t) {
+            Tile tile = cut(t);
+            const TileSettings s = settings_for(tile, base, goal, input_faces);
+            results[t] = run_tile(std::move(tile), s, [&done, &stop, t](double f) {
+                done[t].store(f, std::memory_order_relaxed);
+                return !stop.load(std::memory_order_relaxed);
+            });
+            done[t].store(1.0, std::memory_order_relaxed);
         };
-        results[t] = run_tile(in, normals, plan, shared, t, goal, ec, tile_model);
-        done[t].store(1.0, std::memory_order_relaxed);
-    };
-    const auto fraction = [&] {
-        double f = 0;
-        for (std::size_t t = 0; t < nt; ++t) f += done[t].load(std::memory_order_relaxed) * (plan.start[t + 1] - plan.start[t]);
-        return 0.9 * f / double(in.num_faces());
-    };
-    std::function<void()> watch;
-    if (config.progress) watch = [&] { report_progress(config.progress, fraction(), "simplification"); };
-    run_jobs(nt, config.threads, stop, run_one, watch);
+        const auto fraction = [&] {
+            double f = 0;
+            for (std::size_t t = 0; t < nt; ++t) f += done[t].load(std::memory_order_relaxed) * (plan.start[t + 1] - plan.start[t]);
+            return 0.9 * f / double(input_faces);
+        };
+        std::function<void()> watch;
+        if (config.progress) watch = [&] { report_progress(config.progress, fraction(), "simplification"); };
+        run_jobs(nt, config.threads, stop, run_one, watch);
+    }
     if (release) *release = TriangleMesh{};  // `in` may be it: not read from here on
     std::vector<Vec3>().swap(normals);
 
@@ -377,7 +389,7 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     for (const TileResult& r : results) add_runs(total, r.stats);
     CollapseMesh cm(s.mesh, std::move(s.normals), CreaseRules{});
     cm.region_normal = std::move(s.region);
-    if constexpr (Model::kEdges) {
+    if (base.pn) {
         s.carried.edge.assign(cm.num_edges(), Quadric{});
         for (const TileResult& r : results)
             for (std::size_t i = 0; i < r.edge.size(); ++i) {
@@ -389,11 +401,13 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     s.compact = {};
     std::size_t locked = 0;  // in a tile or in the stitched mesh
     for (std::size_t v = 0; v < s.locked.size(); ++v) locked += s.locked[v] || cm.locked[v];
-    auto cost = model.make(cm, std::move(s.carried));
     EngineConfig fc = config;
     if (config.progress) fc.progress = [&config](double f) { return config.progress(0.9 + 0.1 * f); };
-    CollapseEngine<typename Model::Cost> engine(cm, cost, fc);
-    const EngineStats last = engine.run();
+    const EngineStats last = with_model(base, [&](const auto& model) {
+        auto cost = model.make(cm, std::move(s.carried));
+        CollapseEngine<typename std::decay_t<decltype(model)>::Cost> engine(cm, cost, fc);
+        return engine.run();
+    });
     add_runs(total, last);
     total.stop = last.stop;
     total.time_queue = last.time_queue;
@@ -407,14 +421,23 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
 
 }  // namespace
 
+TileResult run_tile(Tile tile, const TileSettings& settings, const std::function<bool(double)>& progress) {
+    return with_model(settings, [&](const auto& model) { return run_tile_with(std::move(tile), settings, model, progress); });
+}
+
 CollapseResult collapse_qem_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
                                      const QemCostConfig& cost, TriangleMesh* release) {
-    return collapse_in_tiles(mesh, std::move(normals), config, QemModel{cost}, release);
+    TileSettings s;
+    s.qem = cost;
+    return collapse_in_tiles(mesh, std::move(normals), config, s, release);
 }
 
 CollapseResult collapse_pn_in_tiles(const TriangleMesh& mesh, std::vector<Vec3> normals, const EngineConfig& config,
                                     const PnCostConfig& cost, TriangleMesh* release) {
-    return collapse_in_tiles(mesh, std::move(normals), config, PnModel{cost}, release);
+    TileSettings s;
+    s.pn = true;
+    s.pn_cost = cost;
+    return collapse_in_tiles(mesh, std::move(normals), config, s, release);
 }
 
 }  // namespace pnsimp

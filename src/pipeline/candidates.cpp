@@ -24,6 +24,7 @@ CollapseResult collapse_stage(const std::string& name, const TriangleMesh& work,
     ec.vertex_target = targets.vertices;
     ec.max_normal_change_deg = c.max_normal_change_deg;
     if (!c.tiles) ec.faces_per_tile = 0;
+    if (c.tile_runner) ec.tile_runner = &*c.tile_runner;
     ec.threads = c.threads;
     ec.record_log = record_log;
     ec.progress = ctx.progress;

@@ -64,6 +64,7 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
     c.error_samples = o.error_samples;
     c.threads = o.threads;
     c.progress = o.progress;
+    c.tile_runner = o.tile_runner;
     c.repair = o.repair;
 
     if (o.target_faces == 0 && o.target_vertices == 0 && o.target_ratio == 0 && o.max_error == 0)

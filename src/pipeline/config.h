@@ -44,6 +44,7 @@ struct Config {
     std::size_t error_samples = 0;
     int threads = 0;
     std::function<bool(double)> progress;
+    std::optional<TileRunner> tile_runner;
     std::optional<RepairOptions> repair;
 
     // The PN metric.
