@@ -12,7 +12,7 @@ target_link_libraries(pnsimp_python PRIVATE pnsimp pnsimp_warnings)
 target_compile_definitions(pnsimp_python PRIVATE PNSIMP_VERSION="${PROJECT_VERSION}")
 
 # The package's Python files, copied next to the module at build time (edits reach the build tree).
-set(PNSIMP_PYTHON_FILES __init__.py __init__.pyi shapes.pyi py.typed)
+set(PNSIMP_PYTHON_FILES __init__.py __init__.pyi shapes.pyi dask.py py.typed)
 foreach(f ${PNSIMP_PYTHON_FILES})
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/pnsimp/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/pnsimp/${f} ${CMAKE_BINARY_DIR}/python/pnsimp/${f}

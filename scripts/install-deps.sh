@@ -25,6 +25,7 @@ packages=(
   pybind11-dev python3-dev  # the Python package (python/), for Debian's /usr/bin/python3
   python3-numpy        # the Python package's arrays
   python3-pytest       # the Python package's tests
+  python3-distributed  # pnsimp.dask: tiles and batches as tasks on a Dask cluster
   libboost-dev         # base64 of the data `pnsimp view` embeds in its page (Boost.Serialization's iterators)
   chromium             # the viewer's browser test: a real browser, headless (tests/viewer)
 )

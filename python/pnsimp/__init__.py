@@ -8,7 +8,8 @@
 
 Meshes hold numpy arrays the way trimesh does (Mesh.vertices (n, 3) float64, Mesh.faces
 (m, 3)), so trimesh.Trimesh(m.vertices, m.faces) works. Failures raise pnsimp.Error. The
-method and every option: docs/method.md and docs/python.md of the source tree.
+method and every option: docs/method.md and docs/python.md of the source tree. On a Dask
+cluster: import pnsimp.dask (Debian's python3-distributed).
 """
 from ._pnsimp import (
     Error,
@@ -18,6 +19,7 @@ from ._pnsimp import (
     lod,
     measure,
     read,
+    run_tile_file,
     shapes,
     simplify,
     tessellate,
@@ -32,6 +34,7 @@ __all__ = [
     "lod",
     "measure",
     "read",
+    "run_tile_file",
     "shapes",
     "simplify",
     "tessellate",

@@ -73,9 +73,9 @@ SimplifyOptions common_options(const std::string& fn, const py::object& metric, 
     return s;
 }
 
-void require_callable(const py::object& progress, const std::string& fn) {
-    if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-        throw Error(ErrorKind::InvalidArgument, fn + ": progress must be a callable taking a fraction, got " + std::string(py::repr(progress)));
+void require_callable(const py::object& f, const std::string& fn, const char* name = "progress", const char* takes = "a fraction") {
+    if (!f.is_none() && !PyCallable_Check(f.ptr()))
+        throw Error(ErrorKind::InvalidArgument, fn + ": " + name + " must be a callable taking " + takes + ", got " + std::string(py::repr(f)));
 }
 
 struct Result {
@@ -237,7 +237,8 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
                          const py::object& max_error, const py::object& metric, const py::object& quality,
                          const py::object& crease_angle, const py::object& repair, const py::object& measure,
                          const py::object& error_samples, const py::object& error_factor, const py::object& absolute_error,
-                         const py::object& threads, const py::object& progress) {
+                         const py::object& threads, const py::object& progress, const py::object& tile_runner,
+                         const py::object& tile_folder) {
             const std::string fn = "simplify";
             SimplifyOptions s = common_options(fn, metric, quality, crease_angle, repair, error_samples, error_factor, threads);
             s.target_faces = count_argument(faces, fn, "faces");
@@ -257,6 +258,12 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
             auto mh = mesh_argument(mesh, fn, &owned);
             Call call(progress);
             s.progress = call.callback();
+            if (tile_runner.is_none() != tile_folder.is_none())
+                throw Error(ErrorKind::InvalidArgument, "simplify: give tile_runner= and tile_folder= together");
+            if (!tile_runner.is_none()) {
+                require_callable(tile_runner, fn, "tile_runner", "two lists of paths");
+                s.tile_runner = TileRunner{path_argument(tile_folder, fn), call.tile_runner(tile_runner)};
+            }
             // A mesh converted here (a trimesh.Trimesh) is the library's working copy as it is.
             SimplifyResult r = call.run([&] {
                 return owned ? pnsimp::simplify(std::move(std::const_pointer_cast<Mesh>(mh)->mesh), s) : pnsimp::simplify(mh->mesh, s);
@@ -274,7 +281,8 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
         py::arg("max_error") = py::none(), py::arg("metric") = "pn", py::arg("quality") = "default",
         py::arg("crease_angle") = py::none(), py::arg("repair") = true, py::arg("measure") = true,
         py::arg("error_samples") = py::none(), py::arg("error_factor") = 4, py::arg("absolute_error") = false,
-        py::arg("threads") = 0, py::arg("progress") = py::none(),
+        py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("tile_runner") = py::none(),
+        py::arg("tile_folder") = py::none(),
         R"(Simplifies a mesh into a base of curved PN triangles (metric='pn') or a flat mesh ('qem').
 
 Give one target: faces (stop at ≤ this many), ratio (of the input's faces, (0, 1], rounded) or vertices;
@@ -287,10 +295,23 @@ area samples per direction; PN at error_factor). threads: 0 = all cores; the res
 depend on it. progress: called with the fraction of the collapses done, then 1 through the later
 stages; returning False cancels (pnsimp.Error, kind 'cancelled'). Ctrl-C raises
 KeyboardInterrupt within a fraction of a second. The GIL is released throughout.
+tile_runner, tile_folder: run the tiles of an input of 2**18 faces or more elsewhere (pnsimp.dask
+does it on a Dask cluster): tile files are written into a new subfolder of tile_folder, and
+tile_runner(inputs, outputs) must return once run_tile_file(inputs[k], outputs[k]) has run for
+every k, in any process; the output is the same as without.
 
 Returns Result: .mesh, the base (its normals define the PN surface; tessellate() draws it), and
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).
 The input is not modified (the library works on its own copy of it).)");
+
+    m.def("run_tile_file", [](const py::object& input, const py::object& output) {
+            const std::string in = path_argument(input, "run_tile_file"), out = path_argument(output, "run_tile_file");
+            Call call{py::none()};
+            call.run([&] { run_tile_file(in, out); });
+        }, py::arg("input"), py::arg("output"),
+        R"(Runs one tile that simplify() gave its tile_runner, on one thread, and writes its result to
+output (whole or not at all). Raises pnsimp.Error for a file that cannot be read or written, or
+that another version of pnsimp wrote. The GIL is released while it runs.)");
 
     m.def("tessellate", [](const py::object& mesh, const py::object& factor, const py::object& crease_angle, const py::object& threads,
                            const py::object& progress) {

@@ -22,6 +22,21 @@ std::function<bool(double)> Call::callback() {
     };
 }
 
+std::function<void(const std::vector<std::string>&, const std::vector<std::string>&)> Call::tile_runner(const py::object& runner) {
+    return [this, &runner](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+        py::gil_scoped_acquire gil;
+        try {
+            py::list in, out;
+            for (const std::string& s : inputs) in.append(s);
+            for (const std::string& s : outputs) out.append(s);
+            runner(in, out);
+        } catch (py::error_already_set& e) {
+            pending_.emplace(std::move(e));
+            throw Error(ErrorKind::Cancelled, "the tile runner raised");
+        }
+    };
+}
+
 namespace {
 
 const char* kind_name(ErrorKind k) {

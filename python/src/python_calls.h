@@ -6,7 +6,9 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "pnsimp/errors.h"
 
@@ -24,6 +26,10 @@ public:
 
     /// For the library's options (SimplifyOptions::progress, MeasureOptions::progress).
     std::function<bool(double)> callback();
+
+    /// For TileRunner::run: calls runner(inputs, outputs) with the GIL, two lists of str; what
+    /// it raises stops the call and run() raises it. `runner` must outlive the call.
+    std::function<void(const std::vector<std::string>&, const std::vector<std::string>&)> tile_runner(const py::object& runner);
 
     /// f() with the GIL released; rethrows what stopped it from Python.
     template <class F>
