@@ -352,11 +352,12 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     const std::size_t nt = plan.tiles(), input_vertices = in.positions.size(), input_faces = in.num_faces();
     const double goal = config.face_target ? double(config.face_target) : 2.0 * double(config.vertex_target);
     base.max_normal_change_deg = config.max_normal_change_deg;
-    base.qem.threads = base.pn_cost.threads = 1;  // the tiles are the parallelism
+    TileSettings tile_base = base;
+    tile_base.qem.threads = tile_base.pn_cost.threads = 1;  // the tiles are the parallelism; the stitched run has the threads
     const auto cut = [&](std::size_t t) { return cut_tile(in, normals, plan, shared, t); };
     std::vector<TileResult> results(nt);
     if (config.tile_runner) {
-        run_elsewhere(*config.tile_runner, nt, cut, base, goal, input_vertices, input_faces, config.progress, results);
+        run_elsewhere(*config.tile_runner, nt, cut, tile_base, goal, input_vertices, input_faces, config.progress, results);
     } else {
         // The tiles run on worker threads and see a cancel through `stop`; the calling thread
         // alone calls the user's progress (which may be Python's), every 50 ms, with the share of
@@ -365,7 +366,7 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
         std::atomic<bool> stop{false};
         const auto run_one = [&](std::size_t t) {
             Tile tile = cut(t);
-            const TileSettings s = settings_for(tile, base, goal, input_faces);
+            const TileSettings s = settings_for(tile, tile_base, goal, input_faces);
             results[t] = run_tile(std::move(tile), s, [&done, &stop, t](double f) {
                 done[t].store(f, std::memory_order_relaxed);
                 return !stop.load(std::memory_order_relaxed);

@@ -32,9 +32,8 @@ ReadResult read_off(std::string_view data, const std::string& source, const Read
     if ((unsigned long long)nv > c.remaining() / 6 + 1 || (unsigned long long)nf > c.remaining() / 8 + 1)
         c.fail("header claims " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                " faces, more than the file can hold (truncated?)");
-    reserve_on_huge_pages(r.mesh.positions, std::size_t(nv));  // on huge pages: see ply.cpp
-    r.mesh.positions.resize(std::size_t(nv));
-    if (has_normals) reserve_on_huge_pages(r.mesh.normals, std::size_t(nv)), r.mesh.normals.resize(std::size_t(nv));
+    resize_on_huge_pages(r.mesh.positions, std::size_t(nv));  // on huge pages: see ply.cpp
+    if (has_normals) resize_on_huge_pages(r.mesh.normals, std::size_t(nv));
     c.skip_line();
     for (long long i = 0; i < nv; ++i) {
         c.skip_space(true);

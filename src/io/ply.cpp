@@ -226,11 +226,10 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
             if (ix < 0 || iy < 0 || iz < 0)
                 throw Error(ErrorKind::Parse, source + ": element 'vertex' has no x, y, z properties");
             // Arrays of millions: on huge pages (their first touch is most of a binary read).
-            reserve_on_huge_pages(r.mesh.positions, e.count);
-            r.mesh.positions.resize(e.count);
-            if (inx >= 0 && iny >= 0 && inz >= 0) reserve_on_huge_pages(r.mesh.normals, e.count), r.mesh.normals.resize(e.count);
-            if (has_uv) reserve_on_huge_pages(r.mesh.uvs, e.count), r.mesh.uvs.resize(e.count);
-            if (has_color) reserve_on_huge_pages(r.mesh.colors, e.count), r.mesh.colors.resize(e.count);
+            resize_on_huge_pages(r.mesh.positions, e.count);
+            if (inx >= 0 && iny >= 0 && inz >= 0) resize_on_huge_pages(r.mesh.normals, e.count);
+            if (has_uv) resize_on_huge_pages(r.mesh.uvs, e.count);
+            if (has_color) resize_on_huge_pages(r.mesh.colors, e.count);
         }
         if (is_face) {
             seen_face = true;

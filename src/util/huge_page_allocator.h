@@ -78,6 +78,14 @@ void reserve_on_huge_pages(Vector& v, std::size_t n) {
     if (fresh >= HugePageAllocator<T>::threshold) advise_huge_pages(v.data() + v.size(), fresh);
 }
 
+/// v.resize(n), its fresh storage on huge pages (reserve_on_huge_pages): for arrays a reader then
+/// fills element by element.
+template <class Vector>
+void resize_on_huge_pages(Vector& v, std::size_t n) {
+    reserve_on_huge_pages(v, n);
+    v.resize(n);
+}
+
 /// v.resize(n, value) for a large vector, with between() (which may throw) after every `slab` new
 /// elements: initialising gigabytes takes seconds, most of it the kernel faulting in fresh pages,
 /// so fresh storage is reserved once on huge pages (reserve_on_huge_pages). A vector already large
