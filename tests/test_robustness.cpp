@@ -233,20 +233,20 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
 
 TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     TempDir tmp;
-    // 40,000 faces, measured (the default): an estimate of about 102 MiB for pn, 91 for qem; 86
-    // for pn with --no-measure; with --max-error 0.01 about 285 for pn (peaks measured with
-    // /usr/bin/time -v: 84, 76, 84 and 98 MiB).
+    // 40,000 faces: an estimate of 88.2 MiB for pn, measured or not, 72.3 for qem; with
+    // --max-error 0.01 about 267 for pn (peaks measured with /usr/bin/time: 82.5, 82.9, 69.6 and
+    // 82.9 MiB).
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";
-    const auto refused = run_cli(base + " --max-memory 95");
+    const auto refused = run_cli(base + " --max-memory 85");
     EXPECT_EQ(refused.exit_code, 2);
-    EXPECT_NE(refused.err.find("above --max-memory 95"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("above --max-memory 85"), std::string::npos) << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
-    EXPECT_EQ(run_cli(base + " --max-memory 95 --metric qem").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 105").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 85 --metric qem").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " --max-memory 90").exit_code, 0);
     EXPECT_EQ(run_cli(base + " --max-memory 90 --no-measure").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 80 --no-measure").exit_code, 2);
-    EXPECT_EQ(run_cli(base + " --max-memory 270 --max-error 0.01").exit_code, 2);
+    EXPECT_EQ(run_cli(base + " --max-memory 85 --no-measure").exit_code, 2);
+    EXPECT_EQ(run_cli(base + " --max-memory 260 --max-error 0.01").exit_code, 2);
 }
 
 }  // namespace

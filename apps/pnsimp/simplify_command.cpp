@@ -20,16 +20,17 @@ namespace pnsimp::cli {
 
 namespace {
 
-// Peak resident memory of `simplify` (docs/performance.md), rounded up: the program and its reading, the
-// simplifier's arrays per input face (the measurement of the output comes after them and needs
-// less: an index of the input and a stream of samples), and for --max-error the search, which
-// keeps the engine's log beside the index and places and measures bases up to the input's size
-// (for pn, a fit of such a base: about 160 MiB whatever the input).
+// Peak resident memory of `simplify`, an upper bound from the peaks measured on 40k to 16M faces
+// (docs/performance.md#memory-on-large-inputs): the program, and a part per input face.
+//  - pn: the largest per-face figure measured, the dragon's (its peak is in the fit, with the
+//    input's closest-point index; measuring the output afterwards needs less);
+//  - qem: its measurement adds about 60 bytes per face (the input's index and samples);
+//  - --max-error: the search keeps the engine's log beside the index and places and measures
+//    bases up to the input's size (for pn a fit of such a base: about 160 MiB whatever the input).
 double memory_need_mib(std::size_t faces, bool qem, bool measure, bool error_bounded) {
     constexpr double mib = 1 << 20;
-    double bytes = 64 * mib + double(faces) * (qem ? 300 : 570);  // pn: 120 of them the midpoint cache
-    if (measure || error_bounded) bytes += 16 * mib;
-    if (error_bounded) bytes += double(faces) * (qem ? 300 : 500) + (qem ? 0 : 160 * mib);
+    double bytes = qem ? 66 * mib + double(faces) * (measure || error_bounded ? 166 : 105) : 80 * mib + double(faces) * 216;
+    if (error_bounded) bytes += qem ? double(faces) * 240 : double(faces) * 500 + 160 * mib;
     return bytes / mib;
 }
 
