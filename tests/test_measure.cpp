@@ -171,6 +171,30 @@ TEST(Measure, ClosestPointWithOrWithoutHintAgreesWithBruteForce) {
     }
 }
 
+// A borrowing index gives the owning index's answers, with and without zero-area faces (which
+// neither indexes, and whose presence makes the borrowing one keep its own triangles), and names
+// faces by their index in the mesh given.
+TEST(Measure, ABorrowingIndexAnswersAsTheOwningOne) {
+    TriangleMesh m = shapes::torus(24, 12);
+    for (int with_degenerate = 0; with_degenerate < 2; ++with_degenerate) {
+        if (with_degenerate) {  // two zero-area faces first: every face index moves by two
+            m.triangles.insert(m.triangles.begin(), {Triangle{0, 0, 1}, Triangle{2, 2, 2}});
+        }
+        const SurfaceIndex own(m), borrowed = SurfaceIndex::borrowing(m);
+        EXPECT_EQ(borrowed.num_faces(), m.num_faces());
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> u(-2.5, 2.5);
+        for (int i = 0; i < 300; ++i) {
+            const Vec3 q{u(rng), u(rng), 0.5 * u(rng)};
+            const SurfaceIndex::Hit a = own.closest(q), b = borrowed.closest(q);
+            ASSERT_EQ(a.face, b.face);
+            ASSERT_EQ(a.point, b.point);
+            ASSERT_GE(a.face, std::uint32_t(2 * with_degenerate));
+            EXPECT_NEAR(a.distance, brute_distance(m, q), 1e-12);
+        }
+    }
+}
+
 TEST(Measure, ClosestPointTiesGoToTheFirstFaceWhateverTheStart) {
     // A 4 × 4 grid of integer points: above an interior vertex, every face around it is exactly
     // as close (integer arithmetic), and the first of them in the mesh is the answer, from any

@@ -21,6 +21,10 @@ public:
     /// second per million faces) with the fraction built; returning false stops the build with
     /// Error(Cancelled), as does an exception it throws (which then reaches the caller).
     explicit SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
+    /// The same index without its own copy of the mesh: it reads `mesh`'s positions and (when
+    /// every triangle has area) its triangles where they are, so `mesh` must outlive the index
+    /// and stay unchanged. 24 to 40 bytes per face less.
+    static SurfaceIndex borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
     ~SurfaceIndex();
     SurfaceIndex(SurfaceIndex&&) noexcept;
     SurfaceIndex& operator=(SurfaceIndex&&) noexcept;
@@ -40,6 +44,7 @@ public:
     std::size_t num_faces() const;
 
 private:
+    SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, bool borrow);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

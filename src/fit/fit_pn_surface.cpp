@@ -744,7 +744,7 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
 }
 
 FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const FitOptions& o) {
-    return fit_pn_surface(base, original, SurfaceIndex(original), o);
+    return fit_pn_surface(base, original, SurfaceIndex::borrowing(original), o);
 }
 
 }  // namespace pnsimp

@@ -79,7 +79,7 @@ AttributeDeviation measure_attribute_deviation(const TriangleMesh& a, const Tria
     r.color = !a.colors.empty() && !b.colors.empty();
     if (!r.uv && !r.color) return r;
     const std::size_t n = o.samples ? o.samples : default_sample_count(a.num_faces(), b.num_faces());
-    const SurfaceIndex ia(a), ib(b);
+    const SurfaceIndex ia = SurfaceIndex::borrowing(a), ib = SurfaceIndex::borrowing(b);
     Direction ab = one_way(a, b, ib, n, o.seed, o.threads, r.uv, r.color);
     Direction ba = one_way(b, a, ia, n, o.seed + 0x9E37, o.threads, r.uv, r.color);
     r.samples = n;

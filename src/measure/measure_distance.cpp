@@ -252,7 +252,8 @@ void combine(DistanceReport& r, const TriangleMesh& a) {
 DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleMesh& b, const std::vector<char>& region,
                                           const MeasureOptions& o) {
     if (region.size() != a.num_vertices()) throw Error(ErrorKind::InvalidArgument, "measure: region needs one flag per vertex of A");
-    const SurfaceIndex ia(a, progress_held_at(o.progress, 0.0)), ib(b, progress_held_at(o.progress, 0.0));
+    const SurfaceIndex ia = SurfaceIndex::borrowing(a, progress_held_at(o.progress, 0.0)),
+                       ib = SurfaceIndex::borrowing(b, progress_held_at(o.progress, 0.0));
     const std::size_t n = o.samples ? o.samples : default_sample_count(a.num_faces(), b.num_faces());
     DistanceReport r;
     {  // A → B: the nearest corner of the sample's own face decides.
@@ -282,7 +283,7 @@ DistanceReport measure_distance_in_region(const TriangleMesh& a, const TriangleM
 }
 
 DistanceReport measure_distance(const TriangleMesh& a, const TriangleMesh& b, const MeasureOptions& o) {
-    const SurfaceIndex ia(a, progress_held_at(o.progress, 0.0));  // a tree takes seconds on millions of faces
+    const SurfaceIndex ia = SurfaceIndex::borrowing(a, progress_held_at(o.progress, 0.0));  // a tree takes seconds on millions of faces
     return measure_distance(a, ia, b, o);
 }
 
@@ -308,7 +309,7 @@ std::pair<MeasureOptions, MeasureOptions> direction_options(const TriangleMesh& 
 }  // namespace
 
 DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b, const MeasureOptions& o) {
-    const SurfaceIndex ib(b, progress_held_at(o.progress, 0.0));
+    const SurfaceIndex ib = SurfaceIndex::borrowing(b, progress_held_at(o.progress, 0.0));
     const auto [oa, ob] = direction_options(a, b, o, false);
     DistanceReport r;
     r.a_to_b = one_sided_distance(a, ib, oa);
@@ -319,7 +320,7 @@ DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, c
 
 std::optional<DistanceReport> measure_distance_within(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
                                                       const MeasureOptions& o, double bound) {
-    const SurfaceIndex ib(b, progress_held_at(o.progress, 0.0));
+    const SurfaceIndex ib = SurfaceIndex::borrowing(b, progress_held_at(o.progress, 0.0));
     // B's samples against A's index first: when B is a coarse output and A the dense input, that
     // direction is the cheap one (A's tree culls well), and it is as likely to break the bound.
     const auto [oa, ob] = direction_options(a, b, o, true);

@@ -25,10 +25,11 @@
 namespace pnsimp {
 namespace {
 
-// The index's own copy of the surface, compact: positions and the triangles with area.
+// The surface the tree is over: positions and the triangles with area, the mesh's own arrays or
+// the index's copies of them.
 struct Surface {
-    std::vector<Vec3> pos;
-    std::vector<Triangle> tri;
+    const Vec3* pos = nullptr;
+    const Triangle* tri = nullptr;
 };
 
 float round_down(double x) {
@@ -118,7 +119,9 @@ struct BuildMonitor {
 
 struct SurfaceIndex::Impl {
     Surface surface;
-    std::vector<std::uint32_t> face;  // triangle slot → mesh face
+    std::vector<Vec3> own_pos;          // the copies, unless borrowed
+    std::vector<Triangle> own_tri;
+    std::vector<std::uint32_t> face;  // triangle slot → mesh face; empty: the same
     std::size_t faces = 0;            // of the mesh given
     RTCDevice device = nullptr;       // one per index: no state shared between indexes
     RTCScene scene = nullptr;
@@ -146,26 +149,47 @@ struct SurfaceIndex::Impl {
             p.radius = std::numeric_limits<float>::infinity();
             rtcPointQuery(scene, &p, &context, visit, &Q);
         }
-        return {Q.point, face[Q.triangle], norm(Q.point - q)};
+        return {Q.point, face.empty() ? Q.triangle : face[Q.triangle], norm(Q.point - q)};
     }
 };
 
 SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress)
+    : SurfaceIndex(mesh, progress, false) {}
+
+SurfaceIndex SurfaceIndex::borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress) {
+    return SurfaceIndex(mesh, progress, true);
+}
+
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, bool borrow)
     : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
     I.faces = mesh.num_faces();
-    I.surface.pos = mesh.positions;
-    I.surface.tri.reserve(mesh.triangles.size());
-    I.face.reserve(mesh.triangles.size());
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-        const Triangle& t = mesh.triangles[f];
+    const auto has_area = [&](const Triangle& t) {
         const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-        if (squared_norm(cross(b - a, c - a)) == 0) continue;
-        I.surface.tri.push_back(t);
-        I.face.push_back(std::uint32_t(f));
+        return squared_norm(cross(b - a, c - a)) != 0;
+    };
+    std::size_t with_area = 0;
+    for (const Triangle& t : mesh.triangles) with_area += has_area(t);
+    if (with_area == 0) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
+    if (borrow) {
+        I.surface.pos = mesh.positions.data();
+    } else {
+        I.own_pos = mesh.positions;
+        I.surface.pos = I.own_pos.data();
     }
-    if (I.surface.tri.empty()) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
-    for (const Vec3& p : I.surface.pos)
+    if (borrow && with_area == mesh.triangles.size()) {
+        I.surface.tri = mesh.triangles.data();
+    } else {
+        I.own_tri.reserve(with_area);
+        I.face.reserve(with_area);
+        for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+            if (has_area(mesh.triangles[f])) {
+                I.own_tri.push_back(mesh.triangles[f]);
+                I.face.push_back(std::uint32_t(f));
+            }
+        I.surface.tri = I.own_tri.data();
+    }
+    for (const Vec3& p : mesh.positions)
         if (!(std::abs(p.x) < 1e38 && std::abs(p.y) < 1e38 && std::abs(p.z) < 1e38))
             throw Error(ErrorKind::InvalidMesh, "measure: a coordinate is beyond float range (the index's boxes are float)");
     I.device = rtcNewDevice(nullptr);
@@ -178,7 +202,7 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
     rtcSetSceneFlags(I.scene, RTC_SCENE_FLAG_COMPACT);
     RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
     if (!g) embree_failed(I.device, "creating the geometry");
-    rtcSetGeometryUserPrimitiveCount(g, unsigned(I.surface.tri.size()));
+    rtcSetGeometryUserPrimitiveCount(g, unsigned(with_area));
     // The Impl stays where it is when the index is moved: the pointer stays valid.
     rtcSetGeometryUserData(g, &I.surface);
     rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);

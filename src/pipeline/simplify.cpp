@@ -266,7 +266,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;
-    if (c.surface || bounded || c.measure) index.emplace(target, ctx.progress);
+    if (c.surface || bounded || c.measure) index = SurfaceIndex::borrowing(target, ctx.progress);  // `target` outlives it, unchanged
     ctx.index = index ? &*index : nullptr;
 
     Candidate kept;
