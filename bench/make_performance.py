@@ -169,8 +169,12 @@ try:
     fig.tight_layout()
     fig.savefig(os.path.join(docs, "img", "time_per_face.png"), dpi=90)
     out += ["## Time per input face", "", "![time per input face](img/time_per_face.png)", ""]
-except ImportError:
-    out += ["(matplotlib is not installed: no plot.)", ""]
+except ImportError:  # the plot drawn last stays (its data, perf_*.json, is only rewritten by a run with it)
+    if os.path.exists(os.path.join(docs, "img", "time_per_face.png")):
+        out += ["## Time per input face", "", "![time per input face](img/time_per_face.png)",
+                "", "(drawn by the last run of this script that had matplotlib)", ""]
+    else:
+        out += ["(matplotlib is not installed: no plot.)", ""]
 
 if bounded_rows:
     out += ["## The error-bounded search", "",

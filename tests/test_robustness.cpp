@@ -233,8 +233,8 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
 
 TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
     TempDir tmp;
-    // 40,000 faces: an estimate of 88.2 MiB for pn, measured or not, 72.3 for qem; with
-    // --max-error 0.01 about 267 for pn (peaks measured with /usr/bin/time: 82.5, 82.9, 69.6 and
+    // 40,000 faces: an estimate of 87.2 MiB for pn, measured or not, 71.3 for qem; with
+    // --max-error 0.01 about 266 for pn (peaks measured with /usr/bin/time: 82.5, 82.9, 69.6 and
     // 82.9 MiB).
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";

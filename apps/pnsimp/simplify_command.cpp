@@ -24,12 +24,12 @@ namespace {
 // (docs/performance.md#memory-on-large-inputs): the program, and a part per input face.
 //  - pn: the largest per-face figure measured, the dragon's (its peak is in the fit, with the
 //    input's closest-point index; measuring the output afterwards needs less);
-//  - qem: its measurement adds about 60 bytes per face (the input's index and samples);
+//  - qem: its measurement adds about 35 bytes per face (the input's index and samples);
 //  - --max-error: the search keeps the engine's log beside the index and places and measures
 //    bases up to the input's size (for pn a fit of such a base: about 160 MiB whatever the input).
 double memory_need_mib(std::size_t faces, bool qem, bool measure, bool error_bounded) {
     constexpr double mib = 1 << 20;
-    double bytes = qem ? 66 * mib + double(faces) * (measure || error_bounded ? 166 : 105) : 80 * mib + double(faces) * 216;
+    double bytes = qem ? 66 * mib + double(faces) * (measure || error_bounded ? 140 : 105) : 80 * mib + double(faces) * 190;
     if (error_bounded) bytes += qem ? double(faces) * 240 : double(faces) * 500 + 160 * mib;
     return bytes / mib;
 }
