@@ -225,25 +225,32 @@ CollapseResult pn_run(const TriangleMesh& m, const EngineConfig& c) { return col
 }  // namespace
 
 // Tiles run from their files (as another process would run them) give the same output, byte for
-// byte, as tiles run on threads, for both metrics; each tile's folder is gone afterwards, and a
-// tile run twice (a lost worker's task run again) changes nothing.
+// byte, as tiles run on threads, for both metrics; each tile's folder is gone afterwards, a tile
+// run twice (a lost worker's task run again) changes nothing, and the runner's progress reaches
+// the run's as the tiles' share (0.9) of it.
 TEST(Tiles, TilesRunFromFilesGiveTheThreadsOutputAndLeaveNoFile) {
     const TriangleMesh m = unit_torus(256, 64);  // 8 tiles of 4096
     const ScratchFolder scratch("runner");
     std::size_t calls = 0, tiles = 0;
     TileRunner runner;
     runner.folder = scratch.path.string();
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto& progress) {
         ++calls;
         tiles += in.size();
         ASSERT_EQ(in.size(), out.size());
         for (std::size_t k = in.size(); k-- > 0;) run_tile_file(in[k], out[k]);  // any order
-        run_tile_file(in[0], out[0]);                                            // twice
+        EXPECT_TRUE(progress(0.5));
+        run_tile_file(in[0], out[0]);  // twice
     };
     EngineConfig c = tiled_config(1000, 4096, 2);
     const CollapseResult on_threads_pn = pn_run(m, c);
     const CollapseResult on_threads_qem = collapse_qem(m, {}, {}, c, QemCostConfig{});
     c.tile_runner = &runner;
+    std::vector<double> seen;
+    c.progress = [&](double f) {
+        seen.push_back(f);
+        return true;
+    };
     const CollapseResult from_files_pn = pn_run(m, c);
     const CollapseResult from_files_qem = collapse_qem(m, {}, {}, c, QemCostConfig{});
     EXPECT_EQ(calls, 2u);
@@ -255,6 +262,7 @@ TEST(Tiles, TilesRunFromFilesGiveTheThreadsOutputAndLeaveNoFile) {
     EXPECT_EQ(from_files_qem.mesh.positions, on_threads_qem.mesh.positions);
     EXPECT_EQ(from_files_qem.mesh.triangles, on_threads_qem.mesh.triangles);
     EXPECT_EQ(from_files_pn.stats.collapses, on_threads_pn.stats.collapses);
+    EXPECT_NE(std::find(seen.begin(), seen.end(), 0.45), seen.end());
 }
 
 // What a runner gets wrong is an error naming the file, and the tile folder is removed all the
@@ -280,31 +288,31 @@ TEST(Tiles, ARunnersMistakeIsAClearErrorAndLeavesNoFile) {
     const auto run_all = [](const std::vector<std::string>& in, const std::vector<std::string>& out) {
         for (std::size_t k = 0; k < in.size(); ++k) run_tile_file(in[k], out[k]);
     };
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto&) {
         for (std::size_t k = 1; k < in.size(); ++k) run_tile_file(in[k], out[k]);
     };
     expect_error(ErrorKind::Io, "tile-00000.result: cannot open");
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto&) {
         run_all(in, out);
         fs::copy_file(out[1], out[0], fs::copy_options::overwrite_existing);
     };
     expect_error(ErrorKind::Parse, "the result of another tile");
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto&) {
         run_all(in, out);
         fs::resize_file(out[2], fs::file_size(out[2]) / 2);
     };
     expect_error(ErrorKind::Parse, "tile-00002.result: truncated");
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto&) {
         fs::resize_file(in[3], fs::file_size(in[3]) - 1);
         run_all(in, out);
     };
     expect_error(ErrorKind::Parse, "tile-00003.tile: truncated");
-    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out) {
+    runner.run = [&](const std::vector<std::string>& in, const std::vector<std::string>& out, const auto&) {
         { std::ofstream(in[0], std::ios::binary | std::ios::trunc) << "not a tile"; }
         run_all(in, out);
     };
     expect_error(ErrorKind::Parse, "tile-00000.tile: not a pnsimp tile file");
-    runner.run = [&](const std::vector<std::string>&, const std::vector<std::string>&) {
+    runner.run = [&](const std::vector<std::string>&, const std::vector<std::string>&, const auto&) {
         throw Error(ErrorKind::Cancelled, "the cluster went away");
     };
     expect_error(ErrorKind::Cancelled, "the cluster went away");

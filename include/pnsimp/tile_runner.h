@@ -21,9 +21,13 @@ struct TileRunner {
     /// Called once per tiled collapse, from the thread that called simplify(), with the paths of
     /// the tile files written and of the results to make. It must return once
     /// run_tile_file(inputs[k], outputs[k]) has completed for every k, in any process and order;
-    /// running one twice (a worker lost and its task run again) does no harm. What it throws
-    /// leaves simplify().
-    std::function<void(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs)> run;
+    /// running one twice (a worker lost and its task run again) does no harm. It may call
+    /// `progress` (on the same thread) with the fraction of the tiles done, which reaches
+    /// SimplifyOptions::progress; a false return asks it to stop. What it throws leaves
+    /// simplify().
+    std::function<void(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                       const std::function<bool(double)>& progress)>
+        run;
 };
 
 /// Runs one tile that a TileRunner was given and writes its result to `output`, whole or not at

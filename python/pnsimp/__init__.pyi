@@ -88,7 +88,7 @@ def simplify(
     absolute_error: bool = False,
     threads: int = 0,
     progress: Optional[Progress] = None,
-    tile_runner: Optional[Callable[[list[str], list[str]], Any]] = None,
+    tile_runner: Optional[Callable[[list[str], list[str], Callable[[float], bool]], Any]] = None,
     tile_folder: Optional[PathLike] = None,
 ) -> Result: ...
 def run_tile_file(input: PathLike, output: PathLike) -> None: ...

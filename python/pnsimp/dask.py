@@ -62,7 +62,8 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
     subfolder of `folder` (default: output's folder), which every worker must be able to read and
     write, and one task turns it into its result. This process reads the input, stitches the
     tiles' results, runs the rest of the pipeline and writes the output: the same output, byte for
-    byte, as pnsimp.simplify on this machine. Returns the report (pnsimp.simplify's, with
+    byte, as pnsimp.simplify on this machine. progress= (an option of pnsimp.simplify) is also
+    called as each tile's task completes. Returns the report (pnsimp.simplify's, with
     "input" and "output" set). Raises pnsimp.Error as pnsimp.simplify does, or the first error a
     task raised; the tile folder is removed either way.
     """
@@ -71,9 +72,15 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
     output = os.fspath(output)
     folder = os.fspath(folder) if folder is not None else (os.path.dirname(os.path.abspath(output)))
 
-    def run_tiles(tiles, results):
+    def run_tiles(tiles, results, progress):
+        # As each tile comes back: its error raised at once, and the share of tiles done told to
+        # simplify's progress; a False from it cancels the tiles still to run.
         futures = client.map(_run_tile, tiles, results, pure=False)
-        client.gather(futures)
+        for done, future in enumerate(distributed.as_completed(futures), 1):
+            future.result()
+            if not progress(done / len(futures)):
+                client.cancel(futures)
+                raise pnsimp.Error("pnsimp.dask.simplify_file: cancelled by progress")
 
     mesh = pnsimp.read(input)
     result = pnsimp.simplify(mesh, tile_runner=run_tiles, tile_folder=folder, **options)

@@ -297,8 +297,9 @@ stages; returning False cancels (pnsimp.Error, kind 'cancelled'). Ctrl-C raises
 KeyboardInterrupt within a fraction of a second. The GIL is released throughout.
 tile_runner, tile_folder: run the tiles of an input of 2**18 faces or more elsewhere (pnsimp.dask
 does it on a Dask cluster): tile files are written into a new subfolder of tile_folder, and
-tile_runner(inputs, outputs) must return once run_tile_file(inputs[k], outputs[k]) has run for
-every k, in any process; the output is the same as without.
+tile_runner(inputs, outputs, progress) must return once run_tile_file(inputs[k], outputs[k]) has
+run for every k, in any process; it may call progress(fraction of the tiles done), which returns
+False to ask it to stop. The output is the same as without.
 
 Returns Result: .mesh, the base (its normals define the PN surface; tessellate() draws it), and
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).

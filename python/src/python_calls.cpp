@@ -1,5 +1,7 @@
 #include "python_calls.h"
 
+#include <memory>
+
 namespace pnsimp::python {
 
 std::function<bool(double)> Call::callback() {
@@ -22,16 +24,27 @@ std::function<bool(double)> Call::callback() {
     };
 }
 
-std::function<void(const std::vector<std::string>&, const std::vector<std::string>&)> Call::tile_runner(const py::object& runner) {
-    return [this, &runner](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+std::function<void(const std::vector<std::string>&, const std::vector<std::string>&, const std::function<bool(double)>&)>
+Call::tile_runner(const py::object& runner) {
+    return [this, &runner](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs,
+                           const std::function<bool(double)>& progress) {
         py::gil_scoped_acquire gil;
+        // The progress it is given refers to this call's frames: once the runner has returned, a
+        // call of it (the runner kept it) is an error, not a dangling reference.
+        const auto alive = std::make_shared<bool>(true);
+        const py::cpp_function tell([alive, &progress](double f) {
+            if (!*alive) throw Error(ErrorKind::InvalidArgument, "tile runner: progress called after the runner returned");
+            return progress(f);
+        });
         try {
             py::list in, out;
             for (const std::string& s : inputs) in.append(s);
             for (const std::string& s : outputs) out.append(s);
-            runner(in, out);
+            runner(in, out, tell);
+            *alive = false;
         } catch (py::error_already_set& e) {
-            pending_.emplace(std::move(e));
+            *alive = false;
+            if (!pending_) pending_.emplace(std::move(e));  // a progress's own exception came first
             throw Error(ErrorKind::Cancelled, "the tile runner raised");
         }
     };

@@ -27,9 +27,11 @@ public:
     /// For the library's options (SimplifyOptions::progress, MeasureOptions::progress).
     std::function<bool(double)> callback();
 
-    /// For TileRunner::run: calls runner(inputs, outputs) with the GIL, two lists of str; what
-    /// it raises stops the call and run() raises it. `runner` must outlive the call.
-    std::function<void(const std::vector<std::string>&, const std::vector<std::string>&)> tile_runner(const py::object& runner);
+    /// For TileRunner::run: calls runner(inputs, outputs, progress) with the GIL, two lists of str
+    /// and a callable(fraction) -> bool valid while the runner runs; what it raises stops the
+    /// call and run() raises it. `runner` must outlive the call.
+    std::function<void(const std::vector<std::string>&, const std::vector<std::string>&, const std::function<bool(double)>&)>
+    tile_runner(const py::object& runner);
 
     /// f() with the GIL released; rethrows what stopped it from Python.
     template <class F>

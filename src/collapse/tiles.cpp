@@ -338,9 +338,9 @@ void run_elsewhere(const TileRunner& runner, std::size_t n, const std::function<
         outputs[t] = folder.path(t, ".result");
         write_tile_file(inputs[t], tile, settings_for(tile, base, goal, input_faces), {folder.key(), std::uint32_t(t)});
     }
-    runner.run(inputs, outputs);
+    runner.run(inputs, outputs, [&progress](double f) { return !progress || progress(0.9 * std::clamp(f, 0.0, 1.0)); });
     for (std::size_t t = 0; t < n; ++t) {
-        report_progress(progress, 0.9 * double(t) / double(n), "simplification");
+        report_progress(progress, 0.9, "simplification");
         results[t] = read_result_file(outputs[t], {folder.key(), std::uint32_t(t)}, input_vertices, input_faces);
     }
 }

@@ -49,8 +49,11 @@ class KillFirstTileWorker(WorkerPlugin):
 def test_tiles_as_tasks_give_the_local_output_byte_for_byte(client, large_torus, tmp_path):
     local = pnsimp.simplify(pnsimp.read(large_torus), ratio=0.01)
     pnsimp.write(tmp_path / "local.ply", local.mesh)
-    report = pnsimp.dask.simplify_file(large_torus, tmp_path / "dask.ply", ratio=0.01, client=client)
+    seen = []
+    report = pnsimp.dask.simplify_file(large_torus, tmp_path / "dask.ply", ratio=0.01, client=client, progress=seen.append)
     assert digest(tmp_path / "dask.ply") == digest(tmp_path / "local.ply")
+    assert seen == sorted(seen) and seen[-1] == 1.0
+    assert 0.45 in seen and 0.9 in seen  # each of the two tiles' tasks as it completed
     assert report["output_faces"] == local.report["output_faces"] == 2620
     assert report["measured"]["rms"] == local.report["measured"]["rms"]
     assert report["input"] == str(large_torus) and report["output"] == str(tmp_path / "dask.ply")
@@ -115,9 +118,18 @@ def test_what_pnsimp_dask_refuses(client, tmp_path):
         pnsimp.simplify(pnsimp.shapes.icosphere(2), faces=10, tile_runner=3, tile_folder=tmp_path)
 
 
+def test_a_progress_that_returns_false_cancels_the_tiles(client, large_torus, tmp_path):
+    with pytest.raises(pnsimp.Error, match="cancelled by progress"):
+        pnsimp.dask.simplify_file(
+            large_torus, tmp_path / "out.ply", ratio=0.01, client=client, progress=lambda f: f < 0.4
+        )
+    assert os.listdir(tmp_path) == []  # no output, no tile folder
+
+
 def test_a_runner_that_raises_stops_simplify_with_its_exception(large_torus, tmp_path):
-    def runner(tiles, results):
+    def runner(tiles, results, progress):
         assert len(tiles) == len(results) == 2
+        assert progress(0.5) is True
         assert all(os.path.exists(t) for t in tiles)
         raise RuntimeError("the cluster went away")
 
