@@ -91,6 +91,31 @@ private:
     std::size_t at_ = 0;
 };
 
+// The arrays of a tile and of a result, in file order: one list for the writer (const) and the
+// reader, so that the two cannot disagree.
+template <class IO, class T>
+void tile_arrays(IO& io, T& tile) {
+    io.array(tile.mesh.positions);
+    io.array(tile.mesh.triangles);
+    io.array(tile.normals);
+    io.array(tile.vertex);
+    io.array(tile.face);
+    io.array(tile.frozen);
+}
+template <class IO, class R>
+void result_arrays(IO& io, R& res) {
+    io.array(res.vertex);
+    io.array(res.pos);
+    io.array(res.normal);
+    io.array(res.region);
+    io.array(res.quadric);
+    io.array(res.locked);
+    io.array(res.face);
+    io.array(res.tri);
+    io.array(res.edge);
+    io.array(res.edge_quadric);
+}
+
 void header(Writer& w, const char* magic, TileKey key) {
     w.bytes.append(magic);
     w.value(kByteOrder);
@@ -178,12 +203,7 @@ std::string tile_bytes(const Tile& tile, const TileSettings& s, TileKey key) {
     w.value(std::uint64_t(s.face_target));
     w.value(s.max_normal_change_deg);
     w.value(std::uint64_t(tile.band));
-    w.array(tile.mesh.positions);
-    w.array(tile.mesh.triangles);
-    w.array(tile.normals);
-    w.array(tile.vertex);
-    w.array(tile.face);
-    w.array(tile.frozen);
+    tile_arrays(w, tile);
     return std::move(w.bytes);
 }
 
@@ -212,12 +232,7 @@ TileFile parse_tile(std::string bytes, const std::string& name) {
     s.qem.threads = s.pn_cost.threads = 1;
     Tile& t = f.tile;
     t.band = std::size_t(r.value<std::uint64_t>());
-    r.array(t.mesh.positions);
-    r.array(t.mesh.triangles);
-    r.array(t.normals);
-    r.array(t.vertex);
-    r.array(t.face);
-    r.array(t.frozen);
+    tile_arrays(r, t);
     r.end();
     const std::size_t nv = t.mesh.positions.size();
     const auto weight_ok = [](double w) { return std::isfinite(w) && w >= 0; };
@@ -241,16 +256,7 @@ std::string result_bytes(const TileResult& res, TileKey key) {
     Writer w;
     header(w, kResultMagic, key);
     write_stats(w, res.stats);
-    w.array(res.vertex);
-    w.array(res.pos);
-    w.array(res.normal);
-    w.array(res.region);
-    w.array(res.quadric);
-    w.array(res.locked);
-    w.array(res.face);
-    w.array(res.tri);
-    w.array(res.edge);
-    w.array(res.edge_quadric);
+    result_arrays(w, res);
     return std::move(w.bytes);
 }
 
@@ -272,16 +278,7 @@ TileResult parse_result(std::string bytes, const std::string& name, TileKey key,
                std::to_string(key.index) + " of this one");
     TileResult res;
     res.stats = read_stats(r);
-    r.array(res.vertex);
-    r.array(res.pos);
-    r.array(res.normal);
-    r.array(res.region);
-    r.array(res.quadric);
-    r.array(res.locked);
-    r.array(res.face);
-    r.array(res.tri);
-    r.array(res.edge);
-    r.array(res.edge_quadric);
+    result_arrays(r, res);
     r.end();
     const std::size_t nv = res.vertex.size();
     const auto has = [&](std::uint32_t v) { return std::binary_search(res.vertex.begin(), res.vertex.end(), v); };
