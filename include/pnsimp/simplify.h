@@ -97,7 +97,7 @@ struct SimplifyOptions {
     /// (docs/python.md); return false to cancel (simplify then throws Error(Cancelled)).
     std::function<bool(double)> progress;
     /// Where the tiles of a large input run (pnsimp/tile_runner.h). Unset: on this process's
-    /// threads. Set, the output is the same; `progress` then holds still while the runner works.
+    /// threads. Set, the output is the same; `progress` then moves as the runner reports.
     std::optional<TileRunner> tile_runner;
 };
 

@@ -14,6 +14,7 @@ or not at all, so no partial output is ever left. docs/python.md#dask has the de
 start a cluster.
 """
 import os
+import warnings
 
 import pnsimp
 
@@ -63,7 +64,8 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
     write, and one task turns it into its result. This process reads the input, stitches the
     tiles' results, runs the rest of the pipeline and writes the output: the same output, byte for
     byte, as pnsimp.simplify on this machine. progress= (an option of pnsimp.simplify) is also
-    called as each tile's task completes. Returns the report (pnsimp.simplify's, with
+    called as each tile's task completes. An input too small for tiles runs here, with no task.
+    Returns the report (pnsimp.simplify's, with
     "input" and "output" set). Raises pnsimp.Error as pnsimp.simplify does, or the first error a
     task raised; the tile folder is removed either way.
     """
@@ -91,11 +93,15 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
 
 
 def _simplify_one(input, output, options):
-    result = pnsimp.simplify(pnsimp.read(input), **options)
-    pnsimp.write(output, result.mesh)
+    # What read and write warn of (data a format cannot hold) happens on the worker: it is
+    # returned, so that simplify_many can warn of it where the caller sees it.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = pnsimp.simplify(pnsimp.read(input), **options)
+        pnsimp.write(output, result.mesh)
     report = dict(result.report)
     report["input"], report["output"] = input, output
-    return report
+    return report, [str(w.message) for w in caught]
 
 
 def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
@@ -104,8 +110,9 @@ def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
     options: those of pnsimp.simplify, for every file; threads defaults to 1 here, since the files
     are the parallelism. An output file that exists already is refused before any task runs,
     unless overwrite=True; two inputs of the same name are refused. Returns the reports in the
-    order of `paths`. If some files fail, the others are still written, and then pnsimp.Error
-    names every file that failed and why.
+    order of `paths`; what pnsimp.read or pnsimp.write warned of on a worker (data a format
+    cannot hold) is warned of here. If some files fail, the others are still written, and then
+    pnsimp.Error names every file that failed and why.
     """
     client = _client(client)
     paths = [os.fspath(p) for p in paths]
@@ -128,9 +135,13 @@ def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
     reports, failed = [], []
     for p, f in zip(paths, futures):
         try:
-            reports.append(f.result())
+            report, caught = f.result()
         except Exception as e:  # noqa: BLE001 - every failure is reported together below
             failed.append(f"{p}: {e}")
+            continue
+        reports.append(report)
+        for message in caught:  # as pnsimp.read and pnsimp.write warn here
+            warnings.warn(message, UserWarning, stacklevel=2)
     if failed:
         raise pnsimp.Error(f"pnsimp.dask.simplify_many: {len(failed)} of {len(paths)} files failed: " + "; ".join(failed))
     return reports

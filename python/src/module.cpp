@@ -261,7 +261,7 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
             if (tile_runner.is_none() != tile_folder.is_none())
                 throw Error(ErrorKind::InvalidArgument, "simplify: give tile_runner= and tile_folder= together");
             if (!tile_runner.is_none()) {
-                require_callable(tile_runner, fn, "tile_runner", "two lists of paths");
+                require_callable(tile_runner, fn, "tile_runner", "two lists of paths and a progress");
                 s.tile_runner = TileRunner{path_argument(tile_folder, fn), call.tile_runner(tile_runner)};
             }
             // A mesh converted here (a trimesh.Trimesh) is the library's working copy as it is.

@@ -90,6 +90,15 @@ def test_a_batch_writes_every_file_and_names_the_ones_that_fail(client, tmp_path
         local = pnsimp.simplify(pnsimp.read(inputs / name), faces=400)
         assert (pnsimp.read(out / name).faces == local.mesh.faces).all()
 
+    # What a worker's read warns of reaches the caller: a texture coordinate without its half.
+    (inputs / "half_uv.ply").write_text(
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float u\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+    )
+    with pytest.warns(UserWarning, match="a texture coordinate without its other half"):
+        pnsimp.dask.simplify_many([inputs / "half_uv.ply"], out, faces=4, client=client)
+
     before = digest(out / "a.ply")
     with pytest.raises(pnsimp.Error, match="a.ply exists"):
         pnsimp.dask.simplify_many([inputs / "a.ply"], out, faces=100, client=client)
