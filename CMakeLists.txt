@@ -69,7 +69,7 @@ add_library(pnsimp
   src/mesh/topology.cpp
   src/mesh/creases.cpp
   src/mesh/shapes.cpp
-  src/util/atomic_file.cpp
+  src/util/whole_file.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/mtl.cpp

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "pnsimp/io.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 
 namespace pnsimp::cli {
 namespace {

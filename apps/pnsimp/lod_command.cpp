@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "commands.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "interrupt.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"

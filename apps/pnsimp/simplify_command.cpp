@@ -7,7 +7,7 @@
 
 #include "commands.h"
 #include "fit/fit_pn_surface.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "pipeline/config.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/expert.h"

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 #include "pnsimp/measure.h"

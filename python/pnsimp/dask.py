@@ -50,6 +50,13 @@ def _refuse_scene(path, fn):
         )
 
 
+def _report(result, input, output):
+    """pnsimp.simplify's report, with the files named as the command line names them."""
+    report = dict(result.report)
+    report["input"], report["output"] = os.fspath(input), os.fspath(output)
+    return report
+
+
 def _run_tile(tile, result):
     pnsimp.run_tile_file(tile, result)
     return result
@@ -87,9 +94,7 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
     mesh = pnsimp.read(input)
     result = pnsimp.simplify(mesh, tile_runner=run_tiles, tile_folder=folder, **options)
     pnsimp.write(output, result.mesh)
-    report = dict(result.report)
-    report["input"], report["output"] = os.fspath(input), output
-    return report
+    return _report(result, input, output)
 
 
 def _simplify_one(input, output, options):
@@ -99,9 +104,7 @@ def _simplify_one(input, output, options):
         warnings.simplefilter("always")
         result = pnsimp.simplify(pnsimp.read(input), **options)
         pnsimp.write(output, result.mesh)
-    report = dict(result.report)
-    report["input"], report["output"] = input, output
-    return report, [str(w.message) for w in caught]
+    return _report(result, input, output), [str(w.message) for w in caught]
 
 
 def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):

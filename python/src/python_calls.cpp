@@ -1,5 +1,7 @@
 #include "python_calls.h"
 
+#include <pybind11/stl.h>
+
 #include <memory>
 
 namespace pnsimp::python {
@@ -37,10 +39,7 @@ Call::tile_runner(const py::object& runner) {
             return progress(f);
         });
         try {
-            py::list in, out;
-            for (const std::string& s : inputs) in.append(s);
-            for (const std::string& s : outputs) out.append(s);
-            runner(in, out, tell);
+            runner(inputs, outputs, tell);  // lists of str (pybind11/stl.h)
             *alive = false;
         } catch (py::error_already_set& e) {
             *alive = false;

@@ -8,13 +8,12 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <type_traits>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/tile_runner.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 
 namespace pnsimp {
 
@@ -124,14 +123,6 @@ void header(Writer& w, const char* magic, TileKey key) {
     w.value(key.index);
 }
 
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw Error(ErrorKind::Io, path + ": read failed");
-    return bytes;
-}
-
 template <class V>
 bool strictly_increasing(const V& v) {
     return std::adjacent_find(v.begin(), v.end(), [](auto a, auto b) { return a >= b; }) == v.end();
@@ -211,7 +202,7 @@ void write_tile_file(const std::string& path, const Tile& tile, const TileSettin
     write_file_atomically(path, tile_bytes(tile, settings, key));
 }
 
-TileFile read_tile_file(const std::string& path) { return parse_tile(read_bytes(path), path); }
+TileFile read_tile_file(const std::string& path) { return parse_tile(read_whole_file(path), path); }
 
 TileFile parse_tile(std::string bytes, const std::string& name) {
     Reader r(std::move(bytes), name);
@@ -265,7 +256,7 @@ void write_result_file(const std::string& path, const TileResult& result, TileKe
 }
 
 TileResult read_result_file(const std::string& path, TileKey key, std::size_t input_vertices, std::size_t input_faces) {
-    return parse_result(read_bytes(path), path, key, input_vertices, input_faces);
+    return parse_result(read_whole_file(path), path, key, input_vertices, input_faces);
 }
 
 TileResult parse_result(std::string bytes, const std::string& name, TileKey key, std::size_t input_vertices, std::size_t input_faces) {

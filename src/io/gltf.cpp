@@ -17,7 +17,7 @@
 #include <sstream>
 #include <string>
 
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "io/formats.h"
 #include "pnsimp/errors.h"
 

@@ -7,10 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "io/formats.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
 #include "pnsimp/errors.h"
@@ -31,34 +30,6 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 // Largest decompressed size accepted: a guard against gzip bombs (documented in the README).
 constexpr std::size_t kMaxInflated = std::size_t(8) << 30;
-
-// Long reads, writes and (de)compressions go in slabs of this size with a cancel point between
-// them: about 0.1 s each on this project's machine.
-constexpr std::size_t kIoSlab = std::size_t(32) << 20;
-
-std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress = {}) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a mesh file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
-    std::string data;
-    in.seekg(0, std::ios::end);
-    const auto size = in.tellg();
-    if (size < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
-    // Reserved, then grown a slab at a time: resizing it whole at once would clear every byte
-    // first, a long step with no cancel point on a large file.
-    const auto total = std::size_t(size);
-    reserve_on_huge_pages(data, total);
-    in.seekg(0);
-    for (std::size_t done = 0; done < total; done += kIoSlab) {
-        report_progress(progress, 0, "reading");
-        const std::size_t n = std::min(kIoSlab, total - done);
-        data.resize(done + n);
-        in.read(data.data() + done, std::streamsize(n));
-        if (!in) throw Error(ErrorKind::Io, path + ": read failed");
-    }
-    return data;
-}
 
 std::string gunzip(const std::string& data, const std::string& path, const std::function<bool(double)>& progress = {}) {
     z_stream zs{};

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pnsimp/errors.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "pnsimp/pn_surface.h"
 #include "tessellation/pn_layout.h"
 

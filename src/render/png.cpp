@@ -13,7 +13,7 @@
 #include <string>
 
 #include "pnsimp/errors.h"
-#include "util/atomic_file.h"
+#include "util/whole_file.h"
 #include "pnsimp/io.h"
 #include "pnsimp/render.h"
 #include "render/png.h"

@@ -1,5 +1,5 @@
-// Files written whole or not at all (util/atomic_file.h).
-#include "util/atomic_file.h"
+// Files as whole byte strings (util/whole_file.h).
+#include "util/whole_file.h"
 
 #include <unistd.h>
 
@@ -11,17 +11,36 @@
 #include <random>
 
 #include "pnsimp/errors.h"
+#include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
 
 namespace pnsimp {
 
 namespace fs = std::filesystem;
 
-namespace {
-// Writes go in slabs of this size with a cancel point between them: about 0.1 s each on this
-// project's machine (the readers' slab, io/mesh_io.cpp).
-constexpr std::size_t kWriteSlab = std::size_t(32) << 20;
-}  // namespace
+std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    std::string data;
+    in.seekg(0, std::ios::end);
+    const auto size = in.tellg();
+    if (size < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
+    // Reserved, then grown a slab at a time: resizing it whole at once would clear every byte
+    // first, a long step with no cancel point on a large file.
+    const auto total = std::size_t(size);
+    reserve_on_huge_pages(data, total);
+    in.seekg(0);
+    for (std::size_t done = 0; done < total; done += kIoSlab) {
+        report_progress(progress, 0, "reading");
+        const std::size_t n = std::min(kIoSlab, total - done);
+        data.resize(done + n);
+        in.read(data.data() + done, std::streamsize(n));
+        if (!in) throw Error(ErrorKind::Io, path + ": read failed");
+    }
+    return data;
+}
 
 std::string temporary_path_prefix(const std::string& path) {
     const fs::path target(path);
@@ -45,7 +64,7 @@ void write_file_atomically(const std::string& path, const std::string& bytes, co
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(ErrorKind::Io, path + ": cannot write in " + dir.string() + " (" + std::strerror(errno) + ")");
-        for (std::size_t done = 0; done < bytes.size() && out; done += kWriteSlab) {
+        for (std::size_t done = 0; done < bytes.size() && out; done += kIoSlab) {
             try {
                 report_progress(progress, 1, "writing");
             } catch (...) {
@@ -53,7 +72,7 @@ void write_file_atomically(const std::string& path, const std::string& bytes, co
                 fs::remove(tmp, ec);
                 throw;
             }
-            out.write(bytes.data() + done, std::streamsize(std::min(kWriteSlab, bytes.size() - done)));
+            out.write(bytes.data() + done, std::streamsize(std::min(kIoSlab, bytes.size() - done)));
         }
         out.flush();
         if (!out) {

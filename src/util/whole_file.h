@@ -1,9 +1,19 @@
-// Files written whole or not at all (internal; the CLI's interrupt handler uses the prefix).
+// Files as whole byte strings: read at once, written whole or not at all (internal; the CLI's
+// interrupt handler uses the temporary files' prefix).
 #pragma once
+#include <cstddef>
 #include <functional>
 #include <string>
 
 namespace pnsimp {
+
+/// Long reads, writes and (de)compressions go in slabs of this size with a cancel point between
+/// them: about 0.1 s each on this project's machine.
+inline constexpr std::size_t kIoSlab = std::size_t(32) << 20;
+
+/// The bytes of the file at `path`, read a slab at a time on huge pages, with `progress` (at 0)
+/// asked between slabs. Throws Error(Io) naming the path.
+std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress = {});
 
 /// Writes bytes to `path` through a temporary file in the same folder and a rename, so that a
 /// failure never leaves a partial file nor touches an existing one. Every writer uses it.
