@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "pnsimp/errors.h"
-#include "util/huge_page_allocator.h"
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
 #include "pnsimp/measure.h"
@@ -52,24 +51,22 @@ void closest_in_order(const SurfaceIndex& to, const Vec3* pts, std::size_t n, in
 // Metro's samples of one surface, produced in order a chunk at a time, so that a measurement
 // holds a chunk of them rather than all (10 per face of a large input: 36 bytes each). One
 // SplitMix stream: the area samples take three numbers each, then the edge samples two.
+// Area- and length-uniform: stratified targets along the cumulative face areas and side lengths
+// (every face side is an edge candidate, an interior edge twice: no bias in the maximum). The
+// targets only grow, so the sums are kept running as the stream walks the faces rather than
+// stored (on 16M faces the two arrays were 512 MB beside the input's index); they are the same
+// sums, added in the same order.
 class SampleStream {
 public:
     SampleStream(const TriangleMesh& from, std::size_t n_area, std::size_t n_edge, std::uint64_t seed)
         : m_(from), n_area_(n_area), n_edge_(n_edge), area_rng_{seed * 0x2545F4914F6CDD1Dull + 1} {
-        // Cumulative face areas and side lengths, for area- and length-uniform sampling. Every
-        // face side is an edge candidate (an interior edge twice: no bias in the maximum).
-        reserve_on_huge_pages(area_cdf_, from.num_faces());  // fresh for every measurement: on huge pages
-        reserve_on_huge_pages(edge_cdf_, 3 * from.num_faces());
-        for (const Triangle& t : from.triangles) {
-            const Vec3 &a = from.positions[t[0]], &b = from.positions[t[1]], &c = from.positions[t[2]];
-            total_area_ += 0.5 * norm(cross(b - a, c - a));
-            area_cdf_.push_back(total_area_);
-            for (int k = 0; k < 3; ++k) {
-                total_length_ += norm(from.positions[t[std::size_t((k + 1) % 3)]] - from.positions[t[std::size_t(k)]]);
-                edge_cdf_.push_back(total_length_);
-            }
+        for (std::size_t f = 0; f < from.num_faces(); ++f) {
+            total_area_ += face_area(f);
+            for (std::size_t k = 0; k < 3; ++k) total_length_ += side_length(3 * f + k);
         }
         if (!(total_area_ > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
+        area_at_ = 0 + face_area(0);
+        length_at_ = 0 + side_length(0);
         // The edge samples continue the stream where the area samples end (a SplitMix state
         // advances by one constant per number).
         edge_rng_.s = area_rng_.s + 3 * std::uint64_t(n_area) * 0x9E3779B97F4A7C15ull;
@@ -80,7 +77,7 @@ public:
         std::size_t k = 0;
         for (; k < max && i_area_ < n_area_; ++k, ++i_area_) {
             const double target = (double(i_area_) + area_rng_.uniform()) / double(n_area_) * total_area_;
-            while (f_ + 1 < area_cdf_.size() && area_cdf_[f_] < target) ++f_;
+            while (f_ + 1 < m_.num_faces() && area_at_ < target) area_at_ += face_area(++f_);
             double r1 = area_rng_.uniform(), r2 = area_rng_.uniform();
             if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
             const Triangle& t = m_.triangles[f_];
@@ -95,7 +92,7 @@ public:
         std::size_t k = 0;
         for (; k < max && i_edge_ < n_edge_; ++k, ++i_edge_) {
             const double target = (double(i_edge_) + edge_rng_.uniform()) / double(n_edge_) * total_length_;
-            while (e_ + 1 < edge_cdf_.size() && edge_cdf_[e_] < target) ++e_;
+            while (e_ + 1 < 3 * m_.num_faces() && length_at_ < target) length_at_ += side_length(++e_);
             const Triangle& t = m_.triangles[e_ / 3];
             const Vec3& u = m_.positions[t[e_ % 3]];
             const Vec3& v = m_.positions[t[(e_ + 1) % 3]];
@@ -105,11 +102,22 @@ public:
     }
 
 private:
+    double face_area(std::size_t f) const {
+        const Triangle& t = m_.triangles[f];
+        const Vec3 &a = m_.positions[t[0]], &b = m_.positions[t[1]], &c = m_.positions[t[2]];
+        return 0.5 * norm(cross(b - a, c - a));
+    }
+    // Side e % 3 of face e / 3: from its corner e % 3 to the next.
+    double side_length(std::size_t e) const {
+        const Triangle& t = m_.triangles[e / 3];
+        return norm(m_.positions[t[(e + 1) % 3]] - m_.positions[t[e % 3]]);
+    }
+
     const TriangleMesh& m_;
     std::size_t n_area_, n_edge_;
     SplitMix area_rng_, edge_rng_{0};
-    std::vector<double> area_cdf_, edge_cdf_;
     double total_area_ = 0, total_length_ = 0;
+    double area_at_ = 0, length_at_ = 0;  // the sums through face f_ and side e_
     std::size_t i_area_ = 0, i_edge_ = 0, f_ = 0, e_ = 0;
 };
 
