@@ -123,16 +123,22 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
     const std::size_t nf = m.triangles.size();
     // Adjacency across manifold edges (two faces): per face, (other face, same_direction), in
     // CSR form, each face's list sorted (the order the search visits faces in).
-    const MeshEdges E = mesh_edges(m.triangles);
-    report_progress(progress, 0.65, "repair");
     std::vector<std::uint32_t> start(nf + 1, 0);
-    for (std::size_t e = 0; e < E.num_edges(); ++e)
-        if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    std::vector<std::array<std::uint32_t, 2>> adjacent(start[nf]);
+    std::vector<std::array<std::uint32_t, 2>> adjacent;
     {
+        MeshEdges E = mesh_edges(m.triangles);
+        report_progress(progress, 0.65, "repair");
+        // Only the edges' uses and slots are read here: the edge keys and each slot's edge go
+        // before the adjacency is built (on 16M faces they were 384 MB of the repair's peak).
+        const std::size_t ne = E.num_edges();
+        std::vector<std::uint64_t>().swap(E.edges);
+        std::vector<std::uint32_t>().swap(E.edge_of);
+        for (std::size_t e = 0; e < ne; ++e)
+            if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];
+        std::partial_sum(start.begin(), start.end(), start.begin());
+        adjacent.resize(start[nf]);
         std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t e = 0; e < E.num_edges(); ++e) {
+        for (std::size_t e = 0; e < ne; ++e) {
             if (E.edge_uses[e] != 2) continue;
             const std::uint32_t sa = E.edge_slot_a[e], sb = E.edge_slot_b[e];
             const std::uint32_t fa = E.faces[sa / 3], fb = E.faces[sb / 3];

@@ -29,25 +29,30 @@ void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
         const std::uint32_t a = t[s % 3], b = t[(s % 3 + 1) % 3];
         return std::pair{std::min(a, b), std::max(a, b)};
     };
-    std::vector<std::uint32_t> start(nv + 1, 0), by_lo(3 * nf);
-    for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    {
-        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-        for (std::size_t s = 0; s < 3 * nf; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
-    }
     L.edges.clear();
+    // Room for every slot's edge: a large reservation is only address space until it is written,
+    // where growing by doubling held the old and the new array at once.
+    L.edges.reserve(3 * nf);
     L.edge_of.resize(3 * nf);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
-    for (std::size_t v = 0; v < nv; ++v) {
-        run.clear();
-        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
-        std::sort(run.begin(), run.end());
-        for (std::size_t k = 0; k < run.size(); ++k) {
-            if (k == 0 || run[k].first != run[k - 1].first) L.edges.push_back(std::uint64_t(v) << 32 | run[k].first);
-            L.edge_of[run[k].second] = std::uint32_t(L.edges.size() - 1);
+    {
+        std::vector<std::uint32_t> start(nv + 1, 0), by_lo(3 * nf);
+        for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
+        for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+        {
+            std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+            for (std::size_t s = 0; s < 3 * nf; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
         }
-    }
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
+        for (std::size_t v = 0; v < nv; ++v) {
+            run.clear();
+            for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
+            std::sort(run.begin(), run.end());
+            for (std::size_t k = 0; k < run.size(); ++k) {
+                if (k == 0 || run[k].first != run[k - 1].first) L.edges.push_back(std::uint64_t(v) << 32 | run[k].first);
+                L.edge_of[run[k].second] = std::uint32_t(L.edges.size() - 1);
+            }
+        }
+    }  // the counting sort's arrays go before the per-edge ones are filled
     const std::size_t ne = L.edges.size();
     L.edge_uses.assign(ne, 0);
     L.edge_slot_a.assign(ne, UINT32_MAX);
