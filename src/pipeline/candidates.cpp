@@ -78,11 +78,14 @@ Candidate from_engine(std::string name, CollapseResult&& r) {
 
 }  // namespace
 
-FlatReference flat_reference(const TriangleMesh& work, const Targets& targets, std::size_t input_faces,
-                             const RunContext& ctx, bool measure) {
+Candidate flat_collapses(const TriangleMesh& work, const Targets& targets, std::size_t input_faces, const RunContext& ctx) {
+    return from_engine("qem-flat",
+                       collapse_stage("qem-flat", work, ctx.target_normals, {}, Metric::QEM, 0.0, targets, input_faces, false, ctx));
+}
+
+FlatReference flat_reference(Candidate own, const RunContext& ctx, bool measure) {
     FlatReference f;
-    f.own = from_engine("qem-flat",
-                        collapse_stage("qem-flat", work, ctx.target_normals, {}, Metric::QEM, 0.0, targets, input_faces, false, ctx));
+    f.own = std::move(own);
     if (measure) {
         const auto t = Clock::now();
         MeasureOptions fm = FitOptions{}.check;
@@ -208,11 +211,11 @@ Candidate choose_candidate(std::vector<Candidate> bases, FlatReference flat, con
     return std::move(all[pick]);
 }
 
-Candidate adaptive_trials(Candidate first, const TriangleMesh& work,
-                          const Targets& targets, std::size_t input_faces, const RunContext& ctx, SimplifyReport& report) {
+Candidate adaptive_trials(Candidate first, Candidate flat_own, const TriangleMesh& work, const Targets& targets,
+                          std::size_t input_faces, const RunContext& ctx, SimplifyReport& report) {
     const Config& c = ctx.config;
     const double scale = ctx.scale;
-    FlatReference flat = flat_reference(work, targets, input_faces, ctx, /*measure=*/true);
+    FlatReference flat = flat_reference(std::move(flat_own), ctx, /*measure=*/true);
     report.flat_reference_rms = flat.rms;
     report.flat_reference_max = flat.max;
     const double flat_max = flat.max;

@@ -33,8 +33,11 @@ struct FlatReference {
     Candidate own;
     double rms = 0, max = 0;
 };
-FlatReference flat_reference(const TriangleMesh& work, const Targets& targets, std::size_t input_faces,
-                             const RunContext& ctx, bool measure);
+/// The collapses of flat QEM's own output (no index needed: the run does them before it builds
+/// the input's index, so that the engine and the index do not share the peak).
+Candidate flat_collapses(const TriangleMesh& work, const Targets& targets, std::size_t input_faces, const RunContext& ctx);
+/// flat_collapses' result as flat QEM's reference, measured against the input with `measure`.
+FlatReference flat_reference(Candidate own, const RunContext& ctx, bool measure);
 
 /// The candidates: besides `bases` (placed; the first wins ties), flat QEM's collapses with the
 /// config's creases placed and fitted alike, and with flat patches `flat`'s own base (not moved) made flat first. The
@@ -46,11 +49,11 @@ Candidate choose_candidate(std::vector<Candidate> bases, FlatReference flat, con
                            std::size_t input_faces, const RunContext& ctx, SimplifyReport& report);
 
 /// The adaptive default (ExpertOptions::adaptive) after its PN base `first` is placed: flat QEM's
-/// own output is measured; where first's RMS is above kCandidateGate × its RMS, flat QEM's bases
+/// own output (`flat`, flat_collapses' result) is measured; where first's RMS is above kCandidateGate × its RMS, flat QEM's bases
 /// are built as candidates with the config's candidate creases and flat patches (first among
 /// them: ties go to it) and the lowest RMS kept; where the kept base's maximum is above flat
 /// QEM's (or always, with hausdorff_pass), the Hausdorff pass runs with that maximum as its goal.
-Candidate adaptive_trials(Candidate first, const TriangleMesh& work, const Targets& targets, std::size_t input_faces,
-                          const RunContext& ctx, SimplifyReport& report);
+Candidate adaptive_trials(Candidate first, Candidate flat, const TriangleMesh& work, const Targets& targets,
+                          std::size_t input_faces, const RunContext& ctx, SimplifyReport& report);
 
 }  // namespace pnsimp

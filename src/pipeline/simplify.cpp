@@ -263,6 +263,10 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
         ctx.progress = progress_held_at(c.progress, 1.0);
         ctx.fit.check.progress = ctx.flat.check.progress = ctx.progress;
     }
+    // The adaptive default's flat QEM output is collapsed now, before the index, for the same
+    // reason: its engine beside the index was the default's peak on large inputs.
+    const bool adaptive = c.adaptive && run.mesh.num_faces() <= ctx.fit.max_faces;  // the fit not skipped
+    Candidate flat_own = adaptive ? flat_collapses(p.work, targets, rep.input_faces, ctx) : Candidate{};
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;
@@ -287,14 +291,14 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
             // candidate without creases, and the pass's goal with the pass.
             FlatReference flat;
             if (c.flat_patches || c.crease_angle_deg == 0)
-                flat = flat_reference(p.work, targets, rep.input_faces, ctx, c.hausdorff_pass && c.flat_patches);
+                flat = flat_reference(flat_collapses(p.work, targets, rep.input_faces, ctx), ctx, c.hausdorff_pass && c.flat_patches);
             std::vector<Candidate> bases;
             bases.push_back(std::move(kept));
             kept = choose_candidate(std::move(bases), std::move(flat), p.work, targets, rep.input_faces, ctx, rep);
             rep.candidates_tried = true;
             rep.stop = kept.engine.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
-        } else if (c.adaptive && !kept.placement.fit_skipped) {
-            kept = adaptive_trials(std::move(kept), p.work, targets, rep.input_faces, ctx, rep);
+        } else if (adaptive && !kept.placement.fit_skipped) {
+            kept = adaptive_trials(std::move(kept), std::move(flat_own), p.work, targets, rep.input_faces, ctx, rep);
             rep.stop = kept.engine.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
         } else if (c.hausdorff_pass && !kept.placement.fit_skipped) {
             const Pass hp = hausdorff_pass(kept.mesh, ctx, kept.name);
