@@ -108,6 +108,7 @@ add_library(pnsimp
   src/pipeline/stages.cpp
   src/pipeline/candidates.cpp
   src/pipeline/error_bound.cpp
+  src/pipeline/memory_budget.cpp
   src/pipeline/simplify.cpp
   src/pipeline/lod.cpp
   src/pipeline/report_json.cpp

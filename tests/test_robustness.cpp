@@ -231,22 +231,26 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
     }
 }
 
-TEST(ResourceBounds, MaxMemoryRefusesBeforeWorking) {
+TEST(ResourceBounds, MaxMemoryIsABudgetRefusedBeforeWorkOnlyWhereNothingFits) {
     TempDir tmp;
-    // 40,000 faces: an estimate of 87.2 MiB for pn, measured or not, 71.3 for qem; with
-    // --max-error 0.01 about 266 for pn (peaks measured with /usr/bin/time: 82.5, 82.9, 69.6 and
-    // 82.9 MiB).
+    // 40,000 faces to 1000: estimates (src/pipeline/memory_budget.cpp) of 128.3 MiB for pn (128.2
+    // with the small tree), 88.1 for qem measured, 87.1 unmeasured, 307 for pn with --max-error;
+    // measured peaks 82.5 to 82.9 MiB.
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
-    const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000 -q";
-    const auto refused = run_cli(base + " --max-memory 85");
+    const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000";
+    const auto refused = run_cli(base + " -q --max-memory 120");
     EXPECT_EQ(refused.exit_code, 2);
-    EXPECT_NE(refused.err.find("above --max-memory 85"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("above the memory budget of 120 MiB"), std::string::npos) << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
-    EXPECT_EQ(run_cli(base + " --max-memory 85 --metric qem").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 90").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 90 --no-measure").exit_code, 0);
-    EXPECT_EQ(run_cli(base + " --max-memory 85 --no-measure").exit_code, 2);
-    EXPECT_EQ(run_cli(base + " --max-memory 260 --max-error 0.01").exit_code, 2);
+    EXPECT_EQ(run_cli(base + " -q --max-memory 120 --metric qem").exit_code, 0);
+    const auto within = run_cli(base + " --max-memory 130");
+    EXPECT_EQ(within.exit_code, 0) << within.err;
+    EXPECT_NE(within.err.find("memory        about 128 MiB estimated within the budget of 130, with the fast closest-point tree"),
+              std::string::npos)
+        << within.err;
+    EXPECT_EQ(run_cli(base + " -q --max-memory 87.5 --metric qem --no-measure").exit_code, 0);
+    EXPECT_EQ(run_cli(base + " -q --max-memory 87.5 --metric qem").exit_code, 2);
+    EXPECT_EQ(run_cli(base + " -q --max-memory 300 --max-error 0.01").exit_code, 2);
 }
 
 }  // namespace

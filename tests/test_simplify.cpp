@@ -9,6 +9,7 @@
 #include <set>
 
 #include "pipeline/config.h"
+#include "pipeline/memory_budget.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/expert.h"
 #include "pnsimp/measure.h"
@@ -264,6 +265,44 @@ TEST(Simplify, DeterministicAndScaleInvariant) {
             for (Vec3& p : scaled.positions) p *= scale;
             EXPECT_EQ(simplify(scaled, options(m, 200)).mesh.triangles, a.mesh.triangles) << "scale " << scale;
         }
+    }
+}
+
+TEST(Simplify, AMemoryBudgetChoosesTheSmallTreeForTheSameOutputOrRefusesBeforeWork) {
+    const TriangleMesh torus = shapes::torus(200, 100);  // 40,000 faces
+    for (Metric m : {Metric::PN, Metric::QEM}) {
+        SimplifyOptions o;
+        o.metric = m;
+        o.target_faces = 1000;
+        const SimplifyResult free_run = simplify(torus, o);
+        EXPECT_EQ(free_run.report.memory_budget_mib, 0);
+        const Config c = resolve_config(o, nullptr);
+        const double fast = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast),
+                     small = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small);
+        ASSERT_LT(small, fast);
+        for (double budget : {fast, (fast + small) / 2}) {
+            o.max_memory_mib = budget;
+            const SimplifyResult r = simplify(torus, o);
+            EXPECT_EQ(r.report.small_tree, budget < fast) << budget;
+            EXPECT_EQ(r.report.memory_estimate_mib, budget < fast ? small : fast);
+            EXPECT_EQ(r.report.memory_budget_mib, budget);
+            // The trees answer alike: the same output, bit for bit.
+            EXPECT_EQ(r.mesh.triangles, free_run.mesh.triangles);
+            EXPECT_EQ(r.mesh.positions, free_run.mesh.positions);
+            EXPECT_EQ(r.mesh.normals, free_run.mesh.normals);
+            EXPECT_EQ(r.report.measured_rms, free_run.report.measured_rms);
+        }
+        o.max_memory_mib = small - 1;
+        int calls = 0;
+        o.progress = [&](double) { return ++calls, true; };
+        try {
+            simplify(torus, o);
+            ADD_FAILURE() << "a budget below the small tree's estimate ran";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+            EXPECT_NE(std::string(e.what()).find("above the memory budget of"), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(calls, 0) << "refused before any work";
     }
 }
 

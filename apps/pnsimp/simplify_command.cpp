@@ -20,20 +20,6 @@ namespace pnsimp::cli {
 
 namespace {
 
-// Peak resident memory of `simplify`, an upper bound from the peaks measured on 40k to 16M faces
-// (docs/performance.md#memory-on-large-inputs): the program, and a part per input face.
-//  - pn: the largest per-face figure measured, the dragon's (its peak is in the fit, with the
-//    input's closest-point index; measuring the output afterwards needs less);
-//  - qem: its measurement adds about 35 bytes per face (the input's index and samples);
-//  - --max-error: the search keeps the engine's log beside the index and places and measures
-//    bases up to the input's size (for pn a fit of such a base: about 160 MiB whatever the input).
-double memory_need_mib(std::size_t faces, bool qem, bool measure, bool error_bounded) {
-    constexpr double mib = 1 << 20;
-    double bytes = qem ? 66 * mib + double(faces) * (measure || error_bounded ? 140 : 105) : 80 * mib + double(faces) * 190;
-    if (error_bounded) bytes += qem ? double(faces) * 240 : double(faces) * 500 + 160 * mib;
-    return bytes / mib;
-}
-
 // The research knobs (--help-all): each given one is applied to the quality's own set.
 struct Research {
     std::string preset, rule, inherit, normals, lambda_mix;
@@ -263,7 +249,7 @@ Command add_simplify(CLI::App& app, bool all) {
     cmd->add_option("--error-samples", o->error_samples,
                     "Area samples per direction of that measurement (default: enough for about two significant digits)");
     cmd->add_flag("--no-repair", o->no_repair, "Refuse an input that needs repair instead of repairing it (welding, ...)");
-    cmd->add_option("--max-memory", o->max_memory, "Refuse, before any work, an input that needs more MiB than this")
+    cmd->add_option("--max-memory", o->max_memory, "Peak memory (MiB) to stay within: leaner structures where the fastest would not fit, a refusal before any work where nothing would")
         ->check(non_negative_number());
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the output does not depend on it)")->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
@@ -324,14 +310,7 @@ Command add_simplify(CLI::App& app, bool all) {
             return 0;
         }
         ReadResult r = read_input(o->in);
-        if (o->max_memory > 0) {
-            const double need = memory_need_mib(r.mesh.num_faces(), s.metric == Metric::QEM, s.measure, o->max_error > 0);
-            if (need > o->max_memory)
-                throw Error(ErrorKind::InvalidArgument,
-                            fmt::format("{}: simplifying {} faces with --metric {}{} needs about {:.0f} MiB, above --max-memory {:.0f}",
-                                        o->in, r.mesh.num_faces(), o->metric, s.measure ? "" : " --no-measure", need,
-                                        o->max_memory));
-        }
+        s.max_memory_mib = o->max_memory;
         RepairOptions ro;
         ro.weld = o->weld;
         if (o->no_repair) {

@@ -17,14 +17,21 @@ namespace pnsimp {
 /// Throws Error(InvalidMesh) if the mesh has no triangle with area.
 class SurfaceIndex {
 public:
+    /// How the tree is built. The answers are the same either way (ties go to the first face).
+    enum class Tree {
+        Fast,   ///< for query speed (Embree's high-quality build): about 70 bytes per face
+        Small,  ///< in spatial order (Embree's Morton build): about 20 bytes per face, queries
+                ///< about 15 % slower (docs/performance.md#memory-on-large-inputs)
+    };
     /// `progress`, if set, is called on the calling thread during the build (which takes about a
     /// second per million faces) with the fraction built; returning false stops the build with
     /// Error(Cancelled), as does an exception it throws (which then reaches the caller).
-    explicit SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
+    explicit SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {}, Tree tree = Tree::Fast);
     /// The same index without its own copy of the mesh: it reads `mesh`'s positions and (when
     /// every triangle has area) its triangles where they are, so `mesh` must outlive the index
     /// and stay unchanged. 24 to 40 bytes per face less.
-    static SurfaceIndex borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
+    static SurfaceIndex borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {},
+                                  Tree tree = Tree::Fast);
     ~SurfaceIndex();
     SurfaceIndex(SurfaceIndex&&) noexcept;
     SurfaceIndex& operator=(SurfaceIndex&&) noexcept;
@@ -44,7 +51,7 @@ public:
     std::size_t num_faces() const;
 
 private:
-    SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, bool borrow);
+    SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -90,6 +90,14 @@ struct SimplifyOptions {
     int error_factor = 4;  ///< PN: the tessellation factor at which the error is measured, [1, 64]
 
     int threads = 0;  ///< 0 = all cores; the result does not depend on it
+    /// Peak memory (MiB; 0 = no bound) that the run, and a program that read the input as the
+    /// command line does, stays within: where the estimate of the fastest way is above it, the
+    /// input's closest-point index is the small tree (SurfaceIndex::Tree::Small: the same output,
+    /// a few % slower); where even that estimate is above it, simplify throws
+    /// Error(InvalidArgument) before any work. report.memory_* say what was chosen. The overload
+    /// that takes the input by const reference copies it first, which the estimate leaves out
+    /// (24 bytes per vertex and 12 per face, more with normals and attributes).
+    double max_memory_mib = 0;
     /// Called from the calling thread with 0 between and within the set-up's steps (repair, the
     /// engine's mesh, costs and queue), the fraction of the collapses done (every 1 % and at least
     /// every quarter second), then 1 between and within the later stages (fit, candidates,
@@ -192,6 +200,11 @@ struct SimplifyReport {
     std::size_t error_probes = 0;      ///< outputs measured by the error-bounded search
     double next_collapse_error = 0;    ///< measured error one collapse further (0: not measured)
     std::string error_bound_stop;      ///< why the search stopped where it did
+
+    // With max_memory_mib: the estimated peak of the way chosen (MiB), and whether its
+    // closest-point index is the small tree.
+    double memory_budget_mib = 0, memory_estimate_mib = 0;
+    bool small_tree = false;
 
     std::vector<StageReport> stages;  ///< in the order they ran
     double seconds = 0;               ///< the whole call

@@ -90,6 +90,7 @@ def simplify(
     progress: Optional[Progress] = None,
     tile_runner: Optional[Callable[[list[str], list[str], Callable[[float], bool]], Any]] = None,
     tile_folder: Optional[PathLike] = None,
+    max_memory: Optional[float] = None,
 ) -> Result: ...
 def run_tile_file(input: PathLike, output: PathLike) -> None: ...
 def tessellate(

@@ -238,7 +238,7 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
                          const py::object& crease_angle, const py::object& repair, const py::object& measure,
                          const py::object& error_samples, const py::object& error_factor, const py::object& absolute_error,
                          const py::object& threads, const py::object& progress, const py::object& tile_runner,
-                         const py::object& tile_folder) {
+                         const py::object& tile_folder, const py::object& max_memory) {
             const std::string fn = "simplify";
             SimplifyOptions s = common_options(fn, metric, quality, crease_angle, repair, error_samples, error_factor, threads);
             s.target_faces = count_argument(faces, fn, "faces");
@@ -247,6 +247,7 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
             s.max_error = real_argument(max_error, fn, "max_error", 0, 0, true);
             s.max_error_relative = !bool_argument(absolute_error, fn, "absolute_error", false);
             s.measure = bool_argument(measure, fn, "measure", true);
+            s.max_memory_mib = real_argument(max_memory, fn, "max_memory", 0, 0, true);
             if (int(!faces.is_none()) + int(!ratio.is_none()) + int(!vertices.is_none()) > 1)
                 throw Error(ErrorKind::InvalidArgument, "simplify: give one of faces=, ratio= or vertices=");
             if (faces.is_none() && ratio.is_none() && vertices.is_none() && max_error.is_none())
@@ -282,7 +283,7 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
         py::arg("crease_angle") = py::none(), py::arg("repair") = true, py::arg("measure") = true,
         py::arg("error_samples") = py::none(), py::arg("error_factor") = 4, py::arg("absolute_error") = false,
         py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("tile_runner") = py::none(),
-        py::arg("tile_folder") = py::none(),
+        py::arg("tile_folder") = py::none(), py::arg("max_memory") = py::none(),
         R"(Simplifies a mesh into a base of curved PN triangles (metric='pn') or a flat mesh ('qem').
 
 Give one target: faces (stop at ≤ this many), ratio (of the input's faces, (0, 1], rounded) or vertices;
@@ -300,6 +301,8 @@ does it on a Dask cluster): tile files are written into a new subfolder of tile_
 tile_runner(inputs, outputs, progress) must return once run_tile_file(inputs[k], outputs[k]) has
 run for every k, in any process; it may call progress(fraction of the tiles done), which returns
 False to ask it to stop. The output is the same as without.
+max_memory: MiB the run stays within (None: no bound): a smaller closest-point tree where the
+fastest would not fit (the same output), pnsimp.Error before any work where nothing would.
 
 Returns Result: .mesh, the base (its normals define the PN surface; tessellate() draws it), and
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).

@@ -153,14 +153,14 @@ struct SurfaceIndex::Impl {
     }
 };
 
-SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress)
-    : SurfaceIndex(mesh, progress, false) {}
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree)
+    : SurfaceIndex(mesh, progress, tree, false) {}
 
-SurfaceIndex SurfaceIndex::borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress) {
-    return SurfaceIndex(mesh, progress, true);
+SurfaceIndex SurfaceIndex::borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree) {
+    return SurfaceIndex(mesh, progress, tree, true);
 }
 
-SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, bool borrow)
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow)
     : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
     I.faces = mesh.num_faces();
@@ -196,7 +196,10 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
     if (!I.device) embree_failed(nullptr, "creating a device");
     I.scene = rtcNewScene(I.device);
     if (!I.scene) embree_failed(I.device, "creating a scene");
-    rtcSetSceneBuildQuality(I.scene, RTC_BUILD_QUALITY_HIGH);  // queries dominate: the better tree pays
+    // Queries dominate: the better tree pays, unless memory is short. For this user geometry the
+    // Morton build keeps about a third of the high-quality build's memory, and needs about half
+    // of its peak while building (docs/performance.md#memory-on-large-inputs).
+    rtcSetSceneBuildQuality(I.scene, tree == Tree::Fast ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
     // A smaller tree (the default run's peak is in its fit, where this tree is the largest part), at
     // the same query speed on this machine (docs/performance.md, "A compact closest-point tree").
     rtcSetSceneFlags(I.scene, RTC_SCENE_FLAG_COMPACT);

@@ -63,6 +63,7 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
     c.measure = o.measure;
     c.error_samples = o.error_samples;
     c.threads = o.threads;
+    c.max_memory_mib = o.max_memory_mib;
     c.progress = o.progress;
     c.tile_runner = o.tile_runner;
     c.repair = o.repair;
@@ -71,6 +72,7 @@ Config resolve_config(const SimplifyOptions& o, const ExpertOptions* given) {
         bad("no target: give a face count, a vertex count, a ratio or a maximum error");
     if (!(o.max_error >= 0) || !std::isfinite(o.max_error)) bad("maximum error must be a finite number ≥ 0");
     if (o.error_factor < 1 || o.error_factor > 64) bad("error tessellation factor must be in [1, 64]");
+    if (!(o.max_memory_mib >= 0) || !std::isfinite(o.max_memory_mib)) bad("memory budget must be a finite number of MiB ≥ 0");
     if (o.target_ratio != 0 && !(o.target_ratio > 0 && o.target_ratio <= 1))
         bad("ratio must be in (0, 1], got " + std::to_string(o.target_ratio));
     const double crease = o.crease_angle_deg.value_or(o.metric == Metric::PN && o.quality == Quality::Best ? 40.0 : 0.0);

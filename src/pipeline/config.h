@@ -43,6 +43,7 @@ struct Config {
     bool measure = true;
     std::size_t error_samples = 0;
     int threads = 0;
+    double max_memory_mib = 0;  ///< SimplifyOptions::max_memory_mib
     std::function<bool(double)> progress;
     std::optional<TileRunner> tile_runner;
     std::optional<RepairOptions> repair;

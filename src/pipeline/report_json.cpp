@@ -118,6 +118,9 @@ std::string report_json(const SimplifyReport& s) {
         {"rejected", {{"link_condition", s.rejected_link}, {"normal_flip", s.rejected_flip},
                       {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
         {"max_cost", s.max_cost},
+        {"memory", s.memory_budget_mib > 0 ? json{{"budget_mib", s.memory_budget_mib}, {"estimate_mib", s.memory_estimate_mib},
+                                                  {"closest_point_tree", s.small_tree ? "small" : "fast"}}
+                                           : json(nullptr)},
         {"measured", measured_json(s)},
         {"stages", std::move(stages)},
         {"seconds", std::move(seconds)},

@@ -10,6 +10,7 @@
 #include "pipeline/candidates.h"
 #include "pipeline/config.h"
 #include "pipeline/error_bound.h"
+#include "pipeline/memory_budget.h"
 #include "pipeline/run.h"
 #include "pipeline/stages.h"
 #include "pnsimp/errors.h"
@@ -216,9 +217,11 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // Before the collapses: 0 between the set-up's steps (each up to a second on a large mesh),
     // so that a cancel is seen there too.
     const auto setup_step = [&c] { report_progress(c.progress, 0.0, "simplification"); };
-    setup_step();
     SimplifyResult result;
     SimplifyReport& rep = result.report;
+    // The budget is checked before any work, on the input's faces as given.
+    const SurfaceIndex::Tree tree = tree_within_budget(input.num_faces(), c, rep);
+    setup_step();
     describe_method(c, rep);
     AttributeRun attributes;
     attributes.take(input, rep);
@@ -270,7 +273,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;
-    if (c.surface || bounded || c.measure) index = SurfaceIndex::borrowing(target, ctx.progress);  // `target` outlives it, unchanged
+    if (c.surface || bounded || c.measure) index = SurfaceIndex::borrowing(target, ctx.progress, tree);  // `target` outlives it, unchanged
     ctx.index = index ? &*index : nullptr;
 
     Candidate kept;

@@ -41,6 +41,25 @@ def test_pn_beats_flat_qem_on_a_smooth_shape(torus):
     assert pn.report["measured"]["rms"] < qem.report["measured"]["rms"]
 
 
+def test_a_memory_budget_keeps_the_output_and_refuses_before_work(torus):
+    free = pnsimp.simplify(torus, faces=400)
+    assert free.report["memory"] is None
+    roomy = pnsimp.simplify(torus, faces=400, max_memory=1e6)
+    assert roomy.report["memory"]["closest_point_tree"] == "fast"
+    fast_estimate = roomy.report["memory"]["estimate_mib"]
+    tight = pnsimp.simplify(torus, faces=400, max_memory=fast_estimate - 0.01)
+    assert tight.report["memory"]["closest_point_tree"] == "small"
+    assert tight.report["memory"]["estimate_mib"] < fast_estimate
+    for r in (roomy, tight):  # the trees answer alike
+        np.testing.assert_array_equal(r.mesh.vertices, free.mesh.vertices)
+        np.testing.assert_array_equal(r.mesh.faces, free.mesh.faces)
+    calls = []
+    with pytest.raises(pnsimp.Error, match="above the memory budget of 1 MiB") as e:
+        pnsimp.simplify(torus, faces=400, max_memory=1, progress=lambda f: calls.append(f) or True)
+    assert e.value.kind == "invalid_argument"
+    assert calls == []  # before any work
+
+
 @pytest.mark.parametrize("n", [1, 2, 3, 5])
 def test_tessellate_gives_n_squared_faces(n):
     base = pnsimp.simplify(pnsimp.shapes.icosphere(3), faces=120, measure=False).mesh

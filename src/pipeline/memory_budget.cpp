@@ -1,0 +1,85 @@
+// The run's memory budget (docs/performance.md#memory-on-large-inputs).
+#include "pipeline/memory_budget.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <tbb/task_arena.h>
+
+#include "collapse/engine.h"
+#include "collapse/tiles.h"
+#include "pnsimp/errors.h"
+
+namespace pnsimp {
+namespace {
+
+constexpr double kMiB = 1 << 20;
+
+// Whether the run builds the input's closest-point index at all (flat QEM unmeasured does not).
+bool builds_index(const Config& c) { return c.surface || c.measure || c.max_error > 0; }
+
+// Peaks (MiB, whole process, /usr/bin/time) measured on tori of 100k, 1M, 4M and 16M faces to
+// 0.1 % and the dragon (871,414 faces) to 1 % (docs/performance.md#memory-on-large-inputs), by
+// input faces. Per face they fall as the input grows (a fixed part, tiles of a fixed size), so
+// the estimate interpolates between them rather than fitting one line.
+constexpr std::array<double, 5> kAnchorFaces = {1e5, 871414, 1e6, 4e6, 16e6};
+struct Peaks {
+    std::array<double, 5> mib;
+};
+constexpr Peaks kPnFast{{111.0, 235.2, 239.6, 620.0, 2279.7}}, kPnSmall{{110.9, 223.5, 239.8, 420.7, 1484.0}},
+    kQemFast{{83.0, 171.7, 189.3, 574.2, 2097.0}}, kQemSmall{{82.9, 141.2, 144.1, 400.4, 1430.6}},
+    kQemNoIndex{{82.0, 141.1, 144.0, 400.5, 1430.5}};
+
+// Linear between the anchors; the first below them, the last slope beyond them.
+double interpolated(const Peaks& p, double faces) {
+    if (faces <= kAnchorFaces[0]) return p.mib[0];
+    std::size_t k = 1;
+    while (k + 1 < kAnchorFaces.size() && faces > kAnchorFaces[k]) ++k;
+    const double t = (faces - kAnchorFaces[k - 1]) / (kAnchorFaces[k] - kAnchorFaces[k - 1]);
+    return p.mib[k - 1] + t * (p.mib[k] - p.mib[k - 1]);
+}
+
+}  // namespace
+
+double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tree) {
+    const bool qem = c.output == Metric::QEM;
+    const bool small = tree == SurfaceIndex::Tree::Small;
+    const Peaks& p = qem ? (!builds_index(c) ? kQemNoIndex : small ? kQemSmall : kQemFast) : small ? kPnSmall : kPnFast;
+    const double n = double(faces);
+    // 5 % above the measured peaks, then what the output adds (measured at 5 % to 30 % of 100k
+    // and 1M faces): flat, its index and samples, about 1 KB a face; a PN base, its tessellation
+    // at N = 4 measured, 2 KB, and where it is fitted (up to the fit's 60,000 faces) 10 KB more.
+    double mib = 1.05 * interpolated(p, n);
+    const Targets t = resolved_targets(c, faces);
+    // (An error bound alone: its search's own term below.)
+    const double out = t.faces ? double(t.faces) : 2.0 * double(t.vertices);
+    if (qem) mib += out * 1024 / kMiB;
+    else mib += (out * 2048 + (c.fit && out <= 60000 ? out * 10240 : 0)) / kMiB;
+    // The peaks were measured on 2 threads. Each further thread holds one more tile at once: the
+    // 1M torus peaked 39 MiB higher on 2 threads than on 1, in its tiles.
+    const std::size_t tiles = tile_count(faces, c.tiles ? kFacesPerTile : 0);
+    const int threads = c.threads > 0 ? c.threads : tbb::this_task_arena::max_concurrency();
+    if (tiles > 1) mib += 48.0 * double(std::max<std::ptrdiff_t>(0, std::min<std::ptrdiff_t>(threads, std::ptrdiff_t(tiles)) - 2));
+    // The error-bounded search also keeps the collapse log and the replay's copy of the engine.
+    if (c.max_error > 0) mib += qem ? n * 240 / kMiB : n * 500 / kMiB + 160;
+    return mib;
+}
+
+SurfaceIndex::Tree tree_within_budget(std::size_t faces, const Config& c, SimplifyReport& report) {
+    if (!(c.max_memory_mib > 0)) return SurfaceIndex::Tree::Fast;
+    report.memory_budget_mib = c.max_memory_mib;
+    for (SurfaceIndex::Tree tree : {SurfaceIndex::Tree::Fast, SurfaceIndex::Tree::Small}) {
+        report.memory_estimate_mib = memory_need_mib(faces, c, tree);
+        report.small_tree = tree == SurfaceIndex::Tree::Small;
+        if (report.memory_estimate_mib <= c.max_memory_mib) return tree;
+    }
+    const auto mib = [](double x) { return std::to_string(std::llround(x)); };
+    throw Error(ErrorKind::InvalidArgument,
+                "simplifying " + std::to_string(faces) + " faces" + (c.output == Metric::QEM ? " to flat QEM" : "") +
+                    " needs about " + mib(report.memory_estimate_mib) +
+                    " MiB even with the small closest-point tree, above the memory budget of " + mib(c.max_memory_mib) + " MiB");
+}
+
+}  // namespace pnsimp
