@@ -7,9 +7,14 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include "mesh/topology.h"
 #include "mesh/union_find.h"
 #include "mesh/vertex_attributes.h"
+#include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
 
 namespace pnsimp {
@@ -26,7 +31,11 @@ std::vector<std::uint32_t> weld_map(const TriangleMesh& m, double tolerance) {
     std::iota(order.begin(), order.end(), 0u);
     auto key = [&](std::uint32_t i) { return std::array<double, 3>{P[i].x, P[i].y, P[i].z}; };
     if (tolerance <= 0) {
-        std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+        // Equal positions in index order (the order a stable sort leaves them in), on all cores.
+        tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+            const auto ka = key(a), kb = key(b);
+            return ka < kb || (ka == kb && a < b);
+        });
         // Within a run of equal positions, each vertex joins the first earlier one with its attributes.
         for (std::size_t i = 1, run = 0; i < n; ++i) {
             if (!(key(order[i]) == key(order[i - 1]))) {
@@ -136,7 +145,7 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
         for (std::size_t e = 0; e < ne; ++e)
             if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];
         std::partial_sum(start.begin(), start.end(), start.begin());
-        adjacent.resize(start[nf]);
+        resize_on_huge_pages(adjacent, start[nf]);
         std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
         for (std::size_t e = 0; e < ne; ++e) {
             if (E.edge_uses[e] != 2) continue;
@@ -147,7 +156,9 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
             adjacent[fill[fa]++] = {fb, same};
             adjacent[fill[fb]++] = {fa, same};
         }
-        for (std::size_t f = 0; f < nf; ++f) std::sort(adjacent.begin() + start[f], adjacent.begin() + start[f + 1]);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t f = r.begin(); f < r.end(); ++f) std::sort(adjacent.begin() + start[f], adjacent.begin() + start[f + 1]);
+        });
     }
     report_progress(progress, 0.7, "repair");
 
@@ -243,13 +254,14 @@ RepairReport repair(TriangleMesh& m, const RepairOptions& o) {
         r.degenerate_faces = before - m.triangles.size();
     }
     if (o.remove_duplicate_faces) {
-        std::vector<std::pair<Triangle, std::uint32_t>> keyed(m.triangles.size());
+        std::vector<std::pair<Triangle, std::uint32_t>> keyed;
+        resize_on_huge_pages(keyed, m.triangles.size());
         for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
             Triangle k = m.triangles[f];
             std::sort(k.begin(), k.end());
             keyed[f] = {k, f};
         }
-        std::sort(keyed.begin(), keyed.end());
+        tbb::parallel_sort(keyed.begin(), keyed.end());  // the keys are distinct (each names its face)
         std::vector<char> keep(m.triangles.size(), 1);
         for (std::size_t i = 1; i < keyed.size(); ++i)
             if (keyed[i].first == keyed[i - 1].first) keep[keyed[i].second] = 0;  // sorted by index within a key

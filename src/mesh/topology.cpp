@@ -5,6 +5,8 @@
 #include <numeric>
 #include <utility>
 
+#include "util/huge_page_allocator.h"
+
 namespace pnsimp {
 
 std::uint32_t MeshEdges::find(std::uint32_t a, std::uint32_t b) const {
@@ -32,10 +34,11 @@ void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
     L.edges.clear();
     // Room for every slot's edge: a large reservation is only address space until it is written,
     // where growing by doubling held the old and the new array at once.
-    L.edges.reserve(3 * nf);
-    L.edge_of.resize(3 * nf);
+    reserve_on_huge_pages(L.edges, 3 * nf);
+    resize_on_huge_pages(L.edge_of, 3 * nf);
     {
-        std::vector<std::uint32_t> start(nv + 1, 0), by_lo(3 * nf);
+        std::vector<std::uint32_t> start(nv + 1, 0), by_lo;
+        resize_on_huge_pages(by_lo, 3 * nf);
         for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
         for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
         {
