@@ -240,7 +240,10 @@ TEST(ResourceBounds, MaxMemoryIsABudgetRefusedBeforeWorkOnlyWhereNothingFits) {
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000";
     const auto refused = run_cli(base + " -q --max-memory 120");
     EXPECT_EQ(refused.exit_code, 2);
-    EXPECT_NE(refused.err.find("above the memory budget of 120 MiB"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find(tmp.file("t.ply") + ": simplifying 40000 faces needs about 128 MiB even with the small "
+                               "closest-point tree, above the memory budget of 120 MiB"),
+              std::string::npos)
+        << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
     EXPECT_EQ(run_cli(base + " -q --max-memory 120 --metric qem").exit_code, 0);
     const auto within = run_cli(base + " --max-memory 130");

@@ -326,7 +326,13 @@ Command add_simplify(CLI::App& app, bool all) {
         s.max_error_relative = !o->absolute_error;
         ProgressLine progress(!o->quiet && !o->json, "simplifying");
         s.progress = [&](double f) { return progress.update(f); };
-        SimplifyResult res = expert ? simplify(std::move(r.mesh), s, *expert) : simplify(std::move(r.mesh), s);
+        SimplifyResult res;
+        try {
+            res = expert ? simplify(std::move(r.mesh), s, *expert) : simplify(std::move(r.mesh), s);
+        } catch (const Error& e) {  // a refusal of this input (its size, its targets): named, for batches
+            if (e.kind() != ErrorKind::InvalidArgument) throw;
+            throw Error(e.kind(), o->in + ": " + e.what());
+        }
         progress.finish();
         if (o->max_error > 0 && !res.report.max_error_met)
             throw Error(ErrorKind::InvalidArgument,

@@ -54,8 +54,8 @@ void closest_in_order(const SurfaceIndex& to, const Vec3* pts, std::size_t n, in
 // Area- and length-uniform: stratified targets along the cumulative face areas and side lengths
 // (every face side is an edge candidate, an interior edge twice: no bias in the maximum). The
 // targets only grow, so the sums are kept running as the stream walks the faces rather than
-// stored (on 16M faces the two arrays were 512 MB beside the input's index); they are the same
-// sums, added in the same order.
+// stored (32 bytes per face, beside the input's index, for every measurement of the input);
+// they are the same sums, added in the same order.
 class SampleStream {
 public:
     SampleStream(const TriangleMesh& from, std::size_t n_area, std::size_t n_edge, std::uint64_t seed)

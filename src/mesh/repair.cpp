@@ -137,8 +137,8 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
     {
         MeshEdges E = mesh_edges(m.triangles);
         report_progress(progress, 0.65, "repair");
-        // Only the edges' uses and slots are read here: the edge keys and each slot's edge go
-        // before the adjacency is built (on 16M faces they were 384 MB of the repair's peak).
+        // Only the edges' uses and slots are read here: the edge keys and each slot's edge (8 bytes
+        // per edge, 4 per slot) go before the adjacency is built, which is the repair's peak.
         const std::size_t ne = E.num_edges();
         std::vector<std::uint64_t>().swap(E.edges);
         std::vector<std::uint32_t>().swap(E.edge_of);
