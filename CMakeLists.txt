@@ -109,6 +109,7 @@ add_library(pnsimp
   src/pipeline/candidates.cpp
   src/pipeline/error_bound.cpp
   src/pipeline/memory_budget.cpp
+  src/pipeline/scene.cpp
   src/pipeline/simplify.cpp
   src/pipeline/lod.cpp
   src/pipeline/report_json.cpp

@@ -17,7 +17,7 @@ set(allowed_collapse "quadric;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/til
 set(allowed_fit "tessellation;pn;measure;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/pn_surface.h;pnsimp/measure.h")
 set(allowed_io "tessellation;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/io.h;pnsimp/pn_surface.h")
 set(allowed_attributes "measure;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/measure.h")
-set(allowed_pipeline "attributes;collapse;fit;measure;curvature;tessellation;quadric;pn;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/measure.h;pnsimp/pn_surface.h;pnsimp/simplify.h;pnsimp/expert.h")
+set(allowed_pipeline "attributes;collapse;fit;measure;curvature;tessellation;quadric;pn;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/measure.h;pnsimp/pn_surface.h;pnsimp/simplify.h;pnsimp/expert.h;pnsimp/io.h;pnsimp/scene.h")
 set(allowed_render "io;tessellation;mesh;util;pnsimp/errors.h;pnsimp/mesh.h;pnsimp/io.h;pnsimp/pn_surface.h;pnsimp/render.h")
 
 file(GLOB dirs LIST_DIRECTORIES true "${SRC}/*")

@@ -13,6 +13,7 @@
 #include "pnsimp/expert.h"
 #include "pnsimp/io.h"
 #include "pnsimp/pn_surface.h"
+#include "pnsimp/scene.h"
 #include "pnsimp/simplify.h"
 #include "report.h"
 
@@ -144,49 +145,35 @@ ExpertOptions expert_from(const Research& r, SimplifyOptions& s) {
     return e;
 }
 
-// A glTF scene in and out: every triangle primitive simplified in its mesh's own frame, each to
-// its share of the target (its faces' share of the asset's; a ratio or an error bound applies to
-// each as it is), the rest of the asset as it was read. A share keeps every primitive at the
-// resolution the asset gave it relative to the others, is exact and needs no search; a common
-// error target is what --max-error gives.
-nlohmann::json simplify_scene(const std::string& in, const std::string& out, SimplifyOptions s,
+// A glTF scene in and out (simplify_scene: each primitive to its share of the target), the
+// rest of the asset as it was read.
+nlohmann::json simplify_scene(const std::string& in, const std::string& out, const SimplifyOptions& s,
                               const std::optional<ExpertOptions>& expert, bool quiet) {
     GltfScene scene = GltfScene::read(in);
     for (const std::string& d : scene.not_carried) fmt::print(stderr, "warning: {}: not kept: {}\n", in, d);
-    std::size_t total = 0;
-    for (const auto& p : scene.primitives) total += p.geometry.num_faces();
-    const std::size_t faces = s.target_faces, vertices = s.target_vertices;
+    const std::vector<ScenePrimitiveReport> reports = expert ? pnsimp::simplify_scene(scene, s, *expert) : pnsimp::simplify_scene(scene, s);
     nlohmann::json list = nlohmann::json::array();
     std::size_t in_faces = 0, out_faces = 0;
     double seconds = 0;
-    for (GltfScene::Primitive& p : scene.primitives) {
-        const std::size_t n = p.geometry.num_faces();
-        SimplifyOptions ps = s;
-        if (faces) ps.target_faces = std::max<std::size_t>(1, std::size_t(std::llround(double(faces) * double(n) / double(total))));
-        if (vertices)
-            ps.target_vertices = std::max<std::size_t>(3, std::size_t(std::llround(double(vertices) * double(n) / double(total))));
-        in_faces += n;
-        const bool keep = (ps.target_faces && ps.target_faces >= n) || (ps.target_vertices && ps.target_vertices >= p.geometry.num_vertices());
-        if (keep) {  // at or below its share already
-            out_faces += n;
-            list.push_back({{"primitive", p.name}, {"input_faces", n}, {"output_faces", n}, {"kept_as_is", true}});
+    for (const ScenePrimitiveReport& p : reports) {
+        in_faces += p.input_faces;
+        out_faces += p.output_faces;
+        if (p.kept_as_is) {  // at or below its share already
+            list.push_back({{"primitive", p.name}, {"input_faces", p.input_faces}, {"output_faces", p.output_faces}, {"kept_as_is", true}});
             continue;
         }
-        SimplifyResult r = expert ? simplify(p.geometry, ps, *expert) : simplify(p.geometry, ps);
-        nlohmann::json j = nlohmann::json::parse(report_json(r.report));
-        out_faces += r.mesh.num_faces();
-        seconds += r.report.seconds;
+        nlohmann::json j = nlohmann::json::parse(report_json(p.report));
+        seconds += p.report.seconds;
         list.push_back({{"primitive", p.name},
-                        {"input_faces", n},
-                        {"output_faces", r.mesh.num_faces()},
+                        {"input_faces", p.input_faces},
+                        {"output_faces", p.output_faces},
                         {"instances", p.instances},
                         {"measured", j["measured"]},
                         {"attributes", j["attributes"]},
                         {"candidates", j["candidates"]}});
-        p.geometry = std::move(r.mesh);
         if (!quiet)
-            fmt::print(stderr, "  {:<28} {:>8} -> {:>7} faces{}\n", p.name, n, p.geometry.num_faces(),
-                       r.report.measured ? fmt::format("  RMS {:.3g}, max {:.3g} (mesh units)", r.report.measured_rms, r.report.measured_max) : "");
+            fmt::print(stderr, "  {:<28} {:>8} -> {:>7} faces{}\n", p.name, p.input_faces, p.output_faces,
+                       p.report.measured ? fmt::format("  RMS {:.3g}, max {:.3g} (mesh units)", p.report.measured_rms, p.report.measured_max) : "");
     }
     scene.write(out);
     const GltfScene::Counts c = scene.counts();
@@ -300,6 +287,7 @@ Command add_simplify(CLI::App& app, bool all) {
             }
             s.max_error = o->max_error;
             s.max_error_relative = !o->absolute_error;
+            s.max_memory_mib = o->max_memory;  // for each primitive
             const nlohmann::json j = simplify_scene(o->in, o->out, s, expert, o->quiet || o->json);
             if (o->json) fmt::print("{}\n", j.dump(2));
             else if (!o->quiet)
