@@ -9,6 +9,7 @@
 
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
+#include "pnsimp/scene.h"
 #include "pnsimp/simplify.h"
 #include "test_util.h"
 
@@ -326,6 +327,42 @@ TEST(AttributeIO, SimplifyCliKeepsAGltfScene) {
     for (const auto& p : out.primitives) faces += p.geometry.num_faces();
     EXPECT_LE(faces, (320 + 320 + 1280) / 4);  // each primitive its share
     EXPECT_NE(r.out.find("\"budget\""), std::string::npos);
+}
+
+TEST(AttributeIO, SimplifySceneGivesEachPrimitiveItsShareAndReportsProgressOverTheScene) {
+    TempDir tmp;
+    tinygltf::Model model = three_mesh_scene();
+    tinygltf::TinyGLTF io;
+    ASSERT_TRUE(io.WriteGltfSceneToFile(&model, tmp.file("in.glb"), true, true, false, true));
+    GltfScene scene = GltfScene::read(tmp.file("in.glb"));
+    std::vector<std::size_t> before;
+    for (const auto& p : scene.primitives) before.push_back(p.geometry.num_faces());
+    ASSERT_EQ(before, (std::vector<std::size_t>{320, 320, 1280}));
+    SimplifyOptions o;
+    o.target_faces = 480;  // a quarter: 80, 80 and 320
+    std::vector<double> seen;
+    o.progress = [&](double f) { return seen.push_back(f), true; };
+    const std::vector<ScenePrimitiveReport> r = simplify_scene(scene, o);
+    ASSERT_EQ(r.size(), 3u);
+    const std::size_t share[] = {80, 80, 320};
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(r[k].name, scene.primitives[k].name);
+        EXPECT_EQ(r[k].input_faces, before[k]);
+        EXPECT_EQ(r[k].output_faces, share[k]);
+        EXPECT_EQ(scene.primitives[k].geometry.num_faces(), share[k]);
+        EXPECT_FALSE(r[k].kept_as_is);
+        EXPECT_TRUE(r[k].report.measured);
+    }
+    ASSERT_FALSE(seen.empty());
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end())) << "one fraction for the whole scene";
+    EXPECT_EQ(seen.back(), 1.0);
+    // A target above a primitive's faces keeps it as it is.
+    GltfScene again = GltfScene::read(tmp.file("in.glb"));
+    o.target_faces = 1920;
+    for (const ScenePrimitiveReport& p : simplify_scene(again, o)) {
+        EXPECT_TRUE(p.kept_as_is);
+        EXPECT_EQ(p.output_faces, p.input_faces);
+    }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
     m = pnsimp.read("scan.ply")
     r = pnsimp.simplify(m, faces=2000)      # r.mesh: the base, r.report: what it did
     pnsimp.write("base.obj", r.mesh)
+    pnsimp.simplify_scene("asset.glb", "small.glb", ratio=0.25)  # a glTF scene kept whole
     smooth = pnsimp.tessellate(r.mesh, 4)   # its PN surface, 16 triangles per face
 
 Meshes hold numpy arrays the way trimesh does (Mesh.vertices (n, 3) float64, Mesh.faces
@@ -22,6 +23,7 @@ from ._pnsimp import (
     run_tile_file,
     shapes,
     simplify,
+    simplify_scene,
     tessellate,
     write,
 )
@@ -37,6 +39,7 @@ __all__ = [
     "run_tile_file",
     "shapes",
     "simplify",
+    "simplify_scene",
     "tessellate",
     "write",
 ]

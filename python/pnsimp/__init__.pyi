@@ -92,6 +92,25 @@ def simplify(
     tile_folder: Optional[PathLike] = None,
     max_memory: Optional[float] = None,
 ) -> Result: ...
+def simplify_scene(
+    input: PathLike,
+    output: PathLike,
+    faces: Optional[int] = None,
+    ratio: Optional[float] = None,
+    vertices: Optional[int] = None,
+    max_error: Optional[float] = None,
+    metric: Literal["pn", "qem"] = "pn",
+    quality: Literal["fast", "default", "best"] = "default",
+    crease_angle: Optional[float] = None,
+    repair: bool = True,
+    measure: bool = True,
+    error_samples: Optional[int] = None,
+    error_factor: int = 4,
+    absolute_error: bool = False,
+    threads: int = 0,
+    progress: Optional[Progress] = None,
+    max_memory: Optional[float] = None,
+) -> dict[str, Any]: ...
 def run_tile_file(input: PathLike, output: PathLike) -> None: ...
 def tessellate(
     mesh: MeshLike, factor: int, crease_angle: float = 0.0, threads: int = 0, progress: Optional[Progress] = None

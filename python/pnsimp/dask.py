@@ -28,9 +28,14 @@ except ImportError as e:  # pragma: no cover - depends on the machine
 
 __all__ = ["simplify_file", "simplify_many"]
 
-# glTF files are whole scenes (nodes, several meshes, materials); pnsimp.read merges them into
-# one mesh, so a scene is refused here rather than flattened: the command line keeps it.
+# glTF files are whole scenes (nodes, several meshes, materials): simplify_many keeps each
+# through pnsimp.simplify_scene. simplify_file splits one mesh into tiles, and pnsimp.read would
+# merge a scene's nodes into one mesh, so it refuses a scene rather than flatten it.
 _SCENES = (".gltf", ".glb", ".gltf.gz", ".glb.gz")
+
+
+def _is_scene(path):
+    return str(path).lower().endswith(_SCENES)
 
 
 def _client(client):
@@ -43,10 +48,10 @@ def _client(client):
 
 
 def _refuse_scene(path, fn):
-    if str(path).lower().endswith(_SCENES):
+    if _is_scene(path):
         raise pnsimp.Error(
             f"pnsimp.dask.{fn}: {path}: a glTF scene; pnsimp.read would merge its nodes into one mesh. "
-            "Simplify scenes with the command line (pnsimp simplify), which keeps them"
+            "pnsimp.dask.simplify_many and pnsimp.simplify_scene keep a scene"
         )
 
 
@@ -102,9 +107,13 @@ def _simplify_one(input, output, options):
     # returned, so that simplify_many can warn of it where the caller sees it.
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = pnsimp.simplify(pnsimp.read(input), **options)
-        pnsimp.write(output, result.mesh)
-    return _report(result, input, output), [str(w.message) for w in caught]
+        if _is_scene(input):  # the same scene, primitive by primitive
+            report = pnsimp.simplify_scene(input, output, **options)
+        else:
+            result = pnsimp.simplify(pnsimp.read(input), **options)
+            pnsimp.write(output, result.mesh)
+            report = _report(result, input, output)
+    return report, [str(w.message) for w in caught]
 
 
 def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
@@ -125,7 +134,6 @@ def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
     outputs = [os.path.join(out_dir, os.path.basename(p)) for p in paths]
     seen = {}
     for p, o in zip(paths, outputs):
-        _refuse_scene(p, "simplify_many")
         if o in seen:
             raise pnsimp.Error(f"pnsimp.dask.simplify_many: {seen[o]} and {p} would both be written to {o}")
         seen[o] = p

@@ -15,6 +15,7 @@
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
 #include "pnsimp/pn_surface.h"
+#include "pnsimp/scene.h"
 #include "pnsimp/simplify.h"
 #include "python_calls.h"
 
@@ -71,6 +72,25 @@ SimplifyOptions common_options(const std::string& fn, const py::object& metric, 
     s.error_factor = int_argument(error_factor, fn, "error_factor", 4, 1, 64);
     s.threads = int_argument(threads, fn, "threads", 0, 0, 4096);
     return s;
+}
+
+// The target, the measurement and the budget of simplify() and simplify_scene(), checked alike.
+void target_options(SimplifyOptions& s, const std::string& fn, const py::object& faces, const py::object& ratio,
+                    const py::object& vertices, const py::object& max_error, const py::object& absolute_error,
+                    const py::object& measure, const py::object& max_memory) {
+    s.target_faces = count_argument(faces, fn, "faces");
+    s.target_vertices = count_argument(vertices, fn, "vertices");
+    s.target_ratio = real_argument(ratio, fn, "ratio", 0, 0, true);
+    s.max_error = real_argument(max_error, fn, "max_error", 0, 0, true);
+    s.max_error_relative = !bool_argument(absolute_error, fn, "absolute_error", false);
+    s.measure = bool_argument(measure, fn, "measure", true);
+    s.max_memory_mib = real_argument(max_memory, fn, "max_memory", 0, 0, true);
+    if (int(!faces.is_none()) + int(!ratio.is_none()) + int(!vertices.is_none()) > 1)
+        throw Error(ErrorKind::InvalidArgument, fn + ": give one of faces=, ratio= or vertices=");
+    if (faces.is_none() && ratio.is_none() && vertices.is_none() && max_error.is_none())
+        throw Error(ErrorKind::InvalidArgument, fn + ": give faces=N, ratio=R, vertices=N or max_error=E");
+    if (s.max_error > 0 && !s.measure)
+        throw Error(ErrorKind::InvalidArgument, fn + ": max_error measures the output; drop measure=False");
 }
 
 void require_callable(const py::object& f, const std::string& fn, const char* name = "progress", const char* takes = "a fraction") {
@@ -241,19 +261,7 @@ False cancels before anything is written. Ctrl-C raises KeyboardInterrupt there.
                          const py::object& tile_folder, const py::object& max_memory) {
             const std::string fn = "simplify";
             SimplifyOptions s = common_options(fn, metric, quality, crease_angle, repair, error_samples, error_factor, threads);
-            s.target_faces = count_argument(faces, fn, "faces");
-            s.target_vertices = count_argument(vertices, fn, "vertices");
-            s.target_ratio = real_argument(ratio, fn, "ratio", 0, 0, true);
-            s.max_error = real_argument(max_error, fn, "max_error", 0, 0, true);
-            s.max_error_relative = !bool_argument(absolute_error, fn, "absolute_error", false);
-            s.measure = bool_argument(measure, fn, "measure", true);
-            s.max_memory_mib = real_argument(max_memory, fn, "max_memory", 0, 0, true);
-            if (int(!faces.is_none()) + int(!ratio.is_none()) + int(!vertices.is_none()) > 1)
-                throw Error(ErrorKind::InvalidArgument, "simplify: give one of faces=, ratio= or vertices=");
-            if (faces.is_none() && ratio.is_none() && vertices.is_none() && max_error.is_none())
-                throw Error(ErrorKind::InvalidArgument, "simplify: give faces=N, ratio=R, vertices=N or max_error=E");
-            if (s.max_error > 0 && !s.measure)
-                throw Error(ErrorKind::InvalidArgument, "simplify: max_error measures the output; drop measure=False");
+            target_options(s, fn, faces, ratio, vertices, max_error, absolute_error, measure, max_memory);
             require_callable(progress, fn);
             bool owned = false;
             auto mh = mesh_argument(mesh, fn, &owned);
@@ -307,6 +315,63 @@ fastest would not fit (the same output), pnsimp.Error before any work where noth
 Returns Result: .mesh, the base (its normals define the PN surface; tessellate() draws it), and
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).
 The input is not modified (the library works on its own copy of it).)");
+
+    m.def("simplify_scene", [](const py::object& input, const py::object& output, const py::object& faces, const py::object& ratio,
+                               const py::object& vertices, const py::object& max_error, const py::object& metric,
+                               const py::object& quality, const py::object& crease_angle, const py::object& repair,
+                               const py::object& measure, const py::object& error_samples, const py::object& error_factor,
+                               const py::object& absolute_error, const py::object& threads, const py::object& progress,
+                               const py::object& max_memory) {
+            const std::string fn = "simplify_scene";
+            const std::string in = path_argument(input, fn), out = path_argument(output, fn);
+            SimplifyOptions s = common_options(fn, metric, quality, crease_angle, repair, error_samples, error_factor, threads);
+            target_options(s, fn, faces, ratio, vertices, max_error, absolute_error, measure, max_memory);
+            require_callable(progress, fn);
+            Call call(progress);
+            s.progress = call.callback();
+            std::vector<std::string> not_kept;
+            const std::vector<ScenePrimitiveReport> reports = call.run([&] {
+                GltfScene scene = GltfScene::read(in);
+                not_kept = scene.not_carried;
+                std::vector<ScenePrimitiveReport> r = simplify_scene(scene, s);
+                scene.write(out);
+                return r;
+            });
+            warn_each(not_kept, in, "not kept");
+            py::list primitives;
+            for (const ScenePrimitiveReport& p : reports) {
+                py::dict d = p.kept_as_is ? py::dict() : from_json(report_json(p.report));
+                d["primitive"] = p.name;
+                d["input_faces"] = p.input_faces;
+                d["output_faces"] = p.output_faces;
+                d["instances"] = p.instances;
+                d["kept_as_is"] = p.kept_as_is;
+                primitives.append(d);
+            }
+            py::dict report;
+            report["input"] = in;
+            report["output"] = out;
+            report["primitives"] = primitives;
+            report["not_kept"] = not_kept;
+            return report;
+        },
+        py::arg("input"), py::arg("output"), py::arg("faces") = py::none(), py::arg("ratio") = py::none(),
+        py::arg("vertices") = py::none(), py::arg("max_error") = py::none(), py::arg("metric") = "pn",
+        py::arg("quality") = "default", py::arg("crease_angle") = py::none(), py::arg("repair") = true,
+        py::arg("measure") = true, py::arg("error_samples") = py::none(), py::arg("error_factor") = 4,
+        py::arg("absolute_error") = false, py::arg("threads") = 0, py::arg("progress") = py::none(),
+        py::arg("max_memory") = py::none(),
+        R"(Simplifies a glTF scene (.gltf or .glb) into the same scene, as `pnsimp simplify IN.glb -o OUT.glb` does.
+
+Nodes, transforms, materials, textures, images and animations stay as read; each triangle
+primitive is simplified in its mesh's own frame to its share of the target (faces= and
+vertices= split by the primitives' faces; ratio= and max_error= apply to each as they are).
+The other arguments are simplify()'s; progress sees the fraction of the scene's faces done.
+What the asset holds that pnsimp does not keep (skins, morph targets, ...) is named in a
+UserWarning. The output is written to a temporary name and renamed when complete.
+Returns a dict: input, output, not_kept, and primitives: per primitive its name, input_faces,
+output_faces, instances, kept_as_is (at or below its share already) and, where simplified, the
+keys of simplify()'s report.)");
 
     m.def("run_tile_file", [](const py::object& input, const py::object& output) {
             const std::string in = path_argument(input, "run_tile_file"), out = path_argument(output, "run_tile_file");

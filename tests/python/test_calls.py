@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pnsimp
+from conftest import textured_sphere
 
 
 @pytest.mark.parametrize("metric,quality", [("pn", "fast"), ("pn", "default"), ("qem", "default")])
@@ -58,6 +59,20 @@ def test_a_memory_budget_keeps_the_output_and_refuses_before_work(torus):
         pnsimp.simplify(torus, faces=400, max_memory=1, progress=lambda f: calls.append(f) or True)
     assert e.value.kind == "invalid_argument"
     assert calls == []  # before any work
+
+
+def test_simplify_scene_keeps_a_gltf_scene_as_the_command_line_does(cli, tmp_path):
+    pnsimp.write(tmp_path / "s.glb", textured_sphere(3))  # 1280 faces with uvs and colours
+    r = pnsimp.simplify_scene(tmp_path / "s.glb", tmp_path / "py.glb", faces=200)
+    assert [(p["input_faces"], p["output_faces"], p["kept_as_is"]) for p in r["primitives"]] == [(1280, 200, False)]
+    assert r["primitives"][0]["measured"]["rms"] > 0 and r["not_kept"] == []
+    subprocess.run([cli, "simplify", str(tmp_path / "s.glb"), "-o", str(tmp_path / "cli.glb"), "--faces", "200", "-q"], check=True)
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    back = pnsimp.read(tmp_path / "py.glb")
+    assert back.num_faces == 200 and back.uvs is not None and back.colors is not None
+    with pytest.raises(pnsimp.Error, match="give faces=N"):
+        pnsimp.simplify_scene(tmp_path / "s.glb", tmp_path / "x.glb")
+    assert not (tmp_path / "x.glb").exists()
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 5])

@@ -10,6 +10,7 @@ from distributed.diagnostics.plugin import WorkerPlugin
 
 import pnsimp
 import pnsimp.dask
+from conftest import textured_sphere
 
 # Tornado, under distributed 2022.12, warns about its own event loop set-up.
 pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
@@ -86,6 +87,12 @@ def test_a_batch_writes_every_file_and_names_the_ones_that_fail(client, tmp_path
     assert [r["output_faces"] for r in reports] == [400, 400]
     assert [os.path.basename(r["output"]) for r in reports] == ["a.ply", "b.obj"]
     assert pnsimp.read(out / "b.obj").num_faces == 400
+    # A glTF scene: kept whole, as pnsimp.simplify_scene makes it here.
+    pnsimp.write(inputs / "s.glb", textured_sphere(3))
+    (report,) = pnsimp.dask.simplify_many([inputs / "s.glb"], out, faces=200, client=client)
+    assert [p["output_faces"] for p in report["primitives"]] == [200]
+    pnsimp.simplify_scene(inputs / "s.glb", tmp_path / "local.glb", faces=200)
+    assert digest(out / "s.glb") == digest(tmp_path / "local.glb")
     for name in meshes:  # each as pnsimp.simplify makes it here
         local = pnsimp.simplify(pnsimp.read(inputs / name), faces=400)
         assert (pnsimp.read(out / name).faces == local.mesh.faces).all()
@@ -115,7 +122,7 @@ def test_a_batch_writes_every_file_and_names_the_ones_that_fail(client, tmp_path
 def test_what_pnsimp_dask_refuses(client, tmp_path):
     (tmp_path / "x.ply").write_bytes(b"")
     with pytest.raises(pnsimp.Error, match="a glTF scene"):
-        pnsimp.dask.simplify_many([tmp_path / "scene.glb"], tmp_path, faces=10, client=client)
+        pnsimp.dask.simplify_file(tmp_path / "scene.glb", tmp_path / "out.glb", faces=10, client=client)
     with pytest.raises(pnsimp.Error, match="does not exist"):
         pnsimp.dask.simplify_many([tmp_path / "x.ply"], tmp_path / "nowhere", faces=10, client=client)
     (tmp_path / "sub2").mkdir()
