@@ -233,9 +233,9 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
 
 TEST(ResourceBounds, MaxMemoryIsABudgetRefusedBeforeWorkOnlyWhereNothingFits) {
     TempDir tmp;
-    // 40,000 faces to 1000: estimates (src/pipeline/memory_budget.cpp) of 128.3 MiB for pn (128.2
-    // with the small tree), 88.1 for qem measured, 87.1 unmeasured, 307 for pn with --max-error;
-    // measured peaks 82.5 to 82.9 MiB.
+    // 40,000 faces to 1000: estimates (src/pipeline/memory_budget.cpp) of 140.5 MiB for pn (140.4
+    // with the small tree, 128.2 without the default's candidates), 88.1 for qem measured, 87.1
+    // unmeasured, 320 for pn with --max-error; measured peaks 82.5 to 82.9 MiB.
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000";
     const auto refused = run_cli(base + " -q --max-memory 120");
@@ -246,14 +246,19 @@ TEST(ResourceBounds, MaxMemoryIsABudgetRefusedBeforeWorkOnlyWhereNothingFits) {
         << refused.err;
     EXPECT_FALSE(fs::exists(tmp.file("o.ply")));
     EXPECT_EQ(run_cli(base + " -q --max-memory 120 --metric qem").exit_code, 0);
-    const auto within = run_cli(base + " --max-memory 130");
-    EXPECT_EQ(within.exit_code, 0) << within.err;
-    EXPECT_NE(within.err.find("memory        about 128 MiB estimated within the budget of 130, with the fast closest-point tree"),
+    const auto lean = run_cli(base + " --max-memory 130");
+    EXPECT_EQ(lean.exit_code, 0) << lean.err;
+    EXPECT_NE(lean.err.find("memory        about 128 MiB estimated within the budget of 130, with the small closest-point tree, "
+                            "flat QEM's candidates left out"),
               std::string::npos)
-        << within.err;
+        << lean.err;
+    const auto roomy = run_cli(base + " --max-memory 141");
+    EXPECT_NE(roomy.err.find("memory        about 140 MiB estimated within the budget of 141, with the fast closest-point tree\n"),
+              std::string::npos)
+        << roomy.err;
     EXPECT_EQ(run_cli(base + " -q --max-memory 87.5 --metric qem --no-measure").exit_code, 0);
     EXPECT_EQ(run_cli(base + " -q --max-memory 87.5 --metric qem").exit_code, 2);
-    EXPECT_EQ(run_cli(base + " -q --max-memory 300 --max-error 0.01").exit_code, 2);
+    EXPECT_EQ(run_cli(base + " -q --max-memory 310 --max-error 0.01").exit_code, 2);
 }
 
 }  // namespace

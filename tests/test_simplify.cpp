@@ -268,8 +268,8 @@ TEST(Simplify, DeterministicAndScaleInvariant) {
     }
 }
 
-TEST(Simplify, AMemoryBudgetChoosesTheSmallTreeForTheSameOutputOrRefusesBeforeWork) {
-    const TriangleMesh torus = shapes::torus(200, 100);  // 40,000 faces
+TEST(Simplify, AMemoryBudgetChoosesTheLeanerWaysForTheSameOutputOrRefusesBeforeWork) {
+    const TriangleMesh torus = shapes::torus(200, 100);  // 40,000 faces: smooth, the candidates' gate stays shut
     for (Metric m : {Metric::PN, Metric::QEM}) {
         SimplifyOptions o;
         o.metric = m;
@@ -277,33 +277,83 @@ TEST(Simplify, AMemoryBudgetChoosesTheSmallTreeForTheSameOutputOrRefusesBeforeWo
         const SimplifyResult free_run = simplify(torus, o);
         EXPECT_EQ(free_run.report.memory_budget_mib, 0);
         const Config c = resolve_config(o, nullptr);
-        const double fast = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast),
-                     small = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small);
+        const RunShape shape = run_shape(torus, c);
+        EXPECT_FALSE(shape.whole);
+        EXPECT_EQ(shape.candidates, m == Metric::PN);  // the adaptive default's
+        RunShape without = shape;
+        without.candidates = false;
+        const double fast = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast, shape),
+                     small = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, shape),
+                     lean = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, without);
         ASSERT_LT(small, fast);
-        for (double budget : {fast, (fast + small) / 2}) {
-            o.max_memory_mib = budget;
+        ASSERT_EQ(lean < small, m == Metric::PN);
+        struct Case {
+            double budget;
+            bool small_tree, without_candidates;
+        };
+        std::vector<Case> cases = {{fast, false, false}, {(fast + small) / 2, true, false}};
+        if (m == Metric::PN) cases.push_back({(small + lean) / 2, true, true});
+        for (const Case& k : cases) {
+            o.max_memory_mib = k.budget;
             const SimplifyResult r = simplify(torus, o);
-            EXPECT_EQ(r.report.small_tree, budget < fast) << budget;
-            EXPECT_EQ(r.report.memory_estimate_mib, budget < fast ? small : fast);
-            EXPECT_EQ(r.report.memory_budget_mib, budget);
-            // The trees answer alike: the same output, bit for bit.
+            EXPECT_EQ(r.report.small_tree, k.small_tree) << k.budget;
+            EXPECT_EQ(r.report.memory_without_candidates, k.without_candidates) << k.budget;
+            EXPECT_LE(r.report.memory_estimate_mib, k.budget);
+            EXPECT_EQ(r.report.memory_budget_mib, k.budget);
+            // The trees answer alike, and here the candidates would not have run: the same output.
             EXPECT_EQ(r.mesh.triangles, free_run.mesh.triangles);
             EXPECT_EQ(r.mesh.positions, free_run.mesh.positions);
             EXPECT_EQ(r.mesh.normals, free_run.mesh.normals);
             EXPECT_EQ(r.report.measured_rms, free_run.report.measured_rms);
         }
-        o.max_memory_mib = small - 1;
+        o.max_memory_mib = std::min(small, lean) - 1;
         int calls = 0;
         o.progress = [&](double) { return ++calls, true; };
         try {
             simplify(torus, o);
-            ADD_FAILURE() << "a budget below the small tree's estimate ran";
+            ADD_FAILURE() << "a budget below the leanest estimate ran";
         } catch (const Error& e) {
             EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
             EXPECT_NE(std::string(e.what()).find("above the memory budget of"), std::string::npos) << e.what();
         }
         EXPECT_EQ(calls, 0) << "refused before any work";
     }
+}
+
+TEST(Simplify, ABudgetWithoutTheCandidatesStillDrawsAFacetedPartAsFlatQemDoes) {
+    const TriangleMesh cube = shapes::cube_grid(10, 2.0);  // flat QEM is exact at 12 faces
+    SimplifyOptions o;
+    o.target_faces = 12;
+    const SimplifyResult free_run = simplify(cube, o);
+    EXPECT_TRUE(free_run.report.candidates_tried);
+    const Config c = resolve_config(o, nullptr);
+    RunShape without = run_shape(cube, c);
+    without.candidates = false;
+    o.max_memory_mib = memory_need_mib(cube.num_faces(), c, SurfaceIndex::Tree::Small, without) + 0.01;
+    const SimplifyResult r = simplify(cube, o);
+    EXPECT_TRUE(r.report.memory_without_candidates);
+    EXPECT_FALSE(r.report.candidates_tried);
+    EXPECT_EQ(r.report.trial_kept, "flat");  // flat QEM's own output, drawn flat
+    const double diag = bounding_box(cube.positions).diagonal();
+    EXPECT_LE(r.report.measured_max, 1e-9 * diag);
+    EXPECT_LE(free_run.report.measured_max, 1e-9 * diag);
+}
+
+TEST(Simplify, AMemoryBudgetCountsTheEnginesThatRunWhole) {
+    SimplifyOptions o;
+    o.target_faces = 1000;
+    TriangleMesh torus = shapes::torus(200, 100);
+    const Config c = resolve_config(o, nullptr);
+    const double tiled = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast, run_shape(torus, c));
+    torus.uvs.assign(torus.num_vertices(), Vec2{0.5, 0.5});  // attributes: seams and their costs, no tiles
+    EXPECT_TRUE(run_shape(torus, c).whole);
+    EXPECT_GT(memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast, run_shape(torus, c)), tiled);
+    o.quality = Quality::Best;  // creases: whole; its candidates are a request, never left out
+    const Config best = resolve_config(o, nullptr);
+    const RunShape shape = run_shape(shapes::torus(200, 100), best);
+    EXPECT_TRUE(shape.whole && shape.candidates);
+    o.max_memory_mib = memory_need_mib(torus.num_faces(), best, SurfaceIndex::Tree::Small, shape) - 1;
+    EXPECT_THROW(simplify(shapes::torus(200, 100), o), Error);
 }
 
 TEST(Simplify, CliWritesByteIdenticalFilesAndReports) {

@@ -128,9 +128,10 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
     }
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
     if (j.contains("memory") && !j["memory"].is_null())
-        fmt::print(out, "  memory        about {:.0f} MiB estimated within the budget of {:.0f}, with the {} closest-point tree\n",
+        fmt::print(out, "  memory        about {:.0f} MiB estimated within the budget of {:.0f}, with the {} closest-point tree{}\n",
                    j["memory"]["estimate_mib"].get<double>(), j["memory"]["budget_mib"].get<double>(),
-                   j["memory"]["closest_point_tree"].get<std::string>());
+                   j["memory"]["closest_point_tree"].get<std::string>(),
+                   j["memory"]["candidates"] == "left out" ? ", flat QEM's candidates left out" : "");
     {
         std::string parts;
         for (const auto& [name, secs] : t.items())

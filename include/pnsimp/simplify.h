@@ -93,8 +93,10 @@ struct SimplifyOptions {
     /// Peak memory (MiB; 0 = no bound) that the run, and a program that read the input as the
     /// command line does, stays within: where the estimate of the fastest way is above it, the
     /// input's closest-point index is the small tree (SurfaceIndex::Tree::Small: the same output,
-    /// a few % slower); where even that estimate is above it, simplify throws
-    /// Error(InvalidArgument) before any work. report.memory_* say what was chosen. The overload
+    /// a few % slower); then, for Quality::Default, its candidates are left out (an output
+    /// that differs only where they would have run: faceted parts); where even that estimate is
+    /// above it, simplify throws Error(InvalidArgument) before any work. report.memory_* say
+    /// what was chosen. The overload
     /// that takes the input by const reference copies it first, which the estimate leaves out
     /// (24 bytes per vertex and 12 per face, more with normals and attributes).
     double max_memory_mib = 0;
@@ -201,10 +203,10 @@ struct SimplifyReport {
     double next_collapse_error = 0;    ///< measured error one collapse further (0: not measured)
     std::string error_bound_stop;      ///< why the search stopped where it did
 
-    // With max_memory_mib: the estimated peak of the way chosen (MiB), and whether its
-    // closest-point index is the small tree.
+    // With max_memory_mib: the estimated peak of the way chosen (MiB), whether its closest-point
+    // index is the small tree, and whether the default's candidates were left out for it.
     double memory_budget_mib = 0, memory_estimate_mib = 0;
-    bool small_tree = false;
+    bool small_tree = false, memory_without_candidates = false;
 
     std::vector<StageReport> stages;  ///< in the order they ran
     double seconds = 0;               ///< the whole call

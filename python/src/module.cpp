@@ -310,7 +310,8 @@ tile_runner(inputs, outputs, progress) must return once run_tile_file(inputs[k],
 run for every k, in any process; it may call progress(fraction of the tiles done), which returns
 False to ask it to stop. The output is the same as without.
 max_memory: MiB the run stays within (None: no bound): a smaller closest-point tree where the
-fastest would not fit (the same output), pnsimp.Error before any work where nothing would.
+fastest would not fit (the same output), then (quality='default') no candidate bases, and
+pnsimp.Error before any work where nothing would; report["memory"] says which.
 
 Returns Result: .mesh, the base (its normals define the PN surface; tessellate() draws it), and
 .report, a dict with the keys of `pnsimp simplify --json` ("measured" holds the error).

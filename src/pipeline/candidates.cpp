@@ -224,26 +224,29 @@ Candidate adaptive_trials(Candidate first, Candidate flat_own, const TriangleMes
     if (!(lowest <= kCandidateGate * flat.rms)) {
         // The PN surface is not clearly closer than flat QEM's own output (a faceted input, a
         // coarse target): the candidates, with creases and flat patches.
-        report.candidates_tried = true;
         Candidate drawn_flat = flat.own;  // before the choice takes it
-        Config cc = c;
-        cc.crease_angle_deg = c.candidate_crease_angle_deg;
-        cc.crease_max_turn_deg = c.candidate_crease_max_turn_deg;
-        cc.flat_patches = c.candidate_flat_patches;
-        cc.hausdorff_pass = false;
-        const RunContext cctx = ctx.with_config(cc);
-        // The PN metric's base with creases is not among them: it cost a collapse, a fit and both
-        // orders of flat patches, and lost to flat QEM's bases wherever the gate let it run
-        // (docs/method.md#the-adaptive-default).
-        std::vector<Candidate> bases;
-        bases.push_back(std::move(kept));
-        kept = choose_candidate(std::move(bases), std::move(flat), work, targets, input_faces, cctx, report);
-        if (kept.name != "pn") {  // the candidates' creases
-            report.crease_angle_deg = cc.crease_angle_deg;
-            report.crease_max_turn_deg = cc.crease_max_turn_deg;
+        // (A memory budget may leave the candidates out: their engines run over the whole input.)
+        if (c.adaptive_candidates) {
+            report.candidates_tried = true;
+            Config cc = c;
+            cc.crease_angle_deg = c.candidate_crease_angle_deg;
+            cc.crease_max_turn_deg = c.candidate_crease_max_turn_deg;
+            cc.flat_patches = c.candidate_flat_patches;
+            cc.hausdorff_pass = false;
+            const RunContext cctx = ctx.with_config(cc);
+            // The PN metric's base with creases is not among them: it cost a collapse, a fit and both
+            // orders of flat patches, and lost to flat QEM's bases wherever the gate let it run
+            // (docs/method.md#the-adaptive-default).
+            std::vector<Candidate> bases;
+            bases.push_back(std::move(kept));
+            kept = choose_candidate(std::move(bases), std::move(flat), work, targets, input_faces, cctx, report);
+            if (kept.name != "pn") {  // the candidates' creases
+                report.crease_angle_deg = cc.crease_angle_deg;
+                report.crease_max_turn_deg = cc.crease_max_turn_deg;
+            }
+            for (const auto& k : report.candidates)
+                if (k.rms > 0) lowest = std::min(lowest, k.rms);
         }
-        for (const auto& k : report.candidates)
-            if (k.rms > 0) lowest = std::min(lowest, k.rms);
         // Where every candidate measured above flat QEM's own output (a part of flat facets at a
         // coarse target, where no curved patch and no placement does better), that output is
         // the base, drawn flat: every face made flat, its edges split where its neighbours'

@@ -63,6 +63,7 @@ struct Config {
     bool flat_patches = false;
     bool qem_trial = false, hausdorff_pass = false;
     bool adaptive = false;                   ///< ExpertOptions::adaptive, where it applies
+    bool adaptive_candidates = true;         ///< ... with its candidates (false: the budget left them out)
     double candidate_crease_angle_deg = 40;  ///< the adaptive candidates' creases
     double candidate_crease_max_turn_deg = 0;
     bool candidate_flat_patches = true;      ///< ... and flat patches

@@ -43,7 +43,14 @@ double interpolated(const Peaks& p, double faces) {
 
 }  // namespace
 
-double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tree) {
+RunShape run_shape(const TriangleMesh& input, const Config& c) {
+    RunShape r;
+    r.whole = c.crease_angle_deg > 0 || !c.tiles || c.max_error > 0 || c.features || input.has_attributes();
+    r.candidates = c.qem_trial || c.adaptive;
+    return r;
+}
+
+double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tree, RunShape shape) {
     const bool qem = c.output == Metric::QEM;
     const bool small = tree == SurfaceIndex::Tree::Small;
     const Peaks& p = qem ? (!builds_index(c) ? kQemNoIndex : small ? kQemSmall : kQemFast) : small ? kPnSmall : kPnFast;
@@ -57,9 +64,14 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     const double out = t.faces ? double(t.faces) : 2.0 * double(t.vertices);
     if (qem) mib += out * 1024 / kMiB;
     else mib += (out * 2048 + (c.fit && out <= 60000 ? out * 10240 : 0)) / kMiB;
+    // An engine over the whole input instead of its tiles (flat QEM on 4M faces peaked 424 MiB
+    // higher than in tiles), and a candidate's whole engine beside the index (Quality::Best on 1M
+    // faces peaked 302 MiB above the default).
+    if (shape.whole) mib += n * (qem ? 150 : 320) / kMiB;
+    if (shape.candidates) mib += n * 320 / kMiB;
     // The peaks were measured on 2 threads. Each further thread holds one more tile at once: the
     // 1M torus peaked 39 MiB higher on 2 threads than on 1, in its tiles.
-    const std::size_t tiles = tile_count(faces, c.tiles ? kFacesPerTile : 0);
+    const std::size_t tiles = shape.whole ? 1 : tile_count(faces, c.tiles ? kFacesPerTile : 0);
     const int threads = c.threads > 0 ? c.threads : tbb::this_task_arena::max_concurrency();
     if (tiles > 1) mib += 48.0 * double(std::max<std::ptrdiff_t>(0, std::min<std::ptrdiff_t>(threads, std::ptrdiff_t(tiles)) - 2));
     // The error-bounded search also keeps the collapse log and the replay's copy of the engine.
@@ -67,13 +79,24 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     return mib;
 }
 
-SurfaceIndex::Tree tree_within_budget(std::size_t faces, const Config& c, SimplifyReport& report) {
-    if (!(c.max_memory_mib > 0)) return SurfaceIndex::Tree::Fast;
+MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report) {
+    MemoryPlan plan;
+    if (!(c.max_memory_mib > 0)) return plan;
+    const std::size_t faces = input.num_faces();
+    RunShape shape = run_shape(input, c);
     report.memory_budget_mib = c.max_memory_mib;
-    for (SurfaceIndex::Tree tree : {SurfaceIndex::Tree::Fast, SurfaceIndex::Tree::Small}) {
-        report.memory_estimate_mib = memory_need_mib(faces, c, tree);
-        report.small_tree = tree == SurfaceIndex::Tree::Small;
-        if (report.memory_estimate_mib <= c.max_memory_mib) return tree;
+    const auto fits = [&] {
+        report.memory_estimate_mib = memory_need_mib(faces, c, plan.tree, shape);
+        report.small_tree = plan.tree == SurfaceIndex::Tree::Small;
+        report.memory_without_candidates = !plan.candidates;
+        return report.memory_estimate_mib <= c.max_memory_mib;
+    };
+    if (fits()) return plan;
+    plan.tree = SurfaceIndex::Tree::Small;
+    if (fits()) return plan;
+    if (c.adaptive) {
+        plan.candidates = shape.candidates = false;
+        if (fits()) return plan;
     }
     const auto mib = [](double x) { return std::to_string(std::llround(x)); };
     throw Error(ErrorKind::InvalidArgument,

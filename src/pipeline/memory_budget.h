@@ -1,5 +1,5 @@
 // The run's memory budget (SimplifyOptions::max_memory_mib): the estimate of a run's peak and the
-// closest-point tree that keeps it within (internal; docs/performance.md#memory-on-large-inputs).
+// leaner ways that keep it within (internal; docs/performance.md#memory-on-large-inputs).
 #pragma once
 #include <cstddef>
 
@@ -8,13 +8,29 @@
 
 namespace pnsimp {
 
+/// What decides a run's memory besides its size and tree: whether its engines run whole (no
+/// tiles: creases, attribute seams, feature weights, an error bound), and whether a candidate's
+/// whole engine may run beside the input's index (Quality::Best's candidates, the adaptive
+/// default's where its gate opens).
+struct RunShape {
+    bool whole = false, candidates = false;
+};
+RunShape run_shape(const TriangleMesh& input, const Config& c);
+
 /// The peak (MiB) of a simplify run on `faces` input faces with the input's index built as
 /// `tree`, reading the input as the command line does included: an upper bound drawn from the
 /// peaks measured from 100k to 16M faces.
-double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tree);
+double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tree, RunShape shape);
 
-/// The tree within c.max_memory_mib (Fast where there is none), with the estimate and the choice
-/// in `report`. Throws Error(InvalidArgument) where even the small tree's estimate is above it.
-SurfaceIndex::Tree tree_within_budget(std::size_t faces, const Config& c, SimplifyReport& report);
+/// The leanest way the budget needs, in this order: the fast tree, the small tree, then (the
+/// adaptive default only, whose candidates are a default and not a request) the small tree
+/// without its candidates. Where there is no budget: the fast tree with candidates.
+struct MemoryPlan {
+    SurfaceIndex::Tree tree = SurfaceIndex::Tree::Fast;
+    bool candidates = true;
+};
+/// The plan within c.max_memory_mib, with the estimate and the choice in `report`. Throws
+/// Error(InvalidArgument) where even the leanest way's estimate is above the budget.
+MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report);
 
 }  // namespace pnsimp

@@ -119,7 +119,8 @@ std::string report_json(const SimplifyReport& s) {
                       {"boundary", s.rejected_boundary}, {"locked", s.rejected_locked}}},
         {"max_cost", s.max_cost},
         {"memory", s.memory_budget_mib > 0 ? json{{"budget_mib", s.memory_budget_mib}, {"estimate_mib", s.memory_estimate_mib},
-                                                  {"closest_point_tree", s.small_tree ? "small" : "fast"}}
+                                                  {"closest_point_tree", s.small_tree ? "small" : "fast"},
+                                                  {"candidates", s.memory_without_candidates ? "left out" : "as the quality has them"}}
                                            : json(nullptr)},
         {"measured", measured_json(s)},
         {"stages", std::move(stages)},

@@ -220,7 +220,8 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     SimplifyResult result;
     SimplifyReport& rep = result.report;
     // The budget is checked before any work, on the input's faces as given.
-    const SurfaceIndex::Tree tree = tree_within_budget(input.num_faces(), c, rep);
+    const MemoryPlan memory = plan_within_budget(input, c, rep);
+    c.adaptive_candidates = memory.candidates;
     setup_step();
     describe_method(c, rep);
     AttributeRun attributes;
@@ -273,7 +274,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;
-    if (c.surface || bounded || c.measure) index = SurfaceIndex::borrowing(target, ctx.progress, tree);  // `target` outlives it, unchanged
+    if (c.surface || bounded || c.measure) index = SurfaceIndex::borrowing(target, ctx.progress, memory.tree);  // `target` outlives it, unchanged
     ctx.index = index ? &*index : nullptr;
 
     Candidate kept;
