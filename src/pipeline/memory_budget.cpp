@@ -64,13 +64,12 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     const double out = t.faces ? double(t.faces) : 2.0 * double(t.vertices);
     if (qem) mib += out * 1024 / kMiB;
     else mib += (out * 2048 + (c.fit && out <= 60000 ? out * 10240 : 0)) / kMiB;
-    // An engine over the whole input instead of its tiles (flat QEM on 4M faces peaked 424 MiB
-    // higher than in tiles), and a candidate's whole engine beside the index (Quality::Best on 1M
-    // faces peaked 302 MiB above the default).
+    // An engine over the whole input instead of its tiles, and a candidate's whole engine beside
+    // the index: per input face, from the peaks measured with and without them (docs, as above).
     if (shape.whole) mib += n * (qem ? 150 : 320) / kMiB;
     if (shape.candidates) mib += n * 320 / kMiB;
-    // The peaks were measured on 2 threads. Each further thread holds one more tile at once: the
-    // 1M torus peaked 39 MiB higher on 2 threads than on 1, in its tiles.
+    // The peaks were measured on 2 threads. Each further thread holds one more tile at once (a
+    // tile's share of the peak, measured on 1 and 2 threads, with room to spare).
     const std::size_t tiles = shape.whole ? 1 : tile_count(faces, c.tiles ? kFacesPerTile : 0);
     const int threads = c.threads > 0 ? c.threads : tbb::this_task_arena::max_concurrency();
     if (tiles > 1) mib += 48.0 * double(std::max<std::ptrdiff_t>(0, std::min<std::ptrdiff_t>(threads, std::ptrdiff_t(tiles)) - 2));
