@@ -712,7 +712,7 @@ FitReport fit_pn_surface(TriangleMesh& base, const TriangleMesh& original, const
                     "fit: iterations ≥ 0, sample factor in [1, 64], check factor in [1, 1024], reverse samples ≥ 0, tail "
                     "weight, tail RMS rise, tail goal and its RMS finite and ≥ 0");
     FitReport rep;
-    if (base.num_faces() > o.max_faces) {
+    if (!o.fits(base.num_faces())) {
         rep.skipped = true;
         return rep;
     }

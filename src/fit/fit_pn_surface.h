@@ -50,6 +50,8 @@ struct FitOptions {
     /// the base (about 2 KB per face with positions, and up to reverse_samples points of ~90 bytes
     /// each), and patches that small gain little.
     std::size_t max_faces = 60000;
+    /// Whether a base of `faces` faces is fitted (else FitReport::skipped).
+    bool fits(std::size_t faces) const { return faces <= max_faces; }
     /// The other direction of the distance: at most this many points of the original per base
     /// face (three quadrature points on each of its faces, every k-th face, each for a third of
     /// the face's area) pulled toward their closest

@@ -65,8 +65,8 @@ public:
             for (std::size_t k = 0; k < 3; ++k) total_length_ += side_length(3 * f + k);
         }
         if (!(total_area_ > 0)) throw Error(ErrorKind::InvalidMesh, "measure: the sampled mesh has no area");
-        area_at_ = 0 + face_area(0);
-        length_at_ = 0 + side_length(0);
+        area_at_ = face_area(0);
+        length_at_ = side_length(0);
         // The edge samples continue the stream where the area samples end (a SplitMix state
         // advances by one constant per number).
         edge_rng_.s = area_rng_.s + 3 * std::uint64_t(n_area) * 0x9E3779B97F4A7C15ull;

@@ -70,7 +70,7 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     if (shape.candidates) mib += n * 320 / kMiB;
     // The peaks were measured on 2 threads. Each further thread holds one more tile at once (a
     // tile's share of the peak, measured on 1 and 2 threads, with room to spare).
-    const std::size_t tiles = shape.whole ? 1 : tile_count(faces, c.tiles ? kFacesPerTile : 0);
+    const std::size_t tiles = shape.whole ? 1 : tile_count(faces, kFacesPerTile);  // (whole covers tiles off)
     const int threads = c.threads > 0 ? c.threads : tbb::this_task_arena::max_concurrency();
     if (tiles > 1) mib += 48.0 * double(std::max<std::ptrdiff_t>(0, std::min<std::ptrdiff_t>(threads, std::ptrdiff_t(tiles)) - 2));
     // The error-bounded search also keeps the collapse log and the replay's copy of the engine.

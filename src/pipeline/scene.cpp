@@ -21,10 +21,9 @@ std::vector<ScenePrimitiveReport> each_primitive(GltfScene& scene, const Simplif
         r.instances = p.instances;
         // Its share of a count target (by its faces); a ratio or an error bound as it is.
         SimplifyOptions ps = options;
-        const double share = total ? double(n) / double(total) : 0;
-        if (options.target_faces) ps.target_faces = std::max<std::size_t>(1, std::size_t(std::llround(double(options.target_faces) * share)));
-        if (options.target_vertices)
-            ps.target_vertices = std::max<std::size_t>(3, std::size_t(std::llround(double(options.target_vertices) * share)));
+        const auto share = [&](std::size_t target) { return total ? std::llround(double(target) * double(n) / double(total)) : 0; };
+        if (options.target_faces) ps.target_faces = std::max<std::size_t>(1, std::size_t(share(options.target_faces)));
+        if (options.target_vertices) ps.target_vertices = std::max<std::size_t>(3, std::size_t(share(options.target_vertices)));
         r.kept_as_is = (ps.target_faces && ps.target_faces >= n) || (ps.target_vertices && ps.target_vertices >= p.geometry.num_vertices());
         if (!r.kept_as_is) {
             if (options.progress && total)  // the scene's fraction of faces done

@@ -269,7 +269,7 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     }
     // The adaptive default's flat QEM output is collapsed now, before the index, for the same
     // reason: its engine beside the index was the default's peak on large inputs.
-    const bool adaptive = c.adaptive && run.mesh.num_faces() <= ctx.fit.max_faces;  // the fit not skipped
+    const bool adaptive = c.adaptive && ctx.fit.fits(run.mesh.num_faces());  // as place_base's fit will decide
     Candidate flat_own = adaptive ? flat_collapses(p.work, targets, rep.input_faces, ctx) : Candidate{};
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
