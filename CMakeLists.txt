@@ -67,6 +67,7 @@ add_library(pnsimp
   src/mesh/mesh_info.cpp
   src/mesh/repair.cpp
   src/mesh/topology.cpp
+  src/mesh/tile_plan.cpp
   src/mesh/creases.cpp
   src/mesh/shapes.cpp
   src/util/whole_file.cpp

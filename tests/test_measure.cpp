@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "measure/measure_within.h"
+#include "measure/surface_index_parts.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 #include "pnsimp/mesh.h"
@@ -222,6 +223,58 @@ TEST(Measure, ClosestPointTiesGoToTheFirstFaceWhateverTheStart) {
             EXPECT_EQ(h.point, m.positions[v]);
             EXPECT_EQ(h.distance, 1.0);
         }
+    }
+}
+
+// An index cut into spatial parts (as inputs of millions of faces are, to build one part's tree at
+// a time) gives the one tree's answers: the same face, point and distance, from every start,
+// with zero-area faces left out, and ties across parts still going to the first face.
+TEST(Measure, AnIndexInPartsAnswersAsOneTree) {
+    TriangleMesh m = shapes::torus(64, 32);  // 4096 faces in 16 parts of 256
+    m.triangles.insert(m.triangles.begin() + 100, {Triangle{0, 0, 1}, Triangle{5, 5, 5}});
+    for (SurfaceIndex::Tree tree : {SurfaceIndex::Tree::Fast, SurfaceIndex::Tree::Small}) {
+        const SurfaceIndex whole(m, {}, tree), parts = surface_index_in_parts(m, 256, tree);
+        EXPECT_EQ(parts.num_faces(), m.num_faces());
+        std::mt19937 rng(17);
+        std::uniform_real_distribution<double> u(-3.5, 3.5);
+        Vec3 prev = whole.closest({0, 0, 0}).point;
+        std::set<std::uint32_t> faces;
+        for (int i = 0; i < 2000; ++i) {
+            const Vec3 q{u(rng), u(rng), 0.6 * u(rng)};
+            const SurfaceIndex::Hit a = whole.closest(q);
+            for (const SurfaceIndex::Hit& b : {parts.closest(q), parts.closest(q, prev), parts.closest(q, a.point)}) {
+                ASSERT_EQ(b.face, a.face) << i;
+                ASSERT_EQ(b.point, a.point) << i;
+                ASSERT_EQ(b.distance, a.distance) << i;
+            }
+            faces.insert(a.face);
+            prev = a.point;
+        }
+        EXPECT_GT(faces.size(), 1000u);  // answers from all over the torus, hence from every part
+        EXPECT_EQ(faces.count(100), 0u);
+        EXPECT_EQ(faces.count(101), 0u);
+    }
+    // The integer grid of the tie test in 16 parts: above an interior vertex the faces around it,
+    // in several parts, are equally close, and the first of them is the answer.
+    TriangleMesh g;
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) g.positions.push_back({double(x), double(y), 0});
+    for (std::uint32_t y = 0; y < 7; ++y)
+        for (std::uint32_t x = 0; x < 7; ++x) {
+            const std::uint32_t v = 8 * y + x;
+            g.triangles.push_back({v, v + 1, v + 9});
+            g.triangles.push_back({v, v + 9, v + 8});
+        }
+    const SurfaceIndex parts = surface_index_in_parts(g, 4, SurfaceIndex::Tree::Small);
+    for (std::uint32_t v = 9; v < 55; ++v) {
+        if (v % 8 == 0 || v % 8 == 7) continue;
+        std::uint32_t first = ~0u;
+        for (std::uint32_t f = 0; f < g.num_faces(); ++f)
+            for (auto c : g.triangles[f])
+                if (c == v) first = std::min(first, f);
+        const Vec3 q = g.positions[v] + Vec3{0, 0, 1};
+        EXPECT_EQ(parts.closest(q).face, first) << v;
+        EXPECT_EQ(parts.closest(q, g.positions[0]).face, first) << v;
     }
 }
 

@@ -51,7 +51,9 @@ public:
     std::size_t num_faces() const;
 
 private:
-    SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow);
+    SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow,
+                 std::size_t part_faces);
+    friend SurfaceIndex surface_index_in_parts(const TriangleMesh&, std::size_t, SurfaceIndex::Tree);  // tests' access
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -11,6 +11,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -18,18 +19,35 @@
 #include <string>
 #include <thread>
 
+#include "mesh/tile_plan.h"
 #include "mesh/triangle_geometry.h"
+#include "measure/surface_index_parts.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/measure.h"
 
 namespace pnsimp {
 namespace {
 
-// The surface the tree is over: positions and the triangles with area, the mesh's own arrays or
-// the index's copies of them.
-struct Surface {
+// Inputs of more than two parts' worth are cut into spatial parts (the collapses' tile plan), each
+// with its own tree, built one after the other: a build needs several times its tree's memory
+// while it runs, so the peak is the finished trees plus one part's build, not a build over the
+// whole input (docs/performance.md#memory-on-large-inputs). A query walks the parts nearest
+// first and stops at the first whose box lies beyond its sphere. At most kMaxParts, so that
+// ordering them costs little beside a walk.
+constexpr std::size_t kPartFaces = std::size_t(1) << 20;
+constexpr std::size_t kMaxParts = 16;
+
+// One part of the surface: the triangles with area of mesh faces ids[0 .. count) (faces
+// 0 .. count when ids is null), over positions and triangles that are the mesh's own arrays or
+// the index's copies of them, and its tree.
+struct Part {
     const Vec3* pos = nullptr;
     const Triangle* tri = nullptr;
+    const std::uint32_t* ids = nullptr;
+    std::size_t count = 0;
+    RTCScene scene = nullptr;
+    RTCBounds box{};
+    std::uint32_t face(std::uint32_t prim) const { return ids ? ids[prim] : prim; }
 };
 
 float round_down(double x) {
@@ -42,8 +60,8 @@ float round_up(double x) {
 }
 
 void triangle_bounds(const RTCBoundsFunctionArguments* a) {
-    const Surface& s = *static_cast<const Surface*>(a->geometryUserPtr);
-    const Triangle& t = s.tri[a->primID];
+    const Part& s = *static_cast<const Part*>(a->geometryUserPtr);
+    const Triangle& t = s.tri[s.face(a->primID)];
     const Vec3 &p = s.pos[t[0]], &q = s.pos[t[1]], &r = s.pos[t[2]];
     RTCBounds& b = *a->bounds_o;
     b.lower_x = round_down(std::min({p.x, q.x, r.x}));
@@ -57,7 +75,7 @@ void triangle_bounds(const RTCBoundsFunctionArguments* a) {
 // One query: the best triangle so far, and the float radius that keeps every triangle that could
 // still beat it.
 struct Query {
-    const Surface* surface = nullptr;
+    const Part* part = nullptr;  // the one being walked
     Vec3 q;
     double slack = 0;  // the float query point's distance from q, plus a margin for Embree's rounding
     double bound = 0;  // squared: triangles further than this are not wanted
@@ -71,9 +89,10 @@ struct Query {
 
 bool visit(RTCPointQueryFunctionArguments* args) {
     Query& Q = *static_cast<Query*>(args->userPtr);
-    const std::uint32_t id = args->primID;
-    const Triangle& t = Q.surface->tri[id];
-    const Vec3 c = closest_on_triangle(Q.q, Q.surface->pos[t[0]], Q.surface->pos[t[1]], Q.surface->pos[t[2]]);
+    const Part& P = *Q.part;
+    const std::uint32_t id = P.face(args->primID);  // ties go to the first mesh face, whichever part has it
+    const Triangle& t = P.tri[id];
+    const Vec3 c = closest_on_triangle(Q.q, P.pos[t[0]], P.pos[t[1]], P.pos[t[2]]);
     const double d = squared_norm(c - Q.q);
     if (d > Q.bound || (Q.found && (d > Q.best || (d == Q.best && id > Q.triangle)))) return false;
     Q.found = true, Q.best = Q.bound = d, Q.point = c, Q.triangle = id;
@@ -97,6 +116,7 @@ bool visit(RTCPointQueryFunctionArguments* args) {
 struct BuildMonitor {
     explicit BuildMonitor(const std::function<bool(double)>& p) : progress(&p) {}
     const std::function<bool(double)>* progress;
+    double done = 0, share = 1;  // the parts built before this one, and this one's, of the whole
     std::thread::id caller = std::this_thread::get_id();
     std::atomic<bool> cancelled{false};
     std::exception_ptr thrown;
@@ -106,7 +126,7 @@ struct BuildMonitor {
         if (M.cancelled.load(std::memory_order_relaxed)) return false;
         if (std::this_thread::get_id() != M.caller) return true;
         try {
-            if ((*M.progress)(std::clamp(fraction, 0.0, 1.0))) return true;
+            if ((*M.progress)(M.done + M.share * std::clamp(fraction, 0.0, 1.0))) return true;
         } catch (...) {
             M.thrown = std::current_exception();
         }
@@ -118,49 +138,74 @@ struct BuildMonitor {
 }  // namespace
 
 struct SurfaceIndex::Impl {
-    Surface surface;
-    std::vector<Vec3> own_pos;          // the copies, unless borrowed
+    std::vector<Vec3> own_pos;  // the copies, unless borrowed
     std::vector<Triangle> own_tri;
-    std::vector<std::uint32_t> face;  // triangle slot → mesh face; empty: the same
-    std::size_t faces = 0;            // of the mesh given
-    RTCDevice device = nullptr;       // one per index: no state shared between indexes
-    RTCScene scene = nullptr;
+    std::vector<std::uint32_t> ids;  // the parts' faces, part after part; empty: one part of every face
+    std::vector<Part> parts;
+    std::size_t faces = 0;       // of the mesh given
+    RTCDevice device = nullptr;  // one per index: no state shared between indexes
 
     ~Impl() {
-        if (scene) rtcReleaseScene(scene);
+        for (Part& p : parts)
+            if (p.scene) rtcReleaseScene(p.scene);
         if (device) rtcReleaseDevice(device);
     }
 
     // The closest point within squared distance `bound`; the whole surface if nothing lies that close.
     Hit search(const Vec3& q, double bound) const {
         Query Q;
-        Q.surface = &surface;
         Q.q = q;
         Q.bound = bound;
         RTCPointQuery p;
         p.x = float(q.x), p.y = float(q.y), p.z = float(q.z), p.time = 0;
         Q.slack = norm(q - Vec3{p.x, p.y, p.z}) + 1e-6 * (std::abs(q.x) + std::abs(q.y) + std::abs(q.z));
-        p.radius = std::isfinite(bound) ? Q.radius(bound) : std::numeric_limits<float>::infinity();
         RTCPointQueryContext context;
         rtcInitPointQueryContext(&context);
-        rtcPointQuery(scene, &p, &context, visit, &Q);
+        const auto walk = [&](const Part& part) {
+            Q.part = &part;
+            p.radius = std::isfinite(Q.bound) ? Q.radius(Q.bound) : std::numeric_limits<float>::infinity();
+            rtcPointQuery(part.scene, &p, &context, visit, &Q);
+        };
+        const auto walk_all = [&] {
+            if (parts.size() == 1) return walk(parts[0]);
+            std::array<std::pair<double, std::uint32_t>, kMaxParts> order;
+            for (std::uint32_t k = 0; k < parts.size(); ++k) {
+                const RTCBounds& b = parts[k].box;
+                const double dx = std::max({double(b.lower_x) - p.x, 0.0, double(p.x) - b.upper_x});
+                const double dy = std::max({double(b.lower_y) - p.y, 0.0, double(p.y) - b.upper_y});
+                const double dz = std::max({double(b.lower_z) - p.z, 0.0, double(p.z) - b.upper_z});
+                order[k] = {std::sqrt(dx * dx + dy * dy + dz * dz), k};
+            }
+            std::sort(order.begin(), order.begin() + std::ptrdiff_t(parts.size()));
+            for (std::size_t i = 0; i < parts.size(); ++i) {
+                // Every triangle of a part lies in its box, so beyond the sphere Embree would
+                // cull it whole; so would it every part after it.
+                if (std::isfinite(Q.bound) && order[i].first > Q.radius(Q.bound)) break;
+                walk(parts[order[i].second]);
+            }
+        };
+        walk_all();
         if (!Q.found) {
             Q.bound = std::numeric_limits<double>::infinity();
-            p.radius = std::numeric_limits<float>::infinity();
-            rtcPointQuery(scene, &p, &context, visit, &Q);
+            walk_all();
         }
-        return {Q.point, face.empty() ? Q.triangle : face[Q.triangle], norm(Q.point - q)};
+        return {Q.point, Q.triangle, norm(Q.point - q)};
     }
 };
 
 SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree)
-    : SurfaceIndex(mesh, progress, tree, false) {}
+    : SurfaceIndex(mesh, progress, tree, false, kPartFaces) {}
 
 SurfaceIndex SurfaceIndex::borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree) {
-    return SurfaceIndex(mesh, progress, tree, true);
+    return SurfaceIndex(mesh, progress, tree, true, kPartFaces);
 }
 
-SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow)
+SurfaceIndex surface_index_in_parts(const TriangleMesh& mesh, std::size_t part_faces, SurfaceIndex::Tree tree) {
+    return SurfaceIndex(mesh, {}, tree, false, part_faces);
+}
+
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow,
+                           std::size_t part_faces)
     : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
     I.faces = mesh.num_faces();
@@ -171,55 +216,71 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
     std::size_t with_area = 0;
     for (const Triangle& t : mesh.triangles) with_area += has_area(t);
     if (with_area == 0) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
-    if (borrow) {
-        I.surface.pos = mesh.positions.data();
-    } else {
-        I.own_pos = mesh.positions;
-        I.surface.pos = I.own_pos.data();
-    }
-    if (borrow && with_area == mesh.triangles.size()) {
-        I.surface.tri = mesh.triangles.data();
-    } else {
-        I.own_tri.reserve(with_area);
-        I.face.reserve(with_area);
-        for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-            if (has_area(mesh.triangles[f])) {
-                I.own_tri.push_back(mesh.triangles[f]);
-                I.face.push_back(std::uint32_t(f));
-            }
-        I.surface.tri = I.own_tri.data();
-    }
     for (const Vec3& p : mesh.positions)
         if (!(std::abs(p.x) < 1e38 && std::abs(p.y) < 1e38 && std::abs(p.z) < 1e38))
             throw Error(ErrorKind::InvalidMesh, "measure: a coordinate is beyond float range (the index's boxes are float)");
+    if (!borrow) I.own_pos = mesh.positions, I.own_tri = mesh.triangles;
+    const Vec3* pos = borrow ? mesh.positions.data() : I.own_pos.data();
+    const Triangle* tri = borrow ? mesh.triangles.data() : I.own_tri.data();
+    // The parts' faces: those with area, tile by tile.
+    const std::size_t nparts = tile_count(with_area, std::max(part_faces, (with_area + kMaxParts - 1) / kMaxParts));
+    std::vector<std::uint32_t> start = {0, std::uint32_t(with_area)};
+    if (nparts > 1) {
+        TilePlan plan = plan_tiles(mesh, nparts);
+        std::size_t kept = 0;
+        for (std::size_t t = 0; t < plan.tiles(); ++t) {
+            const std::uint32_t b = plan.start[t], e = plan.start[t + 1];
+            plan.start[t] = std::uint32_t(kept);
+            for (std::uint32_t i = b; i < e; ++i)
+                if (has_area(mesh.triangles[plan.faces[i]])) plan.faces[kept++] = plan.faces[i];
+        }
+        plan.start.back() = std::uint32_t(kept);
+        plan.faces.resize(kept);
+        plan.faces.shrink_to_fit();
+        I.ids = std::move(plan.faces);
+        start = std::move(plan.start);
+    } else if (with_area < mesh.triangles.size()) {
+        I.ids.reserve(with_area);
+        for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+            if (has_area(mesh.triangles[f])) I.ids.push_back(std::uint32_t(f));
+    }
     I.device = rtcNewDevice(nullptr);
     if (!I.device) embree_failed(nullptr, "creating a device");
-    I.scene = rtcNewScene(I.device);
-    if (!I.scene) embree_failed(I.device, "creating a scene");
-    // Queries dominate: the better tree pays, unless memory is short. For this user geometry the
-    // Morton build keeps about a third of the high-quality build's memory, and needs about half
-    // of its peak while building (docs/performance.md#memory-on-large-inputs).
-    rtcSetSceneBuildQuality(I.scene, tree == Tree::Fast ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
-    // A smaller tree (the default run's peak is in its fit, where this tree is the largest part), at
-    // the same query speed on this machine (docs/performance.md, "A compact closest-point tree").
-    rtcSetSceneFlags(I.scene, RTC_SCENE_FLAG_COMPACT);
-    RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
-    if (!g) embree_failed(I.device, "creating the geometry");
-    rtcSetGeometryUserPrimitiveCount(g, unsigned(with_area));
-    // The Impl stays where it is when the index is moved: the pointer stays valid.
-    rtcSetGeometryUserData(g, &I.surface);
-    rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
-    rtcSetGeometryPointQueryFunction(g, visit);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(I.scene, g);
-    rtcReleaseGeometry(g);
+    // The parts' addresses are their trees' user data: the vector is not resized after this.
+    I.parts.resize(start.size() - 1);
     BuildMonitor monitor(progress);
-    if (progress) rtcSetSceneProgressMonitorFunction(I.scene, BuildMonitor::call, &monitor);
-    rtcCommitScene(I.scene);
-    if (monitor.thrown) std::rethrow_exception(monitor.thrown);
-    if (monitor.cancelled) throw Error(ErrorKind::Cancelled, "closest-point index build cancelled");
-    if (rtcGetDeviceError(I.device) != RTC_ERROR_NONE) embree_failed(I.device, "building the tree");
-    if (progress) rtcSetSceneProgressMonitorFunction(I.scene, nullptr, nullptr);  // the monitor is local
+    for (std::size_t k = 0; k < I.parts.size(); ++k) {
+        Part& P = I.parts[k];
+        P.pos = pos, P.tri = tri, P.count = start[k + 1] - start[k];
+        P.ids = I.ids.empty() ? nullptr : I.ids.data() + start[k];
+        P.scene = rtcNewScene(I.device);
+        if (!P.scene) embree_failed(I.device, "creating a scene");
+        // Queries dominate: the better tree pays, unless memory is short. For this user geometry
+        // the Morton build keeps about a third of the high-quality build's memory, and needs
+        // about half of its peak while building (docs/performance.md#memory-on-large-inputs).
+        rtcSetSceneBuildQuality(P.scene, tree == Tree::Fast ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
+        // A smaller tree (the default run's peak is in its fit, where this tree is the largest
+        // part), at the same query speed on this machine (docs/performance.md, "A compact
+        // closest-point tree").
+        rtcSetSceneFlags(P.scene, RTC_SCENE_FLAG_COMPACT);
+        RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
+        if (!g) embree_failed(I.device, "creating the geometry");
+        rtcSetGeometryUserPrimitiveCount(g, unsigned(P.count));
+        rtcSetGeometryUserData(g, &P);
+        rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
+        rtcSetGeometryPointQueryFunction(g, visit);
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(P.scene, g);
+        rtcReleaseGeometry(g);
+        monitor.done = double(start[k]) / double(with_area), monitor.share = double(P.count) / double(with_area);
+        if (progress) rtcSetSceneProgressMonitorFunction(P.scene, BuildMonitor::call, &monitor);
+        rtcCommitScene(P.scene);
+        if (monitor.thrown) std::rethrow_exception(monitor.thrown);
+        if (monitor.cancelled) throw Error(ErrorKind::Cancelled, "closest-point index build cancelled");
+        if (rtcGetDeviceError(I.device) != RTC_ERROR_NONE) embree_failed(I.device, "building the tree");
+        if (progress) rtcSetSceneProgressMonitorFunction(P.scene, nullptr, nullptr);  // the monitor is local
+        rtcGetSceneBounds(P.scene, &P.box);
+    }
 }
 
 SurfaceIndex::~SurfaceIndex() = default;
