@@ -3,6 +3,7 @@
 #include "pnsimp/mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
@@ -129,52 +130,44 @@ std::size_t split_non_manifold(TriangleMesh& m) {
 }
 
 void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(double)>& progress) {
-    const std::size_t nf = m.triangles.size();
-    // Adjacency across manifold edges (two faces): per face, (other face, same_direction), in
-    // CSR form, each face's list sorted (the order the search visits faces in).
-    std::vector<std::uint32_t> start(nf + 1, 0);
-    std::vector<std::array<std::uint32_t, 2>> adjacent;
-    {
-        MeshEdges E = mesh_edges(m.triangles);
-        report_progress(progress, 0.65, "repair");
-        // Only the edges' uses and slots are read here: the edge keys and each slot's edge (8 bytes
-        // per edge, 4 per slot) go before the adjacency is built, which is the repair's peak.
-        const std::size_t ne = E.num_edges();
-        std::vector<std::uint64_t>().swap(E.edges);
-        std::vector<std::uint32_t>().swap(E.edge_of);
-        for (std::size_t e = 0; e < ne; ++e)
-            if (E.edge_uses[e] == 2) ++start[E.faces[E.edge_slot_a[e] / 3] + 1], ++start[E.faces[E.edge_slot_b[e] / 3] + 1];
-        std::partial_sum(start.begin(), start.end(), start.begin());
-        resize_on_huge_pages(adjacent, start[nf]);
-        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-        for (std::size_t e = 0; e < ne; ++e) {
-            if (E.edge_uses[e] != 2) continue;
-            const std::uint32_t sa = E.edge_slot_a[e], sb = E.edge_slot_b[e];
-            const std::uint32_t fa = E.faces[sa / 3], fb = E.faces[sb / 3];
-            // The same direction in both faces: inconsistent.
-            const std::uint32_t same = E.slot_forward(m.triangles, sa) == E.slot_forward(m.triangles, sb);
-            adjacent[fill[fa]++] = {fb, same};
-            adjacent[fill[fb]++] = {fa, same};
-        }
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t f = r.begin(); f < r.end(); ++f) std::sort(adjacent.begin() + start[f], adjacent.begin() + start[f + 1]);
-        });
-    }
+    // Faces meet across manifold edges (two faces): per slot of the non-degenerate faces, the
+    // slot across its edge. That is the repair's peak, so it is all that is kept (12 bytes per
+    // face, where the edge list and a per-face adjacency took 54).
+    const SlotPartners P = slot_partners(m.triangles);
     report_progress(progress, 0.7, "repair");
+    const std::size_t nf = P.faces.size();  // faces are numbered i, as P.faces[i], from here on
+    // A face's neighbours, each with whether it runs their edge the same way (inconsistent), in
+    // the order of their index: the order the search visits them in.
+    const auto neighbours = [&](std::uint32_t i, std::array<std::array<std::uint32_t, 2>, 3>& out) {
+        std::size_t n = 0;
+        for (std::uint32_t s = 3 * i; s < 3 * i + 3; ++s)
+            if (const std::uint32_t o = P.partner[s]; o != UINT32_MAX)
+                out[n++] = {o / 3, std::uint32_t(slot_runs_forward(m.triangles, P.faces, s) ==
+                                                  slot_runs_forward(m.triangles, P.faces, o))};
+        const auto order = [&](std::size_t x, std::size_t y) {
+            if (out[y] < out[x]) std::swap(out[x], out[y]);
+        };
+        if (n > 1) order(0, 1);  // three at most: a sorting network
+        if (n > 2) order(1, 2), order(0, 1);
+        return n;
+    };
 
     std::vector<int> flip(nf, -1);  // -1 unvisited, 0 keep, 1 flip
     std::vector<std::uint32_t> component, stack;
+    std::array<std::array<std::uint32_t, 2>, 3> adjacent;
     for (std::uint32_t seed = 0; seed < nf; ++seed) {
         if (flip[seed] != -1) continue;
         component.clear();
         stack.assign(1, seed);
         flip[seed] = 0;
-        bool ok = true;
+        bool ok = true, closed = true;
         while (!stack.empty()) {
             const std::uint32_t f = stack.back();
             stack.pop_back();
             component.push_back(f);
-            for (std::uint32_t i = start[f]; i < start[f + 1]; ++i) {
+            const std::size_t n = neighbours(f, adjacent);
+            if (n != 3) closed = false;
+            for (std::size_t i = 0; i < n; ++i) {
                 const std::uint32_t g = adjacent[i][0];
                 const int want = flip[f] ^ int(adjacent[i][1]);
                 if (flip[g] == -1) {
@@ -192,11 +185,9 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
         }
         // Which way round: closed components outward (positive volume after flipping); open ones
         // as most of their area already was.
-        bool closed = true;
         double volume = 0, area_flipped = 0, area = 0;
         for (std::uint32_t f : component) {
-            if (start[f + 1] - start[f] != 3) closed = false;
-            const Triangle& t = m.triangles[f];
+            const Triangle& t = m.triangles[P.faces[f]];
             const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
             const double s = flip[f] ? -1.0 : 1.0;
             volume += s * dot(a, cross(b, c));
@@ -210,7 +201,8 @@ void orient(TriangleMesh& m, RepairReport& report, const std::function<bool(doub
     }
     for (std::uint32_t f = 0; f < nf; ++f)
         if (flip[f] == 1) {
-            std::swap(m.triangles[f][1], m.triangles[f][2]);
+            Triangle& t = m.triangles[P.faces[f]];
+            std::swap(t[1], t[2]);
             ++report.flipped_faces;
         }
 }

@@ -15,47 +15,69 @@ std::uint32_t MeshEdges::find(std::uint32_t a, std::uint32_t b) const {
     return it != edges.end() && *it == k ? std::uint32_t(it - edges.begin()) : UINT32_MAX;
 }
 
-void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
-    L.faces.clear();
-    L.faces.reserve(triangles.size());
+namespace {
+
+// The non-degenerate faces, in mesh order, and one more than the largest vertex index they use
+// (from the indices: callers may pass connectivity alone, no positions).
+std::size_t non_degenerate_faces(const std::vector<Triangle>& triangles, std::vector<std::uint32_t>& faces) {
+    faces.clear();
+    faces.reserve(triangles.size());
     for (std::size_t f = 0; f < triangles.size(); ++f)
-        if (!is_degenerate(triangles[f])) L.faces.push_back(std::uint32_t(f));
-    const std::size_t nf = L.faces.size();
-    std::size_t nv = 0;  // from the indices: callers may pass connectivity alone (no positions)
-    for (std::uint32_t f : L.faces)
+        if (!is_degenerate(triangles[f])) faces.push_back(std::uint32_t(f));
+    std::size_t nv = 0;
+    for (std::uint32_t f : faces)
         for (std::uint32_t v : triangles[f]) nv = std::max<std::size_t>(nv, v + std::size_t(1));
-    // The unique edges in (lo, hi) order, by a counting sort on lo and a sort on hi within each
-    // lo's few slots: linear, where sorting the keys and searching each slot's was not.
+    return nv;
+}
+
+// The unique edges of the slots of `faces` (slot 3i + k: corner k to k + 1 of faces[i]) in
+// (lo, hi) order, by a counting sort on lo and a sort on hi within each lo's few slots: linear,
+// where sorting the keys and searching each slot's was not. Calls edge(lo, hi, first, last) for
+// each, with its slots as the (hi, slot) pairs [first, last), in slot order. The sort's arrays
+// are freed before it returns.
+template <class Edge>
+void for_each_edge(const std::vector<Triangle>& triangles, const std::vector<std::uint32_t>& faces, std::size_t nv,
+                   Edge&& edge) {
+    const std::size_t slots = 3 * faces.size();
     const auto ends = [&](std::size_t s) {
-        const Triangle& t = triangles[L.faces[s / 3]];
+        const Triangle& t = triangles[faces[s / 3]];
         const std::uint32_t a = t[s % 3], b = t[(s % 3 + 1) % 3];
         return std::pair{std::min(a, b), std::max(a, b)};
     };
+    std::vector<std::uint32_t> start(nv + 1, 0), by_lo;
+    resize_on_huge_pages(by_lo, slots);
+    for (std::size_t s = 0; s < slots; ++s) ++start[ends(s).first + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    {
+        std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+        for (std::size_t s = 0; s < slots; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
+    for (std::size_t v = 0; v < nv; ++v) {
+        run.clear();
+        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
+        std::sort(run.begin(), run.end());
+        for (std::size_t k = 0, e = 0; k < run.size(); k = e) {
+            for (e = k + 1; e < run.size() && run[e].first == run[k].first;) ++e;
+            edge(std::uint32_t(v), run[k].first, run.data() + k, run.data() + e);
+        }
+    }
+}
+
+}  // namespace
+
+void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
+    const std::size_t nv = non_degenerate_faces(triangles, L.faces);
+    const std::size_t nf = L.faces.size();
     L.edges.clear();
     // Room for every slot's edge: a large reservation is only address space until it is written,
     // where growing by doubling held the old and the new array at once.
     reserve_on_huge_pages(L.edges, 3 * nf);
     resize_on_huge_pages(L.edge_of, 3 * nf);
-    {
-        std::vector<std::uint32_t> start(nv + 1, 0), by_lo;
-        resize_on_huge_pages(by_lo, 3 * nf);
-        for (std::size_t s = 0; s < 3 * nf; ++s) ++start[ends(s).first + 1];
-        for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-        {
-            std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-            for (std::size_t s = 0; s < 3 * nf; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
-        }
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
-        for (std::size_t v = 0; v < nv; ++v) {
-            run.clear();
-            for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
-            std::sort(run.begin(), run.end());
-            for (std::size_t k = 0; k < run.size(); ++k) {
-                if (k == 0 || run[k].first != run[k - 1].first) L.edges.push_back(std::uint64_t(v) << 32 | run[k].first);
-                L.edge_of[run[k].second] = std::uint32_t(L.edges.size() - 1);
-            }
-        }
-    }  // the counting sort's arrays go before the per-edge ones are filled
+    for_each_edge(triangles, L.faces, nv, [&](std::uint32_t lo, std::uint32_t hi, const auto* first, const auto* last) {
+        L.edges.push_back(std::uint64_t(lo) << 32 | hi);
+        for (; first != last; ++first) L.edge_of[first->second] = std::uint32_t(L.edges.size() - 1);
+    });  // the counting sort's arrays go before the per-edge ones are filled
     const std::size_t ne = L.edges.size();
     L.edge_uses.assign(ne, 0);
     L.edge_slot_a.assign(ne, UINT32_MAX);
@@ -64,6 +86,18 @@ void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
         const std::uint32_t e = L.edge_of[s];
         (L.edge_uses[e]++ == 0 ? L.edge_slot_a[e] : L.edge_slot_b[e]) = std::uint32_t(s);
     }
+}
+
+SlotPartners slot_partners(const std::vector<Triangle>& triangles) {
+    SlotPartners P;
+    const std::size_t nv = non_degenerate_faces(triangles, P.faces);
+    P.partner.assign(3 * P.faces.size(), UINT32_MAX);
+    for_each_edge(triangles, P.faces, nv, [&](std::uint32_t, std::uint32_t, const auto* first, const auto* last) {
+        if (last - first != 2) return;
+        P.partner[first[0].second] = first[1].second;
+        P.partner[first[1].second] = first[0].second;
+    });
+    return P;
 }
 
 VertexFaces vertex_faces(const std::vector<Triangle>& triangles, std::size_t nv, bool skip_degenerate) {

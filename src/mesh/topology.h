@@ -8,6 +8,13 @@
 
 namespace pnsimp {
 
+/// Whether corner slot s of `faces` (3i + k: corner k to k + 1 of faces[i]) runs from the lower
+/// vertex index to the higher: its face's orientation along the edge.
+inline bool slot_runs_forward(const std::vector<Triangle>& triangles, const std::vector<std::uint32_t>& faces, std::uint32_t s) {
+    const Triangle& t = triangles[faces[s / 3]];
+    return t[s % 3] < t[(s % 3 + 1) % 3];
+}
+
 /// The unique edges of a mesh's non-degenerate faces. A face's corner slot 3i + k names the edge
 /// from corner k to corner k + 1 of faces[i]. Edges are numbered in (lo, hi) order, so an edge id
 /// depends on the triangles alone.
@@ -30,8 +37,7 @@ struct MeshEdges {
     std::uint32_t find(std::uint32_t a, std::uint32_t b) const;
     /// Whether slot s runs its edge from lo to hi (its face's orientation along the edge).
     bool slot_forward(const std::vector<Triangle>& triangles, std::uint32_t s) const {
-        const Triangle& t = triangles[faces[s / 3]];
-        return t[s % 3] < t[(s % 3 + 1) % 3];
+        return slot_runs_forward(triangles, faces, s);
     }
 };
 
@@ -43,6 +49,15 @@ inline MeshEdges mesh_edges(const std::vector<Triangle>& triangles) {
     enumerate_edges(triangles, e);
     return e;
 }
+
+/// What orienting needs of MeshEdges, in less than half its memory: per corner slot of the
+/// non-degenerate faces (numbered as in MeshEdges), the slot of the other face on its edge where
+/// exactly two faces have it, and UINT32_MAX where one or more than two do.
+struct SlotPartners {
+    std::vector<std::uint32_t> faces;    ///< the non-degenerate faces, in mesh order
+    std::vector<std::uint32_t> partner;  ///< per slot 3i + k
+};
+SlotPartners slot_partners(const std::vector<Triangle>& triangles);
 
 /// The faces around each vertex, as compressed rows: faces of v are faces[start[v] .. start[v+1]),
 /// in face order.
