@@ -13,7 +13,10 @@ namespace pnsimp {
 /// Exact closest-point queries on a mesh's triangles through Embree's BVH (the triangles
 /// projected in double precision, the tree's float culling kept conservative). Zero-area
 /// triangles are left out (they add no surface). Of several equally close triangles the one
-/// first in the mesh is returned. Safe to query from several threads at once.
+/// first in the mesh is returned. Safe to query from several threads at once. From 2^21 faces on
+/// the triangles are cut into up to 16 spatial parts, each with its own tree, built one after the
+/// other: building a tree takes a few times the tree's memory while it runs, so this keeps the
+/// build's peak to one part's. The answers are the same.
 /// Throws Error(InvalidMesh) if the mesh has no triangle with area.
 class SurfaceIndex {
 public:
