@@ -234,7 +234,7 @@ TEST(SimplifyCli, HausdorffPassReportsItsFiguresAndRefusesWhatItCannotDo) {
 TEST(ResourceBounds, MaxMemoryIsABudgetRefusedBeforeWorkOnlyWhereNothingFits) {
     TempDir tmp;
     // 40,000 faces to 1000: estimates (src/pipeline/memory_budget.cpp) of 140.5 MiB for pn (140.4
-    // with the small tree, 128.2 without the default's candidates), 88.1 for qem measured, 87.1
+    // with the small tree, 128.2 without the default's candidates), 87.9 for qem measured, 87.4
     // unmeasured, 320 for pn with --max-error; measured peaks 82.5 to 82.9 MiB.
     write_mesh(tmp.file("t.ply"), shapes::torus(200, 100));
     const std::string base = "simplify '" + tmp.file("t.ply") + "' -o '" + tmp.file("o.ply") + "' --faces 1000";

@@ -28,9 +28,9 @@ constexpr std::array<double, 5> kAnchorFaces = {1e5, 871414, 1e6, 4e6, 16e6};
 struct Peaks {
     std::array<double, 5> mib;
 };
-constexpr Peaks kPnFast{{111.0, 235.2, 239.6, 620.0, 2279.7}}, kPnSmall{{110.9, 223.5, 239.8, 420.7, 1484.0}},
-    kQemFast{{83.0, 171.7, 189.3, 574.2, 2097.0}}, kQemSmall{{82.9, 141.2, 144.1, 400.4, 1430.6}},
-    kQemNoIndex{{82.0, 141.1, 144.0, 400.5, 1430.5}};
+constexpr Peaks kPnFast{{111.0, 235.1, 240.5, 553.9, 2005.8}}, kPnSmall{{110.9, 224.5, 240.5, 406.7, 1224.6}},
+    kQemFast{{82.8, 171.6, 189.7, 495.1, 1711.5}}, kQemSmall{{82.8, 141.3, 145.1, 317.7, 1095.9}},
+    kQemNoIndex{{82.3, 141.4, 144.9, 317.7, 1095.8}};
 
 // Linear between the anchors; the first below them, the last slope beyond them.
 double interpolated(const Peaks& p, double faces) {
