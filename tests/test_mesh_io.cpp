@@ -150,6 +150,49 @@ TEST(MeshIO, PlyBigEndianListTypesAndExtraProperties) {
     EXPECT_EQ(r.mesh.triangles.at(0), (Triangle{0, 1, 2}));
 }
 
+// A binary PLY file is streamed a slab (1 MiB) at a time rather than read whole: the same mesh as
+// from the bytes in memory, over several slabs, with values cut by their ends, and the same error
+// where the file is cut short in a later slab.
+TEST(MeshIO, ABinaryPlyFileIsStreamedAsTheSameMeshAsItsBytes) {
+    TempDir tmp;
+    TriangleMesh m = shapes::torus(300, 300, 1.0, 0.3);  // 90,000 vertices, 180,000 faces: about 6 MB
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        m.uvs.push_back({m.positions[i].x, m.positions[i].y});
+        m.colors.push_back({float(i % 7) / 6.0f, 0.5f, 1.0f, 1.0f});
+    }
+    const std::string path = tmp.file("big.ply");
+    write_mesh(path, m);
+    const std::string bytes = pnsimp::test::read_text(path);
+    ASSERT_GT(bytes.size(), std::size_t(5) << 20);
+    const ReadResult streamed = read_mesh(path), whole = read_mesh_from_memory(bytes, path);
+    EXPECT_EQ(streamed.report.format, "ply-binary-le");
+    EXPECT_EQ(streamed.report.format, whole.report.format);
+    EXPECT_EQ(streamed.report.dropped, whole.report.dropped);
+    EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
+    EXPECT_TRUE(streamed.mesh.normals == whole.mesh.normals);
+    EXPECT_TRUE(streamed.mesh.uvs == whole.mesh.uvs);
+    EXPECT_TRUE(streamed.mesh.colors == whole.mesh.colors);
+    EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
+    EXPECT_EQ(streamed.mesh.num_faces(), m.num_faces());
+    EXPECT_EQ(streamed.mesh.positions[4321].x, double(float(m.positions[4321].x)));  // written as float
+    // Cut in the faces, several slabs in: the same error, naming the same face.
+    const std::string cut = bytes.substr(0, bytes.size() - 7);
+    pnsimp::test::write_text(path, cut);
+    std::string from_file, from_memory;
+    try {
+        read_mesh(path);
+    } catch (const Error& e) {
+        from_file = e.what();
+    }
+    try {
+        read_mesh_from_memory(cut, path);
+    } catch (const Error& e) {
+        from_memory = e.what();
+    }
+    EXPECT_NE(from_file.find("element 'face' 180000 of 180000: file is truncated"), std::string::npos) << from_file;
+    EXPECT_EQ(from_file, from_memory);
+}
+
 TEST(MeshIO, GltfNodeTransformsAreApplied) {
     TempDir tmp;
     // A triangle in a buffer, instanced by a node translated by (10, 0, 0) and scaled by 2.

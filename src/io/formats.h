@@ -1,14 +1,16 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
-// Readers take the whole (decompressed) file in memory; writers return the file's bytes.
+// Readers take the whole (decompressed) file in memory, except that a binary PLY file is streamed;
+// writers return the file's bytes.
 #pragma once
 #include <array>
 #include <cctype>
 #include <filesystem>
 #include <functional>
-#include <utility>
-#include <vector>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "pnsimp/io.h"
 #include "util/progress_check.h"
@@ -30,6 +32,10 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
                     const ReadProgress& progress = {});
 ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress = {});
+/// The binary PLY file at `path`, its body streamed a slab at a time rather than held whole
+/// beside the mesh; nullopt for an ASCII PLY, or a header that does not parse, which the caller
+/// reads whole (and whose errors it reports).
+std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress = {});
 ReadResult read_stl(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);

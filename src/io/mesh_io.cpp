@@ -136,6 +136,16 @@ std::string known_extension(const std::string& name, bool& compressed) {
     return ext;
 }
 
+// What every reader's result goes through: a mesh with faces, valid, its report filled in.
+ReadResult finished(ReadResult r, const std::string& name, bool compressed) {
+    r.report.compressed = compressed;
+    if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, name + ": the file contains no faces");
+    validate(r.mesh, name);
+    r.report.file_normals = r.mesh.has_normals();
+    r.report.attributes = describe_attributes(r.mesh);
+    return r;
+}
+
 ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed,
                  const io::ReadProgress& progress) {
     if (compressed) data = gunzip(data, name, progress);
@@ -147,12 +157,7 @@ ReadResult parse(std::string data, const std::string& name, const std::string& e
     else if (ext == ".ply") r = io::read_ply(data, name, progress);
     else if (ext == ".stl") r = io::read_stl(data, name, progress);
     else r = io::read_gltf(data, name, dir, ext == ".glb");
-    r.report.compressed = compressed;
-    if (r.mesh.triangles.empty()) throw Error(ErrorKind::InvalidMesh, name + ": the file contains no faces");
-    validate(r.mesh, name);
-    r.report.file_normals = r.mesh.has_normals();
-    r.report.attributes = describe_attributes(r.mesh);
-    return r;
+    return finished(std::move(r), name, compressed);
 }
 
 }  // namespace
@@ -171,6 +176,10 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
+    if (ext == ".ply" && !compressed) {
+        report_progress(progress, 0, "reading");
+        if (std::optional<ReadResult> r = io::read_binary_ply_file(path, progress)) return finished(std::move(*r), path, false);
+    }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);
 }
 

@@ -5,12 +5,15 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
 #include "util/huge_page_allocator.h"
+#include "util/whole_file.h"
 
 namespace pnsimp::io {
 namespace {
@@ -55,14 +58,21 @@ struct Element {
 
 enum class Format { Ascii, BinaryLE, BinaryBE };
 
+// Binary values in order, from bytes in memory or streamed from a file a slab at a time (so that
+// a large file is never held whole beside the mesh it becomes).
+constexpr std::size_t kStreamSlab = std::size_t(1) << 20;
+
 class BinaryReader {
 public:
     BinaryReader(std::string_view d, std::size_t pos, bool swap, const std::string& src)
         : d_(d), pos_(pos), swap_(swap), src_(src) {}
-    std::size_t offset() const { return pos_; }
+    /// From `in`, positioned at file offset `pos`.
+    BinaryReader(std::istream& in, std::size_t pos, bool swap, const std::string& src)
+        : in_(&in), base_(pos), pos_(0), swap_(swap), src_(src) {}
+    std::size_t offset() const { return base_ + pos_; }
     double read(Type t, const Element& e, std::size_t index) {
         const std::size_t n = type_size(t);
-        if (pos_ + n > d_.size())
+        if (pos_ + n > d_.size() && !refill(n))
             throw Error(ErrorKind::Parse, src_ + ": element '" + e.name + "' " + std::to_string(index + 1) + " of " +
                                               std::to_string(e.count) + ": file is truncated");
         unsigned char b[8];
@@ -82,9 +92,24 @@ public:
             default: return 0;
         }
     }
-    std::size_t remaining() const { return d_.size() - pos_; }
 
 private:
+    // The next slab after the unread bytes; whether `n` bytes are then there.
+    bool refill(std::size_t n) {
+        if (!in_) return false;
+        const std::size_t keep = d_.size() - pos_;
+        if (buf_.size() != kStreamSlab) buf_.resize(kStreamSlab);
+        std::memmove(buf_.data(), d_.data() + pos_, keep);
+        in_->read(buf_.data() + keep, std::streamsize(kStreamSlab - keep));
+        base_ += pos_;
+        pos_ = 0;
+        d_ = std::string_view(buf_.data(), keep + std::size_t(in_->gcount()));
+        return d_.size() >= n;
+    }
+
+    std::istream* in_ = nullptr;
+    std::string buf_;
+    std::size_t base_ = 0;  // the file offset of d_'s first byte
     std::string_view d_;
     std::size_t pos_;
     bool swap_;
@@ -148,18 +173,20 @@ Header read_header(TextCursor& c) {
     return h;
 }
 
-}  // namespace
+bool swapped(Format f) {
+    return f == Format::BinaryBE ? std::endian::native == std::endian::little : std::endian::native == std::endian::big;
+}
 
-ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress) {
+// The elements after the header, of a file of `total` bytes whose body starts at `body`: from the
+// text cursor `c` (ASCII) or from `bin`.
+ReadResult read_elements(const Header& header, TextCursor& c, BinaryReader& bin, std::size_t total, std::size_t body,
+                         const std::string& source, const ReadProgress& progress) {
     ReadResult r;
-    TextCursor c(data, source, &progress);
-    const Header header = read_header(c);
     const Format format = header.format;
     const std::vector<Element>& elements = header.elements;
     r.report.format = format == Format::Ascii ? "ply-ascii" : format == Format::BinaryLE ? "ply-binary-le" : "ply-binary-be";
 
-    const std::size_t body = c.offset();
-    const std::size_t body_bytes = data.size() - body;
+    const std::size_t body_bytes = total - body;
     // Refuse headers that claim more elements than the body could hold, before allocating.
     for (const Element& e : elements) {
         std::size_t min_size = 0;
@@ -173,9 +200,6 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
                                               " data bytes can hold (truncated?)");
     }
 
-    BinaryReader bin(data, body, format == Format::BinaryBE ? std::endian::native == std::endian::little
-                                                            : std::endian::native == std::endian::big,
-                     source);
     std::vector<double> values;
     std::vector<std::uint32_t> corners;
     bool seen_vertex = false, seen_face = false;
@@ -240,7 +264,7 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
         const std::size_t nv = r.mesh.positions.size();
         for (std::size_t i = 0; i < e.count; ++i) {
             if (is_checkpoint_item(i))  // a cancel point of a long read (ASCII lines have their own)
-                report_progress(progress, double(format == Format::Ascii ? c.offset() : bin.offset()) / double(data.size()),
+                report_progress(progress, double(format == Format::Ascii ? c.offset() : bin.offset()) / double(total),
                                 "reading");
             if (format == Format::Ascii) c.skip_space(false);
             if (format == Format::Ascii && c.at_end())
@@ -266,7 +290,7 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
                 if (!(cnt >= 0) || cnt != std::floor(cnt))
                     throw Error(ErrorKind::Parse, source + ": element '" + e.name + "' " + std::to_string(i + 1) +
                                                       ": bad list length");
-                if (cnt > double(data.size()))  // each entry takes at least a byte: refused before allocating
+                if (cnt > double(total))  // each entry takes at least a byte: refused before allocating
                     throw Error(ErrorKind::Parse, source + ": element '" + e.name + "' " + std::to_string(i + 1) +
                                                       ": list length " + number_text(cnt) + " exceeds the file");
                 const auto n = std::size_t(cnt);
@@ -304,6 +328,43 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
     }
     if (!seen_vertex) throw Error(ErrorKind::Parse, source + ": no 'vertex' element");
     return r;
+}
+
+}  // namespace
+
+ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress) {
+    TextCursor c(data, source, &progress);
+    const Header header = read_header(c);
+    BinaryReader bin(data, c.offset(), swapped(header.format), source);
+    return read_elements(header, c, bin, data.size(), c.offset(), source, progress);
+}
+
+std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress) {
+    std::size_t total = 0;
+    std::ifstream in = open_for_reading(path, total);
+    // The header: the first lines, up to and with "end_header" (a header is text of a few
+    // hundred bytes; beyond 1 MiB, or if this prefix does not parse, the whole file is read).
+    std::string head;
+    constexpr std::size_t kHeadLimit = std::size_t(1) << 20;
+    for (std::string line; head.size() < kHeadLimit && std::getline(in, line);) {
+        head.append(line).push_back('\n');
+        if (line.rfind("end_header", 0) == 0) break;
+    }
+    Header header;
+    std::size_t body = 0;
+    try {
+        TextCursor c(head, path, &progress);
+        header = read_header(c);
+        body = c.offset();
+    } catch (const Error&) {
+        return std::nullopt;  // the whole file's reading says what is wrong, as it would have
+    }
+    if (header.format == Format::Ascii || body != head.size()) return std::nullopt;
+    in.clear();
+    in.seekg(std::streamoff(body));
+    TextCursor c(head, path, &progress);  // (not read from: the body is binary)
+    BinaryReader bin(in, body, swapped(header.format), path);
+    return read_elements(header, c, bin, total, body, path, progress);
 }
 
 std::string write_ply(const TriangleMesh& mesh, const WriteOptions& o) {

@@ -18,20 +18,26 @@ namespace pnsimp {
 
 namespace fs = std::filesystem;
 
-std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress) {
+std::ifstream open_for_reading(const std::string& path, std::size_t& size) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
-    std::string data;
     in.seekg(0, std::ios::end);
-    const auto size = in.tellg();
-    if (size < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
+    const auto end = in.tellg();
+    if (end < 0) throw Error(ErrorKind::Io, path + ": cannot determine file size");
+    size = std::size_t(end);
+    in.seekg(0);
+    return in;
+}
+
+std::string read_whole_file(const std::string& path, const std::function<bool(double)>& progress) {
+    std::size_t total = 0;
+    std::ifstream in = open_for_reading(path, total);
     // Reserved, then grown a slab at a time: resizing it whole at once would clear every byte
     // first, a long step with no cancel point on a large file.
-    const auto total = std::size_t(size);
+    std::string data;
     reserve_on_huge_pages(data, total);
-    in.seekg(0);
     for (std::size_t done = 0; done < total; done += kIoSlab) {
         report_progress(progress, 0, "reading");
         const std::size_t n = std::min(kIoSlab, total - done);

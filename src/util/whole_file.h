@@ -2,6 +2,7 @@
 // interrupt handler uses the temporary files' prefix).
 #pragma once
 #include <cstddef>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -10,6 +11,10 @@ namespace pnsimp {
 /// Long reads, writes and (de)compressions go in slabs of this size with a cancel point between
 /// them: about 0.1 s each on this project's machine.
 inline constexpr std::size_t kIoSlab = std::size_t(32) << 20;
+
+/// The file at `path` opened for reading, and its size in bytes. Throws Error(Io) naming the path
+/// (a folder, a file that cannot be opened).
+std::ifstream open_for_reading(const std::string& path, std::size_t& size);
 
 /// The bytes of the file at `path`, read a slab at a time on huge pages, with `progress` (at 0)
 /// asked between slabs. Throws Error(Io) naming the path.
