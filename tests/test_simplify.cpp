@@ -285,13 +285,17 @@ TEST(Simplify, AMemoryBudgetChoosesTheLeanerWaysForTheSameOutputOrRefusesBeforeW
         const double fast = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast, shape),
                      small = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, shape),
                      lean = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, without);
-        ASSERT_LT(small, fast);
+        // Below 100k faces the trees' peaks were measured equal for flat QEM (82.8 MiB: the
+        // process, not the index), and the PN default's 0.1 MiB apart.
+        ASSERT_LE(small, fast);
+        ASSERT_EQ(small < fast, m == Metric::PN);
         ASSERT_EQ(lean < small, m == Metric::PN);
         struct Case {
             double budget;
             bool small_tree, without_candidates;
         };
-        std::vector<Case> cases = {{fast, false, false}, {(fast + small) / 2, true, false}};
+        std::vector<Case> cases = {{fast, false, false}};
+        if (small < fast) cases.push_back({(fast + small) / 2, true, false});
         if (m == Metric::PN) cases.push_back({(small + lean) / 2, true, true});
         for (const Case& k : cases) {
             o.max_memory_mib = k.budget;
