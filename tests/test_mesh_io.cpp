@@ -193,6 +193,47 @@ TEST(MeshIO, ABinaryPlyFileIsStreamedAsTheSameMeshAsItsBytes) {
     EXPECT_EQ(from_file, from_memory);
 }
 
+// An OBJ file is read a slab of whole lines at a time: the same mesh as from its bytes, with
+// lines cut by a slab's end joined again, and an error several slabs in naming the same line.
+TEST(MeshIO, AnObjFileIsStreamedAsTheSameMeshAsItsBytes) {
+    TempDir tmp;
+    TriangleMesh m = shapes::torus(300, 300, 1.0, 0.3);
+    for (const Vec3& p : m.positions) m.uvs.push_back({p.x, p.z});
+    const std::string path = tmp.file("big.obj");
+    write_mesh(path, m);
+    const std::string bytes = pnsimp::test::read_text(path);
+    ASSERT_GT(bytes.size(), std::size_t(5) << 20);
+    std::vector<double> seen;
+    const ReadResult streamed = read_mesh(path, [&](double f) { return seen.push_back(f), true; }),
+                     whole = read_mesh_from_memory(bytes, path);
+    EXPECT_EQ(streamed.report.dropped, whole.report.dropped);
+    EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
+    EXPECT_TRUE(streamed.mesh.normals == whole.mesh.normals);
+    EXPECT_TRUE(streamed.mesh.uvs == whole.mesh.uvs);
+    EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
+    EXPECT_EQ(streamed.mesh.num_faces(), m.num_faces());
+    ASSERT_GT(seen.size(), 5u);  // rising over the whole file (a checkpoint every 65,536 lines), not per slab
+    for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k], seen[k - 1]);
+    EXPECT_GT(seen.back(), 0.8);
+    EXPECT_LE(seen.back(), 1.0);
+    const std::size_t lines = std::size_t(std::count(bytes.begin(), bytes.end(), '\n'));
+    const std::string bad = bytes + "f 1 2 x\n";
+    pnsimp::test::write_text(path, bad);
+    std::string from_file, from_memory;
+    try {
+        read_mesh(path);
+    } catch (const Error& e) {
+        from_file = e.what();
+    }
+    try {
+        read_mesh_from_memory(bad, path);
+    } catch (const Error& e) {
+        from_memory = e.what();
+    }
+    EXPECT_NE(from_file.find("line " + std::to_string(lines + 1) + ": bad face corner 'x'"), std::string::npos) << from_file;
+    EXPECT_EQ(from_file, from_memory);
+}
+
 TEST(MeshIO, GltfNodeTransformsAreApplied) {
     TempDir tmp;
     // A triangle in a buffer, instanced by a node translated by (10, 0, 0) and scaled by 2.

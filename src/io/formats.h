@@ -1,5 +1,6 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
-// Readers take the whole (decompressed) file in memory, except that a binary PLY file is streamed;
+// Readers take the whole (decompressed) file in memory, except that binary PLY and OBJ files are
+// streamed;
 // writers return the file's bytes.
 #pragma once
 #include <array>
@@ -30,6 +31,8 @@ using ReadProgress = std::function<bool(double)>;
 /// `base_dir` resolves the material libraries an OBJ names.
 ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
                     const ReadProgress& progress = {});
+/// The OBJ file at `path`, read a slab of whole lines at a time rather than held whole.
+ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress = {});
 ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 /// The binary PLY file at `path`, its body streamed a slab at a time rather than held whole

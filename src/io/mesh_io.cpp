@@ -176,8 +176,11 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
-    if (ext == ".ply" && !compressed) {
+    // The two formats large scans come in are streamed, not held whole beside the mesh.
+    if ((ext == ".ply" || ext == ".obj") && !compressed) {
         report_progress(progress, 0, "reading");
+        if (ext == ".obj")
+            return finished(io::read_obj_file(path, fs::absolute(fs::path(path)).parent_path().string(), progress), path, false);
         if (std::optional<ReadResult> r = io::read_binary_ply_file(path, progress)) return finished(std::move(*r), path, false);
     }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);

@@ -3,20 +3,28 @@
 // of range; pnsimp must refuse both, naming the line (README, "Formats").
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
+#include "util/whole_file.h"
 
 namespace pnsimp::io {
 
-ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
-                    const ReadProgress& progress) {
+namespace {
+
+// The reader over the text piece by piece: next_piece(piece) gives the next whole lines (false
+// at the end), and `total` is the text's size. Every statement is one line, so the state kept
+// between pieces is the mesh so far.
+template <class NextPiece>
+ReadResult read_obj_pieces(std::size_t total, const std::string& source, const std::string& base_dir,
+                           const ReadProgress& progress, NextPiece&& next_piece) {
     ReadResult r;
     r.report.format = "obj";
-    TextCursor c(data, source, &progress);
     std::vector<Vec3> file_normals;
     std::vector<Vec2> file_uvs;
     std::vector<Rgba> file_colors;  // "v x y z r g b": per position, or none
@@ -33,7 +41,7 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
     std::uint32_t material = UINT32_MAX, group = UINT32_MAX;
     std::size_t lines = 0, points = 0;
     // The rest of the line as one name (names may hold spaces).
-    auto rest_of_line = [&] {
+    auto rest_of_line = [&](TextCursor& c) {
         std::string name;
         while (!c.at_line_end()) {
             const std::string_view t = c.token();
@@ -44,8 +52,8 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         return name;
     };
     // The index of a material or group name, added at its first use ("default" for none).
-    auto named_index = [&](std::vector<std::string>& names) {
-        std::string name = rest_of_line();
+    auto named_index = [&](TextCursor& c, std::vector<std::string>& names) {
+        std::string name = rest_of_line(c);
         if (name.empty()) name = "default";
         const auto it = std::find(names.begin(), names.end(), name);
         if (it != names.end()) return std::uint32_t(it - names.begin());
@@ -53,105 +61,112 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         return std::uint32_t(names.size() - 1);
     };
 
-    while (!c.at_end()) {
-        c.skip_blanks();
-        const std::string_view kw = c.token();
-        if (kw == "v") {
-            Vec3 p;
-            p.x = c.number("x coordinate");
-            p.y = c.number("y coordinate");
-            p.z = c.number("z coordinate");
-            r.mesh.positions.push_back(p);
-            // The common extension "v x y z r g b": a vertex colour in [0, 1].
-            if (!c.at_line_end()) {
-                const std::string_view t = c.token();
-                double red = 0;
-                if (!t.empty() && t[0] != '#' && TextCursor::parse_double(t, red)) {
-                    const double green = c.number("colour green"), blue = c.number("colour blue");
-                    file_colors.resize(r.mesh.positions.size(), Rgba{1, 1, 1, 1});
-                    file_colors.back() = {float(red), float(green), float(blue), 1.0f};
-                    any_color = true;
+    std::size_t first_line = 1, before = 0;
+    std::string_view piece;
+    while (next_piece(piece)) {
+        TextCursor c(piece, source, &progress, first_line, before, total);
+        while (!c.at_end()) {
+            c.skip_blanks();
+            const std::string_view kw = c.token();
+            if (kw == "v") {
+                Vec3 p;
+                p.x = c.number("x coordinate");
+                p.y = c.number("y coordinate");
+                p.z = c.number("z coordinate");
+                r.mesh.positions.push_back(p);
+                // The common extension "v x y z r g b": a vertex colour in [0, 1].
+                if (!c.at_line_end()) {
+                    const std::string_view t = c.token();
+                    double red = 0;
+                    if (!t.empty() && t[0] != '#' && TextCursor::parse_double(t, red)) {
+                        const double green = c.number("colour green"), blue = c.number("colour blue");
+                        file_colors.resize(r.mesh.positions.size(), Rgba{1, 1, 1, 1});
+                        file_colors.back() = {float(red), float(green), float(blue), 1.0f};
+                        any_color = true;
+                    }
                 }
-            }
-        } else if (kw == "vn") {
-            Vec3 n;
-            n.x = c.number("normal x");
-            n.y = c.number("normal y");
-            n.z = c.number("normal z");
-            file_normals.push_back(n);
-        } else if (kw == "vt") {
-            Vec2 t{c.number("texture u"), 0};
-            const std::string_view tv = c.at_line_end() ? std::string_view{} : c.token();
-            if (!tv.empty() && tv[0] != '#' && !TextCursor::parse_double(tv, t[1]))
-                c.fail("expected texture v, found '" + std::string(tv.substr(0, 40)) + "'");
-            file_uvs.push_back(t);
-        } else if (kw == "usemtl") {
-            material = named_index(r.mesh.materials);
-        } else if (kw == "mtllib") {
-            // File names may hold spaces only when there is one: the rest of the line.
-            const std::string name = rest_of_line();
-            if (!name.empty()) {
-                const std::filesystem::path lib = std::filesystem::path(base_dir.empty() ? "." : base_dir) / name;
-                r.mesh.material_libraries.push_back(std::filesystem::absolute(lib).lexically_normal().string());
-            }
-        } else if (kw == "g" || kw == "o") {
-            // Groups and objects alike name the faces that follow (the part they belong to).
-            group = named_index(r.mesh.groups);
-        } else if (kw == "l") {
-            ++lines;
-        } else if (kw == "p") {
-            ++points;
-        } else if (kw == "f" || kw == "fo") {
-            std::size_t n = 0;
-            for (;;) {
-                const std::string_view t = c.token();
-                if (t.empty()) break;
-                // v, v/vt, v//vn, v/vt/vn
-                const auto s1 = t.find('/');
-                long long vi, ti = 0, ni = 0;
-                bool has_t = false;
-                if (!TextCursor::parse_int(t.substr(0, s1), vi))
-                    c.fail("bad face corner '" + std::string(t.substr(0, 40)) + "'");
-                if (s1 != std::string_view::npos) {
-                    const auto s2 = t.find('/', s1 + 1);
-                    const std::string_view tt = t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
-                    has_t = !tt.empty();
-                    if (has_t && !TextCursor::parse_int(tt, ti))
-                        c.fail("bad texture index in '" + std::string(t.substr(0, 40)) + "'");
-                    if (s2 != std::string_view::npos && s2 + 1 < t.size() &&
-                        !TextCursor::parse_int(t.substr(s2 + 1), ni))
-                        c.fail("bad normal index in '" + std::string(t.substr(0, 40)) + "'");
+            } else if (kw == "vn") {
+                Vec3 n;
+                n.x = c.number("normal x");
+                n.y = c.number("normal y");
+                n.z = c.number("normal z");
+                file_normals.push_back(n);
+            } else if (kw == "vt") {
+                Vec2 t{c.number("texture u"), 0};
+                const std::string_view tv = c.at_line_end() ? std::string_view{} : c.token();
+                if (!tv.empty() && tv[0] != '#' && !TextCursor::parse_double(tv, t[1]))
+                    c.fail("expected texture v, found '" + std::string(tv.substr(0, 40)) + "'");
+                file_uvs.push_back(t);
+            } else if (kw == "usemtl") {
+                material = named_index(c, r.mesh.materials);
+            } else if (kw == "mtllib") {
+                // File names may hold spaces only when there is one: the rest of the line.
+                const std::string name = rest_of_line(c);
+                if (!name.empty()) {
+                    const std::filesystem::path lib = std::filesystem::path(base_dir.empty() ? "." : base_dir) / name;
+                    r.mesh.material_libraries.push_back(std::filesystem::absolute(lib).lexically_normal().string());
                 }
-                const long long nv = (long long)r.mesh.positions.size();
-                if (vi == 0) c.fail("vertex index 0 (OBJ indices start at 1)");
-                if (vi < 0) {
-                    if (-vi > nv) c.fail("relative vertex index " + std::to_string(vi) + " reaches before the first vertex");
-                    vi = nv + vi;
-                } else {
-                    // A forward reference is checked at the end, but no file of this size can
-                    // hold that many vertices (each takes at least "v 0 0 0\n").
-                    if (vi > 0xffffffffll || vi > (long long)(data.size() / 8) + nv)
-                        c.fail("vertex index " + std::to_string(vi) + " out of range");
-                    if (vi > nv) pending.emplace_back(c.line(), vi);
-                    vi -= 1;
+            } else if (kw == "g" || kw == "o") {
+                // Groups and objects alike name the faces that follow (the part they belong to).
+                group = named_index(c, r.mesh.groups);
+            } else if (kw == "l") {
+                ++lines;
+            } else if (kw == "p") {
+                ++points;
+            } else if (kw == "f" || kw == "fo") {
+                std::size_t n = 0;
+                for (;;) {
+                    const std::string_view t = c.token();
+                    if (t.empty()) break;
+                    // v, v/vt, v//vn, v/vt/vn
+                    const auto s1 = t.find('/');
+                    long long vi, ti = 0, ni = 0;
+                    bool has_t = false;
+                    if (!TextCursor::parse_int(t.substr(0, s1), vi))
+                        c.fail("bad face corner '" + std::string(t.substr(0, 40)) + "'");
+                    if (s1 != std::string_view::npos) {
+                        const auto s2 = t.find('/', s1 + 1);
+                        const std::string_view tt = t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+                        has_t = !tt.empty();
+                        if (has_t && !TextCursor::parse_int(tt, ti))
+                            c.fail("bad texture index in '" + std::string(t.substr(0, 40)) + "'");
+                        if (s2 != std::string_view::npos && s2 + 1 < t.size() &&
+                            !TextCursor::parse_int(t.substr(s2 + 1), ni))
+                            c.fail("bad normal index in '" + std::string(t.substr(0, 40)) + "'");
+                    }
+                    const long long nv = (long long)r.mesh.positions.size();
+                    if (vi == 0) c.fail("vertex index 0 (OBJ indices start at 1)");
+                    if (vi < 0) {
+                        if (-vi > nv) c.fail("relative vertex index " + std::to_string(vi) + " reaches before the first vertex");
+                        vi = nv + vi;
+                    } else {
+                        // A forward reference is checked at the end, but no file of this size can
+                        // hold that many vertices (each takes at least "v 0 0 0\n").
+                        if (vi > 0xffffffffll || vi > (long long)(total / 8) + nv)
+                            c.fail("vertex index " + std::to_string(vi) + " out of range");
+                        if (vi > nv) pending.emplace_back(c.line(), vi);
+                        vi -= 1;
+                    }
+                    if (ti < 0) ti = (long long)file_uvs.size() + ti;
+                    else ti -= 1;
+                    if (has_t && (ti < 0 || ti >= (long long)file_uvs.size()))
+                        c.fail("texture index in '" + std::string(t.substr(0, 40)) + "' out of range (" +
+                               std::to_string(file_uvs.size()) + " texture coordinates so far)");
+                    if (ni < 0) ni = (long long)file_normals.size() + ni;
+                    else ni -= 1;
+                    corners.push_back({std::uint32_t(vi), ti, ni});
+                    ++n;
                 }
-                if (ti < 0) ti = (long long)file_uvs.size() + ti;
-                else ti -= 1;
-                if (has_t && (ti < 0 || ti >= (long long)file_uvs.size()))
-                    c.fail("texture index in '" + std::string(t.substr(0, 40)) + "' out of range (" +
-                           std::to_string(file_uvs.size()) + " texture coordinates so far)");
-                if (ni < 0) ni = (long long)file_normals.size() + ni;
-                else ni -= 1;
-                corners.push_back({std::uint32_t(vi), ti, ni});
-                ++n;
+                if (n < 3) c.fail("face with " + std::to_string(n) + " corner(s); a face needs at least 3");
+                polygon_size.push_back(std::uint32_t(n));
+                polygon_material.push_back(material);
+                polygon_group.push_back(group);
             }
-            if (n < 3) c.fail("face with " + std::to_string(n) + " corner(s); a face needs at least 3");
-            polygon_size.push_back(std::uint32_t(n));
-            polygon_material.push_back(material);
-            polygon_group.push_back(group);
+            // Every other statement (s, comments, ...) holds nothing a mesh keeps.
+            c.skip_line();
         }
-        // Every other statement (s, comments, ...) holds nothing a mesh keeps.
-        c.skip_line();
+        first_line = c.line();
+        before += piece.size();
     }
     for (const auto& [line, vi] : pending)
         if (vi > (long long)r.mesh.positions.size())
@@ -235,6 +250,40 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         if (groups) r.mesh.face_groups.resize(r.mesh.triangles.size(), polygon_group[p]);
     }
     return r;
+}
+
+}  // namespace
+
+ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
+                    const ReadProgress& progress) {
+    bool given = false;
+    return read_obj_pieces(data.size(), source, base_dir, progress, [&](std::string_view& piece) {
+        piece = data;
+        return !std::exchange(given, true);
+    });
+}
+
+ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress) {
+    std::size_t total = 0;
+    std::ifstream in = open_for_reading(path, total);
+    std::string lines, rest;  // the piece's whole lines, and the start of the line after them
+    return read_obj_pieces(total, path, base_dir, progress, [&](std::string_view& piece) {
+        lines.swap(rest);
+        rest.clear();
+        while (in) {
+            const std::size_t had = lines.size();
+            lines.resize(had + kStreamSlab);
+            in.read(lines.data() + had, std::streamsize(kStreamSlab));
+            lines.resize(had + std::size_t(in.gcount()));
+            if (const std::size_t nl = lines.rfind('\n'); nl != std::string::npos) {
+                rest.assign(lines, nl + 1);
+                lines.resize(nl + 1);
+                break;
+            }
+        }
+        piece = lines;
+        return !lines.empty();
+    });
 }
 
 std::string write_obj(const TriangleMesh& mesh, const WriteOptions& options, const std::string& output_dir) {

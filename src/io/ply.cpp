@@ -60,8 +60,6 @@ enum class Format { Ascii, BinaryLE, BinaryBE };
 
 // Binary values in order, from bytes in memory or streamed from a file a slab at a time (so that
 // a large file is never held whole beside the mesh it becomes).
-constexpr std::size_t kStreamSlab = std::size_t(1) << 20;
-
 class BinaryReader {
 public:
     BinaryReader(std::string_view d, std::size_t pos, bool swap, const std::string& src)

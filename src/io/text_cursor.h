@@ -17,6 +17,13 @@ public:
     /// (some 20 ms of parsing): a cancel point of a long read.
     TextCursor(std::string_view text, std::string source, const std::function<bool(double)>* progress = nullptr)
         : s_(text), source_(std::move(source)), progress_(progress && *progress ? progress : nullptr) {}
+    /// Over one piece of a longer text read piece by piece: `text` starts at line `first_line`
+    /// and at byte `before` of the `total` bytes, which the line numbers and the progress count.
+    TextCursor(std::string_view text, std::string source, const std::function<bool(double)>* progress,
+               std::size_t first_line, std::size_t before, std::size_t total)
+        : TextCursor(text, std::move(source), progress) {
+        line_ = first_line, before_ = before, total_ = total;
+    }
 
     bool at_end() const { return pos_ >= s_.size(); }
     std::size_t line() const { return line_; }
@@ -104,12 +111,14 @@ public:
 
 private:
     void next_line() {
-        if (is_checkpoint_item(line_++) && progress_) report_progress(*progress_, double(pos_) / double(s_.size()), "reading");
+        if (is_checkpoint_item(line_++) && progress_)
+            report_progress(*progress_, double(before_ + pos_) / double(total_ ? total_ : s_.size()), "reading");
     }
     static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
     std::string_view s_;
     std::string source_;
     std::size_t pos_ = 0, line_ = 1;
+    std::size_t before_ = 0, total_ = 0;  // a piece's place in the whole text (total 0: the text is whole)
     const std::function<bool(double)>* progress_;
 };
 

@@ -11,6 +11,8 @@ namespace pnsimp {
 /// Long reads, writes and (de)compressions go in slabs of this size with a cancel point between
 /// them: about 0.1 s each on this project's machine.
 inline constexpr std::size_t kIoSlab = std::size_t(32) << 20;
+/// Files read as a stream (binary PLY, OBJ) are read this much at a time.
+inline constexpr std::size_t kStreamSlab = std::size_t(1) << 20;
 
 /// The file at `path` opened for reading, and its size in bytes. Throws Error(Io) naming the path
 /// (a folder, a file that cannot be opened).
