@@ -85,6 +85,21 @@ TEST(Tiles, PlanSplitsTheFacesIntoEqualTilesAlongTheLongestSide) {
     for (int s : seen) ASSERT_EQ(s, 1);
 }
 
+// Large ranges split their halves on two cores: the plan is the one of one thread, and every
+// face is in exactly one tile.
+TEST(Tiles, APlanOnTwoThreadsIsTheOneOfOne) {
+    const TriangleMesh m = shapes::torus(640, 320);  // 409,600 faces: the first two levels split in parallel
+    const TilePlan one = plan_tiles(m, 16, 1), two = plan_tiles(m, 16, 2);
+    ASSERT_EQ(one.tiles(), 16u);
+    EXPECT_EQ(one.start, two.start);
+    EXPECT_EQ(one.faces, two.faces);
+    EXPECT_EQ(one.start.back(), m.num_faces());
+    for (std::size_t t = 0; t < 16; ++t) EXPECT_EQ(one.start[t + 1] - one.start[t], m.num_faces() / 16);
+    std::vector<std::uint32_t> sorted = one.faces;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::uint32_t f = 0; f < m.num_faces(); ++f) ASSERT_EQ(sorted[f], f);
+}
+
 // With half the torus frozen and the engine run as far as it goes, every frozen vertex is where
 // it was with its normal, and every face with two frozen corners (each of its edges has a frozen
 // end) is still there with them. A face with one may go: its edge between two free vertices may

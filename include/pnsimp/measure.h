@@ -32,7 +32,7 @@ public:
     explicit SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {}, Tree tree = Tree::Fast);
     /// The same index without its own copy of the mesh: it reads `mesh`'s positions and (when
     /// every triangle has area) its triangles where they are, so `mesh` must outlive the index
-    /// and stay unchanged. 24 to 40 bytes per face less.
+    /// and stay unchanged. About 24 bytes per face less.
     static SurfaceIndex borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {},
                                   Tree tree = Tree::Fast);
     ~SurfaceIndex();

@@ -299,7 +299,7 @@ void run_elsewhere(const TileRunner& runner, std::size_t n, const std::function<
 
 CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> normals, const EngineConfig& config, TileSettings base, TriangleMesh* release) {
     const auto t0 = Clock::now();
-    const TilePlan plan = plan_tiles(in, tile_count(in.num_faces(), config.faces_per_tile));
+    const TilePlan plan = plan_tiles(in, tile_count(in.num_faces(), config.faces_per_tile), config.threads);
     const std::vector<char> shared = shared_vertices(in, plan);
     const std::size_t nt = plan.tiles(), input_vertices = in.positions.size(), input_faces = in.num_faces();
     const double goal = config.face_target ? double(config.face_target) : 2.0 * double(config.vertex_target);

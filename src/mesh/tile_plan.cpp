@@ -6,7 +6,19 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+
+#include "util/parallel_ranges.h"
+
 namespace pnsimp {
+namespace {
+
+// Ranges of this many faces or more split their halves on two cores (below, a split takes under
+// a few milliseconds).
+constexpr std::size_t kParallelSplit = std::size_t(1) << 18;
+
+}  // namespace
 
 std::size_t tile_count(std::size_t faces, std::size_t faces_per_tile) {
     if (faces_per_tile == 0 || faces < 2 * faces_per_tile) return 1;
@@ -15,23 +27,28 @@ std::size_t tile_count(std::size_t faces, std::size_t faces_per_tile) {
     return t;
 }
 
-TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles) {
+TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles, int threads) {
     const std::size_t nf = mesh.triangles.size();
     std::vector<std::array<float, 3>> centroid(nf);
-    for (std::size_t f = 0; f < nf; ++f) {
-        const Triangle& t = mesh.triangles[f];
-        const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) * (1.0 / 3.0);
-        for (int k = 0; k < 3; ++k) centroid[f][std::size_t(k)] = std::isfinite(c[k]) ? float(c[k]) : 0.0f;
-    }
+    parallel_ranges(nf, threads, 1 << 16, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t f = lo; f < hi; ++f) {
+            const Triangle& t = mesh.triangles[f];
+            const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) * (1.0 / 3.0);
+            for (int k = 0; k < 3; ++k) centroid[f][std::size_t(k)] = std::isfinite(c[k]) ? float(c[k]) : 0.0f;
+        }
+    });
+    tiles = std::max<std::size_t>(1, tiles);
     TilePlan plan;
     plan.faces.resize(nf);
     std::iota(plan.faces.begin(), plan.faces.end(), 0u);
-    plan.start.assign(1, 0);
+    plan.start.assign(tiles + 1, 0);
     // Halves at the median, by (coordinate, face index): a total order, so the split is the same
-    // whatever nth_element's implementation does with equal coordinates.
-    const auto split = [&](auto& self, std::size_t lo, std::size_t hi, std::size_t n) -> void {
+    // whatever nth_element's implementation does with equal coordinates. The halves of a large
+    // range split on two cores: each sees only its own faces, so the plan is the same either way.
+    // Tiles first .. first + n - 1 are faces [lo, hi).
+    const auto split = [&](auto& self, std::size_t lo, std::size_t hi, std::size_t first, std::size_t n) -> void {
         if (n <= 1 || hi - lo < 2) {
-            for (std::size_t k = 0; k < n; ++k) plan.start.push_back(std::uint32_t(k + 1 == n ? hi : lo));
+            for (std::size_t k = 0; k < n; ++k) plan.start[first + k + 1] = std::uint32_t(k + 1 == n ? hi : lo);
             std::sort(plan.faces.begin() + std::ptrdiff_t(lo), plan.faces.begin() + std::ptrdiff_t(hi));
             return;
         }
@@ -50,10 +67,17 @@ TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles) {
                              const float cx = centroid[x][axis], cy = centroid[y][axis];
                              return cx < cy || (cx == cy && x < y);
                          });
-        self(self, lo, mid, n / 2);
-        self(self, mid, hi, n - n / 2);
+        const auto left = [&] { self(self, lo, mid, first, n / 2); };
+        const auto right = [&] { self(self, mid, hi, first + n / 2, n - n / 2); };
+        if (threads != 1 && hi - lo >= kParallelSplit) {
+            tbb::parallel_invoke(left, right);
+        } else {
+            left();
+            right();
+        }
     };
-    split(split, 0, nf, std::max<std::size_t>(1, tiles));
+    tbb::task_arena arena(threads <= 0 ? tbb::task_arena::automatic : threads);
+    arena.execute([&] { split(split, 0, nf, 0, tiles); });
     return plan;
 }
 

@@ -15,12 +15,13 @@ namespace pnsimp {
 std::size_t tile_count(std::size_t faces, std::size_t faces_per_tile);
 
 /// The faces of each tile: split at the median of their centroids along the longest side of
-/// their bounding box, then each half again, `tiles` (a power of two) in all.
+/// their bounding box, then each half again, `tiles` (a power of two) in all, on `threads`
+/// threads (≤ 0: all cores); the plan does not depend on them.
 struct TilePlan {
     std::vector<std::uint32_t> start;  ///< tile t's faces are faces[start[t] .. start[t + 1])
     std::vector<std::uint32_t> faces;  ///< face indices, in mesh order within each tile
     std::size_t tiles() const { return start.size() - 1; }
 };
-TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles);
+TilePlan plan_tiles(const TriangleMesh& mesh, std::size_t tiles, int threads = 0);
 
 }  // namespace pnsimp
