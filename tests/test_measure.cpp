@@ -38,6 +38,29 @@ TriangleMesh square(double z) {
     return m;
 }
 
+// An n × n grid of integer points in z = 0, two triangles per cell: around an interior vertex
+// the faces are exactly as close to a point above it (integer arithmetic).
+TriangleMesh integer_grid(std::uint32_t n) {
+    TriangleMesh m;
+    for (std::uint32_t y = 0; y < n; ++y)
+        for (std::uint32_t x = 0; x < n; ++x) m.positions.push_back({double(x), double(y), 0});
+    for (std::uint32_t y = 0; y + 1 < n; ++y)
+        for (std::uint32_t x = 0; x + 1 < n; ++x) {
+            const std::uint32_t v = n * y + x;
+            m.triangles.push_back({v, v + 1, v + n + 1});
+            m.triangles.push_back({v, v + n + 1, v + n});
+        }
+    return m;
+}
+
+// The first face of the mesh with corner v.
+std::uint32_t first_face_at(const TriangleMesh& m, std::uint32_t v) {
+    for (std::uint32_t f = 0; f < m.num_faces(); ++f)
+        for (auto c : m.triangles[f])
+            if (c == v) return f;
+    return ~0u;
+}
+
 MeasureOptions small(std::size_t n) {
     MeasureOptions o;
     o.samples = n;
@@ -200,21 +223,10 @@ TEST(Measure, ClosestPointTiesGoToTheFirstFaceWhateverTheStart) {
     // A 4 × 4 grid of integer points: above an interior vertex, every face around it is exactly
     // as close (integer arithmetic), and the first of them in the mesh is the answer, from any
     // start.
-    TriangleMesh m;
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) m.positions.push_back({double(x), double(y), 0});
-    for (std::uint32_t y = 0; y < 3; ++y)
-        for (std::uint32_t x = 0; x < 3; ++x) {
-            const std::uint32_t v = 4 * y + x;
-            m.triangles.push_back({v, v + 1, v + 5});
-            m.triangles.push_back({v, v + 5, v + 4});
-        }
+    const TriangleMesh m = integer_grid(4);
     const SurfaceIndex index(m);
     for (std::uint32_t v : {5u, 6u, 9u, 10u}) {
-        std::uint32_t first = ~0u;
-        for (std::uint32_t f = 0; f < m.num_faces(); ++f)
-            for (auto c : m.triangles[f])
-                if (c == v) first = std::min(first, f);
+        const std::uint32_t first = first_face_at(m, v);
         const Vec3 q = m.positions[v] + Vec3{0, 0, 1};
         EXPECT_EQ(index.closest(q).face, first);
         for (const Vec3& near : m.positions) {
@@ -256,22 +268,11 @@ TEST(Measure, AnIndexInPartsAnswersAsOneTree) {
     }
     // The integer grid of the tie test in 16 parts: above an interior vertex the faces around it,
     // in several parts, are equally close, and the first of them is the answer.
-    TriangleMesh g;
-    for (int y = 0; y < 8; ++y)
-        for (int x = 0; x < 8; ++x) g.positions.push_back({double(x), double(y), 0});
-    for (std::uint32_t y = 0; y < 7; ++y)
-        for (std::uint32_t x = 0; x < 7; ++x) {
-            const std::uint32_t v = 8 * y + x;
-            g.triangles.push_back({v, v + 1, v + 9});
-            g.triangles.push_back({v, v + 9, v + 8});
-        }
+    const TriangleMesh g = integer_grid(8);
     const SurfaceIndex parts = surface_index_in_parts(g, 4, SurfaceIndex::Tree::Small);
     for (std::uint32_t v = 9; v < 55; ++v) {
         if (v % 8 == 0 || v % 8 == 7) continue;
-        std::uint32_t first = ~0u;
-        for (std::uint32_t f = 0; f < g.num_faces(); ++f)
-            for (auto c : g.triangles[f])
-                if (c == v) first = std::min(first, f);
+        const std::uint32_t first = first_face_at(g, v);
         const Vec3 q = g.positions[v] + Vec3{0, 0, 1};
         EXPECT_EQ(parts.closest(q).face, first) << v;
         EXPECT_EQ(parts.closest(q, g.positions[0]).face, first) << v;

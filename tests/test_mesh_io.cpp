@@ -150,6 +150,23 @@ TEST(MeshIO, PlyBigEndianListTypesAndExtraProperties) {
     EXPECT_EQ(r.mesh.triangles.at(0), (Triangle{0, 1, 2}));
 }
 
+// The errors of reading `bytes` as the file `path` (streamed) and from memory.
+static std::pair<std::string, std::string> errors_from_file_and_memory(const std::string& path, const std::string& bytes) {
+    pnsimp::test::write_text(path, bytes);
+    std::pair<std::string, std::string> e;
+    try {
+        read_mesh(path);
+    } catch (const Error& x) {
+        e.first = x.what();
+    }
+    try {
+        read_mesh_from_memory(bytes, path);
+    } catch (const Error& x) {
+        e.second = x.what();
+    }
+    return e;
+}
+
 // A binary PLY file is streamed a slab (1 MiB) at a time rather than read whole: the same mesh as
 // from the bytes in memory, over several slabs, with values cut by their ends, and the same error
 // where the file is cut short in a later slab.
@@ -176,19 +193,7 @@ TEST(MeshIO, ABinaryPlyFileIsStreamedAsTheSameMeshAsItsBytes) {
     EXPECT_EQ(streamed.mesh.num_faces(), m.num_faces());
     EXPECT_EQ(streamed.mesh.positions[4321].x, double(float(m.positions[4321].x)));  // written as float
     // Cut in the faces, several slabs in: the same error, naming the same face.
-    const std::string cut = bytes.substr(0, bytes.size() - 7);
-    pnsimp::test::write_text(path, cut);
-    std::string from_file, from_memory;
-    try {
-        read_mesh(path);
-    } catch (const Error& e) {
-        from_file = e.what();
-    }
-    try {
-        read_mesh_from_memory(cut, path);
-    } catch (const Error& e) {
-        from_memory = e.what();
-    }
+    const auto [from_file, from_memory] = errors_from_file_and_memory(path, bytes.substr(0, bytes.size() - 7));
     EXPECT_NE(from_file.find("element 'face' 180000 of 180000: file is truncated"), std::string::npos) << from_file;
     EXPECT_EQ(from_file, from_memory);
 }
@@ -217,19 +222,7 @@ TEST(MeshIO, AnObjFileIsStreamedAsTheSameMeshAsItsBytes) {
     EXPECT_GT(seen.back(), 0.8);
     EXPECT_LE(seen.back(), 1.0);
     const std::size_t lines = std::size_t(std::count(bytes.begin(), bytes.end(), '\n'));
-    const std::string bad = bytes + "f 1 2 x\n";
-    pnsimp::test::write_text(path, bad);
-    std::string from_file, from_memory;
-    try {
-        read_mesh(path);
-    } catch (const Error& e) {
-        from_file = e.what();
-    }
-    try {
-        read_mesh_from_memory(bad, path);
-    } catch (const Error& e) {
-        from_memory = e.what();
-    }
+    const auto [from_file, from_memory] = errors_from_file_and_memory(path, bytes + "f 1 2 x\n");
     EXPECT_NE(from_file.find("line " + std::to_string(lines + 1) + ": bad face corner 'x'"), std::string::npos) << from_file;
     EXPECT_EQ(from_file, from_memory);
 }
