@@ -8,8 +8,6 @@
 #include <numeric>
 #include <unordered_map>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include "mesh/topology.h"
