@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <thread>
 #include <type_traits>
 
 #include "pnsimp/errors.h"
@@ -171,8 +173,16 @@ TileFolder::TileFolder(const std::string& parent) {
 }
 
 TileFolder::~TileFolder() {
+    // A runner's task that was cancelled may still be writing its result (a Dask task runs on
+    // once started): a file it makes while the folder is being removed leaves the folder there,
+    // so the removal is tried again until the folder is gone, for up to 2 s. Once it is gone, no
+    // writer can put anything back (write_file_atomically needs the folder).
     std::error_code ec;
-    fs::remove_all(path_, ec);  // nothing to report to: the run's own error, if any, is on its way
+    for (int attempt = 0; attempt < 200; ++attempt) {
+        fs::remove_all(path_, ec);  // nothing to report to: the run's own error, if any, is on its way
+        if (!fs::exists(path_, ec)) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
 }
 
 std::string TileFolder::path(std::size_t index, const char* suffix) const {
