@@ -97,7 +97,7 @@ private:
         if (!in_) return false;
         const std::size_t keep = d_.size() - pos_;
         if (buf_.size() != kStreamSlab) buf_.resize(kStreamSlab);
-        std::memmove(buf_.data(), d_.data() + pos_, keep);
+        if (keep) std::memmove(buf_.data(), d_.data() + pos_, keep);  // (d_ is empty, and null, at first)
         in_->read(buf_.data() + keep, std::streamsize(kStreamSlab - keep));
         base_ += pos_;
         pos_ = 0;
