@@ -279,6 +279,50 @@ TEST(Measure, AnIndexInPartsAnswersAsOneTree) {
     }
 }
 
+// An index that follows a moving mesh gives a new index's answers after each refit: when the
+// points move a little, when they move far, when a face loses its area (the tree is built anew
+// without it) and when the arrays are reallocated. Another index refuses refit().
+TEST(Measure, AFollowingIndexAnswersAsANewOneAfterItsPointsMove) {
+    TriangleMesh m = shapes::torus(48, 24);
+    const TriangleMesh start = m;
+    SurfaceIndex moving = SurfaceIndex::following(m);
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-3.5, 3.5);
+    for (int round = 0; round < 5; ++round) {
+        for (std::size_t v = 0; v < m.positions.size(); ++v) {
+            const Vec3& p = start.positions[v];
+            const double wobble = 1 + 0.05 * std::sin(double(round + 1) * p.x + 3 * p.z);
+            m.positions[v] = round == 3 ? 2.0 * p + Vec3{10, 0, 0} : wobble * p;  // round 3: far away
+        }
+        if (round == 4) {
+            m.positions = std::vector<Vec3>(m.positions);  // other arrays
+            m.positions[m.triangles[7][1]] = m.positions[m.triangles[7][0]];  // face 7 has no area now
+        }
+        moving.refit();
+        const SurfaceIndex fresh(m);
+        const Vec3 shift = round == 3 ? Vec3{10, 0, 0} : Vec3{};
+        for (int i = 0; i < 500; ++i) {
+            const Vec3 q = Vec3{u(rng), u(rng), 0.6 * u(rng)} + shift;
+            const SurfaceIndex::Hit a = fresh.closest(q), b = moving.closest(q);
+            ASSERT_EQ(b.face, a.face) << round << " " << i;
+            ASSERT_EQ(b.point, a.point) << round << " " << i;
+            if (i < 20) {
+                EXPECT_NEAR(b.distance, brute_distance(m, q), 1e-12);
+            }
+            if (round == 4) {
+                ASSERT_NE(b.face, 7u);
+            }
+        }
+    }
+    SurfaceIndex borrowed = SurfaceIndex::borrowing(m);
+    try {
+        borrowed.refit();
+        FAIL() << "refit() of a borrowing index";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    }
+}
+
 TEST(Measure, SameSeedSameReportAndSymmetricCombination) {
     const TriangleMesh a = shapes::torus(16, 10), b = shapes::icosphere(2, 1.2);
     MeasureOptions o = small(30000);

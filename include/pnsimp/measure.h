@@ -35,6 +35,15 @@ public:
     /// and stay unchanged. About 24 bytes per face less.
     static SurfaceIndex borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {},
                                   Tree tree = Tree::Fast);
+    /// An index over `mesh`, borrowed as borrowing() does, whose tree can follow the mesh's
+    /// positions as they move: see refit(). Its tree is Embree's two-level one.
+    static SurfaceIndex following(const TriangleMesh& mesh, const std::function<bool(double)>& progress = {});
+    /// For an index made by following(), after the mesh's positions moved in place (the same
+    /// triangles, in the same arrays): the tree's boxes are fitted to them again, several times
+    /// faster than a new build, and the answers are those of a new index. Where the arrays were
+    /// reallocated or a face gained or lost its area, it is built anew instead. Throws
+    /// Error(InvalidArgument) for another index, and otherwise as the constructor does.
+    void refit(const std::function<bool(double)>& progress = {});
     ~SurfaceIndex();
     SurfaceIndex(SurfaceIndex&&) noexcept;
     SurfaceIndex& operator=(SurfaceIndex&&) noexcept;
@@ -55,7 +64,7 @@ public:
 
 private:
     SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow,
-                 std::size_t part_faces);
+                 std::size_t part_faces, bool follows);
     friend SurfaceIndex surface_index_in_parts(const TriangleMesh&, std::size_t, SurfaceIndex::Tree);  // tests' access
     struct Impl;
     std::unique_ptr<Impl> impl_;

@@ -458,10 +458,9 @@ private:
         tail_.assign(n, 1.0);
         evaluate();  // fills forward_distance_ (the weights are still 1) and tess_ at check_factor
         std::vector<double> rev_d(original_.num_vertices(), 0.0);
-        if (!tess_.triangles.empty()) {
-            const SurfaceIndex tess_index(tess_, o_.check.progress);
+        if (tess_index_) {  // evaluate() left it on tess_
             parallel_ranges_in_slabs(rev_d.size(), o_.threads, 256, 16 * kSlab, [&] { checkpoint(); }, [&](std::size_t b, std::size_t e) {
-                for (std::size_t v = b; v < e; ++v) rev_d[v] = tess_index.closest(original_.positions[v]).distance;
+                for (std::size_t v = b; v < e; ++v) rev_d[v] = tess_index_->closest(original_.positions[v]).distance;
             });
         }
         double d_max = 0;
@@ -538,14 +537,18 @@ private:
                 for (std::size_t g = 0; g < G; ++g) tess.positions[i * G + g] = pn.position(tess_param_[g][1], tess_param_[g][2]);
             }
         });
-        std::optional<SurfaceIndex> index;
+        // The tessellation's connectivity is fixed and its points move a little per step: its
+        // tree is refitted rather than built again (the answers are the same).
         try {
-            index.emplace(tess, o_.check.progress);
+            if (tess_index_) tess_index_->refit(o_.check.progress);
+            else tess_index_.emplace(SurfaceIndex::following(tess, o_.check.progress));
         } catch (const Error& e) {  // no triangle with area: nothing to pull toward
+            tess_index_.reset();
             if (e.kind() != ErrorKind::InvalidMesh) throw;  // a cancel stops the fit
             rev_start_.clear();
             return 0;
         }
+        const SurfaceIndex* index = &*tess_index_;
         const bool warm = rev_tri_.size() == rev_.size();
         rev_tri_.resize(rev_.size());
         rev_lambda_.resize(rev_.size());
@@ -692,6 +695,7 @@ private:
     std::vector<std::array<double, 3>> tess_param_;
     std::vector<std::array<std::uint32_t, 3>> tess_tri_;
     TriangleMesh tess_;
+    std::optional<SurfaceIndex> tess_index_;  // follows tess_ (declared after it: it goes first)
     std::vector<std::uint32_t> rev_tri_;
     std::vector<std::array<double, 3>> rev_lambda_;
     std::vector<Vec3> rev_dir_;

@@ -46,6 +46,7 @@ struct Part {
     const std::uint32_t* ids = nullptr;
     std::size_t count = 0;
     RTCScene scene = nullptr;
+    unsigned geometry_id = 0;
     RTCBounds box{};
     std::uint32_t face(std::uint32_t prim) const { return ids ? ids[prim] : prim; }
 };
@@ -143,6 +144,8 @@ struct SurfaceIndex::Impl {
     std::vector<std::uint32_t> ids;  // the parts' faces, part after part; empty: one part of every face
     std::vector<Part> parts;
     std::size_t faces = 0;       // of the mesh given
+    const TriangleMesh* followed = nullptr;  // following(): the mesh, and its faces with area when built
+    std::vector<std::uint32_t> area_ids;
     RTCDevice device = nullptr;  // one per index: no state shared between indexes
 
     ~Impl() {
@@ -194,31 +197,63 @@ struct SurfaceIndex::Impl {
 };
 
 SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree)
-    : SurfaceIndex(mesh, progress, tree, false, kPartFaces) {}
+    : SurfaceIndex(mesh, progress, tree, false, kPartFaces, false) {}
 
 SurfaceIndex SurfaceIndex::borrowing(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree) {
-    return SurfaceIndex(mesh, progress, tree, true, kPartFaces);
+    return SurfaceIndex(mesh, progress, tree, true, kPartFaces, false);
 }
 
 SurfaceIndex surface_index_in_parts(const TriangleMesh& mesh, std::size_t part_faces, SurfaceIndex::Tree tree) {
-    return SurfaceIndex(mesh, {}, tree, false, part_faces);
+    return SurfaceIndex(mesh, {}, tree, false, part_faces, false);
 }
 
-SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow,
-                           std::size_t part_faces)
-    : impl_(std::make_unique<Impl>()) {
-    auto& I = *impl_;
-    I.faces = mesh.num_faces();
-    const auto has_area = [&](const Triangle& t) {
-        const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-        return squared_norm(cross(b - a, c - a)) != 0;
-    };
-    std::size_t with_area = 0;
-    for (const Triangle& t : mesh.triangles) with_area += has_area(t);
-    if (with_area == 0) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
+namespace {
+
+bool has_area(const TriangleMesh& mesh, const Triangle& t) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    return squared_norm(cross(b - a, c - a)) != 0;
+}
+
+// The faces with area, increasing; empty when every face has area.
+std::vector<std::uint32_t> faces_with_area(const TriangleMesh& mesh, std::size_t& with_area) {
+    with_area = 0;
+    for (const Triangle& t : mesh.triangles) with_area += has_area(mesh, t);
+    std::vector<std::uint32_t> ids;
+    if (with_area == mesh.triangles.size()) return ids;
+    ids.reserve(with_area);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+        if (has_area(mesh, mesh.triangles[f])) ids.push_back(std::uint32_t(f));
+    return ids;
+}
+
+void check_float_range(const TriangleMesh& mesh) {
     for (const Vec3& p : mesh.positions)
         if (!(std::abs(p.x) < 1e38 && std::abs(p.y) < 1e38 && std::abs(p.z) < 1e38))
             throw Error(ErrorKind::InvalidMesh, "measure: a coordinate is beyond float range (the index's boxes are float)");
+}
+
+// Commits part P's scene (its first build, or a refit) and reads its box back.
+void commit(RTCDevice device, Part& P, BuildMonitor& monitor, const std::function<bool(double)>& progress) {
+    if (progress) rtcSetSceneProgressMonitorFunction(P.scene, BuildMonitor::call, &monitor);
+    rtcCommitScene(P.scene);
+    if (monitor.thrown) std::rethrow_exception(monitor.thrown);
+    if (monitor.cancelled) throw Error(ErrorKind::Cancelled, "closest-point index build cancelled");
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE) embree_failed(device, "building the tree");
+    if (progress) rtcSetSceneProgressMonitorFunction(P.scene, nullptr, nullptr);  // the monitor is local
+    rtcGetSceneBounds(P.scene, &P.box);
+}
+
+}  // namespace
+
+SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(double)>& progress, Tree tree, bool borrow,
+                           std::size_t part_faces, bool follows)
+    : impl_(std::make_unique<Impl>()) {
+    auto& I = *impl_;
+    I.faces = mesh.num_faces();
+    std::size_t with_area = 0;
+    std::vector<std::uint32_t> area_ids = faces_with_area(mesh, with_area);
+    if (with_area == 0) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
+    check_float_range(mesh);
     if (!borrow) I.own_pos = mesh.positions, I.own_tri = mesh.triangles;
     const Vec3* pos = borrow ? mesh.positions.data() : I.own_pos.data();
     const Triangle* tri = borrow ? mesh.triangles.data() : I.own_tri.data();
@@ -232,17 +267,19 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
             const std::uint32_t b = plan.start[t], e = plan.start[t + 1];
             plan.start[t] = std::uint32_t(kept);
             for (std::uint32_t i = b; i < e; ++i)
-                if (has_area(mesh.triangles[plan.faces[i]])) plan.faces[kept++] = plan.faces[i];
+                if (has_area(mesh, mesh.triangles[plan.faces[i]])) plan.faces[kept++] = plan.faces[i];
         }
         plan.start.back() = std::uint32_t(kept);
         plan.faces.resize(kept);
         plan.faces.shrink_to_fit();
         I.ids = std::move(plan.faces);
         start = std::move(plan.start);
-    } else if (with_area < mesh.triangles.size()) {
-        I.ids.reserve(with_area);
-        for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-            if (has_area(mesh.triangles[f])) I.ids.push_back(std::uint32_t(f));
+    } else {
+        I.ids = follows ? area_ids : std::move(area_ids);
+    }
+    if (follows) {
+        I.followed = &mesh;
+        I.area_ids = std::move(area_ids);
     }
     I.device = rtcNewDevice(nullptr);
     if (!I.device) embree_failed(nullptr, "creating a device");
@@ -258,28 +295,53 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
         // Queries dominate: the better tree pays, unless memory is short. For this user geometry
         // the Morton build keeps about a third of the high-quality build's memory, and needs
         // about half of its peak while building (docs/performance.md#memory-on-large-inputs).
-        rtcSetSceneBuildQuality(P.scene, tree == Tree::Fast ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
+        // A tree that follows moving points is Embree's two-level one, whose per-geometry tree
+        // can be refitted (Embree takes a geometry's own build quality only in that mode).
+        rtcSetSceneBuildQuality(P.scene, tree == Tree::Fast && !follows ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
         // A smaller tree (the default run's peak is in its fit, where this tree is the largest
         // part), at the same query speed on this machine (docs/performance.md, "A compact
-        // closest-point tree").
-        rtcSetSceneFlags(P.scene, RTC_SCENE_FLAG_COMPACT);
+        // closest-point tree"). A following tree is also dynamic, which Embree's refit needs to
+        // be quicker than a new build (docs/performance.md#a-tree-that-follows-the-fit).
+        rtcSetSceneFlags(P.scene, follows ? RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_COMPACT);
         RTCGeometry g = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
         if (!g) embree_failed(I.device, "creating the geometry");
+        if (follows) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
         rtcSetGeometryUserPrimitiveCount(g, unsigned(P.count));
         rtcSetGeometryUserData(g, &P);
         rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
         rtcSetGeometryPointQueryFunction(g, visit);
         rtcCommitGeometry(g);
-        rtcAttachGeometry(P.scene, g);
+        P.geometry_id = rtcAttachGeometry(P.scene, g);
         rtcReleaseGeometry(g);
         monitor.done = double(start[k]) / double(with_area), monitor.share = double(P.count) / double(with_area);
-        if (progress) rtcSetSceneProgressMonitorFunction(P.scene, BuildMonitor::call, &monitor);
-        rtcCommitScene(P.scene);
-        if (monitor.thrown) std::rethrow_exception(monitor.thrown);
-        if (monitor.cancelled) throw Error(ErrorKind::Cancelled, "closest-point index build cancelled");
-        if (rtcGetDeviceError(I.device) != RTC_ERROR_NONE) embree_failed(I.device, "building the tree");
-        if (progress) rtcSetSceneProgressMonitorFunction(P.scene, nullptr, nullptr);  // the monitor is local
-        rtcGetSceneBounds(P.scene, &P.box);
+        commit(I.device, P, monitor, progress);
+    }
+}
+
+SurfaceIndex SurfaceIndex::following(const TriangleMesh& mesh, const std::function<bool(double)>& progress) {
+    return SurfaceIndex(mesh, progress, Tree::Fast, true, kPartFaces, true);
+}
+
+void SurfaceIndex::refit(const std::function<bool(double)>& progress) {
+    auto& I = *impl_;
+    if (!I.followed) throw Error(ErrorKind::InvalidArgument, "measure: refit() is for an index made by SurfaceIndex::following()");
+    const TriangleMesh& mesh = *I.followed;
+    std::size_t with_area = 0;
+    const bool same_arrays = mesh.num_faces() == I.faces && !I.parts.empty() && I.parts[0].pos == mesh.positions.data() &&
+                             I.parts[0].tri == mesh.triangles.data();
+    // The tree holds the faces with area: where that set changed, or the arrays moved, it is
+    // built again (and the parts' plan with it).
+    if (!same_arrays || faces_with_area(mesh, with_area) != I.area_ids || with_area == 0) {
+        *this = following(mesh, progress);
+        return;
+    }
+    check_float_range(mesh);
+    BuildMonitor monitor(progress);
+    for (std::size_t k = 0; k < I.parts.size(); ++k) {
+        Part& P = I.parts[k];
+        rtcCommitGeometry(rtcGetGeometry(P.scene, P.geometry_id));
+        monitor.done = double(k) / double(I.parts.size()), monitor.share = 1.0 / double(I.parts.size());
+        commit(I.device, P, monitor, progress);
     }
 }
 

@@ -28,7 +28,7 @@ constexpr std::array<double, 5> kAnchorFaces = {1e5, 871414, 1e6, 4e6, 16e6};
 struct Peaks {
     std::array<double, 5> mib;
 };
-constexpr Peaks kPnFast{{111.0, 235.1, 240.5, 553.9, 2005.8}}, kPnSmall{{110.9, 224.5, 240.5, 406.7, 1224.6}},
+constexpr Peaks kPnFast{{111.0, 241.2, 240.5, 553.9, 2005.8}}, kPnSmall{{110.9, 224.5, 240.5, 406.7, 1224.6}},
     kQemFast{{82.8, 171.6, 189.7, 495.1, 1711.5}}, kQemSmall{{82.8, 141.3, 145.1, 317.7, 1095.9}},
     kQemNoIndex{{82.3, 141.4, 144.9, 317.7, 1095.8}};
 
