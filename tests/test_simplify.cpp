@@ -837,6 +837,47 @@ std::pair<SimplifyResult, SimplifyResult> default_and_flat_qem(const TriangleMes
     return {std::move(r), simplify(in, o)};
 }
 
+// Below two tiles' worth of faces, flat QEM's own output is collapsed beside the first collapses
+// on a thread of its own; on one thread it comes after them. The run is the same either way: the
+// same mesh, the same stages in the same order, the same choice. A cancel during the first
+// collapses stops the run with both.
+TEST(Simplify, TheFlatCollapsesBesideTheFirstOnesChangeNothingButTheTime) {
+    const TriangleMesh cube = shapes::cube_grid(10, 2.0);  // the candidates run: flat QEM is exact
+    SimplifyOptions o;
+    o.target_faces = 12;
+    o.threads = 1;
+    const SimplifyResult after = simplify(cube, o);
+    o.threads = 2;
+    const SimplifyResult beside = simplify(cube, o);
+    ASSERT_TRUE(after.report.candidates_tried);
+    EXPECT_EQ(beside.mesh.positions, after.mesh.positions);
+    EXPECT_EQ(beside.mesh.triangles, after.mesh.triangles);
+    EXPECT_EQ(beside.mesh.normals, after.mesh.normals);
+    EXPECT_EQ(beside.report.trial_kept, after.report.trial_kept);
+    EXPECT_EQ(beside.report.measured_rms, after.report.measured_rms);
+    ASSERT_EQ(beside.report.stages.size(), after.report.stages.size());
+    for (std::size_t i = 0; i < after.report.stages.size(); ++i) {
+        EXPECT_EQ(beside.report.stages[i].name, after.report.stages[i].name) << i;
+        EXPECT_EQ(beside.report.stages[i].candidate, after.report.stages[i].candidate) << i;
+        EXPECT_EQ(beside.report.stages[i].kept, after.report.stages[i].kept) << i;
+    }
+    const TriangleMesh torus = shapes::torus(200, 100);
+    o.target_faces = 400;
+    int cancels = 0;
+    o.progress = [&](double f) {
+        const bool in_collapses = f > 0 && f < 1;
+        cancels += in_collapses;
+        return !in_collapses;
+    };
+    try {
+        simplify(torus, o);
+        FAIL() << "not cancelled";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Cancelled) << e.what();
+    }
+    EXPECT_EQ(cancels, 1);
+}
+
 }  // namespace
 
 // A CAD part: a cube of 16 × 16 squares per side. Flat QEM is exact on it, the PN metric's base

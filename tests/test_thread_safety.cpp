@@ -1,6 +1,7 @@
 // The library called from several threads at once: the outputs must be the serial ones, bit
 // for bit. The suite runs this under ThreadSanitizer too (scripts/run-tests.sh).
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <thread>
 #include <vector>
@@ -37,6 +38,25 @@ TEST(ThreadSafety, TilesOnTwoThreadsEqualOneThreadsRun) {
     EXPECT_EQ(one.positions, two.positions);
     EXPECT_EQ(one.triangles, two.triangles);
     EXPECT_EQ(one.normals, two.normals);
+}
+
+TEST(ThreadSafety, FlatCollapsesBesideTheFirstOnesEqualThemAfter) {
+    // The default on a small faceted part: flat QEM's own output is collapsed on a second thread
+    // beside the PN collapses (two threads), or after them (one); the candidates then use it.
+    // TBB's own workers stay out (ThreadSanitizer cannot see their hand-overs inside libtbb):
+    // the run's loops run on the thread that calls them, and the second thread is pnsimp's own.
+    const tbb::global_control one_worker(tbb::global_control::max_allowed_parallelism, 1);
+    const TriangleMesh cube = shapes::cube_grid(10, 2.0);
+    SimplifyOptions o;
+    o.target_faces = 12;
+    o.measure = false;
+    o.threads = 1;
+    const SimplifyResult after = simplify(cube, o);
+    o.threads = 2;
+    const SimplifyResult beside = simplify(cube, o);
+    EXPECT_TRUE(beside.report.candidates_tried);
+    EXPECT_EQ(beside.mesh.positions, after.mesh.positions);
+    EXPECT_EQ(beside.mesh.triangles, after.mesh.triangles);
 }
 
 TEST(ThreadSafety, ConcurrentCallsOnDifferentMeshesEqualSerialOnes) {

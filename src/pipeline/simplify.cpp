@@ -3,10 +3,15 @@
 // flat patches, Quality::Best's candidates and the choice or the error-bounded search, the
 // Hausdorff pass, the measurement, and the output in the input's coordinates.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <future>
 #include <optional>
+#include <system_error>
 
 #include "attributes/attribute_transfer.h"
+#include "collapse/engine.h"
 #include "pipeline/candidates.h"
 #include "pipeline/config.h"
 #include "pipeline/error_bound.h"
@@ -209,6 +214,75 @@ void describe_method(const Config& c, SimplifyReport& r) {
     r.max_error = c.max_error;
 }
 
+// The first collapses (the run's metric, to the targets), and flat QEM's own output where the
+// adaptive default will want it (its base is fitted). An input too small for tiles collapses on
+// one thread, so flat QEM's collapses run beside it, on a thread of their own: they read the
+// input as the first collapses do, and see only the stop of a cancel (their progress does not
+// call the caller's, which may be Python's and is called from this thread alone). Their stage is
+// reported after the first collapses', as when they ran after them. On return ctx.progress is
+// held at 1: every later stage reports 1 (and sees a cancel).
+struct FirstCollapses {
+    CollapseResult run;
+    bool adaptive = false;  ///< the adaptive default, whose base is fitted
+    Candidate flat_own;     ///< flat QEM's own output where adaptive, else empty
+};
+
+FirstCollapses first_collapses(Prepared& p, const Config& c, const Targets& targets, bool bounded, bool release, RunContext& ctx,
+                               SimplifyReport& rep) {
+    std::atomic<bool> stop_beside{false};
+    std::vector<StageReport> beside_stages;
+    RunContext beside = ctx.with_config(c);
+    beside.stages = &beside_stages;
+    beside.progress = [&stop_beside](double) { return !stop_beside.load(std::memory_order_relaxed); };
+    std::future<Candidate> flat_beside;
+    const std::size_t expected_faces = targets.faces ? targets.faces : 2 * targets.vertices;
+    // Only where the budget counts the candidates' engine (which the second engine stays within).
+    if (c.adaptive && c.adaptive_candidates && !release && !bounded && c.threads != 1 && rep.input_faces < 2 * kFacesPerTile &&
+        ctx.fit.fits(expected_faces)) {
+        try {
+            flat_beside = std::async(std::launch::async, [&] { return flat_collapses(p.work, targets, rep.input_faces, beside); });
+        } catch (const std::system_error&) {  // no thread to be had: it runs after the first collapses
+        }
+    }
+    const auto stop_and_wait = [&] {
+        stop_beside = true;
+        if (flat_beside.valid()) flat_beside.wait();
+    };
+    FirstCollapses r;
+    try {
+        r.run = collapse_stage(c.collapse == Metric::PN ? "pn" : "qem", p.work, std::move(p.normals), std::move(p.weights), c.collapse,
+                               c.crease_angle_deg, targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
+    } catch (...) {
+        stop_and_wait();
+        throw;
+    }
+    rep.stop = r.run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
+    if (c.progress) {  // the collapses are done: every later stage reports 1 (and sees a cancel)
+        ctx.progress = progress_held_at(c.progress, 1.0);
+        ctx.fit.check.progress = ctx.flat.check.progress = ctx.progress;
+    }
+    // Flat QEM's output is collapsed before the input's index is built (by the caller): its engine
+    // beside the index was the default's peak on large inputs.
+    r.adaptive = c.adaptive && ctx.fit.fits(r.run.mesh.num_faces());  // as place_base's fit will decide
+    if (flat_beside.valid()) {
+        try {
+            while (flat_beside.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready)
+                report_progress(ctx.progress, 1.0, "simplification");
+        } catch (...) {
+            stop_and_wait();
+            throw;
+        }
+        Candidate flat = flat_beside.get();
+        if (r.adaptive) {
+            r.flat_own = std::move(flat);
+            rep.stages.insert(rep.stages.end(), beside_stages.begin(), beside_stages.end());
+        }
+    } else if (r.adaptive) {
+        r.flat_own = flat_collapses(p.work, targets, rep.input_faces, ctx);
+    }
+    return r;
+}
+
 }  // namespace
 
 SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
@@ -260,17 +334,10 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     // replay: it goes once the engine has its own (a third of flat QEM's peak memory is copies).
     const bool release = !c.reference && !c.surface && !bounded && !c.measure;
     const Targets targets = resolved_targets(c, rep.input_faces);
-    CollapseResult run = collapse_stage(c.collapse == Metric::PN ? "pn" : "qem", p.work, std::move(p.normals), std::move(p.weights), c.collapse, c.crease_angle_deg,
-                                        targets, rep.input_faces, bounded, ctx, release ? &p.work : nullptr);
-    rep.stop = run.stats.stop == EngineStop::Target ? StopReason::Target : StopReason::NoLegalCollapse;
-    if (c.progress) {  // the collapses are done: every later stage reports 1 (and sees a cancel)
-        ctx.progress = progress_held_at(c.progress, 1.0);
-        ctx.fit.check.progress = ctx.flat.check.progress = ctx.progress;
-    }
-    // The adaptive default's flat QEM output is collapsed now, before the index, for the same
-    // reason: its engine beside the index was the default's peak on large inputs.
-    const bool adaptive = c.adaptive && ctx.fit.fits(run.mesh.num_faces());  // as place_base's fit will decide
-    Candidate flat_own = adaptive ? flat_collapses(p.work, targets, rep.input_faces, ctx) : Candidate{};
+    FirstCollapses first = first_collapses(p, c, targets, bounded, release, ctx, rep);
+    CollapseResult& run = first.run;
+    Candidate& flat_own = first.flat_own;
+    const bool adaptive = first.adaptive;
     // The engine is gone: its mesh goes before the spatial index is built (the two would
     // otherwise share the peak).
     std::optional<SurfaceIndex> index;
