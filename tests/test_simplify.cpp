@@ -842,13 +842,7 @@ std::pair<SimplifyResult, SimplifyResult> default_and_flat_qem(const TriangleMes
 // same mesh, the same stages in the same order, the same choice. A cancel during the first
 // collapses stops the run with both.
 TEST(Simplify, TheFlatCollapsesBesideTheFirstOnesChangeNothingButTheTime) {
-    const TriangleMesh cube = shapes::cube_grid(10, 2.0);  // the candidates run: flat QEM is exact
-    SimplifyOptions o;
-    o.target_faces = 12;
-    o.threads = 1;
-    const SimplifyResult after = simplify(cube, o);
-    o.threads = 2;
-    const SimplifyResult beside = simplify(cube, o);
+    const auto [after, beside] = test::cube_on_one_and_two_threads(true);
     ASSERT_TRUE(after.report.candidates_tried);
     EXPECT_EQ(beside.mesh.positions, after.mesh.positions);
     EXPECT_EQ(beside.mesh.triangles, after.mesh.triangles);
@@ -862,7 +856,9 @@ TEST(Simplify, TheFlatCollapsesBesideTheFirstOnesChangeNothingButTheTime) {
         EXPECT_EQ(beside.report.stages[i].kept, after.report.stages[i].kept) << i;
     }
     const TriangleMesh torus = shapes::torus(200, 100);
+    SimplifyOptions o;
     o.target_faces = 400;
+    o.threads = 2;
     int cancels = 0;
     o.progress = [&](double f) {
         const bool in_collapses = f > 0 && f < 1;

@@ -46,14 +46,7 @@ TEST(ThreadSafety, FlatCollapsesBesideTheFirstOnesEqualThemAfter) {
     // TBB's own workers stay out (ThreadSanitizer cannot see their hand-overs inside libtbb):
     // the run's loops run on the thread that calls them, and the second thread is pnsimp's own.
     const tbb::global_control one_worker(tbb::global_control::max_allowed_parallelism, 1);
-    const TriangleMesh cube = shapes::cube_grid(10, 2.0);
-    SimplifyOptions o;
-    o.target_faces = 12;
-    o.measure = false;
-    o.threads = 1;
-    const SimplifyResult after = simplify(cube, o);
-    o.threads = 2;
-    const SimplifyResult beside = simplify(cube, o);
+    const auto [after, beside] = test::cube_on_one_and_two_threads(false);
     EXPECT_TRUE(beside.report.candidates_tried);
     EXPECT_EQ(beside.mesh.positions, after.mesh.positions);
     EXPECT_EQ(beside.mesh.triangles, after.mesh.triangles);

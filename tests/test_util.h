@@ -53,6 +53,24 @@ inline SimplifyResult simplify(TriangleMesh&& m, const TestOptions& o) {
                     : pnsimp::simplify(std::move(m), static_cast<const SimplifyOptions&>(o));
 }
 
+/// The default on a small faceted part (a cube of 10 × 10 squares a side, to 12 faces: flat QEM is
+/// exact there, so the candidates run), on one thread, where flat QEM's own collapses follow the
+/// first ones, and on two, where they run beside them.
+struct OneAndTwoThreads {
+    SimplifyResult one, two;
+};
+inline OneAndTwoThreads cube_on_one_and_two_threads(bool measure) {
+    const TriangleMesh cube = shapes::cube_grid(10, 2.0);
+    SimplifyOptions o;
+    o.target_faces = 12;
+    o.measure = measure;
+    o.threads = 1;
+    OneAndTwoThreads r{simplify(cube, o), {}};
+    o.threads = 2;
+    r.two = simplify(cube, o);
+    return r;
+}
+
 /// The report's figures of candidate `name` (rms, max 0: not among the candidates or not measured).
 inline SimplifyReport::CandidateReport candidate(const SimplifyReport& s, const std::string& name) {
     for (const auto& c : s.candidates)
