@@ -10,6 +10,8 @@
 #include <optional>
 #include <system_error>
 
+#include <tbb/task_arena.h>
+
 #include "attributes/attribute_transfer.h"
 #include "collapse/engine.h"
 #include "pipeline/candidates.h"
@@ -236,8 +238,9 @@ FirstCollapses first_collapses(Prepared& p, const Config& c, const Targets& targ
     beside.progress = [&stop_beside](double) { return !stop_beside.load(std::memory_order_relaxed); };
     std::future<Candidate> flat_beside;
     const std::size_t expected_faces = targets.faces ? targets.faces : 2 * targets.vertices;
+    const int cores = c.threads > 0 ? c.threads : tbb::this_task_arena::max_concurrency();
     // Only where the budget counts the candidates' engine (which the second engine stays within).
-    if (c.adaptive && c.adaptive_candidates && !release && !bounded && c.threads != 1 && rep.input_faces < 2 * kFacesPerTile &&
+    if (c.adaptive && c.adaptive_candidates && !release && !bounded && cores > 1 && rep.input_faces < 2 * kFacesPerTile &&
         ctx.fit.fits(expected_faces)) {
         try {
             flat_beside = std::async(std::launch::async, [&] { return flat_collapses(p.work, targets, rep.input_faces, beside); });
