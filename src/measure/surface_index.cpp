@@ -214,10 +214,14 @@ bool has_area(const TriangleMesh& mesh, const Triangle& t) {
     return squared_norm(cross(b - a, c - a)) != 0;
 }
 
-// The faces with area, increasing; empty when every face has area.
-std::vector<std::uint32_t> faces_with_area(const TriangleMesh& mesh, std::size_t& with_area) {
-    with_area = 0;
-    for (const Triangle& t : mesh.triangles) with_area += has_area(mesh, t);
+std::size_t count_with_area(const TriangleMesh& mesh) {
+    std::size_t n = 0;
+    for (const Triangle& t : mesh.triangles) n += has_area(mesh, t);
+    return n;
+}
+
+// The faces with area (`with_area` of them), increasing; empty when every face has area.
+std::vector<std::uint32_t> faces_with_area(const TriangleMesh& mesh, std::size_t with_area) {
     std::vector<std::uint32_t> ids;
     if (with_area == mesh.triangles.size()) return ids;
     ids.reserve(with_area);
@@ -250,8 +254,7 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
     : impl_(std::make_unique<Impl>()) {
     auto& I = *impl_;
     I.faces = mesh.num_faces();
-    std::size_t with_area = 0;
-    std::vector<std::uint32_t> area_ids = faces_with_area(mesh, with_area);
+    const std::size_t with_area = count_with_area(mesh);
     if (with_area == 0) throw Error(ErrorKind::InvalidMesh, "measure: the mesh has no triangle with positive area");
     check_float_range(mesh);
     if (!borrow) I.own_pos = mesh.positions, I.own_tri = mesh.triangles;
@@ -275,11 +278,11 @@ SurfaceIndex::SurfaceIndex(const TriangleMesh& mesh, const std::function<bool(do
         I.ids = std::move(plan.faces);
         start = std::move(plan.start);
     } else {
-        I.ids = follows ? area_ids : std::move(area_ids);
+        I.ids = faces_with_area(mesh, with_area);
     }
     if (follows) {
         I.followed = &mesh;
-        I.area_ids = std::move(area_ids);
+        I.area_ids = nparts > 1 ? faces_with_area(mesh, with_area) : I.ids;
     }
     I.device = rtcNewDevice(nullptr);
     if (!I.device) embree_failed(nullptr, "creating a device");
@@ -326,12 +329,12 @@ void SurfaceIndex::refit(const std::function<bool(double)>& progress) {
     auto& I = *impl_;
     if (!I.followed) throw Error(ErrorKind::InvalidArgument, "measure: refit() is for an index made by SurfaceIndex::following()");
     const TriangleMesh& mesh = *I.followed;
-    std::size_t with_area = 0;
     const bool same_arrays = mesh.num_faces() == I.faces && !I.parts.empty() && I.parts[0].pos == mesh.positions.data() &&
                              I.parts[0].tri == mesh.triangles.data();
     // The tree holds the faces with area: where that set changed, or the arrays moved, it is
     // built again (and the parts' plan with it).
-    if (!same_arrays || faces_with_area(mesh, with_area) != I.area_ids || with_area == 0) {
+    const std::size_t with_area = same_arrays ? count_with_area(mesh) : 0;
+    if (with_area == 0 || faces_with_area(mesh, with_area) != I.area_ids) {
         *this = following(mesh, progress);
         return;
     }
