@@ -1,11 +1,13 @@
 // Readers and writers: round trips, polygon handling, and refusal of bad input (library and CLI).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <vector>
 
+#include "io/gzip.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 #include "pnsimp/mesh.h"
@@ -227,6 +229,55 @@ TEST(MeshIO, AnObjFileIsStreamedAsTheSameMeshAsItsBytes) {
     EXPECT_EQ(from_file, from_memory);
 }
 
+// A .gz of a binary PLY or an OBJ is streamed too (zlib's gzread, a slab at a time), never inflated
+// whole: the same mesh as from its inflated bytes, over several slabs, from two concatenated gzip
+// members as from one, with progress rising over the whole file.
+TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
+    TempDir tmp;
+    // Files of 7 and 11 MB: more slabs than a whole read asks about.
+    for (const auto& [ext, n] : {std::pair<std::string, int>{".ply", 400}, {".obj", 200}}) {
+        SCOPED_TRACE(ext);
+        TriangleMesh m = shapes::torus(n, n, 1.0, 0.3);
+        for (const Vec3& p : m.positions) m.uvs.push_back({p.x, p.z});
+        const std::string plain = tmp.file("big" + ext), path = plain + ".gz";
+        write_mesh(plain, m);
+        const std::string bytes = pnsimp::test::read_text(plain);
+        ASSERT_GT(bytes.size(), std::size_t(7) << 20);
+        const ReadResult whole = read_mesh_from_memory(bytes, plain);
+        const std::size_t cut = bytes.size() / 3;  // inside a record, so the second member goes on from its middle
+        for (const std::string& gz : {io::gzip(bytes), io::gzip(bytes.substr(0, cut)) + io::gzip(bytes.substr(cut))}) {
+            pnsimp::test::write_text(path, gz);
+            std::vector<double> seen;
+            const ReadResult r = read_mesh(path, [&](double f) { return seen.push_back(f), true; });
+            EXPECT_TRUE(r.report.compressed);
+            EXPECT_EQ(r.report.format, whole.report.format);
+            EXPECT_EQ(r.report.dropped, whole.report.dropped);
+            EXPECT_TRUE(r.mesh.positions == whole.mesh.positions);
+            EXPECT_TRUE(r.mesh.normals == whole.mesh.normals);
+            EXPECT_TRUE(r.mesh.uvs == whole.mesh.uvs);
+            EXPECT_TRUE(r.mesh.triangles == whole.mesh.triangles);
+            EXPECT_EQ(r.mesh.num_faces(), m.num_faces());
+            // The pass that finds the inflated length asks at 0 once a slab (1 MiB), then the read
+            // gives the fraction parsed.
+            const std::size_t zeros = std::size_t(std::find_if(seen.begin(), seen.end(), [](double f) { return f > 0; }) - seen.begin());
+            EXPECT_GE(zeros, bytes.size() >> 20);
+            for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k], seen[k - 1]);
+            EXPECT_GT(seen.back(), 0.8);
+            EXPECT_LE(seen.back(), 1.0);
+        }
+        // A cancel while the inflated length is found (the third call), and one halfway through.
+        for (const bool early : {true, false}) {
+            int calls = 0;
+            try {
+                read_mesh(path, [&](double f) { return early ? ++calls < 3 : f < 0.5; });
+                ADD_FAILURE() << "not cancelled";
+            } catch (const Error& e) {
+                EXPECT_EQ(e.kind(), ErrorKind::Cancelled);
+            }
+        }
+    }
+}
+
 TEST(MeshIO, GltfNodeTransformsAreApplied) {
     TempDir tmp;
     // A triangle in a buffer, instanced by a node translated by (10, 0, 0) and scaled by 2.
@@ -328,6 +379,9 @@ std::vector<BadCase> bad_cases() {
     const std::string glb_body = u32(std::uint32_t(glb_json.size())) + "JSON" + glb_json + u32(8) + std::string("BIN\0", 4) +
                                  std::string(8, '\0');
     const std::string glb_empty_buffer = "glTF" + u32(2) + u32(std::uint32_t(12 + glb_body.size())) + glb_body;
+    const std::string triangle_gz = io::gzip("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    std::string wrong_check = triangle_gz;
+    wrong_check[wrong_check.size() - 8] ^= 1;  // the trailer's CRC-32
     return {
         {"malformed.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n", "line 2"},
         {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "NaN"},
@@ -350,6 +404,11 @@ std::vector<BadCase> bad_cases() {
         {"bad.gltf", "{ this is not json", "bad.gltf"},
         {"emptybuffer.glb", glb_empty_buffer, "malformed glTF"},
         {"bad.obj.gz", "not gzip data at all", "gzip"},
+        {"bad.ply.gz", "not gzip data at all", "gzip"},
+        {"cut.obj.gz", triangle_gz.substr(0, triangle_gz.size() - 6), "gzip stream is truncated"},
+        {"check.obj.gz", wrong_check, "gzip: incorrect data check"},
+        {"huge.ply.gz", io::gzip(ply_huge), "more than the file's 100 data bytes"},
+        {"truncated.ply.gz", io::gzip(ply_trunc), "truncated"},
         {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
         // Found by fuzzing: an index far outside any integer type (was undefined behaviour while
         // formatting the message).

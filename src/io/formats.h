@@ -1,12 +1,12 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
-// Readers take the whole (decompressed) file in memory, except that binary PLY and OBJ files are
-// streamed;
-// writers return the file's bytes.
+// Readers take the whole (decompressed) file in memory, except that binary PLY and OBJ files, and
+// their .gz, are streamed; writers return the file's bytes.
 #pragma once
 #include <array>
 #include <cctype>
 #include <filesystem>
 #include <functional>
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,12 +33,20 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
                     const ReadProgress& progress = {});
 /// The OBJ file at `path`, read a slab of whole lines at a time rather than held whole.
 ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress = {});
+/// The same from a stream of `total` bytes (a .gz file's inflated bytes), named `source`.
+ReadResult read_obj_stream(std::istream& in, std::size_t total, const std::string& source, const std::string& base_dir,
+                           const ReadProgress& progress = {});
 ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 /// The binary PLY file at `path`, its body streamed a slab at a time rather than held whole
 /// beside the mesh; nullopt for an ASCII PLY, or a header that does not parse, which the caller
 /// reads whole (and whose errors it reports).
 std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress = {});
+/// The same from a stream at its start, named `source`; `size()` gives the stream's length in
+/// bytes, and is asked only once the header is known to be binary (finding the length of a .gz
+/// file's inflated bytes takes a pass over them).
+std::optional<ReadResult> read_binary_ply_stream(std::istream& in, const std::function<std::size_t()>& size,
+                                                 const std::string& source, const ReadProgress& progress = {});
 ReadResult read_stl(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);

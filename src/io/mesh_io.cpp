@@ -1,6 +1,4 @@
 // read_mesh / write_mesh: extension dispatch, gzip (zlib), and atomic writes.
-#include <zlib.h>
-
 #include <algorithm>
 #include <cmath>
 #include <charconv>
@@ -9,6 +7,7 @@
 #include <filesystem>
 
 #include "io/formats.h"
+#include "io/gzip.h"
 #include "util/whole_file.h"
 #include "util/huge_page_allocator.h"
 #include "util/progress_check.h"
@@ -26,91 +25,6 @@ std::string lower(std::string s) {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// Largest decompressed size accepted: a guard against gzip bombs (documented in the README).
-constexpr std::size_t kMaxInflated = std::size_t(8) << 30;
-
-std::string gunzip(const std::string& data, const std::string& path, const std::function<bool(double)>& progress = {}) {
-    z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
-    std::string out;
-    // Reserved, and grown a slab at a time (each with a cancel point) rather than cleared whole.
-    reserve_on_huge_pages(out, std::max<std::size_t>(data.size() * 4, 1 << 16));
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-    zs.avail_in = uInt(data.size());
-    int rc = Z_OK;
-    std::size_t produced = 0;
-    while (rc != Z_STREAM_END) {
-        if (produced == out.size()) {
-            if (out.size() >= kMaxInflated) {
-                inflateEnd(&zs);
-                throw Error(ErrorKind::Parse, path + ": decompresses to more than 8 GiB; refused");
-            }
-            out.resize(std::min(out.size() + kIoSlab, kMaxInflated));
-        }
-        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        zs.avail_out = uInt(std::min<std::size_t>(out.size() - produced, kIoSlab));
-        const uInt before = zs.avail_out;
-        try {
-            report_progress(progress, 0, "reading");
-        } catch (...) {
-            inflateEnd(&zs);
-            throw;
-        }
-        rc = inflate(&zs, Z_NO_FLUSH);
-        produced += before - zs.avail_out;
-        if (rc == Z_STREAM_END) {
-            // Concatenated gzip members: continue if more input remains.
-            if (zs.avail_in > 0) {
-                inflateReset(&zs);
-                rc = Z_OK;
-            }
-            continue;
-        }
-        if (rc == Z_BUF_ERROR && zs.avail_in == 0) {
-            inflateEnd(&zs);
-            throw Error(ErrorKind::Parse, path + ": gzip stream is truncated");
-        }
-        if (rc != Z_OK && rc != Z_BUF_ERROR) {
-            const std::string msg = zs.msg ? zs.msg : "corrupt data";
-            inflateEnd(&zs);
-            throw Error(ErrorKind::Parse, path + ": gzip: " + msg);
-        }
-    }
-    inflateEnd(&zs);
-    out.resize(produced);
-    return out;
-}
-
-// The input goes in in slabs (deflate's output is the same however its input is cut), each with a
-// cancel point; the output buffer holds the whole of deflateBound, so no call runs out of room.
-std::string gzip(const std::string& data, const std::function<bool(double)>& progress) {
-    z_stream zs{};
-    deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-    std::string out;
-    out.resize(deflateBound(&zs, uLong(data.size())) + 64);
-    zs.next_out = reinterpret_cast<Bytef*>(out.data());
-    zs.avail_out = uInt(out.size());
-    const std::size_t slab = kIoSlab / 8;  // deflate is about 8 times slower than a copy
-    for (std::size_t done = 0;;) {
-        try {
-            report_progress(progress, 1, "writing");
-        } catch (...) {
-            deflateEnd(&zs);
-            throw;
-        }
-        const std::size_t n = std::min(slab, data.size() - done);
-        zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + done));
-        zs.avail_in = uInt(n);
-        done += n;
-        const bool last = done == data.size();
-        deflate(&zs, last ? Z_FINISH : Z_NO_FLUSH);
-        if (last) break;
-    }
-    out.resize(zs.total_out);
-    deflateEnd(&zs);
-    return out;
 }
 
 // Strips ".gz"; returns the inner extension (".obj", ...).
@@ -148,7 +62,7 @@ ReadResult finished(ReadResult r, const std::string& name, bool compressed) {
 
 ReadResult parse(std::string data, const std::string& name, const std::string& ext, bool compressed,
                  const io::ReadProgress& progress) {
-    if (compressed) data = gunzip(data, name, progress);
+    if (compressed) data = io::gunzip(data, name, progress);
     report_progress(progress, 0, "reading");
     ReadResult r;
     const std::string dir = fs::absolute(fs::path(name)).parent_path().string();
@@ -168,7 +82,7 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
     bool compressed = false;
     extension = known_extension(path, compressed);
     std::string data = read_whole_file(path);
-    return compressed ? gunzip(data, path) : data;
+    return compressed ? io::gunzip(data, path) : data;
 }
 
 }  // namespace io
@@ -176,12 +90,23 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
-    // The two formats large scans come in are streamed, not held whole beside the mesh.
-    if ((ext == ".ply" || ext == ".obj") && !compressed) {
+    // The two formats large scans come in are streamed, not held whole beside the mesh, and so
+    // are their .gz: a pass over the inflated bytes finds their length first (the readers refuse
+    // a header that claims more than the file holds before they allocate), then a second reads.
+    if (ext == ".ply" || ext == ".obj") {
         report_progress(progress, 0, "reading");
-        if (ext == ".obj")
-            return finished(io::read_obj_file(path, fs::absolute(fs::path(path)).parent_path().string(), progress), path, false);
-        if (std::optional<ReadResult> r = io::read_binary_ply_file(path, progress)) return finished(std::move(*r), path, false);
+        const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
+        if (!compressed) {
+            if (ext == ".obj") return finished(io::read_obj_file(path, dir, progress), path, false);
+            if (std::optional<ReadResult> r = io::read_binary_ply_file(path, progress)) return finished(std::move(*r), path, false);
+        } else {
+            io::GzipFileBuffer inflated(path);
+            std::istream in(&inflated);
+            in.exceptions(std::ios::badbit);  // the buffer's Error, not an early end of file
+            if (ext == ".obj") return finished(io::read_obj_stream(in, inflated.inflated_size(progress), path, dir, progress), path, true);
+            const auto size = [&] { return inflated.inflated_size(progress); };
+            if (std::optional<ReadResult> r = io::read_binary_ply_stream(in, size, path, progress)) return finished(std::move(*r), path, true);
+        }
     }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);
 }
@@ -222,7 +147,7 @@ WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const 
     else
         throw Error(ErrorKind::Unsupported,
                     path + ": cannot write format '" + ext + "' (known: .obj .off .ply .stl .gltf .glb, each optionally .gz)");
-    if (compressed) bytes = gzip(bytes, options.progress);
+    if (compressed) bytes = io::gzip(bytes, options.progress);
     write_file_atomically(path, bytes, options.progress);
     return report;
 }
@@ -236,7 +161,7 @@ void write_gltf_meshes(const std::string& path, const std::vector<std::pair<std:
     for (const auto& m : meshes) validate(*m.second, path + " (" + m.first + ")");
     std::vector<std::string> not_written;  // the levels of `lod` carry what one mesh does
     std::string bytes = io::write_gltf_meshes(meshes, options, ext == ".glb", fs::absolute(fs::path(path)).parent_path().string(), not_written);
-    if (compressed) bytes = gzip(bytes, options.progress);
+    if (compressed) bytes = io::gzip(bytes, options.progress);
     write_file_atomically(path, bytes, options.progress);
 }
 

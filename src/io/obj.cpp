@@ -266,6 +266,11 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
 ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress) {
     std::size_t total = 0;
     std::ifstream in = open_for_reading(path, total);
+    return read_obj_stream(in, total, path, base_dir, progress);
+}
+
+ReadResult read_obj_stream(std::istream& in, std::size_t total, const std::string& path, const std::string& base_dir,
+                           const ReadProgress& progress) {
     std::string lines, rest;  // the piece's whole lines, and the start of the line after them
     return read_obj_pieces(total, path, base_dir, progress, [&](std::string_view& piece) {
         lines.swap(rest);

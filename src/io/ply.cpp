@@ -340,6 +340,11 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
 std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress) {
     std::size_t total = 0;
     std::ifstream in = open_for_reading(path, total);
+    return read_binary_ply_stream(in, [total] { return total; }, path, progress);
+}
+
+std::optional<ReadResult> read_binary_ply_stream(std::istream& in, const std::function<std::size_t()>& size,
+                                                 const std::string& path, const ReadProgress& progress) {
     // The header: the first lines, up to and with "end_header" (a header is text of a few
     // hundred bytes; beyond 1 MiB, or if this prefix does not parse, the whole file is read).
     std::string head;
@@ -358,8 +363,9 @@ std::optional<ReadResult> read_binary_ply_file(const std::string& path, const Re
         return std::nullopt;  // the whole file's reading says what is wrong, as it would have
     }
     if (header.format == Format::Ascii || body != head.size()) return std::nullopt;
+    // The stream stands at the body: the header's lines were read up to it, and no further.
     in.clear();
-    in.seekg(std::streamoff(body));
+    const std::size_t total = size();
     TextCursor c(head, path, &progress);  // (not read from: the body is binary)
     BinaryReader bin(in, body, swapped(header.format), path);
     return read_elements(header, c, bin, total, body, path, progress);
