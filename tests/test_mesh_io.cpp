@@ -278,6 +278,28 @@ TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
     }
 }
 
+// The two ways into a .gz, streamed from a file (gzread) and inflated from memory, agree where
+// zlib leaves room: bytes after the last member are ignored (as gzip ignores them), and zlib's
+// own format, which inflate could read but gzread would pass through as text, is refused.
+TEST(MeshIO, AGzipReadsTheSameStreamedAndFromMemory) {
+    TempDir tmp;
+    const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    std::string zlib_format(compressBound(uLong(obj.size())), '\0');
+    uLongf n = uLongf(zlib_format.size());
+    ASSERT_EQ(compress2(reinterpret_cast<Bytef*>(zlib_format.data()), &n, reinterpret_cast<const Bytef*>(obj.data()),
+                        uLong(obj.size()), 6),
+              Z_OK);
+    zlib_format.resize(n);
+    const std::string path = tmp.file("t.obj.gz");
+    const auto [file_error, memory_error] = errors_from_file_and_memory(path, zlib_format);
+    EXPECT_NE(file_error.find("gzip"), std::string::npos) << file_error;
+    EXPECT_NE(memory_error.find("gzip"), std::string::npos) << memory_error;
+    const std::string trailed = io::gzip(obj) + std::string(7, '\0') + "junk";
+    pnsimp::test::write_text(path, trailed);
+    EXPECT_EQ(read_mesh(path).mesh.num_faces(), 1u);
+    EXPECT_EQ(read_mesh_from_memory(trailed, path).mesh.num_faces(), 1u);
+}
+
 TEST(MeshIO, GltfNodeTransformsAreApplied) {
     TempDir tmp;
     // A triangle in a buffer, instanced by a node translated by (10, 0, 0) and scaled by 2.

@@ -16,7 +16,7 @@ namespace pnsimp::io {
 
 std::string gunzip(const std::string& data, const std::string& path, const std::function<bool(double)>& progress) {
     z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
+    if (inflateInit2(&zs, 15 + 16) != Z_OK) throw Error(ErrorKind::Io, path + ": zlib init failed");
     std::string out;
     // Reserved, and grown a slab at a time (each with a cancel point) rather than cleared whole.
     reserve_on_huge_pages(out, std::max<std::size_t>(data.size() * 4, 1 << 16));
@@ -30,7 +30,10 @@ std::string gunzip(const std::string& data, const std::string& path, const std::
                 inflateEnd(&zs);
                 throw Error(ErrorKind::Parse, path + ": decompresses to more than 8 GiB; refused");
             }
-            out.resize(std::min(out.size() + kIoSlab, kMaxInflatedInMemory));
+            // Up to what was reserved first, then doubling, at most a slab at a time: a small
+            // file never clears a whole slab it does not fill.
+            const std::size_t grown = std::max({out.capacity(), 2 * out.size(), std::size_t(1) << 16});
+            out.resize(std::min({grown, out.size() + kIoSlab, kMaxInflatedInMemory}));
         }
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
         zs.avail_out = uInt(std::min<std::size_t>(out.size() - produced, kIoSlab));
@@ -44,8 +47,9 @@ std::string gunzip(const std::string& data, const std::string& path, const std::
         rc = inflate(&zs, Z_NO_FLUSH);
         produced += before - zs.avail_out;
         if (rc == Z_STREAM_END) {
-            // Concatenated gzip members: continue if more input remains.
-            if (zs.avail_in > 0) {
+            // Concatenated gzip members go on; other bytes after a member are ignored, as gzread
+            // (and gzip) ignore them, so that a file reads the same streamed and from memory.
+            if (zs.avail_in >= 2 && zs.next_in[0] == 0x1f && zs.next_in[1] == 0x8b) {
                 inflateReset(&zs);
                 rc = Z_OK;
             }
@@ -96,7 +100,7 @@ std::string gzip(const std::string& data, const std::function<bool(double)>& pro
     return out;
 }
 
-GzipFileBuffer::GzipFileBuffer(const std::string& path) : path_(path), slab_(kStreamSlab) {
+GzipFileBuffer::GzipFileBuffer(const std::string& path) : path_(path), slab_(new char[kStreamSlab]) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a file");
     file_ = gzopen(path.c_str(), "rb");
@@ -107,7 +111,7 @@ GzipFileBuffer::GzipFileBuffer(const std::string& path) : path_(path), slab_(kSt
         gzclose(file_);
         throw Error(ErrorKind::Parse, path + ": not gzip data (no gzip header)");
     }
-    setg(slab_.data(), slab_.data(), slab_.data());
+    setg(slab_.get(), slab_.get(), slab_.get());
 }
 
 GzipFileBuffer::~GzipFileBuffer() { gzclose(file_); }
@@ -129,19 +133,19 @@ std::size_t GzipFileBuffer::read_slab(char* to, std::size_t n) {
 
 GzipFileBuffer::int_type GzipFileBuffer::underflow() {
     if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
-    const std::size_t n = read_slab(slab_.data(), slab_.size());
+    const std::size_t n = read_slab(slab_.get(), kStreamSlab);
     if (n == 0) return traits_type::eof();
-    setg(slab_.data(), slab_.data(), slab_.data() + n);
+    setg(slab_.get(), slab_.get(), slab_.get() + n);
     return traits_type::to_int_type(*gptr());
 }
 
 std::size_t GzipFileBuffer::inflated_size(const std::function<bool(double)>& progress) {
     const z_off64_t at = gztell64(file_);  // the inflated offset just past the slab held
-    std::vector<char> scratch(kStreamSlab);
+    const std::unique_ptr<char[]> scratch(new char[kStreamSlab]);
     std::size_t total = std::size_t(at);
     for (;;) {
         report_progress(progress, 0, "reading");  // about 5 ms of inflating a slab
-        const std::size_t n = read_slab(scratch.data(), scratch.size());
+        const std::size_t n = read_slab(scratch.get(), kStreamSlab);
         if (n == 0) break;
         total += n;
         if (total > kMaxInflatedStreamed) throw Error(ErrorKind::Parse, path_ + ": decompresses to more than 256 GiB; refused");

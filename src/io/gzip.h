@@ -5,9 +5,9 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <streambuf>
 #include <string>
-#include <vector>
 
 namespace pnsimp::io {
 
@@ -18,9 +18,10 @@ inline constexpr std::size_t kMaxInflatedInMemory = std::size_t(8) << 30;
 /// 256 GiB text would take some 20 minutes to inflate alone.
 inline constexpr std::size_t kMaxInflatedStreamed = std::size_t(256) << 30;
 
-/// The inflated bytes of `data` (gzip or zlib, concatenated gzip members followed), with
-/// `progress` asked at 0 between slabs. Throws Error(Parse) naming `path` for corrupt or
-/// truncated data, or more than kMaxInflatedInMemory.
+/// The inflated bytes of the gzip data `data` (concatenated members followed, other bytes after a
+/// member ignored, as gzread does), with `progress` asked at 0 between slabs. Throws Error(Parse)
+/// naming `path` for data that is not gzip, corrupt or truncated, or more than
+/// kMaxInflatedInMemory.
 std::string gunzip(const std::string& data, const std::string& path, const std::function<bool(double)>& progress = {});
 
 /// `data` as one gzip member (level 6), with `progress` asked at 1 between slabs.
@@ -54,7 +55,8 @@ private:
 
     gzFile file_ = nullptr;
     std::string path_;
-    std::vector<char> slab_;
+    // Not cleared first: a small file touches only the pages it fills.
+    std::unique_ptr<char[]> slab_;
 };
 
 }  // namespace pnsimp::io

@@ -272,14 +272,17 @@ ReadResult read_obj_file(const std::string& path, const std::string& base_dir, c
 ReadResult read_obj_stream(std::istream& in, std::size_t total, const std::string& path, const std::string& base_dir,
                            const ReadProgress& progress) {
     std::string lines, rest;  // the piece's whole lines, and the start of the line after them
+    std::size_t left = total;  // (what is cleared for a read is at most what is left: a small file clears little)
     return read_obj_pieces(total, path, base_dir, progress, [&](std::string_view& piece) {
         lines.swap(rest);
         rest.clear();
         while (in) {
-            const std::size_t had = lines.size();
-            lines.resize(had + kStreamSlab);
-            in.read(lines.data() + had, std::streamsize(kStreamSlab));
-            lines.resize(had + std::size_t(in.gcount()));
+            const std::size_t had = lines.size(), slab = std::clamp<std::size_t>(left, 1, kStreamSlab);
+            lines.resize(had + slab);
+            in.read(lines.data() + had, std::streamsize(slab));
+            const std::size_t got = std::size_t(in.gcount());
+            lines.resize(had + got);
+            left -= std::min(left, got);
             if (const std::size_t nl = lines.rfind('\n'); nl != std::string::npos) {
                 rest.assign(lines, nl + 1);
                 lines.resize(nl + 1);
