@@ -128,11 +128,12 @@ target_link_libraries(pnsimp PRIVATE TBB::tbb ZLIB::ZLIB TinyGLTF::TinyGLTF
 set_target_properties(pnsimp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Pictures (OpenGL through OSMesa): a library of its own so the core does not depend on GL.
-add_library(pnsimp_render src/render/render.cpp src/render/png.cpp)
+add_library(pnsimp_render src/render/render.cpp src/render/osmesa_library.cpp src/render/png.cpp)
 add_library(pnsimp::render ALIAS pnsimp_render)
 target_compile_options(pnsimp_render PRIVATE ${PNSIMP_WARNINGS})
-target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE PkgConfig::OSMESA)
-target_include_directories(pnsimp_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# OSMesa's headers only: the library is opened when a picture is drawn (src/render/osmesa_library.h).
+target_link_libraries(pnsimp_render PUBLIC pnsimp PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(pnsimp_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OSMESA_INCLUDE_DIRS})
 set_target_properties(pnsimp_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
 if(PNSIMP_SANITIZE OR PNSIMP_FUZZ)
   target_compile_definitions(pnsimp_render PRIVATE PNSIMP_SANITIZE_BUILD)

@@ -2,8 +2,6 @@
 // Vertices are projected on the CPU with the orthographic Camera (so tests can project points the
 // same way) and shaded there (two-sided Blinn–Phong per vertex, Gouraud-interpolated by GL);
 // GL does the rasterization, depth test and line drawing.
-#include <GL/gl.h>
-#include <GL/osmesa.h>
 #define STB_EASY_FONT_IMPLEMENTATION
 #include <stb/stb_easy_font.h>
 
@@ -16,6 +14,7 @@
 #include "pnsimp/errors.h"
 #include "pnsimp/render.h"
 #include "pnsimp/pn_surface.h"
+#include "render/osmesa_library.h"
 
 #ifdef PNSIMP_SANITIZE_BUILD
 // Mesa's OSMesa keeps the framebuffer objects it makes in OSMesaMakeCurrent (about 100 bytes a
@@ -30,7 +29,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct ContextDeleter {
-    void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }
+    const OsMesaLibrary& gl;
+    void operator()(osmesa_context* c) const { gl.DestroyContext(c); }
 };
 
 struct GLVertex {
@@ -54,7 +54,7 @@ int line_height(int width) { return 12 * text_scale(width); }
 int bar_strip(int width) { return 45 + 45 * text_scale(width); }
 
 // Text through stb_easy_font: quads in pixel coordinates (y down), scaled about (x, y).
-void draw_text(const std::string& text, float x, float y, int scale, std::array<std::uint8_t, 3> color) {
+void draw_text(const OsMesaLibrary& gl, const std::string& text, float x, float y, int scale, std::array<std::uint8_t, 3> color) {
     std::vector<char> s(text.begin(), text.end());
     s.push_back('\0');
     std::vector<GLVertex> buf(4 * 4 * (text.size() + 1) * 16);  // generous: ≤ ~50 quads per glyph
@@ -64,9 +64,9 @@ void draw_text(const std::string& text, float x, float y, int scale, std::array<
         buf[std::size_t(i)].x = x + float(scale) * buf[std::size_t(i)].x;
         buf[std::size_t(i)].y = y + float(scale) * buf[std::size_t(i)].y;
     }
-    glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &buf[0].x);
-    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), buf[0].rgba);
-    glDrawArrays(GL_QUADS, 0, 4 * quads);
+    gl.VertexPointer(3, GL_FLOAT, sizeof(GLVertex), &buf[0].x);
+    gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), buf[0].rgba);
+    gl.DrawArrays(GL_QUADS, 0, 4 * quads);
 }
 
 int text_width(const std::string& text) {
@@ -179,7 +179,7 @@ namespace {
 
 // The surface's vertices as drawn: positions projected, colours shaded on the CPU, and the
 // triangles' indices. Flat shading draws each face with its own three corners and its normal.
-void draw_surface(const TriangleMesh& mesh, const RenderOptions& o, const Camera& cam) {
+void draw_surface(const OsMesaLibrary& gl, const TriangleMesh& mesh, const RenderOptions& o, const Camera& cam) {
     const bool bar = o.color == ColorMode::Scalar;
     const std::size_t nv_in = mesh.positions.size();
     std::vector<Vec3> pos, nrm;
@@ -233,19 +233,19 @@ void draw_surface(const TriangleMesh& mesh, const RenderOptions& o, const Camera
         for (int k = 0; k < 3; ++k) g.rgba[k] = std::uint8_t(std::clamp(std::lround(base[k] * shade + spec), 0L, 255L));
         g.rgba[3] = 255;
     }
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 2.0f);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LEQUAL);
+    gl.Enable(GL_POLYGON_OFFSET_FILL);
+    gl.PolygonOffset(1.0f, 2.0f);
     if (!verts.empty() && !idx.empty()) {
-        glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &verts[0].x);
-        glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), verts[0].rgba);
-        glDrawElements(GL_TRIANGLES, GLsizei(idx.size()), GL_UNSIGNED_INT, idx.data());
+        gl.VertexPointer(3, GL_FLOAT, sizeof(GLVertex), &verts[0].x);
+        gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), verts[0].rgba);
+        gl.DrawElements(GL_TRIANGLES, GLsizei(idx.size()), GL_UNSIGNED_INT, idx.data());
     }
-    glDisable(GL_POLYGON_OFFSET_FILL);
+    gl.Disable(GL_POLYGON_OFFSET_FILL);
 }
 
-void draw_wire(const RenderOptions& o, const Camera& cam) {
+void draw_wire(const OsMesaLibrary& gl, const RenderOptions& o, const Camera& cam) {
     if (o.wire.empty()) return;
     const Vec3 to_viewer = cam.toward_viewer();
     std::vector<GLVertex> lines(2 * o.wire.size());
@@ -255,21 +255,21 @@ void draw_wire(const RenderOptions& o, const Camera& cam) {
             place(g, cam, to_viewer, o.wire[s][std::size_t(k)]);
             g.rgba[0] = o.wire_color[0], g.rgba[1] = o.wire_color[1], g.rgba[2] = o.wire_color[2], g.rgba[3] = 255;
         }
-    glLineWidth(1.0f);
-    glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &lines[0].x);
-    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), lines[0].rgba);
-    glDrawArrays(GL_LINES, 0, GLsizei(lines.size()));
+    gl.LineWidth(1.0f);
+    gl.VertexPointer(3, GL_FLOAT, sizeof(GLVertex), &lines[0].x);
+    gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), lines[0].rgba);
+    gl.DrawArrays(GL_LINES, 0, GLsizei(lines.size()));
 }
 
 // Overlays: caption, colour bar, its label.
-void draw_overlays(const RenderOptions& o, const Layout& lay) {
+void draw_overlays(const OsMesaLibrary& gl, const RenderOptions& o, const Layout& lay) {
     const int W = o.width, H = o.height;
-    glDisable(GL_DEPTH_TEST);
+    gl.Disable(GL_DEPTH_TEST);
     const int ts = text_scale(W);
     const std::array<std::uint8_t, 3> ink =
         (o.background[0] + o.background[1] + o.background[2]) > 3 * 128 ? std::array<std::uint8_t, 3>{0, 0, 0}
                                                                          : std::array<std::uint8_t, 3>{255, 255, 255};
-    for (std::size_t l = 0; l < o.caption.size(); ++l) draw_text(o.caption[l], 6, float(4 + l * std::size_t(line_height(W))), ts, ink);
+    for (std::size_t l = 0; l < o.caption.size(); ++l) draw_text(gl, o.caption[l], 6, float(4 + l * std::size_t(line_height(W))), ts, ink);
     if (o.color != ColorMode::Scalar) return;
     const float x1 = float(W - 12), x0 = x1 - 22;  // the bar at the right edge, its numbers to its left
     const float y0 = float(lay.top + 10 + 4 * ts), y1 = float(H - lay.bottom - 10 - 4 * ts);
@@ -281,16 +281,16 @@ void draw_overlays(const RenderOptions& o, const Layout& lay) {
         for (auto [x, y] : {std::pair{x0, ya}, std::pair{x1, ya}, std::pair{x1, yb}, std::pair{x0, yb}})
             q.push_back({x, y, 0, {c0[0], c0[1], c0[2], 255}});
     }
-    glVertexPointer(3, GL_FLOAT, sizeof(GLVertex), &q[0].x);
-    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), q[0].rgba);
-    glDrawArrays(GL_QUADS, 0, GLsizei(q.size()));
+    gl.VertexPointer(3, GL_FLOAT, sizeof(GLVertex), &q[0].x);
+    gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(GLVertex), q[0].rgba);
+    gl.DrawArrays(GL_QUADS, 0, GLsizei(q.size()));
     for (const auto& [value, y] : {std::pair{o.scalar_max, y0}, std::pair{o.scalar_min, y1}}) {
         const std::string t = short_number(value);
-        draw_text(t, x0 - 6 - float(text_width(t) * ts), y - 3 * float(ts), ts, ink);
+        draw_text(gl, t, x0 - 6 - float(text_width(t) * ts), y - 3 * float(ts), ts, ink);
     }
     if (!o.scalar_label.empty()) {
         const float w = float(text_width(o.scalar_label) * ts);
-        draw_text(o.scalar_label, std::max(6.f, float(W) - w - 6), float(H - lay.bottom + 2), ts, ink);
+        draw_text(gl, o.scalar_label, std::max(6.f, float(W) - w - 6), float(H - lay.bottom + 2), ts, ink);
     }
 }
 
@@ -309,31 +309,32 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
     result.camera = o.camera.valid ? o.camera : frame_camera(mesh, o);
     const Camera& cam = result.camera;
 
-    std::unique_ptr<osmesa_context, ContextDeleter> ctx(OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
+    const OsMesaLibrary gl;
+    std::unique_ptr<osmesa_context, ContextDeleter> ctx(gl.CreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr), ContextDeleter{gl});
     if (!ctx) throw Error(ErrorKind::InvalidArgument, "render: cannot create an OSMesa (off-screen OpenGL) context");
     std::vector<std::uint8_t> fb(std::size_t(W) * std::size_t(H) * 4);
-    if (!OSMesaMakeCurrent(ctx.get(), fb.data(), GL_UNSIGNED_BYTE, W, H))
+    if (!gl.MakeCurrent(ctx.get(), fb.data(), GL_UNSIGNED_BYTE, W, H))
         throw Error(ErrorKind::InvalidArgument, "render: cannot bind the OSMesa buffer");
 
-    glViewport(0, 0, W, H);
-    glMatrixMode(GL_PROJECTION);
-    glLoadIdentity();
-    glOrtho(0, W, H, 0, -cam.depth_max, -cam.depth_min);  // pixel coordinates, y down; z toward the viewer
-    glMatrixMode(GL_MODELVIEW);
-    glLoadIdentity();
-    glClearColor(o.background[0] / 255.f, o.background[1] / 255.f, o.background[2] / 255.f, 1.f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glDisable(GL_LIGHTING);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_DITHER);
-    glShadeModel(GL_SMOOTH);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_COLOR_ARRAY);
-    draw_surface(mesh, o, cam);
-    draw_wire(o, cam);
-    draw_overlays(o, layout_of(o));
-    glFinish();
+    gl.Viewport(0, 0, W, H);
+    gl.MatrixMode(GL_PROJECTION);
+    gl.LoadIdentity();
+    gl.Ortho(0, W, H, 0, -cam.depth_max, -cam.depth_min);  // pixel coordinates, y down; z toward the viewer
+    gl.MatrixMode(GL_MODELVIEW);
+    gl.LoadIdentity();
+    gl.ClearColor(o.background[0] / 255.f, o.background[1] / 255.f, o.background[2] / 255.f, 1.f);
+    gl.ClearDepth(1.0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Disable(GL_LIGHTING);
+    gl.Disable(GL_CULL_FACE);
+    gl.Disable(GL_DITHER);
+    gl.ShadeModel(GL_SMOOTH);
+    gl.EnableClientState(GL_VERTEX_ARRAY);
+    gl.EnableClientState(GL_COLOR_ARRAY);
+    draw_surface(gl, mesh, o, cam);
+    draw_wire(gl, o, cam);
+    draw_overlays(gl, o, layout_of(o));
+    gl.Finish();
 
     // OSMesa's buffer has its bottom row first; the image has the top row first.
     result.image.width = W;
@@ -344,7 +345,7 @@ RenderResult render(const TriangleMesh& mesh, const RenderOptions& o) {
         std::uint8_t* dst = result.image.rgb.data() + std::size_t(y) * std::size_t(W) * 3;
         for (int x = 0; x < W; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 3);
     }
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    gl.MakeCurrent(nullptr, nullptr, 0, 0, 0);
     return result;
 }
 
