@@ -257,10 +257,14 @@ TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
             EXPECT_TRUE(r.mesh.uvs == whole.mesh.uvs);
             EXPECT_TRUE(r.mesh.triangles == whole.mesh.triangles);
             EXPECT_EQ(r.mesh.num_faces(), m.num_faces());
-            // The pass that finds the inflated length asks at 0 once a slab (1 MiB), then the read
-            // gives the fraction parsed.
-            const std::size_t zeros = std::size_t(std::find_if(seen.begin(), seen.end(), [](double f) { return f > 0; }) - seen.begin());
-            EXPECT_GE(zeros, bytes.size() >> 20);
+            // The pass that finds the inflated length asks once a slab (1 MiB) with half the share of
+            // the compressed bytes read, then the read gives the fraction parsed from 0.5 to 1.
+            // (A whole read would ask at 0, then with the fraction parsed: a few times below 0.5.)
+            const auto first_pass = std::count_if(seen.begin(), seen.end(), [](double f) { return f > 0 && f < 0.5; });
+            EXPECT_GE(std::size_t(first_pass), (bytes.size() >> 20) / 2);
+            const auto second = std::find_if(seen.begin(), seen.end(), [](double f) { return f >= 0.5; });
+            ASSERT_TRUE(second != seen.begin() && second != seen.end());
+            EXPECT_GT(*(second - 1), 0.4);
             for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k], seen[k - 1]);
             EXPECT_GT(seen.back(), 0.8);
             EXPECT_LE(seen.back(), 1.0);

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "report.h"
 #include "io/formats.h"
 #include "pnsimp/errors.h"
 #include "pnsimp/io.h"
@@ -18,8 +19,10 @@ void require_output_folder(const std::string& path) {
         throw Error(ErrorKind::Io, path + ": cannot write there: folder " + dir.string() + " does not exist");
 }
 
-ReadResult read_input(const std::string& path) {
-    ReadResult r = read_mesh(path);
+ReadResult read_input(const std::string& path, bool progress) {
+    ProgressLine line(progress, "reading");
+    ReadResult r = read_mesh(path, [&](double f) { return line.update(f); });
+    line.finish();
     for (const std::string& d : r.report.dropped) fmt::print(stderr, "warning: {}: not kept: {}\n", path, d);
     return r;
 }

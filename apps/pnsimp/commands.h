@@ -26,8 +26,9 @@ using Command = std::function<int()>;
 /// so a long run does not end in a write failure after some of its files were written.
 void require_output_folder(const std::string& path);
 
-/// read_mesh, with a warning line on stderr for everything the file carried that is not kept.
-ReadResult read_input(const std::string& path);
+/// read_mesh, with a warning line on stderr for everything the file carried that is not kept;
+/// `progress`: a "reading" line on a terminal, for a read of more than a second.
+ReadResult read_input(const std::string& path, bool progress = false);
 /// write_mesh, with a warning line on stderr for everything the format cannot hold.
 void write_output(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options);
 /// A .gltf or .glb path (not compressed): a scene in and out.

@@ -150,7 +150,7 @@ Command add_lod(CLI::App& app, bool all) {
         lo.simplify.error_factor = o->error_factor;
         lo.simplify.error_samples = o->error_samples;
         if (is_gltf(o->in)) return lod_scene(*o, lo, by_error);
-        ReadResult r = read_input(o->in);
+        ReadResult r = read_input(o->in, !o->quiet && !o->json);
         const std::vector<LodLevel> chain = lod(r.mesh, lo);
         const double diagonal = chain.front().report.measured_diagonal;
         const std::string ext = "." + o->format;

@@ -297,7 +297,7 @@ Command add_simplify(CLI::App& app, bool all) {
                            j["scene"]["textures"].get<std::size_t>(), j["scene"]["images"].get<std::size_t>());
             return 0;
         }
-        ReadResult r = read_input(o->in);
+        ReadResult r = read_input(o->in, !o->quiet && !o->json);
         s.max_memory_mib = o->max_memory;
         RepairOptions ro;
         ro.weld = o->weld;

@@ -105,6 +105,8 @@ GzipFileBuffer::GzipFileBuffer(const std::string& path) : path_(path), slab_(new
     if (std::filesystem::is_directory(path, ec)) throw Error(ErrorKind::Io, path + ": is a directory, not a file");
     file_ = gzopen(path.c_str(), "rb");
     if (!file_) throw Error(ErrorKind::Io, path + ": cannot open for reading (" + std::strerror(errno) + ")");
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec) compressed_bytes_ = std::max(1.0, double(bytes));
     gzbuffer(file_, unsigned(kStreamSlab));
     // gzread would pass bytes without a gzip header through as they are; a .gz must have one.
     if (gzdirect(file_)) {
@@ -144,7 +146,8 @@ std::size_t GzipFileBuffer::inflated_size(const std::function<bool(double)>& pro
     const std::unique_ptr<char[]> scratch(new char[kStreamSlab]);
     std::size_t total = std::size_t(at);
     for (;;) {
-        report_progress(progress, 0, "reading");  // about 5 ms of inflating a slab
+        // (About 5 ms of inflating a slab between the questions.)
+        report_progress(progress, 0.5 * std::min(1.0, double(gzoffset64(file_)) / compressed_bytes_), "reading");
         const std::size_t n = read_slab(scratch.get(), kStreamSlab);
         if (n == 0) break;
         total += n;

@@ -43,7 +43,8 @@ public:
     /// then coming back to where the stream was (zlib seeks by inflating again from the start,
     /// so call it near the start). Readers need the size before they allocate, to refuse a
     /// header that claims more than the file holds. It checks the whole stream on the way:
-    /// corrupt data throws here, before any parsing. `progress` is asked at 0 before each slab.
+    /// corrupt data throws here, before any parsing. `progress` is asked before each slab with
+    /// half the share of the compressed file read so far (the reading after it has the other half).
     std::size_t inflated_size(const std::function<bool(double)>& progress);
 
 protected:
@@ -55,6 +56,7 @@ private:
 
     gzFile file_ = nullptr;
     std::string path_;
+    double compressed_bytes_ = 1;  // the file's size, for the first pass's progress
     // Not cleared first: a small file touches only the pages it fills.
     std::unique_ptr<char[]> slab_;
 };

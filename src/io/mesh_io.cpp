@@ -103,9 +103,14 @@ ReadResult read_mesh(const std::string& path, const std::function<bool(double)>&
             io::GzipFileBuffer inflated(path);
             std::istream in(&inflated);
             in.exceptions(std::ios::badbit);  // the buffer's Error, not an early end of file
-            if (ext == ".obj") return finished(io::read_obj_stream(in, inflated.inflated_size(progress), path, dir, progress), path, true);
+            // The first pass reports the first half of the progress, the reading the second.
+            io::ReadProgress second_half;
+            if (progress) second_half = [&progress](double f) { return progress(0.5 + 0.5 * f); };
+            if (ext == ".obj")
+                return finished(io::read_obj_stream(in, inflated.inflated_size(progress), path, dir, second_half), path, true);
             const auto size = [&] { return inflated.inflated_size(progress); };
-            if (std::optional<ReadResult> r = io::read_binary_ply_stream(in, size, path, progress)) return finished(std::move(*r), path, true);
+            if (std::optional<ReadResult> r = io::read_binary_ply_stream(in, size, path, second_half))
+                return finished(std::move(*r), path, true);
         }
     }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);
