@@ -1,8 +1,8 @@
 // libFuzzer target for one reader: the bytes are a file of format PNSIMP_FUZZ_FORMAT (obj, ply,
 // off, stl, gltf — a GLB when the bytes start with its magic — or gz, where the first byte picks
 // the format inside the gzip stream). A reader must return a valid mesh or throw pnsimp::Error.
-// OBJ, PLY and their .gz are also streamed from a file, a reader of their own: it must give the
-// same mesh as the bytes in memory, or throw as they do.
+// OBJ, PLY, STL and their .gz are also streamed from a file, a reader of their own: it must give
+// the same mesh as the bytes in memory, or throw as they do.
 #include <unistd.h>
 
 #include <cstdint>
@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         pnsimp::fuzz::require(!from_memory->mesh.triangles.empty());
     } catch (const pnsimp::Error&) {
     }
-    const bool streamed = name.find(".obj") != std::string::npos || name.find(".ply") != std::string::npos;
+    const bool streamed = name.find(".obj") != std::string::npos || name.find(".ply") != std::string::npos ||
+                          name.find(".stl") != std::string::npos;
     if (!streamed) return 0;
     // In a folder of this process's own: the name decides the format, and an OBJ's mtllib lines
     // resolve from it.

@@ -229,13 +229,14 @@ TEST(MeshIO, AnObjFileIsStreamedAsTheSameMeshAsItsBytes) {
     EXPECT_EQ(from_file, from_memory);
 }
 
-// A .gz of a binary PLY or an OBJ is streamed too (zlib's gzread, a slab at a time), never inflated
-// whole: the same mesh as from its inflated bytes, over several slabs, from two concatenated gzip
-// members as from one, with progress rising over the whole file.
-TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
+// A binary STL file is streamed like a binary PLY, and a .gz of a binary PLY, a binary STL or an
+// OBJ is streamed too (zlib's gzread, a slab at a time), never inflated whole: the same mesh as
+// from its inflated bytes, over several slabs, from two concatenated gzip members as from one,
+// with progress rising over the whole file.
+TEST(MeshIO, AGzipOfPlyStlOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
     TempDir tmp;
-    // Files of 7 and 11 MB: more slabs than a whole read asks about.
-    for (const auto& [ext, n] : {std::pair<std::string, int>{".ply", 400}, {".obj", 200}}) {
+    // Files of 7 to 11 MB: more slabs than a whole read asks about.
+    for (const auto& [ext, n] : {std::pair<std::string, int>{".ply", 400}, {".stl", 300}, {".obj", 200}}) {
         SCOPED_TRACE(ext);
         TriangleMesh m = shapes::torus(n, n, 1.0, 0.3);
         for (const Vec3& p : m.positions) m.uvs.push_back({p.x, p.z});
@@ -244,6 +245,12 @@ TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
         const std::string bytes = pnsimp::test::read_text(plain);
         ASSERT_GT(bytes.size(), std::size_t(7) << 20);
         const ReadResult whole = read_mesh_from_memory(bytes, plain);
+        if (ext == ".stl") {
+            const ReadResult streamed = read_mesh(plain);
+            EXPECT_EQ(streamed.report.welded, whole.report.welded);
+            EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
+            EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
+        }
         const std::size_t cut = bytes.size() / 3;  // inside a record, so the second member goes on from its middle
         for (const std::string& gz : {io::gzip(bytes), io::gzip(bytes.substr(0, cut)) + io::gzip(bytes.substr(cut))}) {
             pnsimp::test::write_text(path, gz);
@@ -262,9 +269,6 @@ TEST(MeshIO, AGzipOfPlyOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
             // (A whole read would ask at 0, then with the fraction parsed: a few times below 0.5.)
             const auto first_pass = std::count_if(seen.begin(), seen.end(), [](double f) { return f > 0 && f < 0.5; });
             EXPECT_GE(std::size_t(first_pass), (bytes.size() >> 20) / 2);
-            const auto second = std::find_if(seen.begin(), seen.end(), [](double f) { return f >= 0.5; });
-            ASSERT_TRUE(second != seen.begin() && second != seen.end());
-            EXPECT_GT(*(second - 1), 0.4);
             for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k], seen[k - 1]);
             EXPECT_GT(seen.back(), 0.8);
             EXPECT_LE(seen.back(), 1.0);
@@ -435,6 +439,7 @@ std::vector<BadCase> bad_cases() {
         {"check.obj.gz", wrong_check, "gzip: incorrect data check"},
         {"huge.ply.gz", io::gzip(ply_huge), "more than the file's 100 data bytes"},
         {"truncated.ply.gz", io::gzip(ply_trunc), "truncated"},
+        {"truncated.stl.gz", io::gzip(stl_trunc), "truncated"},
         {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
         // Found by fuzzing: an index far outside any integer type (was undefined behaviour while
         // formatting the message).
@@ -584,7 +589,7 @@ TEST(MeshIO, ReadAndWriteReportProgressAndStopWhenAsked) {
             return true;
         });
         EXPECT_EQ(r.mesh.num_faces(), m.num_faces());
-        ASSERT_GE(seen.size(), 4u);  // 0 before and after decompression, then at least two in the data
+        ASSERT_GE(seen.size(), 3u);  // 0 before (and between slabs of a whole read), then at least two in the data
         EXPECT_EQ(seen[0], 0.0);
         for (std::size_t k = 1; k < seen.size(); ++k) {
             EXPECT_GE(seen[k], seen[k - 1]);

@@ -43,8 +43,8 @@ struct ReadResult {
 /// (NaN/Inf coordinate, index out of range or negative, face with < 3 corners, no face at all).
 /// `progress`, if set, is called on the calling thread with 0 between slabs of the file's bytes
 /// and of decompression, then with the fraction of the file parsed every 65,536 lines or records
-/// (OBJ, OFF, PLY, STL); returning false cancels (Error(Cancelled)). A .gz of a binary PLY or an
-/// OBJ is read twice, streamed (once to find its inflated length, then to parse it), and those
+/// (OBJ, OFF, PLY, STL); returning false cancels (Error(Cancelled)). A .gz of a binary PLY or STL or of
+/// an OBJ is read twice, streamed (once to find its inflated length, then to parse it), and those
 /// two passes report from 0 to 0.5 and from 0.5 to 1.
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress = {});
 

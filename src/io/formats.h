@@ -1,6 +1,6 @@
 // The per-format readers and writers behind read_mesh / write_mesh (internal).
-// Readers take the whole (decompressed) file in memory, except that binary PLY and OBJ files, and
-// their .gz, are streamed; writers return the file's bytes.
+// Readers take the whole (decompressed) file in memory, except that binary PLY, binary STL and OBJ
+// files, and their .gz, are streamed; writers return the file's bytes.
 #pragma once
 #include <array>
 #include <cctype>
@@ -48,6 +48,12 @@ std::optional<ReadResult> read_binary_ply_file(const std::string& path, const Re
 std::optional<ReadResult> read_binary_ply_stream(std::istream& in, const std::function<std::size_t()>& size,
                                                  const std::string& source, const ReadProgress& progress = {});
 ReadResult read_stl(std::string_view data, const std::string& source, const ReadProgress& progress = {});
+/// A binary STL file, or a stream at its start (named `source`, `size()` its length in bytes),
+/// its facets streamed a slab at a time; nullopt where the length is not the one its count
+/// makes (ASCII, or not STL), which the caller reads whole (and whose errors it reports).
+std::optional<ReadResult> read_binary_stl_file(const std::string& path, const ReadProgress& progress = {});
+std::optional<ReadResult> read_binary_stl_stream(std::istream& in, const std::function<std::size_t()>& size,
+                                                 const std::string& source, const ReadProgress& progress = {});
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.
 ReadResult read_gltf(std::string_view data, const std::string& source, const std::string& base_dir, bool binary);
 

@@ -90,15 +90,17 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
-    // The two formats large scans come in are streamed, not held whole beside the mesh, and so
-    // are their .gz: a pass over the inflated bytes finds their length first (the readers refuse
+    // The formats large scans come in are streamed, not held whole beside the mesh, and so are
+    // their .gz: a pass over the inflated bytes finds their length first (the readers refuse
     // a header that claims more than the file holds before they allocate), then a second reads.
-    if (ext == ".ply" || ext == ".obj") {
+    if (ext == ".ply" || ext == ".obj" || ext == ".stl") {
         report_progress(progress, 0, "reading");
         const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
         if (!compressed) {
             if (ext == ".obj") return finished(io::read_obj_file(path, dir, progress), path, false);
-            if (std::optional<ReadResult> r = io::read_binary_ply_file(path, progress)) return finished(std::move(*r), path, false);
+            std::optional<ReadResult> r =
+                ext == ".ply" ? io::read_binary_ply_file(path, progress) : io::read_binary_stl_file(path, progress);
+            if (r) return finished(std::move(*r), path, false);
         } else {
             io::GzipFileBuffer inflated(path);
             std::istream in(&inflated);
@@ -109,8 +111,9 @@ ReadResult read_mesh(const std::string& path, const std::function<bool(double)>&
             if (ext == ".obj")
                 return finished(io::read_obj_stream(in, inflated.inflated_size(progress), path, dir, second_half), path, true);
             const auto size = [&] { return inflated.inflated_size(progress); };
-            if (std::optional<ReadResult> r = io::read_binary_ply_stream(in, size, path, second_half))
-                return finished(std::move(*r), path, true);
+            std::optional<ReadResult> r = ext == ".ply" ? io::read_binary_ply_stream(in, size, path, second_half)
+                                                        : io::read_binary_stl_stream(in, size, path, second_half);
+            if (r) return finished(std::move(*r), path, true);
         }
     }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);

@@ -1,11 +1,14 @@
 // STL reader (ASCII and binary) and writer. STL stores three corners per facet; corners with
 // bit-identical positions are welded into one vertex, as every STL consumer expects.
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <unordered_map>
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
+#include "util/whole_file.h"
 
 namespace pnsimp::io {
 namespace {
@@ -45,19 +48,16 @@ private:
     std::unordered_map<Key, std::uint32_t, KeyHash> map_;
 };
 
-ReadResult read_binary(std::string_view d, const std::string& source, const ReadProgress& progress) {
+// The n facets of a binary STL, record(i) giving the 50 bytes of facet i (asked in order).
+template <class Record>
+ReadResult read_binary_facets(std::uint32_t n, const std::string& source, const ReadProgress& progress, Record&& record) {
     ReadResult r;
     r.report.format = "stl-binary";
-    std::uint32_t n;
-    std::memcpy(&n, d.data() + 80, 4);
-    if (84 + 50ull * n > d.size())
-        throw Error(ErrorKind::Parse, source + ": binary STL header claims " + std::to_string(n) + " triangles but the file holds " +
-                                          std::to_string((d.size() - 84) / 50) + " (truncated)");
     Welder w(r.mesh, n);
     r.mesh.triangles.reserve(n);
     for (std::uint32_t i = 0; i < n; ++i) {
         if (is_checkpoint_item(i)) report_progress(progress, double(i) / double(n), "reading");  // a cancel point
-        const char* f = d.data() + 84 + 50ull * i + 12;
+        const char* f = record(i) + 12;
         std::uint32_t c[3];
         for (int k = 0; k < 3; ++k) {
             float xyz[3];
@@ -70,6 +70,15 @@ ReadResult read_binary(std::string_view d, const std::string& source, const Read
         add_polygon(r.mesh, c, 3, r.report);
     }
     return r;
+}
+
+ReadResult read_binary(std::string_view d, const std::string& source, const ReadProgress& progress) {
+    std::uint32_t n;
+    std::memcpy(&n, d.data() + 80, 4);
+    if (84 + 50ull * n > d.size())
+        throw Error(ErrorKind::Parse, source + ": binary STL header claims " + std::to_string(n) + " triangles but the file holds " +
+                                          std::to_string((d.size() - 84) / 50) + " (truncated)");
+    return read_binary_facets(n, source, progress, [&](std::uint32_t i) { return d.data() + 84 + 50ull * i; });
 }
 
 ReadResult read_ascii(std::string_view d, const std::string& source, const ReadProgress& progress) {
@@ -120,6 +129,39 @@ ReadResult read_stl(std::string_view d, const std::string& source, const ReadPro
     if (d.substr(i, 5) == "solid" && d.find("facet", i) != std::string_view::npos) return read_ascii(d, source, progress);
     if (d.size() < 84) throw Error(ErrorKind::Parse, source + ": too short for a binary STL (" + std::to_string(d.size()) + " bytes) and not ASCII STL");
     return read_binary(d, source, progress);  // reports the size mismatch
+}
+
+std::optional<ReadResult> read_binary_stl_stream(std::istream& in, const std::function<std::size_t()>& size,
+                                                 const std::string& source, const ReadProgress& progress) {
+    char head[84];
+    in.read(head, 84);
+    if (in.gcount() != 84) return std::nullopt;
+    std::uint32_t n;
+    std::memcpy(&n, head + 80, 4);
+    // A binary STL's length is its count's: anything else (ASCII, or a count that does not match)
+    // is read whole, as from memory, to be told apart or refused in the same words.
+    if (84 + 50ull * n != size()) return std::nullopt;
+    constexpr std::size_t kFacetsPerSlab = kStreamSlab / 50;
+    const std::unique_ptr<char[]> slab(new char[kFacetsPerSlab * 50]);
+    std::size_t first = 0, held = 0;  // the facets [first, first + held) are in the slab
+    return read_binary_facets(n, source, progress, [&](std::uint32_t i) {
+        if (i >= first + held) {
+            first = i;
+            const std::size_t want = std::min<std::size_t>(kFacetsPerSlab, n - i);
+            in.read(slab.get(), std::streamsize(want * 50));
+            held = std::size_t(in.gcount()) / 50;
+            if (held == 0)
+                throw Error(ErrorKind::Parse, source + ": facet " + std::to_string(i + 1) + " of " + std::to_string(n) +
+                                                  ": file is truncated");
+        }
+        return slab.get() + 50 * (i - first);
+    });
+}
+
+std::optional<ReadResult> read_binary_stl_file(const std::string& path, const ReadProgress& progress) {
+    std::size_t total = 0;
+    std::ifstream in = open_for_reading(path, total);
+    return read_binary_stl_stream(in, [total] { return total; }, path, progress);
 }
 
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& o) {
