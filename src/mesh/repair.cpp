@@ -8,6 +8,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include "mesh/topology.h"
@@ -85,35 +87,64 @@ std::vector<std::uint32_t> weld_map(const TriangleMesh& m, double tolerance) {
     return rep;
 }
 
-std::size_t split_non_manifold(TriangleMesh& m) {
-    const VertexFaces vf = vertex_faces(m.triangles, m.positions.size(), /*skip_degenerate=*/false);
-    const std::vector<std::uint32_t>&start = vf.start, &inc = vf.faces;
-    const std::size_t nv = m.positions.size();
-    std::size_t added = 0;
+// The faces at a vertex in fans: faces joined where they share an edge (v, w), by union–find over
+// their sorted spokes. The scratch is kept from vertex to vertex.
+struct Fans {
     std::vector<std::uint32_t> parent;
-    for (std::uint32_t v = 0; v < nv; ++v) {
-        const std::uint32_t b = start[v], e = start[v + 1];
-        if (e - b < 2) continue;
-        // Faces at v joined when they share an edge (v, w).
-        const std::uint32_t k = e - b;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> spokes;  // (w, local face)
+
+    std::uint32_t find(std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    // Groups the k faces inc[0 .. k) at v; whether they make one fan.
+    bool group(const std::vector<Triangle>& triangles, std::uint32_t v, const std::uint32_t* inc, std::uint32_t k) {
         parent.resize(k);
         std::iota(parent.begin(), parent.end(), 0u);
-        auto find = [&](std::uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
-            return x;
-        };
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> spokes;  // (w, local face)
+        spokes.clear();
         for (std::uint32_t i = 0; i < k; ++i)
-            for (auto w : m.triangles[inc[b + i]])
+            for (auto w : triangles[inc[i]])
                 if (w != v) spokes.push_back({w, i});
         std::sort(spokes.begin(), spokes.end());
         for (std::size_t s = 1; s < spokes.size(); ++s)
             if (spokes[s].first == spokes[s - 1].first) parent[find(spokes[s].second)] = find(spokes[s - 1].second);
+        const std::uint32_t first = find(0);
+        for (std::uint32_t i = 1; i < k; ++i)
+            if (find(i) != first) return false;
+        return true;
+    }
+};
+
+std::size_t split_non_manifold(TriangleMesh& m) {
+    const VertexFaces vf = vertex_faces(m.triangles, m.positions.size(), /*skip_degenerate=*/false);
+    const std::vector<std::uint32_t>&start = vf.start, &inc = vf.faces;
+    const std::size_t nv = m.positions.size();
+    // Most inputs have no such vertex, so one is looked for on all cores first, in the faces as
+    // they are. Where there is one, the vertices are split one after the other, each seeing the
+    // copies made before it (which can part the fans of its neighbours), as they always were.
+    const bool any = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, nv, 4096), false,
+        [&](const tbb::blocked_range<std::size_t>& r, bool found) {
+            Fans fans;
+            for (std::size_t v = r.begin(); v < r.end() && !found; ++v) {
+                const std::uint32_t b = start[v], k = start[v + 1] - b;
+                found = k >= 2 && !fans.group(m.triangles, std::uint32_t(v), inc.data() + b, k);
+            }
+            return found;
+        },
+        [](bool x, bool y) { return x || y; });
+    if (!any) return 0;
+    std::size_t added = 0;
+    Fans fans;
+    std::vector<std::uint32_t> copy_of;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+        const std::uint32_t b = start[v], k = start[v + 1] - b;
+        if (k < 2 || fans.group(m.triangles, v, inc.data() + b, k)) continue;
         // The fan of the first face keeps v; every other fan gets a copy.
-        std::vector<std::uint32_t> copy_of(k, UINT32_MAX);
-        const std::uint32_t keep = find(0);
+        copy_of.assign(k, UINT32_MAX);
+        const std::uint32_t keep = fans.find(0);
         for (std::uint32_t i = 0; i < k; ++i) {
-            const std::uint32_t r = find(i);
+            const std::uint32_t r = fans.find(i);
             if (r == keep) continue;
             if (copy_of[r] == UINT32_MAX) {
                 copy_of[r] = std::uint32_t(m.positions.size());
