@@ -5,6 +5,9 @@
 #include <numeric>
 #include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "util/huge_page_allocator.h"
 
 namespace pnsimp {
@@ -34,10 +37,11 @@ std::size_t non_degenerate_faces(const std::vector<Triangle>& triangles, std::ve
 // (lo, hi) order, by a counting sort on lo and a sort on hi within each lo's few slots: linear,
 // where sorting the keys and searching each slot's was not. Calls edge(lo, hi, first, last) for
 // each, with its slots as the (hi, slot) pairs [first, last), in slot order. The sort's arrays
-// are freed before it returns.
+// are freed before it returns. `in_parallel`: the lo's run in blocks on all cores, in no order,
+// for an edge() that writes only outputs of its own slots.
 template <class Edge>
 void for_each_edge(const std::vector<Triangle>& triangles, const std::vector<std::uint32_t>& faces, std::size_t nv,
-                   Edge&& edge) {
+                   bool in_parallel, Edge&& edge) {
     const std::size_t slots = 3 * faces.size();
     const auto ends = [&](std::size_t s) {
         const Triangle& t = triangles[faces[s / 3]];
@@ -52,16 +56,23 @@ void for_each_edge(const std::vector<Triangle>& triangles, const std::vector<std
         std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
         for (std::size_t s = 0; s < slots; ++s) by_lo[next[ends(s).first]++] = std::uint32_t(s);
     }
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
-    for (std::size_t v = 0; v < nv; ++v) {
-        run.clear();
-        for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
-        std::sort(run.begin(), run.end());
-        for (std::size_t k = 0, e = 0; k < run.size(); k = e) {
-            for (e = k + 1; e < run.size() && run[e].first == run[k].first;) ++e;
-            edge(std::uint32_t(v), run[k].first, run.data() + k, run.data() + e);
+    const auto lows = [&](std::size_t from, std::size_t to) {
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> run;  // (hi, slot) of one lo
+        for (std::size_t v = from; v < to; ++v) {
+            run.clear();
+            for (std::uint32_t k = start[v]; k < start[v + 1]; ++k) run.push_back({ends(by_lo[k]).second, by_lo[k]});
+            std::sort(run.begin(), run.end());
+            for (std::size_t k = 0, e = 0; k < run.size(); k = e) {
+                for (e = k + 1; e < run.size() && run[e].first == run[k].first;) ++e;
+                edge(std::uint32_t(v), run[k].first, run.data() + k, run.data() + e);
+            }
         }
-    }
+    };
+    if (in_parallel)
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) { lows(r.begin(), r.end()); });
+    else
+        lows(0, nv);
 }
 
 }  // namespace
@@ -74,7 +85,7 @@ void enumerate_edges(const std::vector<Triangle>& triangles, MeshEdges& L) {
     // where growing by doubling held the old and the new array at once.
     reserve_on_huge_pages(L.edges, 3 * nf);
     resize_on_huge_pages(L.edge_of, 3 * nf);
-    for_each_edge(triangles, L.faces, nv, [&](std::uint32_t lo, std::uint32_t hi, const auto* first, const auto* last) {
+    for_each_edge(triangles, L.faces, nv, false, [&](std::uint32_t lo, std::uint32_t hi, const auto* first, const auto* last) {
         L.edges.push_back(std::uint64_t(lo) << 32 | hi);
         for (; first != last; ++first) L.edge_of[first->second] = std::uint32_t(L.edges.size() - 1);
     });  // the counting sort's arrays go before the per-edge ones are filled
@@ -92,7 +103,7 @@ SlotPartners slot_partners(const std::vector<Triangle>& triangles) {
     SlotPartners P;
     const std::size_t nv = non_degenerate_faces(triangles, P.faces);
     P.partner.assign(3 * P.faces.size(), UINT32_MAX);
-    for_each_edge(triangles, P.faces, nv, [&](std::uint32_t, std::uint32_t, const auto* first, const auto* last) {
+    for_each_edge(triangles, P.faces, nv, true, [&](std::uint32_t, std::uint32_t, const auto* first, const auto* last) {
         if (last - first != 2) return;
         P.partner[first[0].second] = first[1].second;
         P.partner[first[1].second] = first[0].second;
