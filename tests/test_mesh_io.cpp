@@ -169,6 +169,18 @@ static std::pair<std::string, std::string> errors_from_file_and_memory(const std
     return e;
 }
 
+// The same mesh and the same report of what was not kept, from two ways of reading one file.
+static void expect_same_read(const ReadResult& a, const ReadResult& b) {
+    EXPECT_EQ(a.report.format, b.report.format);
+    EXPECT_EQ(a.report.dropped, b.report.dropped);
+    EXPECT_EQ(a.report.welded, b.report.welded);
+    EXPECT_TRUE(a.mesh.positions == b.mesh.positions);
+    EXPECT_TRUE(a.mesh.normals == b.mesh.normals);
+    EXPECT_TRUE(a.mesh.uvs == b.mesh.uvs);
+    EXPECT_TRUE(a.mesh.colors == b.mesh.colors);
+    EXPECT_TRUE(a.mesh.triangles == b.mesh.triangles);
+}
+
 // A binary PLY file is streamed a slab (1 MiB) at a time rather than read whole: the same mesh as
 // from the bytes in memory, over several slabs, with values cut by their ends, and the same error
 // where the file is cut short in a later slab.
@@ -185,13 +197,7 @@ TEST(MeshIO, ABinaryPlyFileIsStreamedAsTheSameMeshAsItsBytes) {
     ASSERT_GT(bytes.size(), std::size_t(5) << 20);
     const ReadResult streamed = read_mesh(path), whole = read_mesh_from_memory(bytes, path);
     EXPECT_EQ(streamed.report.format, "ply-binary-le");
-    EXPECT_EQ(streamed.report.format, whole.report.format);
-    EXPECT_EQ(streamed.report.dropped, whole.report.dropped);
-    EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
-    EXPECT_TRUE(streamed.mesh.normals == whole.mesh.normals);
-    EXPECT_TRUE(streamed.mesh.uvs == whole.mesh.uvs);
-    EXPECT_TRUE(streamed.mesh.colors == whole.mesh.colors);
-    EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
+    expect_same_read(streamed, whole);
     EXPECT_EQ(streamed.mesh.num_faces(), m.num_faces());
     EXPECT_EQ(streamed.mesh.positions[4321].x, double(float(m.positions[4321].x)));  // written as float
     // Cut in the faces, several slabs in: the same error, naming the same face.
@@ -213,11 +219,7 @@ TEST(MeshIO, AnObjFileIsStreamedAsTheSameMeshAsItsBytes) {
     std::vector<double> seen;
     const ReadResult streamed = read_mesh(path, [&](double f) { return seen.push_back(f), true; }),
                      whole = read_mesh_from_memory(bytes, path);
-    EXPECT_EQ(streamed.report.dropped, whole.report.dropped);
-    EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
-    EXPECT_TRUE(streamed.mesh.normals == whole.mesh.normals);
-    EXPECT_TRUE(streamed.mesh.uvs == whole.mesh.uvs);
-    EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
+    expect_same_read(streamed, whole);
     EXPECT_EQ(streamed.mesh.num_faces(), m.num_faces());
     ASSERT_GT(seen.size(), 5u);  // rising over the whole file (a checkpoint every 65,536 lines), not per slab
     for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GE(seen[k], seen[k - 1]);
@@ -245,24 +247,14 @@ TEST(MeshIO, AGzipOfPlyStlOrObjIsStreamedAsTheSameMeshAsItsInflatedBytes) {
         const std::string bytes = pnsimp::test::read_text(plain);
         ASSERT_GT(bytes.size(), std::size_t(7) << 20);
         const ReadResult whole = read_mesh_from_memory(bytes, plain);
-        if (ext == ".stl") {
-            const ReadResult streamed = read_mesh(plain);
-            EXPECT_EQ(streamed.report.welded, whole.report.welded);
-            EXPECT_TRUE(streamed.mesh.positions == whole.mesh.positions);
-            EXPECT_TRUE(streamed.mesh.triangles == whole.mesh.triangles);
-        }
+        if (ext == ".stl") expect_same_read(read_mesh(plain), whole);
         const std::size_t cut = bytes.size() / 3;  // inside a record, so the second member goes on from its middle
         for (const std::string& gz : {io::gzip(bytes), io::gzip(bytes.substr(0, cut)) + io::gzip(bytes.substr(cut))}) {
             pnsimp::test::write_text(path, gz);
             std::vector<double> seen;
             const ReadResult r = read_mesh(path, [&](double f) { return seen.push_back(f), true; });
             EXPECT_TRUE(r.report.compressed);
-            EXPECT_EQ(r.report.format, whole.report.format);
-            EXPECT_EQ(r.report.dropped, whole.report.dropped);
-            EXPECT_TRUE(r.mesh.positions == whole.mesh.positions);
-            EXPECT_TRUE(r.mesh.normals == whole.mesh.normals);
-            EXPECT_TRUE(r.mesh.uvs == whole.mesh.uvs);
-            EXPECT_TRUE(r.mesh.triangles == whole.mesh.triangles);
+            expect_same_read(r, whole);
             EXPECT_EQ(r.mesh.num_faces(), m.num_faces());
             // The pass that finds the inflated length asks once a slab (1 MiB) with half the share of
             // the compressed bytes read, then the read gives the fraction parsed from 0.5 to 1.
