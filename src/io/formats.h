@@ -31,27 +31,24 @@ using ReadProgress = std::function<bool(double)>;
 /// `base_dir` resolves the material libraries an OBJ names.
 ReadResult read_obj(std::string_view data, const std::string& source, const std::string& base_dir,
                     const ReadProgress& progress = {});
-/// The OBJ file at `path`, read a slab of whole lines at a time rather than held whole.
-ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress = {});
-/// The same from a stream of `total` bytes (a .gz file's inflated bytes), named `source`.
+/// The same from a stream of `total` bytes (a file, or a .gz file's inflated bytes), named
+/// `source`, read a slab of whole lines at a time rather than held whole.
 ReadResult read_obj_stream(std::istream& in, std::size_t total, const std::string& source, const std::string& base_dir,
                            const ReadProgress& progress = {});
 ReadResult read_off(std::string_view data, const std::string& source, const ReadProgress& progress = {});
 ReadResult read_ply(std::string_view data, const std::string& source, const ReadProgress& progress = {});
-/// The binary PLY file at `path`, its body streamed a slab at a time rather than held whole
-/// beside the mesh; nullopt for an ASCII PLY, or a header that does not parse, which the caller
-/// reads whole (and whose errors it reports).
-std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress = {});
-/// The same from a stream at its start, named `source`; `size()` gives the stream's length in
-/// bytes, and is asked only once the header is known to be binary (finding the length of a .gz
-/// file's inflated bytes takes a pass over them).
+/// A binary PLY from a stream at its start (a file, or a .gz file's inflated bytes), named
+/// `source`, its body read a slab at a time rather than held whole beside the mesh; nullopt for
+/// an ASCII PLY, or a header that does not parse, which the caller reads whole (and whose errors
+/// it reports). `size()` gives the stream's length in bytes, and is asked only once the header
+/// is known to be binary (finding the length of a .gz file's inflated bytes takes a pass over
+/// them).
 std::optional<ReadResult> read_binary_ply_stream(std::istream& in, const std::function<std::size_t()>& size,
                                                  const std::string& source, const ReadProgress& progress = {});
 ReadResult read_stl(std::string_view data, const std::string& source, const ReadProgress& progress = {});
-/// A binary STL file, or a stream at its start (named `source`, `size()` its length in bytes),
-/// its facets streamed a slab at a time; nullopt where the length is not the one its count
-/// makes (ASCII, or not STL), which the caller reads whole (and whose errors it reports).
-std::optional<ReadResult> read_binary_stl_file(const std::string& path, const ReadProgress& progress = {});
+/// A binary STL from a stream at its start (named `source`, `size()` its length in bytes), its
+/// facets read a slab at a time; nullopt where the length is not the one its count makes (ASCII,
+/// or not STL), which the caller reads whole (and whose errors it reports).
 std::optional<ReadResult> read_binary_stl_stream(std::istream& in, const std::function<std::size_t()>& size,
                                                  const std::string& source, const ReadProgress& progress = {});
 /// `base_dir` resolves external buffers of a .gltf; `binary` selects GLB.

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <istream>
+#include <optional>
 
 #include "io/formats.h"
 #include "io/gzip.h"
@@ -87,34 +90,48 @@ std::string read_file_contents(const std::string& path, std::string& extension) 
 
 }  // namespace io
 
+namespace {
+
+// The formats large scans come in are streamed, not held whole beside the mesh, and so are their
+// .gz: the readers take the plain file, or the .gz's inflated bytes, as one stream, with its
+// length. A .gz's length takes a pass over its inflated bytes (the readers refuse a header that
+// claims more than the file holds before they allocate), which reports the first half of the
+// progress; the reading reports the second. nullopt: a file the streamed readers leave to a
+// whole read (ASCII PLY or STL, or what does not parse as their binary header).
+std::optional<ReadResult> read_streamed(const std::string& path, const std::string& ext, bool compressed,
+                                        const io::ReadProgress& progress) {
+    std::ifstream file;
+    std::optional<io::GzipFileBuffer> inflated;
+    std::optional<std::istream> inflated_bytes;
+    std::size_t file_bytes = 0;
+    std::function<std::size_t()> size = [&] { return file_bytes; };
+    io::ReadProgress reading = progress;
+    if (compressed) {
+        inflated.emplace(path);
+        inflated_bytes.emplace(&*inflated);
+        inflated_bytes->exceptions(std::ios::badbit);  // the buffer's Error, not an early end of file
+        size = [&] { return inflated->inflated_size(progress); };
+        if (progress) reading = [&progress](double f) { return progress(0.5 + 0.5 * f); };
+    } else {
+        file = open_for_reading(path, file_bytes);
+    }
+    std::istream& in = compressed ? *inflated_bytes : file;
+    std::optional<ReadResult> r;
+    if (ext == ".obj") r = io::read_obj_stream(in, size(), path, fs::absolute(fs::path(path)).parent_path().string(), reading);
+    else if (ext == ".ply") r = io::read_binary_ply_stream(in, size, path, reading);
+    else r = io::read_binary_stl_stream(in, size, path, reading);
+    if (r) *r = finished(std::move(*r), path, compressed);
+    return r;
+}
+
+}  // namespace
+
 ReadResult read_mesh(const std::string& path, const std::function<bool(double)>& progress) {
     bool compressed = false;
     const std::string ext = known_extension(path, compressed);
-    // The formats large scans come in are streamed, not held whole beside the mesh, and so are
-    // their .gz: a pass over the inflated bytes finds their length first (the readers refuse
-    // a header that claims more than the file holds before they allocate), then a second reads.
     if (ext == ".ply" || ext == ".obj" || ext == ".stl") {
         report_progress(progress, 0, "reading");
-        const std::string dir = fs::absolute(fs::path(path)).parent_path().string();
-        if (!compressed) {
-            if (ext == ".obj") return finished(io::read_obj_file(path, dir, progress), path, false);
-            std::optional<ReadResult> r =
-                ext == ".ply" ? io::read_binary_ply_file(path, progress) : io::read_binary_stl_file(path, progress);
-            if (r) return finished(std::move(*r), path, false);
-        } else {
-            io::GzipFileBuffer inflated(path);
-            std::istream in(&inflated);
-            in.exceptions(std::ios::badbit);  // the buffer's Error, not an early end of file
-            // The first pass reports the first half of the progress, the reading the second.
-            io::ReadProgress second_half;
-            if (progress) second_half = [&progress](double f) { return progress(0.5 + 0.5 * f); };
-            if (ext == ".obj")
-                return finished(io::read_obj_stream(in, inflated.inflated_size(progress), path, dir, second_half), path, true);
-            const auto size = [&] { return inflated.inflated_size(progress); };
-            std::optional<ReadResult> r = ext == ".ply" ? io::read_binary_ply_stream(in, size, path, second_half)
-                                                        : io::read_binary_stl_stream(in, size, path, second_half);
-            if (r) return finished(std::move(*r), path, true);
-        }
+        if (std::optional<ReadResult> r = read_streamed(path, ext, compressed, progress)) return std::move(*r);
     }
     return parse(read_whole_file(path, progress), path, ext, compressed, progress);
 }

@@ -3,7 +3,7 @@
 // of range; pnsimp must refuse both, naming the line (README, "Formats").
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <istream>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -261,12 +261,6 @@ ReadResult read_obj(std::string_view data, const std::string& source, const std:
         piece = data;
         return !std::exchange(given, true);
     });
-}
-
-ReadResult read_obj_file(const std::string& path, const std::string& base_dir, const ReadProgress& progress) {
-    std::size_t total = 0;
-    std::ifstream in = open_for_reading(path, total);
-    return read_obj_stream(in, total, path, base_dir, progress);
 }
 
 ReadResult read_obj_stream(std::istream& in, std::size_t total, const std::string& path, const std::string& base_dir,

@@ -5,7 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -335,12 +335,6 @@ ReadResult read_ply(std::string_view data, const std::string& source, const Read
     const Header header = read_header(c);
     BinaryReader bin(data, c.offset(), swapped(header.format), source);
     return read_elements(header, c, bin, data.size(), c.offset(), source, progress);
-}
-
-std::optional<ReadResult> read_binary_ply_file(const std::string& path, const ReadProgress& progress) {
-    std::size_t total = 0;
-    std::ifstream in = open_for_reading(path, total);
-    return read_binary_ply_stream(in, [total] { return total; }, path, progress);
 }
 
 std::optional<ReadResult> read_binary_ply_stream(std::istream& in, const std::function<std::size_t()>& size,

@@ -1,14 +1,13 @@
 // STL reader (ASCII and binary) and writer. STL stores three corners per facet; corners with
 // bit-identical positions are welded into one vertex, as every STL consumer expects.
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <unordered_map>
 
 #include "io/formats.h"
 #include "io/text_cursor.h"
-#include "util/whole_file.h"
+#include "util/whole_file.h"  // kStreamSlab
 
 namespace pnsimp::io {
 namespace {
@@ -156,12 +155,6 @@ std::optional<ReadResult> read_binary_stl_stream(std::istream& in, const std::fu
         }
         return slab.get() + 50 * (i - first);
     });
-}
-
-std::optional<ReadResult> read_binary_stl_file(const std::string& path, const ReadProgress& progress) {
-    std::size_t total = 0;
-    std::ifstream in = open_for_reading(path, total);
-    return read_binary_stl_stream(in, [total] { return total; }, path, progress);
 }
 
 std::string write_stl(const TriangleMesh& mesh, const WriteOptions& o) {

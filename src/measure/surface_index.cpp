@@ -230,6 +230,20 @@ std::vector<std::uint32_t> faces_with_area(const TriangleMesh& mesh, std::size_t
     return ids;
 }
 
+// Whether the faces with area are exactly `ids` (empty: every face, and there is one), in one
+// pass and without listing them.
+bool faces_with_area_are(const TriangleMesh& mesh, const std::vector<std::uint32_t>& ids) {
+    if (ids.empty()) {
+        for (const Triangle& t : mesh.triangles)
+            if (!has_area(mesh, t)) return false;
+        return !mesh.triangles.empty();
+    }
+    std::size_t k = 0;
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+        if (has_area(mesh, mesh.triangles[f]) && (k == ids.size() || ids[k++] != f)) return false;
+    return k == ids.size();
+}
+
 void check_float_range(const TriangleMesh& mesh) {
     for (const Vec3& p : mesh.positions)
         if (!(std::abs(p.x) < 1e38 && std::abs(p.y) < 1e38 && std::abs(p.z) < 1e38))
@@ -333,8 +347,7 @@ void SurfaceIndex::refit(const std::function<bool(double)>& progress) {
                              I.parts[0].tri == mesh.triangles.data();
     // The tree holds the faces with area: where that set changed, or the arrays moved, it is
     // built again (and the parts' plan with it).
-    const std::size_t with_area = same_arrays ? count_with_area(mesh) : 0;
-    if (with_area == 0 || faces_with_area(mesh, with_area) != I.area_ids) {
+    if (!same_arrays || !faces_with_area_are(mesh, I.area_ids)) {
         *this = following(mesh, progress);
         return;
     }
