@@ -42,7 +42,7 @@ class QualitySplit : public ::testing::TestWithParam<Entry> {};
 
 TEST_P(QualitySplit, MaxErrorHoldsIsMeasuredAndIsTight) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    GTEST_SKIP() << "release suite only (about 100 measured probes per mesh); the sanitizers run Simplify.MaxErrorBound*";
+    GTEST_SKIP() << "release suite only (tens of measured probes per mesh); the sanitizers run Simplify.MaxErrorBound*";
 #endif
     const Entry& e = GetParam();
     TriangleMesh in = read_mesh(std::string(PNSIMP_SHARED_DATA) + "/" + e.path).mesh;
@@ -77,10 +77,16 @@ TEST_P(QualitySplit, MaxErrorHoldsIsMeasuredAndIsTight) {
             const DistanceReport d = measure_distance(in, index, used, mo);
             EXPECT_NEAR(d.max, r.report.measured_max, 1e-9 * diag);
             EXPECT_NEAR(d.rms, r.report.measured_rms, 1e-9 * diag);
-            // Tight: the next collapse measured above the bound, or the report says why not.
+            // Tight: an output one collapse further, or with at most 2 % fewer faces, measured above
+            // the bound, or the report says why not.
             if (r.report.stop == StopReason::ErrorBound) {
-                EXPECT_EQ(r.report.error_bound_stop, "one more collapse breaks the bound");
-                EXPECT_GT(r.report.next_collapse_error, o.max_error);
+                const std::size_t faces = r.mesh.num_faces();
+                if (r.report.error_bound_stop != "one more collapse breaks the bound") {
+                    EXPECT_EQ(r.report.error_bound_stop, "an output at most 2 % smaller breaks the bound");
+                    EXPECT_GE(double(r.report.over_faces), 0.98 * double(faces));
+                }
+                EXPECT_LT(r.report.over_faces, faces);
+                EXPECT_GT(r.report.over_error, o.max_error);
             } else {
                 EXPECT_EQ(r.report.error_bound_stop, "the face target or the last legal collapse came first");
             }

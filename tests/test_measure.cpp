@@ -396,7 +396,14 @@ TEST(Measure, WithinABoundAgreesWithTheFullMeasurementAndStopsEarlyBeyondIt) {
     EXPECT_EQ(at->a_to_b.max, full.a_to_b.max);
     EXPECT_EQ(at->b_to_a.rms, full.b_to_a.rms);
     EXPECT_EQ(at->b_to_a.vertex_samples, full.b_to_a.vertex_samples);
+    double seen = -1;
+    ASSERT_TRUE(measure_distance_within(a, ia, b, o, full.max, &seen).has_value());
+    EXPECT_EQ(seen, full.max) << "within the bound, the largest distance measured is the max";
     EXPECT_FALSE(measure_distance_within(a, ia, b, o, std::nextafter(full.max, 0.0)).has_value());
+    // Stopped early, the largest distance measured is beyond the bound and at most the full max.
+    EXPECT_FALSE(measure_distance_within(a, ia, b, o, 0.5 * full.max, &seen).has_value());
+    EXPECT_GT(seen, 0.5 * full.max);
+    EXPECT_LE(seen, full.max);
     // Progress counts the chunks measured: all of them within the bound, one beyond a bound of 0.
     std::size_t calls = 0;
     o.progress = [&](double f) { calls += f > 0; return true; };

@@ -757,8 +757,8 @@ TEST(Simplify, CreaseLinesTooShortForTheBaseAreDropped) {
 }
 
 // --max-error: the measured symmetric Hausdorff of the output as used is within the bound, the
-// reported figures are the measurement's, and one more collapse (two faces fewer on a closed
-// mesh: the same engine run one step further) measures above the bound.
+// reported figures are the measurement's, and the output the report names beyond it (the same
+// engine run stopped a collapse further, or at most 2 % fewer faces) measures above the bound.
 TEST(Simplify, MaxErrorBoundIsMeasuredAndTight) {
     const TriangleMesh shape = shapes::dome_cylinder(32);
     const double diag = bounding_box(shape.positions).diagonal();
@@ -781,13 +781,16 @@ TEST(Simplify, MaxErrorBoundIsMeasuredAndTight) {
             const DistanceReport d = measure_distance(shape, as_used(r.mesh), mo);
             EXPECT_NEAR(d.max, r.report.measured_max, 1e-9 * diag);
             EXPECT_NEAR(d.rms, r.report.measured_rms, 1e-9 * diag);
-            test::TestOptions one_more;
-            one_more.metric = m;
-            one_more.target_faces = r.mesh.num_faces() - 2;
-            const SimplifyResult n = simplify(shape, one_more);
+            const std::size_t faces = r.mesh.num_faces();
+            EXPECT_LT(r.report.over_faces, faces);
+            EXPECT_GE(double(r.report.over_faces), std::min(faces - 2.0, 0.98 * double(faces)));
+            EXPECT_GT(r.report.over_error, o.max_error);
+            test::TestOptions beyond;
+            beyond.metric = m;
+            beyond.target_faces = r.report.over_faces;
+            const SimplifyResult n = simplify(shape, beyond);
             const double next = measure_distance(shape, as_used(n.mesh), mo).max;
             EXPECT_GT(next, o.max_error);
-            EXPECT_NEAR(next, r.report.next_collapse_error, 1e-9 * diag);
         }
     }
     test::TestOptions none;
@@ -804,7 +807,8 @@ TEST(Simplify, CliMaxErrorReportsTheMeasuredErrorAndRefusesAnImpossibleBound) {
     const auto j = nlohmann::json::parse(ok.out);
     EXPECT_EQ(j["stop_reason"], "error bound reached");
     EXPECT_LE(j["measured"]["max_rel"].get<double>(), 0.01);
-    EXPECT_GT(j["measured"]["bound"]["next_collapse_error"].get<double>(), j["measured"]["bound"]["max_error"].get<double>());
+    EXPECT_GT(j["measured"]["bound"]["over_error"].get<double>(), j["measured"]["bound"]["max_error"].get<double>());
+    EXPECT_LT(j["measured"]["bound"]["over_faces"].get<std::size_t>(), j["output_faces"].get<std::size_t>());
     EXPECT_EQ(read_mesh(tmp.file("a.ply")).mesh.num_faces(), j["output_faces"].get<std::size_t>());
     // The input's own PN surface is further than 1e-9 of the diagonal from it: no output at all.
     const auto bad = pnsimp::test::run_cli(in + "--max-error 1e-9 -o '" + tmp.file("b.ply") + "'");

@@ -120,11 +120,14 @@ void print_report(std::FILE* out, const nlohmann::json& j) {
                    m["max"].get<double>(), 100 * m["max_rel"].get<double>(), m["mean"].get<double>(),
                    100 * m["mean_rel"].get<double>(), m["rms"].get<double>(), 100 * m["rms_rel"].get<double>(),
                    m["as_used"].get<std::string>());
-        if (m.contains("bound"))
-            fmt::print(out, "  bound         {:.6g} ({:.4f} %): {} after {} measured trials; one collapse more measures {:.6g}\n",
-                       m["bound"]["max_error"].get<double>(), 100 * m["bound"]["max_error_rel"].get<double>(),
-                       m["bound"]["stopped"].get<std::string>(), m["bound"]["probes"].get<std::size_t>(),
-                       m["bound"]["next_collapse_error"].get<double>());
+        if (m.contains("bound")) {
+            const auto& b = m["bound"];
+            fmt::print(out, "  bound         {:.6g} ({:.4f} %): {} after {} measured trials", b["max_error"].get<double>(),
+                       100 * b["max_error_rel"].get<double>(), b["stopped"].get<std::string>(), b["probes"].get<std::size_t>());
+            if (b["over_faces"].get<std::size_t>() > 0)
+                fmt::print(out, "; {} faces measure at least {:.6g}", b["over_faces"].get<std::size_t>(), b["over_error"].get<double>());
+            fmt::print(out, "\n");
+        }
     }
     fmt::print(out, "  largest cost  {:.6g}\n", j["max_cost"].get<double>());
     if (j.contains("memory") && !j["memory"].is_null())

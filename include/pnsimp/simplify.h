@@ -200,8 +200,13 @@ struct SimplifyReport {
     double max_error = 0;
     bool max_error_met = false;
     std::size_t error_probes = 0;      ///< outputs measured by the error-bounded search
-    double next_collapse_error = 0;    ///< measured error one collapse further (0: not measured)
     std::string error_bound_stop;      ///< why the search stopped where it did
+    /// Where the bound stopped the search: the output of the same run with the most faces found
+    /// beyond it (one collapse further, or at most 2 % fewer faces), and the largest distance
+    /// measured on it (beyond the bound: the search measures such an output only until it knows,
+    /// so its Hausdorff distance may be larger). 0: none was measured.
+    std::size_t over_faces = 0;
+    double over_error = 0;
 
     // With max_memory_mib: the estimated peak of the way chosen (MiB), whether its closest-point
     // index is the small tree, and whether the default's candidates were left out for it.

@@ -171,9 +171,10 @@ std::vector<double> vertex_distances(const TriangleMesh& from, const SurfaceInde
 namespace {
 
 // one_sided_distance, stopped (returning nothing) as soon as a chunk of samples, or the vertices,
-// hold a distance above `stop_above`: the full measurement's max would be above it too.
+// hold a distance above `stop_above`: the full measurement's max would be above it too. `seen`:
+// the largest distance measured, wherever it stopped.
 std::optional<OneSidedDistance> one_sided_below(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
-                                                double stop_above, std::vector<double>* vertex_distances_out) {
+                                                double stop_above, std::vector<double>* vertex_distances_out, double& seen) {
     const std::size_t n_area = o.samples ? o.samples : default_sample_count(from.num_faces(), to.num_faces());
     const auto n_edge = std::size_t(double(n_area) * o.edge_sample_fraction);
     SampleStream stream(from, n_area, n_edge, o.seed);
@@ -192,13 +193,13 @@ std::optional<OneSidedDistance> one_sided_below(const TriangleMesh& from, const 
                 sum2 += d[i] * d[i];
                 r.max = std::max(r.max, d[i]);
             }
-            if (r.max > stop_above) return std::nullopt;
+            if ((seen = r.max) > stop_above) return std::nullopt;
             report_progress(o.progress, double(done += n) / all, "measurement");
         }
         for (std::size_t n; (n = stream.edge(pts.data(), kChunk)) > 0;) {
             closest_in_order(to, pts.data(), n, o.threads, [&](std::size_t i, const SurfaceIndex::Hit& h) { d[i] = h.distance; });
             for (std::size_t i = 0; i < n; ++i) r.max = std::max(r.max, d[i]);
-            if (r.max > stop_above) return std::nullopt;
+            if ((seen = r.max) > stop_above) return std::nullopt;
             report_progress(o.progress, double(done += n) / all, "measurement");
         }
     }
@@ -210,7 +211,7 @@ std::optional<OneSidedDistance> one_sided_below(const TriangleMesh& from, const 
     r.edge_samples = n_edge;
     r.vertex_samples = std::size_t(std::count(used.begin(), used.end(), 1));
     for (double x : vd) r.max = std::max(r.max, x);
-    if (r.max > stop_above) return std::nullopt;
+    if ((seen = r.max) > stop_above) return std::nullopt;
     r.mean = sum / double(n_area);
     r.rms = std::sqrt(sum2 / double(n_area));
     if (vertex_distances_out) *vertex_distances_out = std::move(vd);
@@ -221,7 +222,8 @@ std::optional<OneSidedDistance> one_sided_below(const TriangleMesh& from, const 
 
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const SurfaceIndex& to, const MeasureOptions& o,
                                     std::vector<double>* vertex_distances_out) {
-    return *one_sided_below(from, to, o, std::numeric_limits<double>::infinity(), vertex_distances_out);
+    double seen = 0;
+    return *one_sided_below(from, to, o, std::numeric_limits<double>::infinity(), vertex_distances_out, seen);
 }
 
 namespace {
@@ -327,15 +329,18 @@ DistanceReport measure_distance(const TriangleMesh& a, const SurfaceIndex& ia, c
 }
 
 std::optional<DistanceReport> measure_distance_within(const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
-                                                      const MeasureOptions& o, double bound) {
+                                                      const MeasureOptions& o, double bound, double* max_seen) {
     const SurfaceIndex ib = SurfaceIndex::borrowing(b, progress_held_at(o.progress, 0.0));
     // B's samples against A's index first: when B is a coarse output and A the dense input, that
     // direction is the cheap one (A's tree culls well), and it is as likely to break the bound.
     const auto [oa, ob] = direction_options(a, b, o, true);
     DistanceReport r;
-    auto ba = one_sided_below(b, ia, ob, bound, nullptr);
+    double seen_ba = 0, seen_ab = 0;
+    auto ba = one_sided_below(b, ia, ob, bound, nullptr, seen_ba);
+    if (max_seen) *max_seen = seen_ba;
     if (!ba) return std::nullopt;
-    auto ab = one_sided_below(a, ib, oa, bound, nullptr);
+    auto ab = one_sided_below(a, ib, oa, bound, nullptr, seen_ab);
+    if (max_seen) *max_seen = std::max(seen_ba, seen_ab);
     if (!ab) return std::nullopt;
     r.a_to_b = *ab;
     r.b_to_a = *ba;

@@ -1,18 +1,50 @@
 // The error-bounded search over an engine run's collapses (see error_bound.h).
 #include "pipeline/error_bound.h"
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 namespace pnsimp {
 namespace {
 
+// The search's answer is within the bound, and an output with at most this fraction fewer faces
+// (from the same run) is not: the measured maximum is not monotone in the collapses (a step of a
+// few collapses can move it either way by several percent), so closing the bracket to one collapse
+// costs probes for a difference no user can act on. Below 100 faces it is one collapse.
+constexpr double kFaceTolerance = 0.02;
+// Every probe is first measured in full at this many samples per direction (a few milliseconds):
+// most probes are beyond the bound and are known so from it, with how far beyond, which the
+// interpolation needs and an early-stopped measurement does not give.
+constexpr std::size_t kEstimateSamples = 20000;
+// A base whose unfitted surface measures beyond this many times the bound is taken as beyond it
+// without its fit (the probe's first look, below).
+constexpr double kUnfittedOver = 4;
+
 struct Probe {
+    std::size_t k = 0, faces = 0;
     TriangleMesh mesh;
     PlacementReport placement;
-    // Measured in full when within the bound; empty when the measurement stopped at the first
-    // samples beyond it (the search needs only that answer of most probes).
+    // Measured in full when within the bound; empty beyond it, measured only until that was
+    // known (the search needs only that answer of most probes).
     std::optional<DistanceReport> error;
+    // The maximum the search interpolates: the full one within the bound, else the largest
+    // distance measured (beyond the bound).
+    double max = 0;
 };
+
+// The face count at which the maximum reaches `bound`, on the power law max ∝ faces^-β through
+// (f_near, m_near) and (f_far, m_far). β outside [0.5, 4] (two points too close, or noise), or
+// one point, takes `beta0`: the order of the surface's approximation, h² for flat triangles and
+// h³ for curved patches with good normals, over faces ∝ h⁻², so 1 flat and 1.5 curved.
+double power_law_faces(double f_near, double m_near, double f_far, double m_far, double bound, double beta0) {
+    double beta = beta0;
+    if (f_near != f_far && m_near > 0 && m_far > 0) {
+        const double b = std::log(m_far / m_near) / std::log(f_near / f_far);
+        if (b >= 0.5 && b <= 4) beta = b;
+    }
+    return m_near > 0 ? f_near * std::pow(m_near / bound, 1 / beta) : f_far;
+}
 
 }  // namespace
 
@@ -26,66 +58,134 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
     // The probes' stages are not listed one by one: the search is one stage.
     RunContext quiet = ctx;
     quiet.stages = nullptr;
-    auto probe = [&](std::size_t k, bool both_orders = false) {
+    // Unfitted bases, for the first look at a probe (below).
+    Config unfitted_config = c;
+    unfitted_config.fit = false;
+    RunContext unfitted = ctx.with_config(unfitted_config);
+    unfitted.stages = nullptr;
+    // `look_first`: where the base without its fit measures beyond kUnfittedOver times the bound
+    // (at kEstimateSamples), the probe is taken as beyond it without fitting: the fit lowered
+    // the maximum by at most 2x in the searches measured (docs/method.md#the-error-bound), and
+    // far beyond the bound the fit is the probe's cost (a coarse surface culls the input's tree
+    // poorly). Were the fit ever to bring such a base within, the answer would keep more faces
+    // than it needs, never break the bound: the answer is always measured fitted.
+    auto probe = [&](std::size_t k, bool look_first) {
         Probe p;
+        p.k = k;
+        ++report.error_probes;
         std::vector<EdgePair> creases;
         TriangleMesh m = replay(start, log, k, &run.input_creases, &creases);
-        p.mesh = place_base(std::move(m), creases, quiet, "", p.placement, both_orders);
-        p.error = measure_as_used_within(p.mesh, quiet, c.error_samples, bound);
-        ++report.error_probes;
+        p.faces = m.num_faces();
+        if (look_first && c.fit) {
+            PlacementReport unused;
+            TriangleMesh u = place_base(m, creases, unfitted, "", unused, false);
+            const double estimate = measure_as_used(u, quiet, kEstimateSamples).max;
+            if (estimate > kUnfittedOver * bound) {
+                p.max = estimate;
+                p.mesh = std::move(u);
+                return p;
+            }
+        }
+        p.mesh = place_base(std::move(m), creases, quiet, "", p.placement, false);
+        // The estimate first: a distance beyond the bound among its samples is one of the
+        // surface's, so the probe is beyond it, and the full count is measured only where the
+        // estimate holds the bound (it decides: more samples can find more).
+        const double estimate = measure_as_used(p.mesh, quiet, kEstimateSamples).max;
+        if (estimate > bound) {
+            p.max = estimate;
+            return p;
+        }
+        double seen = 0;
+        p.error = measure_as_used_within(p.mesh, quiet, c.error_samples, bound, &seen);
+        p.max = p.error ? p.error->max : std::max(seen, bound);
         return p;
     };
-    // A probe beyond the bound whose figures are reported: measured in full, once.
-    auto in_full = [&](Probe& p) -> const DistanceReport& {
-        if (!p.error) p.error = measure_as_used(p.mesh, quiet, c.error_samples);
-        return *p.error;
-    };
-    std::size_t lo = 0, hi = log.size();
-    Probe best = probe(hi);
+    const std::size_t input_faces = start.num_faces();
+    const double beta0 = c.output == Metric::QEM ? 1.0 : 1.5;
+    Probe best = probe(log.size(), true);
     if (best.error) {
-        lo = hi;
         report.error_bound_stop = "the face target or the last legal collapse came first";
     } else {
+        // over: the probe with the most faces known to break the bound; within: the one with the
+        // fewest known to hold it (none yet). The next probe's face count:
+        // - with no probe within yet, the power law through the two over-bound probes with the
+        //   most faces (or β0 through the one), between 1.25 and 4 times the nearer's faces (an
+        //   estimate too low cannot creep toward the input a collapse at a time, nor one from a
+        //   coarse probe, before the error follows its power law, overshoot far);
+        // - then regula falsi on log(max / bound) against log(faces) across the bracket, with
+        //   the Illinois rule (an end kept twice in a row has its value halved, so one end that
+        //   never moves cannot stall it), which ends in a few probes where the error falls as a
+        //   power of the faces; after two probes in a row on one side, bisection (of log faces),
+        //   so that steps in the error, and values near the bound, cost no more than it;
+        // - moved to just inside the tolerance from an end where it would fall nearer: a probe
+        //   that lands on the expected side there ends the search.
+        // Each face count maps to a collapse count linearly between the bracket's.
+        Probe over = std::move(best);
         std::optional<Probe> within;
-        Probe over = std::move(best);  // the probe at hi: the fewest collapses known to break the bound
-        for (std::size_t step = 1;; step *= 2) {
-            const std::size_t k = hi > step ? hi - step : 0;
-            if (k == 0) break;
-            Probe p = probe(k);
-            if (p.error) {
-                lo = k;
-                within = std::move(p);
+        std::optional<Probe> over_before;  // the over-bound probe before `over`, without `within`
+        double w_lo = 1, w_hi = 1;         // Illinois: the ends' weights
+        int last = -1;                     // the end the last probe replaced: 0 within, 1 over
+        int run_length = 0;                // probes in a row that replaced it, with a bracket
+        for (;;) {
+            const std::size_t lo = within ? within->k : 0, hi = over.k;
+            const double f_lo = within ? double(within->faces) : double(input_faces), f_hi = double(over.faces);
+            if (within && (hi - lo <= 1 || f_lo - f_hi <= kFaceTolerance * f_lo)) break;
+            if (hi <= lo + 1) {  // nothing between the input and an over-bound probe
+                Probe in = probe(0, false);
+                if (in.error) within = std::move(in);
+                else over = std::move(in);
                 break;
             }
-            hi = k;
-            over = std::move(p);
-        }
-        if (!within) {
-            Probe unsimplified = probe(0);
-            if (unsimplified.error) within = std::move(unsimplified);
-            else best = std::move(unsimplified);
+            double f;
+            if (!within) {
+                f = over_before ? power_law_faces(f_hi, over.max, double(over_before->faces), over_before->max, bound, beta0)
+                                : power_law_faces(f_hi, over.max, f_hi, over.max, bound, beta0);
+                f = std::clamp(f, 1.25 * f_hi, 4 * f_hi);
+            } else if (run_length >= 2) {
+                f = std::sqrt(f_lo * f_hi);
+                run_length = 0;
+            } else {
+                const double g_lo = w_lo * std::log(std::max(within->max, 1e-6 * bound) / bound),
+                             g_hi = w_hi * std::log(over.max / bound);
+                const double x_lo = std::log(f_lo), x_hi = std::log(f_hi);
+                f = std::exp(x_lo - g_lo * (x_hi - x_lo) / (g_hi - g_lo));
+                const double step = 0.9 * kFaceTolerance;
+                if (f >= f_lo * (1 - step)) f = f_lo * (1 - step);
+                else if (f <= f_hi / (1 - step)) f = f_hi / (1 - step);
+            }
+            const double at = (f_lo - std::clamp(f, f_hi, f_lo)) / (f_lo - f_hi);
+            const auto k = std::clamp(lo + std::size_t(std::llround(at * double(hi - lo))), lo + 1, hi - 1);
+            Probe p = probe(k, !within);
+            const int side = p.error ? 0 : 1;
+            if (side == 0) {
+                within = std::move(p);
+                w_lo = 1;
+                if (last == 0) w_hi *= 0.5;
+            } else {
+                if (!within) over_before = std::move(over);
+                over = std::move(p);
+                w_hi = 1;
+                if (last == 1 && within) w_lo *= 0.5;
+            }
+            run_length = side == last && within ? run_length + 1 : 1;
+            last = side;
         }
         if (within) {
-            while (hi - lo > 1) {
-                const std::size_t mid = lo + (hi - lo) / 2;
-                Probe p = probe(mid);
-                if (p.error) {
-                    lo = mid;
-                    within = std::move(p);
-                } else {
-                    hi = mid;
-                    over = std::move(p);
-                }
-            }
             best = std::move(*within);
-            report.error_bound_stop = "one more collapse breaks the bound";
+            report.error_bound_stop = over.k - best.k == 1 ? "one more collapse breaks the bound"
+                                                           : "an output at most 2 % smaller breaks the bound";
         } else {
-            in_full(best);
+            best = std::move(over);
+            best.error = measure_as_used(best.mesh, quiet, c.error_samples);
             report.error_bound_stop = "the input itself, as used, is not within the bound";
         }
-        report.next_collapse_error = in_full(over).max * scale;
+        if (best.error->max <= bound) {
+            report.over_faces = over.faces;
+            report.over_error = over.max * scale;
+        }
         report.stop = StopReason::ErrorBound;
     }
+    const std::size_t lo = best.k;
     if (c.fit && c.flat_patches && best.error->max <= bound) {
         // Flat patches before the fit, on the chosen prefix only (each probe above placed fit
         // first): taken when the fit's check prefers it and it still holds the bound.

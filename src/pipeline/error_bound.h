@@ -6,13 +6,15 @@
 namespace pnsimp {
 
 /// `start`: the engine's input with its normals; `run`: the engine's run to its target, with its
-/// log. Measures real outputs: the run's end first, then galloping down from it by 1, 2, 4, ...
-/// collapses (a loose bound ends within a few probes), the input itself if nothing was within,
-/// then bisection: the result is one collapse short of breaking the bound, unless the target
-/// stopped the engine first. A probe beyond the bound is measured only until its first samples
-/// beyond it (measure/measure_within.h). With flat patches the other
-/// order is tried on the chosen prefix. Returns the placed base, and its measured error in
-/// `error`; the search's figures go into `report`.
+/// log. Measures real outputs, placed and fitted: the run's end first, then toward the input on a
+/// power law of the error in the faces, until one is within; then regula falsi and bisection of
+/// the bracket (error_bound.cpp says how), the input itself if nothing was within. The result is
+/// within the bound, and an output of the same run one collapse further, or with at most 2 % fewer
+/// faces, is not, unless the target stopped the engine first. A probe is measured at a few
+/// samples first and in full only where those hold the bound, then only until it breaks it
+/// (measure/measure_within.h). With flat patches the other order is tried on the chosen prefix.
+/// Returns the placed base, and its measured error in `error`; the search's figures go into
+/// `report`.
 Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, const RunContext& ctx,
                                SimplifyReport& report, DistanceReport& error);
 

@@ -19,7 +19,7 @@ json measured_json(const SimplifyReport& s) {
     if (s.max_error > 0)
         j["bound"] = {{"max_error", s.max_error}, {"max_error_rel", s.max_error / d}, {"met", s.max_error_met},
                       {"probes", s.error_probes}, {"stopped", s.error_bound_stop},
-                      {"next_collapse_error", s.next_collapse_error}};
+                      {"over_faces", s.over_faces}, {"over_error", s.over_error}};
     return j;
 }
 

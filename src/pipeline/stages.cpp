@@ -191,10 +191,10 @@ DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx
 }
 
 std::optional<DistanceReport> measure_as_used_within(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples,
-                                                     double bound) {
-    return measured_as_used(placed, ctx, samples, [bound](const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
-                                                          const MeasureOptions& mo) {
-        return measure_distance_within(a, ia, b, mo, bound);
+                                                     double bound, double* max_seen) {
+    return measured_as_used(placed, ctx, samples, [bound, max_seen](const TriangleMesh& a, const SurfaceIndex& ia, const TriangleMesh& b,
+                                                                    const MeasureOptions& mo) {
+        return measure_distance_within(a, ia, b, mo, bound, max_seen);
     });
 }
 

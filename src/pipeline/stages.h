@@ -123,9 +123,10 @@ void record_pass(const Pass& p, double scale, SimplifyReport& r);
 /// error factor for a PN base), against the target, with `samples` area samples per direction
 /// (0: measure's default).
 DistanceReport measure_as_used(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples);
-/// The same if its max is at most `bound`, else nothing, decided early (measure/measure_within.h).
+/// The same if its max is at most `bound`, else nothing, decided early; `max_seen` as there
+/// (measure/measure_within.h).
 std::optional<DistanceReport> measure_as_used_within(const TriangleMesh& placed, const RunContext& ctx, std::size_t samples,
-                                                     double bound);
+                                                     double bound, double* max_seen = nullptr);
 
 /// Area samples per direction of the output's measurement unless asked for more: enough for its
 /// RMS to about two significant digits, at a tenth of a default run or less
