@@ -35,7 +35,7 @@ echo "machine: $(hostname), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinf
      "commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 printf "%-30s %7s | %8s %6s %6s | %8s | %6s | %8s %6s %6s\n" mesh E "bound s" faces probes "faces s" ratio "old s" faces probes
 for m in ${MESHES:-scan/bunny_closed_pmp.off scan/armadillo_igl.obj cad/fandisk_c3d.obj open/face_igl.obj}; do
-    for E in ${BOUNDS:-0.005 0.01}; do
+    for E in ${BOUNDS:-0.002 0.005 0.01 0.02}; do
         read -r bs bf bp < <(bounded "$NEW" "$D/$m" $E)
         ps=$(plain "$NEW" "$D/$m" "$bf")
         old="-"

@@ -26,11 +26,14 @@ struct Probe {
     TriangleMesh mesh;
     PlacementReport placement;
     // Measured in full when within the bound; empty beyond it, measured only until that was
-    // known (the search needs only that answer of most probes).
+    // known (the search needs only that answer of most probes), and empty while `provisional`.
     std::optional<DistanceReport> error;
-    // The maximum the search interpolates: the full one within the bound, else the largest
-    // distance measured (beyond the bound).
+    // Within the bound at kEstimateSamples, not yet measured at the full count (confirm()).
+    bool provisional = false;
+    // The maximum the search interpolates: the full one within the bound, the estimate while
+    // provisional, else the largest distance measured (beyond the bound).
     double max = 0;
+    bool within() const { return provisional || error; }
 };
 
 // The face count at which the maximum reaches `bound`, on the power law max ∝ faces^-β through
@@ -88,21 +91,25 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
         }
         p.mesh = place_base(std::move(m), creases, quiet, "", p.placement, false);
         // The estimate first: a distance beyond the bound among its samples is one of the
-        // surface's, so the probe is beyond it, and the full count is measured only where the
-        // estimate holds the bound (it decides: more samples can find more).
-        const double estimate = measure_as_used(p.mesh, quiet, kEstimateSamples).max;
-        if (estimate > bound) {
-            p.max = estimate;
-            return p;
-        }
+        // surface's, so the probe is beyond it. Where the estimate holds the bound, the probe is
+        // within provisionally: the full count decides (more samples can find more), measured
+        // only for the probe the search would end on, since most probes within are passed by.
+        p.max = measure_as_used(p.mesh, quiet, kEstimateSamples).max;
+        p.provisional = p.max <= bound;
+        return p;
+    };
+    // The full measurement of a provisional probe: within, or beyond after all.
+    auto confirm = [&](Probe& p) {
+        if (!p.provisional) return;
+        p.provisional = false;
         double seen = 0;
         p.error = measure_as_used_within(p.mesh, quiet, c.error_samples, bound, &seen);
-        p.max = p.error ? p.error->max : std::max(seen, bound);
-        return p;
+        if (!p.error) p.max = std::max(seen, bound);
     };
     const std::size_t input_faces = start.num_faces();
     const double beta0 = c.output == Metric::QEM ? 1.0 : 1.5;
     Probe best = probe(log.size(), true);
+    confirm(best);
     if (best.error) {
         report.error_bound_stop = "the face target or the last legal collapse came first";
     } else {
@@ -112,63 +119,52 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
         //   most faces (or β0 through the one), between 1.25 and 4 times the nearer's faces (an
         //   estimate too low cannot creep toward the input a collapse at a time, nor one from a
         //   coarse probe, before the error follows its power law, overshoot far);
-        // - then regula falsi on log(max / bound) against log(faces) across the bracket, with
-        //   the Illinois rule (an end kept twice in a row has its value halved, so one end that
-        //   never moves cannot stall it), which ends in a few probes where the error falls as a
-        //   power of the faces; after two probes in a row on one side, bisection (of log faces),
-        //   so that steps in the error, and values near the bound, cost no more than it;
-        // - moved to just inside the tolerance from an end where it would fall nearer: a probe
-        //   that lands on the expected side there ends the search.
-        // Each face count maps to a collapse count linearly between the bracket's.
+        // - then bisection of the bracket's log faces. Interpolating instead (regula falsi with
+        //   the Illinois rule) took as long over the benchmark's searches: the error steps, and
+        //   plateaus defeat a line through the bracket's ends (docs/method.md#the-error-bound).
+        // Each face count maps to a collapse count linearly between the bracket's. A provisional
+        // probe that the full count puts beyond the bound becomes `over`, and the probe within
+        // before it (`passed`, with more faces) comes back as `within`.
         Probe over = std::move(best);
         std::optional<Probe> within;
+        std::vector<Probe> passed;         // the probes within that `within` replaced, in order
         std::optional<Probe> over_before;  // the over-bound probe before `over`, without `within`
-        double w_lo = 1, w_hi = 1;         // Illinois: the ends' weights
-        int last = -1;                     // the end the last probe replaced: 0 within, 1 over
-        int run_length = 0;                // probes in a row that replaced it, with a bracket
         for (;;) {
             const std::size_t lo = within ? within->k : 0, hi = over.k;
             const double f_lo = within ? double(within->faces) : double(input_faces), f_hi = double(over.faces);
-            if (within && (hi - lo <= 1 || f_lo - f_hi <= kFaceTolerance * f_lo)) break;
+            if (within && (hi - lo <= 1 || f_lo - f_hi <= kFaceTolerance * f_lo)) {
+                confirm(*within);
+                if (within->error) break;
+                over = std::move(*within);
+                within.reset();
+                if (!passed.empty()) within = std::move(passed.back()), passed.pop_back();
+                continue;
+            }
             if (hi <= lo + 1) {  // nothing between the input and an over-bound probe
                 Probe in = probe(0, false);
+                confirm(in);
                 if (in.error) within = std::move(in);
                 else over = std::move(in);
                 break;
             }
             double f;
-            if (!within) {
+            if (within) {
+                f = std::sqrt(f_lo * f_hi);
+            } else {
                 f = over_before ? power_law_faces(f_hi, over.max, double(over_before->faces), over_before->max, bound, beta0)
                                 : power_law_faces(f_hi, over.max, f_hi, over.max, bound, beta0);
                 f = std::clamp(f, 1.25 * f_hi, 4 * f_hi);
-            } else if (run_length >= 2) {
-                f = std::sqrt(f_lo * f_hi);
-                run_length = 0;
-            } else {
-                const double g_lo = w_lo * std::log(std::max(within->max, 1e-6 * bound) / bound),
-                             g_hi = w_hi * std::log(over.max / bound);
-                const double x_lo = std::log(f_lo), x_hi = std::log(f_hi);
-                f = std::exp(x_lo - g_lo * (x_hi - x_lo) / (g_hi - g_lo));
-                const double step = 0.9 * kFaceTolerance;
-                if (f >= f_lo * (1 - step)) f = f_lo * (1 - step);
-                else if (f <= f_hi / (1 - step)) f = f_hi / (1 - step);
             }
             const double at = (f_lo - std::clamp(f, f_hi, f_lo)) / (f_lo - f_hi);
             const auto k = std::clamp(lo + std::size_t(std::llround(at * double(hi - lo))), lo + 1, hi - 1);
             Probe p = probe(k, !within);
-            const int side = p.error ? 0 : 1;
-            if (side == 0) {
+            if (p.within()) {
+                if (within) passed.push_back(std::move(*within));
                 within = std::move(p);
-                w_lo = 1;
-                if (last == 0) w_hi *= 0.5;
             } else {
                 if (!within) over_before = std::move(over);
                 over = std::move(p);
-                w_hi = 1;
-                if (last == 1 && within) w_lo *= 0.5;
             }
-            run_length = side == last && within ? run_length + 1 : 1;
-            last = side;
         }
         if (within) {
             best = std::move(*within);
