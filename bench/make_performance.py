@@ -189,7 +189,7 @@ if bounded_rows:
     out += ["## The error-bounded search", "",
             "`bash bench/max-error.sh build/pnsimp`: `simplify IN -o OUT --max-error E` (E a fraction of the "
             "diagonal; defaults, output measured, as a user runs it) against `simplify IN -o OUT --faces K` with the "
-            "K it found, each timed once; `probes` is the number of outputs the search placed, fitted and measured. "
+            "K it found, each timed once; `probes` is the number of outputs the search measured (a coarse one looked at unfitted counts too). "
             "Its first line names the machine and the commit.", "", "```", open(bounded).read().rstrip(), "```", ""]
 
 profile = os.path.join(res, "profile_default.txt")
