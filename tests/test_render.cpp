@@ -6,8 +6,10 @@
 #include <set>
 
 #include "pnsimp/measure.h"
+#include "pnsimp/errors.h"
 #include "pnsimp/io.h"
 #include "pnsimp/render.h"
+#include "render/osmesa_library.h"
 #include "render/png.h"
 #include "pnsimp/mesh.h"
 #include "pnsimp/pn_surface.h"
@@ -41,6 +43,27 @@ std::size_t count_not(const Image& im, Rgb bg) {
 }
 
 double luminance(Rgb c) { return 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2]; }
+
+// Mesa is opened when a picture is drawn: a library that is missing, or is not Mesa, is a clear
+// error that names what is missing and the Debian package, never a crash.
+TEST(Render, AMissingOrWrongMesaLibraryIsAClearError) {
+    const auto message = [](std::initializer_list<const char*> names) {
+        try {
+            OsMesaLibrary gl(names);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::Unsupported);
+            return std::string(e.what());
+        }
+        return std::string("opened");
+    };
+    const std::string missing = message({"libpnsimp-no-such-library.so"});
+    EXPECT_NE(missing.find("libpnsimp-no-such-library.so"), std::string::npos) << missing;
+    EXPECT_NE(missing.find("libosmesa6"), std::string::npos) << missing;
+    EXPECT_EQ(message({"libz.so.1"}), "render: libOSMesa has no OSMesaCreateContextExt");
+    const OsMesaLibrary mesa;  // Debian's, as the install script puts it
+    EXPECT_NE(mesa.CreateContextExt, nullptr);
+    EXPECT_NE(mesa.Finish, nullptr);
+}
 
 TEST(Render, UnitSphereSilhouetteIsTheProjectedDiskAndItsCentreIsLit) {
     TriangleMesh sphere = icosphere(5);  // 20480 faces: its silhouette is within 0.05 % of the disk's area

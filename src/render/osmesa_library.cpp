@@ -10,9 +10,6 @@
 namespace pnsimp {
 namespace {
 
-// The runtime name of Debian's libosmesa6, then the development link, for other systems.
-constexpr const char* kNames[] = {"libOSMesa.so.8", "libOSMesa.so"};
-
 template <class F>
 void look_up(void* handle, F& f, const char* name) {
     f = reinterpret_cast<F>(dlsym(handle, name));
@@ -21,9 +18,9 @@ void look_up(void* handle, F& f, const char* name) {
 
 }  // namespace
 
-OsMesaLibrary::OsMesaLibrary() {
-    std::string why;
-    for (const char* name : kNames) {
+OsMesaLibrary::OsMesaLibrary(std::initializer_list<const char*> names) {
+    std::string why = "no library named";
+    for (const char* name : names) {
         handle_ = dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
         if (handle_) break;
         if (const char* e = dlerror()) why = e;

@@ -5,6 +5,8 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <initializer_list>
+
 namespace pnsimp {
 
 /// The OSMesa and GL 1.x functions the renderer calls, looked up in libOSMesa (opened with
@@ -13,7 +15,10 @@ namespace pnsimp {
 /// cannot be opened or lacks a function.
 class OsMesaLibrary {
 public:
-    OsMesaLibrary();
+    /// Debian's libosmesa6 by its runtime name, then the development link (other systems).
+    OsMesaLibrary() : OsMesaLibrary({"libOSMesa.so.8", "libOSMesa.so"}) {}
+    /// The first of `names` that opens (the tests name ones that do not, or lack the functions).
+    explicit OsMesaLibrary(std::initializer_list<const char*> names);
     ~OsMesaLibrary();
     OsMesaLibrary(const OsMesaLibrary&) = delete;
     OsMesaLibrary& operator=(const OsMesaLibrary&) = delete;
