@@ -34,6 +34,11 @@ def test_simplify_ratio_and_vertex_targets(torus):
 def test_simplify_max_error_meets_its_bound():
     r = pnsimp.simplify(pnsimp.shapes.torus(32, 16), max_error=0.01)  # small: the bound's search measures many outputs
     assert r.report["measured"]["max_rel"] <= 0.01 and r.report["measured"]["bound"]["met"]
+    # The output the search stopped at beyond the bound: fewer faces, by at most 2 % or a collapse.
+    b = r.report["measured"]["bound"]
+    faces = r.report["output_faces"]
+    assert min(faces - 2, 0.98 * faces) <= b["over_faces"] < faces
+    assert b["over_error"] > b["max_error"]
 
 
 def test_pn_beats_flat_qem_on_a_smooth_shape(torus):
