@@ -59,7 +59,9 @@ struct SimplifyOptions {
     std::size_t target_vertices = 0;  ///< stop when #V ≤ this
     /// Error bound (model units; 0 = none), alone or with a target (whichever stops first): the
     /// measured symmetric Hausdorff distance between the input and the output as it will be used
-    /// (flat for QEM, the PN surface tessellated at error_factor for PN) is at most this.
+    /// (flat for QEM, the PN surface tessellated at error_factor for PN) is at most this, and an
+    /// output of the same run one collapse further, or with at most 2 % fewer faces, breaks it
+    /// (report.over_faces; docs/method.md#the-error-bound).
     double max_error = 0;
     /// max_error is a fraction of the bounding-box diagonal of the input as simplified (repaired).
     bool max_error_relative = false;
@@ -84,8 +86,8 @@ struct SimplifyOptions {
     bool measure = true;
     /// Area samples per direction of that measurement; 0: 50,000, which state the RMS to about two
     /// significant digits (the Hausdorff distance is a lower bound; more samples can raise it).
-    /// With max_error the search measures every output at this count, 0 meaning
-    /// default_sample_count() (measure.h).
+    /// With max_error the output is decided at this count, 0 meaning default_sample_count()
+    /// (measure.h); the search's other outputs are measured at fewer where that answers.
     std::size_t error_samples = 0;
     int error_factor = 4;  ///< PN: the tessellation factor at which the error is measured, [1, 64]
 

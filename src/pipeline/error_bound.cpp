@@ -11,11 +11,12 @@ namespace {
 // The search's answer is within the bound, and an output with at most this fraction fewer faces
 // (from the same run) is not: the measured maximum is not monotone in the collapses (a step of a
 // few collapses can move it either way by several percent), so closing the bracket to one collapse
-// costs probes for a difference no user can act on. Below 100 faces it is one collapse.
+// costs probes for a difference no user can act on. On a coarse output (below 50 faces, or 100 on
+// a closed surface, where a collapse takes two) it is one collapse.
 constexpr double kFaceTolerance = 0.02;
 // Every probe is first measured in full at this many samples per direction (a few milliseconds):
 // most probes are beyond the bound and are known so from it, with how far beyond, which the
-// interpolation needs and an early-stopped measurement does not give.
+// extrapolation toward the input needs and an early-stopped measurement does not give.
 constexpr std::size_t kEstimateSamples = 20000;
 // A base whose unfitted surface measures beyond this many times the bound is taken as beyond it
 // without its fit (the probe's first look, below).
@@ -30,8 +31,8 @@ struct Probe {
     std::optional<DistanceReport> error;
     // Within the bound at kEstimateSamples, not yet measured at the full count (confirm()).
     bool provisional = false;
-    // The maximum the search interpolates: the full one within the bound, the estimate while
-    // provisional, else the largest distance measured (beyond the bound).
+    // The maximum the search extrapolates from: the full one within the bound, the estimate
+    // while provisional, else the largest distance measured (beyond the bound).
     double max = 0;
     bool within() const { return provisional || error; }
 };
