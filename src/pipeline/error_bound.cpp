@@ -14,9 +14,10 @@ namespace {
 // costs probes for a difference no user can act on. On a coarse output (below 50 faces, or 100 on
 // a closed surface, where a collapse takes two) it is one collapse.
 constexpr double kFaceTolerance = 0.02;
-// Every probe is first measured in full at this many samples per direction (a few milliseconds):
-// most probes are beyond the bound and are known so from it, with how far beyond, which the
-// extrapolation toward the input needs and an early-stopped measurement does not give.
+// Every probe is first measured in full at this many samples per direction (a few milliseconds),
+// unless its fit's check measured it already: most probes are beyond the bound and are known so
+// from it, with how far beyond, which the extrapolation toward the input needs and an
+// early-stopped measurement does not give.
 constexpr std::size_t kEstimateSamples = 20000;
 // A base whose unfitted surface measures beyond this many times the bound is taken as beyond it
 // without its fit (the probe's first look, below).
@@ -95,7 +96,10 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
         // surface's, so the probe is beyond it. Where the estimate holds the bound, the probe is
         // within provisionally: the full count decides (more samples can find more), measured
         // only for the probe the search would end on, since most probes within are passed by.
-        p.max = measure_as_used(p.mesh, quiet, kEstimateSamples).max;
+        // The fit's own check measured this surface already (as the output is measured, at
+        // more samples than the estimate's) wherever it tessellates at the error factor.
+        const bool checked = c.output == Metric::PN && ctx.fit.check_factor == c.error_factor && p.placement.fit_check_max >= 0;
+        p.max = checked ? p.placement.fit_check_max / scale : measure_as_used(p.mesh, quiet, kEstimateSamples).max;
         p.provisional = p.max <= bound;
         return p;
     };

@@ -49,6 +49,7 @@ TriangleMesh place_base(TriangleMesh m, const std::vector<EdgePair>& creases, co
     s.fit_rms_after = fr.rms_after * scale;
     s.fit_kept = fr.kept;
     s.fit_skipped = fr.skipped;
+    if (!fr.skipped) s.fit_check_max = fr.max_after * scale;  // the base as restored, where not kept
     ctx.record("fit", who, fr.seconds, fr.kept, fr.rms_before, fr.rms_after);
     if (!c.flat_patches || fr.skipped) return m;
     // Then flat patches where the input is flat, and the fit once more: the curved faces beside
@@ -64,6 +65,7 @@ TriangleMesh place_base(TriangleMesh m, const std::vector<EdgePair>& creases, co
     if (pr.kept) {
         const FitReport refit = fit_pn_surface(m, ctx.target, *ctx.index, ctx.fit);
         if (refit.kept) s.flat_rms_after = refit.rms_after * scale;
+        s.fit_check_max = refit.skipped ? -1 : refit.max_after * scale;
     }
     ctx.record("flat patches", who, seconds_since(t), pr.kept, pr.rms_before, s.flat_rms_after / scale);
     // The other order: flat patches on the placed base before its fit, where a base from a
@@ -76,6 +78,7 @@ TriangleMesh place_base(TriangleMesh m, const std::vector<EdgePair>& creases, co
     if (ff.rms < s.flat_rms_fit_first) {
         m = std::move(flat_first);
         take_flat_first(ff, s);
+        s.fit_check_max = -1;
     }
     return m;
 }

@@ -71,6 +71,9 @@ struct PlacementReport {
     std::size_t flat_faces = 0, flat_copies = 0;
     double flat_rms_before = 0, flat_rms_after = 0, flat_rms_fit_first = 0, flat_rms_flat_first = 0;
     bool flat_first = false;
+    /// The maximum distance of the placed base's PN surface that its last fit's check measured
+    /// (at the check's factor); -1 where no check measured the base as it is returned.
+    double fit_check_max = -1;
 };
 
 /// The RMS of a placed base's PN surface as its placement measured it last: the fit's check, or
