@@ -175,14 +175,12 @@ Candidate error_bounded_search(const TriangleMesh& start, CollapseResult& run, c
             best = std::move(*within);
             report.error_bound_stop = over.k - best.k == 1 ? "one more collapse breaks the bound"
                                                            : "an output at most 2 % smaller breaks the bound";
+            report.over_faces = over.faces;
+            report.over_error = over.max * scale;
         } else {
             best = std::move(over);
             best.error = measure_as_used(best.mesh, quiet, c.error_samples);
             report.error_bound_stop = "the input itself, as used, is not within the bound";
-        }
-        if (best.error->max <= bound) {
-            report.over_faces = over.faces;
-            report.over_error = over.max * scale;
         }
         report.stop = StopReason::ErrorBound;
     }
