@@ -72,6 +72,7 @@ add_library(pnsimp
   src/mesh/shapes.cpp
   src/util/whole_file.cpp
   src/io/mesh_io.cpp
+  src/io/output_paths.cpp
   src/io/gzip.cpp
   src/io/obj.cpp
   src/io/mtl.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "io/gzip.h"
@@ -15,6 +16,7 @@
 
 using namespace pnsimp;
 using pnsimp::test::TempDir;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -86,6 +88,37 @@ TEST(MeshIO, RoundTripEveryFormat) {
             }
         }
     }
+}
+
+// require_outputs names one file however it is spelled: the same path, relative or through
+// "..", a symbolic or a hard link; outputs that do not exist yet by their resolved paths.
+TEST(MeshIO, RequireOutputsRefusesAnOutputThatNamesAnInputOrAnotherOutput) {
+    test::TempDir tmp;
+    const std::string in = tmp.file("in.ply");
+    write_mesh(in, shapes::torus(8, 4));
+    fs::create_symlink(in, tmp.file("link.ply"));
+    fs::create_hard_link(in, tmp.file("hard.ply"));
+    fs::create_directory(tmp.file("sub"));
+    const auto kind_of = [](const std::vector<std::string>& ins, const std::vector<std::string>& outs) {
+        try {
+            require_outputs(ins, outs);
+        } catch (const Error& e) {
+            return std::optional<ErrorKind>(e.kind());
+        }
+        return std::optional<ErrorKind>();
+    };
+    for (const std::string& same : {in, tmp.file("link.ply"), tmp.file("hard.ply"), tmp.file("sub/../in.ply")})
+        EXPECT_EQ(kind_of({in}, {same}), ErrorKind::InvalidArgument) << same;
+    EXPECT_EQ(kind_of({tmp.file("link.ply")}, {in}), ErrorKind::InvalidArgument);
+    EXPECT_EQ(kind_of({in}, {tmp.file("a.ply"), tmp.file("sub/../a.ply")}), ErrorKind::InvalidArgument);
+    EXPECT_EQ(kind_of({in}, {tmp.file("a.ply"), tmp.file("a.ply.gz")}), std::nullopt);
+    EXPECT_EQ(kind_of({in}, {tmp.file("sub")}), ErrorKind::Io);
+    EXPECT_EQ(kind_of({in}, {tmp.file("missing/a.ply")}), ErrorKind::Io);
+    EXPECT_EQ(kind_of({in, tmp.file("hard.ply")}, {tmp.file("out.ply")}), std::nullopt);
+    EXPECT_EQ(kind_of({}, {in}), std::nullopt) << "an existing file that is no input may be replaced";
+    EXPECT_NO_THROW(require_mesh_format(tmp.file("a.OBJ.gz")));
+    EXPECT_THROW(require_mesh_format(tmp.file("a.xyz")), Error);
+    EXPECT_THROW(require_mesh_format(tmp.file("a")), Error);
 }
 
 TEST(MeshIO, StlSaysItDropsTheNormalsThatDefineAPnSurface) {

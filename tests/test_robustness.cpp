@@ -100,6 +100,55 @@ TEST(Interrupt, SignalDuringSimplifyExitsPromptlyAndLeavesNoPartialOutput) {
     }
 }
 
+// An output that names an input, or another output, is refused before any work, and the file
+// stays byte for byte: a typo in -o must not cost the user their mesh.
+TEST(OutputsCli, AnOutputThatWouldReplaceAnInputOrAnotherOutputIsRefusedBeforeAnyWork) {
+    TempDir tmp;
+    write_mesh(tmp.file("in.ply"), shapes::torus(24, 12));
+    const std::string in = tmp.file("in.ply"), before = test::read_text(in);
+    fs::create_symlink(in, tmp.file("link.ply"));
+    fs::create_hard_link(in, tmp.file("hard.ply"));
+    fs::create_directory(tmp.file("sub"));
+    const std::string q = "'" + in + "'";
+    struct Case {
+        std::string args, names;
+        int code;
+    };
+    const std::vector<Case> cases = {
+        {"simplify " + q + " -o " + q + " --faces 100", "is the input", 2},
+        {"simplify " + q + " -o '" + tmp.file("link.ply") + "' --faces 100", "is the input", 2},
+        {"simplify " + q + " -o '" + tmp.file("hard.ply") + "' --faces 100", "is the input", 2},
+        {"simplify " + q + " -o '" + tmp.file("sub/../in.ply") + "' --faces 100", "is the input", 2},
+        {"simplify " + q + " -o '" + tmp.file("a.ply") + "' --tessellate 2 --tessellated-output '" + tmp.file("a.ply") +
+             "' --faces 100",
+         "named for two outputs", 2},
+        {"simplify " + q + " -o '" + tmp.file("a.xyz") + "' --faces 100", "unknown mesh format '.xyz'", 1},
+        {"simplify " + q + " -o '" + tmp.path().string() + "' --faces 100", "is a folder", 1},
+        {"tessellate " + q + " -o " + q + " --factor 2", "is the input", 2},
+        {"features " + q + " -o " + q, "is the input", 2},
+        {"measure " + q + " " + q + " --per-vertex " + q, "is the input", 2},
+    };
+    for (const Case& c : cases) {
+        const auto r = run_cli(c.args);
+        EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(test::read_text(in), before) << c.args;
+    }
+    EXPECT_FALSE(fs::exists(tmp.file("a.ply")));
+    EXPECT_FALSE(fs::exists(tmp.file("a.xyz")));
+    // lod's level files: an input named as the first of them is refused too.
+    fs::copy_file(in, tmp.file("x_lod0.ply"));
+    const auto lod = run_cli("lod '" + tmp.file("x_lod0.ply") + "' -o '" + tmp.file("x") + "' --levels 50%,10%");
+    EXPECT_EQ(lod.exit_code, 2) << lod.err;
+    EXPECT_NE(lod.err.find("is the input"), std::string::npos) << lod.err;
+    EXPECT_EQ(test::read_text(tmp.file("x_lod0.ply")), before);
+    EXPECT_FALSE(fs::exists(tmp.file("x.json")));
+    // Another name in the same folder is written.
+    const auto ok = run_cli("simplify " + q + " -o '" + tmp.file("b.ply") + "' --faces 100 -q");
+    EXPECT_EQ(ok.exit_code, 0) << ok.err;
+    EXPECT_EQ(read_mesh(tmp.file("b.ply")).mesh.num_faces(), 100u);
+}
+
 TEST(RepairCli, RepairsByDefaultAndRefusesWithNoRepair) {
     TempDir tmp;
     // A cube as a soup of 12 separate triangles: needs welding.

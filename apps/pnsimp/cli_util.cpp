@@ -11,14 +11,6 @@
 
 namespace pnsimp::cli {
 
-void require_output_folder(const std::string& path) {
-    namespace fs = std::filesystem;
-    const fs::path dir = fs::absolute(fs::path(path)).parent_path();
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-        throw Error(ErrorKind::Io, path + ": cannot write there: folder " + dir.string() + " does not exist");
-}
-
 ReadResult read_input(const std::string& path, bool progress) {
     ProgressLine line(progress, "reading");
     ReadResult r = read_mesh(path, [&](double f) { return line.update(f); });

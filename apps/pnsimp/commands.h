@@ -22,10 +22,6 @@ namespace pnsimp::cli {
 
 using Command = std::function<int()>;
 
-/// Refuses, before any work, an output path whose folder does not exist (Error::Io naming it),
-/// so a long run does not end in a write failure after some of its files were written.
-void require_output_folder(const std::string& path);
-
 /// read_mesh, with a warning line on stderr for everything the file carried that is not kept;
 /// `progress`: a "reading" line on a terminal, for a read of more than a second.
 ReadResult read_input(const std::string& path, bool progress = false);

@@ -26,6 +26,9 @@ Command add_features(CLI::App& app, bool /*all*/) {
     cmd->add_option("--feature-rule", o->rule, "step or ramp")->check(CLI::IsMember({"step", "ramp"}))->capture_default_str();
     cmd->add_flag("--file-normals", o->file_normals, "Use the file's normals");
     return [=] {
+        const std::string ext = o->out.size() >= 4 ? o->out.substr(o->out.size() - 4) : "";
+        if (ext != ".ply") throw Error(ErrorKind::InvalidArgument, o->out + ": features are written as PLY (use a .ply name)");
+        require_outputs({o->in}, {o->out});
         ReadResult r = read_input(o->in);
         if (!(o->file_normals && r.mesh.has_normals())) r.mesh.normals = angle_weighted_normals(r.mesh);
         FeatureOptions fo;
@@ -43,8 +46,6 @@ Command add_features(CLI::App& app, bool /*all*/) {
                                                             : (f.metric[i] > 0 ? 1.0 : 0.0);
             w.vertex_colors[i] = {std::uint8_t(255 * x), std::uint8_t(255 * (1 - std::abs(2 * x - 1))), std::uint8_t(255 * (1 - x))};
         }
-        const std::string ext = o->out.size() >= 4 ? o->out.substr(o->out.size() - 4) : "";
-        if (ext != ".ply") throw Error(ErrorKind::InvalidArgument, o->out + ": features are written as PLY (use a .ply name)");
         write_output(o->out, r.mesh, w);
         std::size_t featured = 0;
         for (double x : f.weight) featured += x > 1;

@@ -50,6 +50,7 @@ Command add_figure(CLI::App& app, bool all) {
     cmd->add_flag("-q,--quiet", o->quiet, "No progress messages");
     return [=] {
         require_png(o->out);
+        require_outputs({o->in}, {o->out});
         const auto [w, h] = parse_size(o->panel);
         auto say = [&](const std::string& s) {
             if (!o->quiet) fmt::print(stderr, "figure: {}\n", s);

@@ -141,7 +141,12 @@ Command add_lod(CLI::App& app, bool all) {
         else std::sort(steps.begin(), steps.end(), std::greater<>());
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
 
-        require_output_folder(o->prefix);
+        // Every file the levels will be written to, checked before any work (at most one per step).
+        std::vector<std::string> outputs;
+        for (std::size_t i = 0; i < steps.size(); ++i) outputs.push_back(fmt::format("{}_lod{}.{}", o->prefix, i, o->format));
+        outputs.push_back(o->prefix + ".glb");
+        outputs.push_back(o->prefix + ".json");
+        require_outputs({o->in}, outputs);
         LodOptions lo;
         (by_error ? lo.error_bounds : lo.face_fractions) = steps;
         lo.simplify.metric = o->metric == "qem" ? Metric::QEM : Metric::PN;
@@ -162,7 +167,7 @@ Command add_lod(CLI::App& app, bool all) {
         for (std::size_t i = 0; i < chain.size(); ++i) {
             const SimplifyReport& st = chain[i].report;
             manifest["levels"].push_back({{"level", i}, {"faces", st.output_faces}, {"vertices", st.output_vertices},
-                                          {"file", fmt::format("{}_lod{}{}", o->prefix, i, ext)}, {"glb_mesh", i},
+                                          {"file", fmt::format("{}_lod{}.{}", o->prefix, i, o->format)}, {"glb_mesh", i},
                                           {by_error ? "max_error_rel" : "target_fraction", chain[i].requested},
                                           {"error", {{"max", st.measured_max}, {"mean", st.measured_mean}, {"rms", st.measured_rms},
                                                      {"max_rel", st.measured_max / diagonal}, {"mean_rel", st.measured_mean / diagonal},

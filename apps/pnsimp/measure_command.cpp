@@ -62,6 +62,11 @@ Command add_measure(CLI::App& app, bool all) {
     cmd->add_option("--texture-size", o->texture_size, "Texture width in pixels: uv deviation also in pixels")
         ->check(positive_number());
     return [=] {
+        if (!o->per_vertex.empty()) {
+            if (o->per_vertex.size() < 4 || o->per_vertex.substr(o->per_vertex.size() - 4) != ".ply")
+                throw Error(ErrorKind::InvalidArgument, o->per_vertex + ": --per-vertex writes PLY (use a .ply name)");
+            require_outputs({o->a, o->b}, {o->per_vertex});
+        }
         const TriangleMesh A = load_for_measure(o->a, o->fa, o->crease);
         const TriangleMesh B = load_for_measure(o->b, o->fb, o->crease);
         MeasureOptions mo;
@@ -79,8 +84,6 @@ Command add_measure(CLI::App& app, bool all) {
             fr = measure_distance_in_region(A, B, region, mo);
         }
         if (!o->per_vertex.empty()) {
-            if (o->per_vertex.size() < 4 || o->per_vertex.substr(o->per_vertex.size() - 4) != ".ply")
-                throw Error(ErrorKind::InvalidArgument, o->per_vertex + ": --per-vertex writes PLY (use a .ply name)");
             std::vector<double> vd;
             vd = vertex_distances(B, SurfaceIndex(A), mo.threads);
             double mx = 0;

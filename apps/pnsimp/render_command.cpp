@@ -55,6 +55,7 @@ Command add_render(CLI::App& app, bool /*all*/) {
         ->check(non_negative_number());
     return [=] {
         require_png(o->out);
+        require_outputs({o->in}, {o->out});
         const auto [w, h] = parse_size(o->size);
         RenderOptions ro;
         ro.width = w;

@@ -273,9 +273,14 @@ Command add_simplify(CLI::App& app, bool all) {
         s.threads = o->threads;
         std::optional<ExpertOptions> expert;
         if (o->research.any()) expert = expert_from(o->research, s);
-        require_output_folder(o->out);
-        if (o->tessellate) require_output_folder(o->tess_out);
-        if (!o->pn_export.empty()) require_output_folder(o->pn_export);
+        // Before any work: a run of minutes must not end in a refusal of its output, nor replace
+        // its own input.
+        std::vector<std::string> outputs{o->out};
+        if (o->tessellate) outputs.push_back(o->tess_out);
+        if (!o->pn_export.empty()) outputs.push_back(o->pn_export);
+        require_outputs({o->in}, outputs);
+        require_mesh_format(o->out);
+        if (o->tessellate) require_mesh_format(o->tess_out);
         if (is_gltf(o->in) && is_gltf(o->out)) {
             if (o->tessellate || !o->pn_export.empty())
                 throw Error(ErrorKind::InvalidArgument, "simplify: --tessellate and --pn-export take one mesh; a glTF scene "

@@ -61,7 +61,8 @@ Command add_tessellate(CLI::App& app, bool all) {
     return [=] {
         if (o->factor == 0 && o->levels < 0) throw Error(ErrorKind::InvalidArgument, "tessellate: give --factor N or --levels K");
         const int n = o->factor ? o->factor : (1 << o->levels);
-        require_output_folder(o->out);
+        require_outputs({o->in}, {o->out});
+        require_mesh_format(o->out);
         ReadResult r = read_input(o->in, !o->quiet);
         // A pnsimp base is its positions and normals together: by default they are used as read.
         const bool used_file = !o->angle_weighted && r.mesh.has_normals();

@@ -156,10 +156,13 @@ Command add_view(CLI::App& app, bool all) {
     return [=] {
         const std::string ext = std::filesystem::path(o->out).extension().string();
         if (ext != ".html" && ext != ".htm") throw Error(ErrorKind::InvalidArgument, o->out + ": view writes an HTML page (use a .html name)");
-        require_output_folder(o->out);
         std::vector<std::string> bases = o->bases;
         if (!o->lod.empty())
             for (const std::string& f : manifest_levels(o->lod)) bases.push_back(f);
+        std::vector<std::string> inputs = bases;
+        inputs.push_back(o->in);
+        if (!o->lod.empty()) inputs.push_back(o->lod);
+        require_outputs(inputs, {o->out});
         // Read as one mesh each, the scene's transforms applied: what the page draws. What it
         // cannot draw of a file (TANGENT, skins, ...) is named; the materials' looks are read.
         const auto read = [&](const std::string& path) {

@@ -86,6 +86,17 @@ struct WriteReport {
 /// Throws Error: Io, Unsupported.
 WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
 
+/// Refuses, before any work, outputs that would lose what the user has, or fail only once the
+/// work is done. Error(Io): an output's folder does not exist, or the output is a folder.
+/// Error(InvalidArgument): an output names one of `inputs` (it would be replaced by its own
+/// result), or an earlier output (the later file would replace it). Two paths name one file
+/// where they are the same file (links followed, hard links too), or resolve to the same path.
+void require_outputs(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
+
+/// Error(Unsupported), with the message read_mesh would give, unless `path`'s extension is a mesh
+/// format that read_mesh and write_mesh know: for an output checked before the work.
+void require_mesh_format(const std::string& path);
+
 /// Writes several meshes into one glTF (.gltf) or GLB (.glb) file, each its own named mesh and
 /// node of the scene (e.g. levels of detail side by side); written like write_mesh.
 /// Throws Error(Unsupported) for another extension.

@@ -27,6 +27,7 @@ from ._pnsimp import (
     tessellate,
     write,
 )
+from ._pnsimp import _require_outputs  # for pnsimp.dask; not part of the API
 
 __all__ = [
     "Error",

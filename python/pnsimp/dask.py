@@ -84,6 +84,7 @@ def simplify_file(input, output, *, client=None, folder=None, **options):
     client = _client(client)
     _refuse_scene(input, "simplify_file")
     output = os.fspath(output)
+    pnsimp._require_outputs([os.fspath(input)], [output])  # before any task: the input is never replaced
     folder = os.fspath(folder) if folder is not None else (os.path.dirname(os.path.abspath(output)))
 
     def run_tiles(tiles, results, progress):
@@ -137,8 +138,7 @@ def simplify_many(paths, out_dir, *, client=None, overwrite=False, **options):
         if o in seen:
             raise pnsimp.Error(f"pnsimp.dask.simplify_many: {seen[o]} and {p} would both be written to {o}")
         seen[o] = p
-        if os.path.abspath(o) == os.path.abspath(p):
-            raise pnsimp.Error(f"pnsimp.dask.simplify_many: {p}: the output would replace the input")
+        pnsimp._require_outputs([p], [o])  # not its own input (links followed); another input has another name
         if os.path.exists(o) and not overwrite:
             raise pnsimp.Error(f"pnsimp.dask.simplify_many: {o} exists (pass overwrite=True to replace it)")
     options.setdefault("threads", 1)

@@ -325,6 +325,7 @@ The input is not modified (the library works on its own copy of it).)");
                                const py::object& max_memory) {
             const std::string fn = "simplify_scene";
             const std::string in = path_argument(input, fn), out = path_argument(output, fn);
+            require_outputs({in}, {out});  // before any work: never the input replaced by its result
             SimplifyOptions s = common_options(fn, metric, quality, crease_angle, repair, error_samples, error_factor, threads);
             target_options(s, fn, faces, ratio, vertices, max_error, absolute_error, measure, max_memory);
             require_callable(progress, fn);
@@ -373,6 +374,12 @@ UserWarning. The output is written to a temporary name and renamed when complete
 Returns a dict: input, output, not_kept, and primitives: per primitive its name, input_faces,
 output_faces, instances, kept_as_is (at or below its share already) and, where simplified, the
 keys of simplify()'s report.)");
+
+    m.def("_require_outputs", [](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+            require_outputs(inputs, outputs);
+        }, py::arg("inputs"), py::arg("outputs"),
+        R"(pnsimp.dask's check of its outputs before any task (the C++ library's require_outputs): raises
+pnsimp.Error where an output's folder is missing, or an output names an input or another output.)");
 
     m.def("run_tile_file", [](const py::object& input, const py::object& output) {
             const std::string in = path_argument(input, "run_tile_file"), out = path_argument(output, "run_tile_file");

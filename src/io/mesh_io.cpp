@@ -142,6 +142,11 @@ ReadResult read_mesh_from_memory(std::string_view data, const std::string& name,
     return parse(std::string(data), name, ext, compressed, progress);
 }
 
+void require_mesh_format(const std::string& path) {
+    bool compressed = false;
+    known_extension(path, compressed);
+}
+
 WriteReport write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options) {
     bool compressed = false;
     const std::string ext = inner_extension(path, compressed);

@@ -78,6 +78,10 @@ def test_simplify_scene_keeps_a_gltf_scene_as_the_command_line_does(cli, tmp_pat
     with pytest.raises(pnsimp.Error, match="give faces=N"):
         pnsimp.simplify_scene(tmp_path / "s.glb", tmp_path / "x.glb")
     assert not (tmp_path / "x.glb").exists()
+    before = (tmp_path / "s.glb").read_bytes()
+    with pytest.raises(pnsimp.Error, match="is the input") as e:  # never the input replaced by its result
+        pnsimp.simplify_scene(tmp_path / "s.glb", tmp_path / "." / "s.glb", faces=200)
+    assert e.value.kind == "invalid_argument" and (tmp_path / "s.glb").read_bytes() == before
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 5])

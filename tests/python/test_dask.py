@@ -125,6 +125,11 @@ def test_what_pnsimp_dask_refuses(client, tmp_path):
         pnsimp.dask.simplify_file(tmp_path / "scene.glb", tmp_path / "out.glb", faces=10, client=client)
     with pytest.raises(pnsimp.Error, match="does not exist"):
         pnsimp.dask.simplify_many([tmp_path / "x.ply"], tmp_path / "nowhere", faces=10, client=client)
+    with pytest.raises(pnsimp.Error, match="is the input"):
+        pnsimp.dask.simplify_file(tmp_path / "x.ply", tmp_path / "." / "x.ply", faces=10, client=client)
+    with pytest.raises(pnsimp.Error, match="is the input"):
+        pnsimp.dask.simplify_many([tmp_path / "x.ply"], tmp_path, faces=10, overwrite=True, client=client)
+    assert (tmp_path / "x.ply").read_bytes() == b""
     (tmp_path / "sub2").mkdir()
     with pytest.raises(pnsimp.Error, match="would both be written"):
         pnsimp.dask.simplify_many([tmp_path / "x.ply", tmp_path / "sub" / "x.ply"], tmp_path / "sub2", faces=10, client=client)
