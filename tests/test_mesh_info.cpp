@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
+#include "mesh/topology.h"
 #include "pnsimp/io.h"
 #include "pnsimp/mesh.h"
 #include "test_util.h"
@@ -28,6 +32,30 @@ TEST(MeshInfo, ClosedShapesHaveTheirGenus) {
     const MeshInfo d = compute_info(shapes::dome_cylinder(16));
     EXPECT_TRUE(d.closed() && d.manifold());
     EXPECT_EQ(d.genus, 0);
+}
+
+// A vertex is non-manifold when its faces form more than one fan: two cones joined at their
+// apex, k faces each. Both sizes of fan (a few faces, searched linearly; many, sorted) give the
+// same answer (the apex has 2k faces: 32 and fewer are searched linearly), and a single cone's apex and rim are manifold.
+TEST(MeshInfo, AVertexWhereTwoFansMeetIsNonManifoldWhateverTheirSize) {
+    for (const int k : {3, 6, 16, 17, 40, 500}) {
+        TriangleMesh m;
+        m.positions.push_back({0, 0, 0});  // the apex of both cones
+        for (int c = 0; c < 2; ++c)
+            for (int i = 0; i < k; ++i) {
+                const double a = 2 * 3.141592653589793 * i / k;
+                m.positions.push_back({std::cos(a), std::sin(a), c ? -1.0 : 1.0});
+            }
+        for (std::uint32_t c = 0; c < 2; ++c)
+            for (std::uint32_t i = 0; i < std::uint32_t(k); ++i)
+                m.triangles.push_back({0, 1 + c * k + i, 1 + c * k + (i + 1) % k});
+        const std::vector<char> both = non_manifold_vertex_flags(m);
+        EXPECT_EQ(std::count(both.begin(), both.end(), 1), 1) << k;
+        EXPECT_EQ(both[0], 1) << k;
+        m.triangles.resize(std::size_t(k));  // one cone
+        const std::vector<char> one = non_manifold_vertex_flags(m);
+        EXPECT_EQ(std::count(one.begin(), one.end(), 1), 0) << k;
+    }
 }
 
 TEST(MeshInfo, DefectsAreCounted) {

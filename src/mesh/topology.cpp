@@ -126,45 +126,63 @@ VertexFaces vertex_faces(const std::vector<Triangle>& triangles, std::size_t nv,
     return r;
 }
 
+namespace {
+constexpr std::uint32_t kLinearLink = 32;  // faces at a vertex up to which its link is searched linearly
+}  // namespace
+
 std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh) {
     const std::size_t nv = mesh.positions.size();
     std::vector<char> flags(nv, 0);
     // The link of v (the opposite edges of its triangles) is one edge-connected piece iff the
-    // triangles around v form one fan.
+    // triangles around v form one fan. Each vertex is decided alone (a flag of its own), so the
+    // vertices are split among the cores.
     const VertexFaces vf = vertex_faces(mesh.triangles, nv, /*skip_degenerate=*/true);
-    std::vector<std::uint32_t> link;
-    std::vector<std::uint32_t> parent;
-    for (std::size_t v = 0; v < nv; ++v) {
-        const std::uint32_t b = vf.begin(v), e = vf.end(v);
-        if (e - b < 2) continue;
-        link.clear();
-        for (std::uint32_t i = b; i < e; ++i)
-            for (auto w : mesh.triangles[vf.faces[i]])
-                if (w != v) link.push_back(w);
-        std::sort(link.begin(), link.end());
-        link.erase(std::unique(link.begin(), link.end()), link.end());
-        parent.resize(link.size());
-        std::iota(parent.begin(), parent.end(), 0u);
-        auto find = [&](std::uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
-            return x;
-        };
-        auto local = [&](std::uint32_t w) {
-            return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
-        };
-        std::size_t pieces = link.size();
-        for (std::uint32_t i = b; i < e; ++i) {
-            std::uint32_t other[2], n = 0;
-            for (auto w : mesh.triangles[vf.faces[i]])
-                if (w != v) other[n++] = w;
-            const auto x = find(local(other[0])), y = find(local(other[1]));
-            if (x != y) {
-                parent[x] = y;
-                --pieces;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<std::uint32_t> link, parent, ends;
+        for (std::size_t v = r.begin(); v < r.end(); ++v) {
+            const std::uint32_t b = vf.begin(v), e = vf.end(v);
+            if (e - b < 2) continue;
+            // Each face's two other corners as indices into `link`, its distinct vertices. A vertex
+            // has some six faces: there a linear search beats sorting the list and searching it
+            // (which a fan of many faces needs).
+            link.clear();
+            ends.clear();
+            const bool few = e - b <= kLinearLink;
+            for (std::uint32_t i = b; i < e; ++i)
+                for (auto w : mesh.triangles[vf.faces[i]]) {
+                    if (w == v) continue;
+                    if (!few) {
+                        link.push_back(w);
+                        continue;
+                    }
+                    const auto at = std::find(link.begin(), link.end(), w);
+                    ends.push_back(std::uint32_t(at - link.begin()));
+                    if (at == link.end()) link.push_back(w);
+                }
+            if (!few) {
+                std::sort(link.begin(), link.end());
+                link.erase(std::unique(link.begin(), link.end()), link.end());
+                for (std::uint32_t i = b; i < e; ++i)
+                    for (auto w : mesh.triangles[vf.faces[i]])
+                        if (w != v) ends.push_back(std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin()));
             }
+            parent.resize(link.size());
+            std::iota(parent.begin(), parent.end(), 0u);
+            auto find = [&](std::uint32_t x) {
+                while (parent[x] != x) x = parent[x] = parent[parent[x]];
+                return x;
+            };
+            std::size_t pieces = link.size();
+            for (std::size_t i = 0; i < ends.size(); i += 2) {
+                const auto x = find(ends[i]), y = find(ends[i + 1]);
+                if (x != y) {
+                    parent[x] = y;
+                    --pieces;
+                }
+            }
+            if (pieces > 1) flags[v] = 1;
         }
-        if (pieces > 1) flags[v] = 1;
-    }
+    });
     return flags;
 }
 
