@@ -653,6 +653,9 @@ TEST(Simplify, CliLambdaMixDefaultsAndPreset) {
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.err.find("drop --lambda"), std::string::npos) << bad.err;
     EXPECT_EQ(pnsimp::test::run_cli(base + " --lambda-mix sometimes").exit_code, 2);
+    const auto threads = pnsimp::test::run_cli(base + " --threads -1");  // not "all cores" in disguise
+    EXPECT_EQ(threads.exit_code, 2);
+    EXPECT_NE(threads.err.find("--threads"), std::string::npos) << threads.err;
 }
 
 TEST(Simplify, SurfaceNormalsFollowTheSphereAndBeatCarriedOnes) {

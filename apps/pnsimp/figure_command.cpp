@@ -46,7 +46,7 @@ Command add_figure(CLI::App& app, bool all) {
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
     cmd->add_option("--samples", o->samples, "Measurement samples per direction (0 = as pnsimp measure)")->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "No progress messages");
     return [=] {
         require_png(o->out);

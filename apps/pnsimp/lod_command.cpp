@@ -125,7 +125,7 @@ Command add_lod(CLI::App& app, bool all) {
         ->group(research_group(all));
     cmd->add_option("--error-samples", o->error_samples, "Area samples per direction of each measurement (0 = measure's default)");
     cmd->add_option("--crease-angle", o->crease, "Sharp features, as for simplify: degrees, 0 = none")->check(CLI::Range(0.0, 180.0))->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the manifest on stdout");
     cmd->add_flag("-q,--quiet", o->quiet, "No report");
     return [=] {

@@ -52,7 +52,7 @@ Command add_measure(CLI::App& app, bool all) {
     cmd->add_option("--crease-angle", o->crease, "With --pn-factor: the crease rule's angle in degrees (0 = off)")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the report does not depend on it)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the report does not depend on it)")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->add_flag("--feature-region", o->feature_region,
                   "Also report the figures restricted to samples whose nearest vertex of A is in the top 30 % of the "

@@ -238,7 +238,7 @@ Command add_simplify(CLI::App& app, bool all) {
     cmd->add_flag("--no-repair", o->no_repair, "Refuse an input that needs repair instead of repairing it (welding, ...)");
     cmd->add_option("--max-memory", o->max_memory, "Peak memory (MiB) to stay within: leaner structures where the fastest would not fit, a refusal before any work where nothing would")
         ->check(non_negative_number());
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the output does not depend on it)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the output does not depend on it)")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");
     cmd->add_flag("-q,--quiet", o->quiet, "No report and no progress line");
     // Behind --help-all.

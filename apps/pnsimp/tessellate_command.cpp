@@ -56,7 +56,7 @@ Command add_tessellate(CLI::App& app, bool all) {
                     "writes a pn base) are read as creases at any setting")
         ->check(CLI::Range(0.0, 180.0))
         ->capture_default_str();
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (output does not depend on it)")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [=] {
         if (o->factor == 0 && o->levels < 0) throw Error(ErrorKind::InvalidArgument, "tessellate: give --factor N or --levels K");

@@ -151,7 +151,7 @@ Command add_view(CLI::App& app, bool all) {
         ->check(CLI::Range(1, 64))
         ->capture_default_str()
         ->group(research_group(all));
-    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "Threads, 0 = all cores")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [=] {
         const std::string ext = std::filesystem::path(o->out).extension().string();
