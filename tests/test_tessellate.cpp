@@ -1,5 +1,6 @@
 // The tessellation (docs/method.md#tessellation): exact counts, watertightness, and accuracy on spheres.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <numeric>
@@ -91,6 +92,32 @@ TEST(Tessellate, ProgressRisesToOneAndACancelAtAnyCallStopsIt) {
             EXPECT_EQ(calls, k);
         }
     }
+}
+
+// An output the machine cannot hold is refused before anything is allocated, with its size:
+// the allocation itself would not fail, the kernel would kill the process as the pages fill.
+TEST(Tessellate, AnOutputBeyond32BitIndicesOrThisMachinesMemoryIsRefusedUpFront) {
+    const auto message = [](const TriangleMesh& base, int n) {
+        try {
+            tessellate(base, n);
+        } catch (const Error& e) {
+            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+            return std::string(e.what());
+        }
+        return std::string("no refusal");
+    };
+    TriangleMesh big = shapes::torus(64, 40);  // 5120 faces: 5.4e9 triangles at N = 1024
+    big.normals = angle_weighted_normals(big);
+    EXPECT_NE(message(big, 1024).find("beyond 32-bit indices"), std::string::npos) << message(big, 1024);
+    // 4000 faces at N = 1024: 4.2e9 triangles, within 32 bits, and some 150 GiB of arrays.
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    if (!(memory < 128.0 * (1u << 30))) GTEST_SKIP() << "a machine of 128 GiB or more could hold it";
+    TriangleMesh four = shapes::torus(50, 40);
+    four.normals = angle_weighted_normals(four);
+    ASSERT_EQ(four.num_faces(), 4000u);
+    const std::string m = message(four, 1024);
+    EXPECT_NE(m.find("more than this machine's"), std::string::npos) << m;
+    EXPECT_NE(m.find("4000 faces"), std::string::npos) << m;
 }
 
 TEST(Tessellate, FlatMeshStaysFlat) {

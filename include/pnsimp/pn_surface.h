@@ -106,7 +106,9 @@ std::array<SubTriangle, 4> pn_four_way_split(const Vec3& p1, const Vec3& p2, con
 /// interpolated linearly over each patch (edge points along their edge), and each sub-triangle
 /// keeps its base face's material. `threads` 0 means all cores; the output is identical for any
 /// thread count.
-/// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals.
+/// Throws Error(InvalidArgument) if factor < 1 or > 1024, or the mesh has no normals, and before
+/// allocating anything where the output would need indices beyond 32 bits or more memory than
+/// this machine has (2,000 faces at N = 1024 are 2.1 billion triangles, some 70 GiB).
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads = 0);
 
 /// Tessellation with the crease rule for meshes that do not store their creases

@@ -409,7 +409,9 @@ that another version of pnsimp wrote. The GIL is released while it runs.)");
 triangles per face, watertight, unit normals from the normal patch; uvs and colours interpolated,
 materials kept. A base from simplify() draws its creases with no angle; crease_angle (degrees)
 adds the crease rule for other meshes. progress: called with the share of the output written;
-False cancels. Ctrl-C raises KeyboardInterrupt within a fraction of a second; the GIL is released.)");
+False cancels. Ctrl-C raises KeyboardInterrupt within a fraction of a second; the GIL is released.
+Raises pnsimp.Error before any work where the output would not fit 32-bit indices or this
+machine's memory.)");
 
     m.def("measure", [](const py::object& a, const py::object& b, const py::object& samples, const py::object& pn_factor_a,
                         const py::object& pn_factor_b, const py::object& crease_angle, const py::object& seed,

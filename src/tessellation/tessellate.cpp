@@ -1,9 +1,14 @@
 // Watertight tessellation of the PN surface of a base mesh (docs/method.md#tessellation).
 // Output layout: [base vertices][E·(N−1) edge points][F·(N−1)(N−2)/2 interior points], so every
 // face writes its own disjoint range and the result does not depend on the thread count.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numeric>
+#include <string>
 
 #include "pnsimp/errors.h"
 #include "pnsimp/pn_surface.h"
@@ -104,6 +109,35 @@ void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std
 
 }  // namespace
 
+namespace {
+
+// An output whose indices do not fit 32 bits, or whose arrays alone are larger than this
+// machine's memory, is refused before anything is allocated: the allocation would not fail
+// there, the kernel would kill the process as the pages fill (2,000 faces at N = 1024 are 2.1
+// billion triangles, some 75 GB).
+void refuse_unless_it_fits(const TriangleMesh& base, std::size_t vertices, std::size_t triangles, int factor) {
+    char what[160];
+    std::snprintf(what, sizeof what, "tessellation at N = %d of %zu faces: %.3g vertices and %.3g triangles", factor,
+                  base.num_faces(), double(vertices), double(triangles));
+    if (vertices > std::numeric_limits<std::uint32_t>::max() || triangles > std::numeric_limits<std::uint32_t>::max())
+        throw Error(ErrorKind::InvalidArgument, std::string(what) + ", beyond 32-bit indices; use a lower factor");
+    const double per_vertex = 2 * sizeof(Vec3) + (base.uvs.empty() ? 0 : sizeof(Vec2)) + (base.uvs1.empty() ? 0 : sizeof(Vec2)) +
+                              (base.colors.empty() ? 0 : sizeof(Rgba));
+    const double per_triangle = sizeof(Triangle) + (base.face_materials.empty() ? 0 : sizeof(std::uint32_t)) +
+                                (base.face_groups.empty() ? 0 : sizeof(std::uint32_t));
+    const double bytes = double(vertices) * per_vertex + double(triangles) * per_triangle;
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    const double memory = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+    if (memory > 0 && bytes > memory) {
+        char need[128];
+        std::snprintf(need, sizeof need, " need %.1f GiB, more than this machine's %.1f GiB of memory; use a lower factor",
+                      bytes / double(1u << 30), memory / double(1u << 30));
+        throw Error(ErrorKind::InvalidArgument, what + std::string(need));
+    }
+}
+
+}  // namespace
+
 TriangleMesh tessellate(const TriangleMesh& base, int factor, int threads) {
     TriangleMesh out;
     tessellate_into(base, factor, out, threads, 0.0);
@@ -138,6 +172,7 @@ void tessellate_into(const TriangleMesh& base, int factor, TriangleMesh& out, in
     const std::size_t per_edge = N - 1, per_face = N >= 3 ? (N - 1) * (N - 2) / 2 : 0;
 
     const std::size_t total_v = nv + ne * per_edge + nf * per_face;
+    refuse_unless_it_fits(base, total_v, nf * N * N, factor);
     // Progress is the share of the edge points and patches written; the attributes' passes, which
     // come last and are cheaper, report 1.
     const double work = double(ne * per_edge) + double(nf * N * N);
