@@ -324,6 +324,51 @@ TEST(Simplify, AMemoryBudgetChoosesTheLeanerWaysForTheSameOutputOrRefusesBeforeW
     }
 }
 
+// Without a budget the machine's memory is one: where the fastest way fits it nothing is
+// reported; below it the leaner ways, said in the report; below the leanest a refusal that names
+// the machine. (plan_within_budget is given the machine's size, so that any size is tested.)
+TEST(Simplify, WithoutABudgetTheMachinesMemoryIsOne) {
+    const TriangleMesh torus = shapes::torus(200, 100);
+    SimplifyOptions o;
+    o.target_faces = 1000;
+    const Config c = resolve_config(o, nullptr);
+    const RunShape shape = run_shape(torus, c);
+    RunShape without = shape;
+    without.candidates = false;
+    const double fast = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Fast, shape),
+                 small = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, shape),
+                 lean = memory_need_mib(torus.num_faces(), c, SurfaceIndex::Tree::Small, without);
+    ASSERT_TRUE(lean < small && small < fast);
+    EXPECT_GT(machine_memory_mib(), fast) << "this machine runs it the fastest way";
+    {
+        SimplifyReport r;
+        const MemoryPlan p = plan_within_budget(torus, c, r, fast);
+        EXPECT_TRUE(p.tree == SurfaceIndex::Tree::Fast && p.candidates);
+        EXPECT_EQ(r.memory_budget_mib, 0);
+        EXPECT_EQ(r.memory_estimate_mib, 0);
+    }
+    {
+        SimplifyReport r;
+        const MemoryPlan p = plan_within_budget(torus, c, r, (small + lean) / 2);
+        EXPECT_TRUE(p.tree == SurfaceIndex::Tree::Small && !p.candidates);
+        EXPECT_EQ(r.memory_budget_mib, (small + lean) / 2);
+        EXPECT_TRUE(r.small_tree && r.memory_without_candidates);
+        EXPECT_EQ(r.memory_estimate_mib, lean);
+    }
+    SimplifyReport r;
+    try {
+        plan_within_budget(torus, c, r, lean - 1);
+        ADD_FAILURE() << "ran above the machine's memory";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+        EXPECT_NE(std::string(e.what()).find("above this machine's memory of"), std::string::npos) << e.what();
+    }
+    o.max_memory_mib = fast;  // a budget given is the budget, whatever the machine
+    SimplifyReport given;
+    plan_within_budget(torus, resolve_config(o, nullptr), given, lean - 1);
+    EXPECT_EQ(given.memory_budget_mib, fast);
+}
+
 TEST(Simplify, ABudgetWithoutTheCandidatesStillDrawsAFacetedPartAsFlatQemDoes) {
     const TriangleMesh cube = shapes::cube_grid(10, 2.0);  // flat QEM is exact at 12 faces
     SimplifyOptions o;

@@ -236,7 +236,7 @@ Command add_simplify(CLI::App& app, bool all) {
     cmd->add_option("--error-samples", o->error_samples,
                     "Area samples per direction of that measurement (default: enough for about two significant digits)");
     cmd->add_flag("--no-repair", o->no_repair, "Refuse an input that needs repair instead of repairing it (welding, ...)");
-    cmd->add_option("--max-memory", o->max_memory, "Peak memory (MiB) to stay within: leaner structures where the fastest would not fit, a refusal before any work where nothing would")
+    cmd->add_option("--max-memory", o->max_memory, "Peak memory (MiB) to stay within (default: this machine's): leaner structures where the fastest would not fit, a refusal before any work where nothing would")
         ->check(non_negative_number());
     cmd->add_option("--threads", o->threads, "Threads, 0 = all cores (the output does not depend on it)")->check(CLI::Range(0, 1024))->capture_default_str();
     cmd->add_flag("--json", o->json, "Print the report as one JSON object on stdout");

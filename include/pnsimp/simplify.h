@@ -92,13 +92,13 @@ struct SimplifyOptions {
     int error_factor = 4;  ///< PN: the tessellation factor at which the error is measured, [1, 64]
 
     int threads = 0;  ///< 0 = all cores; the result does not depend on it
-    /// Peak memory (MiB; 0 = no bound) that the run, and a program that read the input as the
-    /// command line does, stays within: where the estimate of the fastest way is above it, the
+    /// Peak memory (MiB; 0: this machine's physical memory) that the run, and a program that read
+    /// the input as the command line does, stays within: where the estimate of the fastest way is above it, the
     /// input's closest-point index is the small tree (SurfaceIndex::Tree::Small: the same output,
     /// a few % slower); then, for Quality::Default, its candidates are left out (an output
     /// that differs only where they would have run: faceted parts); where even that estimate is
     /// above it, simplify throws Error(InvalidArgument) before any work. report.memory_* say
-    /// what was chosen. The overload
+    /// what was chosen (with 0, only where the machine's memory decided). The overload
     /// that takes the input by const reference copies it first, which the estimate leaves out
     /// (24 bytes per vertex and 12 per face, more with normals and attributes).
     double max_memory_mib = 0;

@@ -309,7 +309,7 @@ does it on a Dask cluster): tile files are written into a new subfolder of tile_
 tile_runner(inputs, outputs, progress) must return once run_tile_file(inputs[k], outputs[k]) has
 run for every k, in any process; it may call progress(fraction of the tiles done), which returns
 False to ask it to stop. The output is the same as without.
-max_memory: MiB the run stays within (None: no bound): a smaller closest-point tree where the
+max_memory: MiB the run stays within (None: this machine's physical memory): a smaller closest-point tree where the
 fastest would not fit (the same output), then (quality='default') no candidate bases, and
 pnsimp.Error before any work where nothing would; report["memory"] says which.
 

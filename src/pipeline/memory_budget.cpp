@@ -1,6 +1,8 @@
 // The run's memory budget (docs/performance.md#memory-on-large-inputs).
 #include "pipeline/memory_budget.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -78,19 +80,34 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     return mib;
 }
 
-MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report) {
+double machine_memory_mib() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && page > 0 ? double(pages) * double(page) / kMiB : 0;
+}
+
+MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report, double machine_mib) {
     MemoryPlan plan;
-    if (!(c.max_memory_mib > 0)) return plan;
+    // Without a budget the machine's memory is one: a run above it would not fail cleanly but be
+    // killed as its pages fill, after minutes of work. Only where the fastest way is above it
+    // does the run take a leaner way (and the report say so), or refuse.
+    const bool given = c.max_memory_mib > 0;
+    const double budget = given ? c.max_memory_mib : machine_mib;
+    if (!(budget > 0)) return plan;
     const std::size_t faces = input.num_faces();
     RunShape shape = run_shape(input, c);
-    report.memory_budget_mib = c.max_memory_mib;
     const auto fits = [&] {
         report.memory_estimate_mib = memory_need_mib(faces, c, plan.tree, shape);
         report.small_tree = plan.tree == SurfaceIndex::Tree::Small;
         report.memory_without_candidates = !plan.candidates;
-        return report.memory_estimate_mib <= c.max_memory_mib;
+        return report.memory_estimate_mib <= budget;
     };
-    if (fits()) return plan;
+    const bool fast_fits = fits();
+    if (!given && fast_fits) {  // as without a budget: nothing to report
+        report.memory_estimate_mib = 0;
+        return plan;
+    }
+    report.memory_budget_mib = budget;
+    if (fast_fits) return plan;
     plan.tree = SurfaceIndex::Tree::Small;
     if (fits()) return plan;
     if (c.adaptive) {
@@ -100,8 +117,8 @@ MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, Simpli
     const auto mib = [](double x) { return std::to_string(std::llround(x)); };
     throw Error(ErrorKind::InvalidArgument,
                 "simplifying " + std::to_string(faces) + " faces" + (c.output == Metric::QEM ? " to flat QEM" : "") +
-                    " needs about " + mib(report.memory_estimate_mib) +
-                    " MiB even with the small closest-point tree, above the memory budget of " + mib(c.max_memory_mib) + " MiB");
+                    " needs about " + mib(report.memory_estimate_mib) + " MiB even with the small closest-point tree, above " +
+                    (given ? "the memory budget of " + mib(budget) + " MiB" : "this machine's memory of " + mib(budget) + " MiB"));
 }
 
 }  // namespace pnsimp

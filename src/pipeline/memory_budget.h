@@ -29,8 +29,14 @@ struct MemoryPlan {
     SurfaceIndex::Tree tree = SurfaceIndex::Tree::Fast;
     bool candidates = true;
 };
-/// The plan within c.max_memory_mib, with the estimate and the choice in `report`. Throws
-/// Error(InvalidArgument) where even the leanest way's estimate is above the budget.
-MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report);
+/// This machine's physical memory (MiB; 0 where the system does not say).
+double machine_memory_mib();
+
+/// The plan within c.max_memory_mib, or without one within `machine_mib` (the machine's memory),
+/// with the estimate and the choice in `report` wherever a budget decided (none where the fastest
+/// way fits the machine). Throws Error(InvalidArgument) where even the leanest way's estimate is
+/// above the budget.
+MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report,
+                              double machine_mib = machine_memory_mib());
 
 }  // namespace pnsimp
