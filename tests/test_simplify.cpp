@@ -405,6 +405,34 @@ TEST(Simplify, AMemoryBudgetCountsTheEnginesThatRunWhole) {
     EXPECT_THROW(simplify(shapes::torus(200, 100), o), Error);
 }
 
+// Faces whose corners lie on one line pass the repair (their indices differ) but leave no surface:
+// a clear refusal naming the file, for every metric and with or without the measurement.
+TEST(Simplify, AnInputOfZeroAreaFacesIsRefusedWithItsName) {
+    TriangleMesh line;
+    line.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+    line.triangles = {{0, 1, 2}, {1, 3, 2}};
+    for (Metric m : {Metric::PN, Metric::QEM})
+        for (bool measure : {true, false}) {
+            SimplifyOptions o;
+            o.metric = m;
+            o.measure = measure;
+            o.target_faces = 1;
+            try {
+                simplify(line, o);
+                ADD_FAILURE() << "simplified a mesh without area";
+            } catch (const Error& e) {
+                EXPECT_EQ(e.kind(), ErrorKind::InvalidMesh);
+                EXPECT_NE(std::string(e.what()).find("every face has zero area"), std::string::npos) << e.what();
+            }
+        }
+    pnsimp::test::TempDir tmp;
+    write_mesh(tmp.file("line.obj"), line);
+    const auto r = pnsimp::test::run_cli("simplify '" + tmp.file("line.obj") + "' -o '" + tmp.file("o.ply") + "' --faces 1");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("line.obj: simplify input: every face has zero area"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("o.ply")));
+}
+
 TEST(Simplify, CliWritesByteIdenticalFilesAndReports) {
     pnsimp::test::TempDir tmp;
     write_mesh(tmp.file("in.ply"), shapes::torus(30, 20));

@@ -322,8 +322,8 @@ Command add_simplify(CLI::App& app, bool all) {
         SimplifyResult res;
         try {
             res = expert ? simplify(std::move(r.mesh), s, *expert) : simplify(std::move(r.mesh), s);
-        } catch (const Error& e) {  // a refusal of this input (its size, its targets): named, for batches
-            if (e.kind() != ErrorKind::InvalidArgument) throw;
+        } catch (const Error& e) {  // a refusal of this input (its size, its targets, its faces): named, for batches
+            if (e.kind() != ErrorKind::InvalidArgument && e.kind() != ErrorKind::InvalidMesh) throw;
             throw Error(e.kind(), o->in + ": " + e.what());
         }
         progress.finish();

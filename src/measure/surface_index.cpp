@@ -209,11 +209,6 @@ SurfaceIndex surface_index_in_parts(const TriangleMesh& mesh, std::size_t part_f
 
 namespace {
 
-bool has_area(const TriangleMesh& mesh, const Triangle& t) {
-    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    return squared_norm(cross(b - a, c - a)) != 0;
-}
-
 std::size_t count_with_area(const TriangleMesh& mesh) {
     std::size_t n = 0;
     for (const Triangle& t : mesh.triangles) n += has_area(mesh, t);

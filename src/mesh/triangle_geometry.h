@@ -8,6 +8,12 @@
 
 namespace pnsimp {
 
+/// Whether face t of `mesh` has positive area (its corners are not on one line).
+inline bool has_area(const TriangleMesh& mesh, const Triangle& t) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    return squared_norm(cross(b - a, c - a)) != 0;
+}
+
 /// The point of triangle abc closest to p, by the Voronoi region of p: a corner, a side or the
 /// interior (Ericson, Real-Time Collision Detection, 5.1.5). The triangle must have positive area.
 inline Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {

@@ -14,6 +14,7 @@
 
 #include "attributes/attribute_transfer.h"
 #include "collapse/engine.h"
+#include "mesh/triangle_geometry.h"
 #include "pipeline/candidates.h"
 #include "pipeline/config.h"
 #include "pipeline/error_bound.h"
@@ -305,6 +306,10 @@ SimplifyResult run_pipeline(TriangleMesh&& input, Config c) {
     attributes.take(input, rep);
     setup_step();
     repair_stage(input, c, rep);
+    // Faces that are all points or lines (repair keeps a face whose corners are distinct but on
+    // one line) leave no surface to simplify, place on or measure.
+    if (std::none_of(input.triangles.begin(), input.triangles.end(), [&](const Triangle& t) { return has_area(input, t); }))
+        throw Error(ErrorKind::InvalidMesh, "simplify input: every face has zero area (its corners on one line): there is no surface to simplify");
     setup_step();
     attributes.constrain(input, c, rep);
     if (c.max_error_relative) {
