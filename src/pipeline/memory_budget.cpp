@@ -1,8 +1,6 @@
 // The run's memory budget (docs/performance.md#memory-on-large-inputs).
 #include "pipeline/memory_budget.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include "collapse/engine.h"
 #include "collapse/tiles.h"
 #include "pnsimp/errors.h"
+#include "util/machine_memory.h"
 
 namespace pnsimp {
 namespace {
@@ -80,10 +79,7 @@ double memory_need_mib(std::size_t faces, const Config& c, SurfaceIndex::Tree tr
     return mib;
 }
 
-double machine_memory_mib() {
-    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    return pages > 0 && page > 0 ? double(pages) * double(page) / kMiB : 0;
-}
+double machine_memory_mib() { return machine_memory_bytes() / kMiB; }
 
 MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, SimplifyReport& report, double machine_mib) {
     MemoryPlan plan;

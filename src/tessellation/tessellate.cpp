@@ -1,8 +1,6 @@
 // Watertight tessellation of the PN surface of a base mesh (docs/method.md#tessellation).
 // Output layout: [base vertices][E·(N−1) edge points][F·(N−1)(N−2)/2 interior points], so every
 // face writes its own disjoint range and the result does not depend on the thread count.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +16,7 @@
 #include "util/parallel_ranges.h"
 #include "util/progress_check.h"
 #include "util/huge_page_allocator.h"
+#include "util/machine_memory.h"
 
 namespace pnsimp {
 
@@ -107,14 +106,10 @@ void tessellate_attributes(const TriangleMesh& base, const PNLayout& layout, std
     out.material_libraries = base.material_libraries;
 }
 
-}  // namespace
-
-namespace {
-
 // An output whose indices do not fit 32 bits, or whose arrays alone are larger than this
 // machine's memory, is refused before anything is allocated: the allocation would not fail
 // there, the kernel would kill the process as the pages fill (2,000 faces at N = 1024 are 2.1
-// billion triangles, some 75 GB).
+// billion triangles, some 70 GiB).
 void refuse_unless_it_fits(const TriangleMesh& base, std::size_t vertices, std::size_t triangles, int factor) {
     char what[160];
     std::snprintf(what, sizeof what, "tessellation at N = %d of %zu faces: %.3g vertices and %.3g triangles", factor,
@@ -126,8 +121,7 @@ void refuse_unless_it_fits(const TriangleMesh& base, std::size_t vertices, std::
     const double per_triangle = sizeof(Triangle) + (base.face_materials.empty() ? 0 : sizeof(std::uint32_t)) +
                                 (base.face_groups.empty() ? 0 : sizeof(std::uint32_t));
     const double bytes = double(vertices) * per_vertex + double(triangles) * per_triangle;
-    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    const double memory = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+    const double memory = machine_memory_bytes();
     if (memory > 0 && bytes > memory) {
         char need[128];
         std::snprintf(need, sizeof need, " need %.1f GiB, more than this machine's %.1f GiB of memory; use a lower factor",
