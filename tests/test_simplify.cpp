@@ -313,13 +313,8 @@ TEST(Simplify, AMemoryBudgetChoosesTheLeanerWaysForTheSameOutputOrRefusesBeforeW
         o.max_memory_mib = std::min(small, lean) - 1;
         int calls = 0;
         o.progress = [&](double) { return ++calls, true; };
-        try {
-            simplify(torus, o);
-            ADD_FAILURE() << "a budget below the leanest estimate ran";
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
-            EXPECT_NE(std::string(e.what()).find("above the memory budget of"), std::string::npos) << e.what();
-        }
+        const std::string refused = pnsimp::test::error_of([&] { simplify(torus, o); }, ErrorKind::InvalidArgument);
+        EXPECT_NE(refused.find("above the memory budget of"), std::string::npos) << refused;
         EXPECT_EQ(calls, 0) << "refused before any work";
     }
 }
@@ -356,13 +351,8 @@ TEST(Simplify, WithoutABudgetTheMachinesMemoryIsOne) {
         EXPECT_EQ(r.memory_estimate_mib, lean);
     }
     SimplifyReport r;
-    try {
-        plan_within_budget(torus, c, r, lean - 1);
-        ADD_FAILURE() << "ran above the machine's memory";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
-        EXPECT_NE(std::string(e.what()).find("above this machine's memory of"), std::string::npos) << e.what();
-    }
+    const std::string refused = pnsimp::test::error_of([&] { plan_within_budget(torus, c, r, lean - 1); }, ErrorKind::InvalidArgument);
+    EXPECT_NE(refused.find("above this machine's memory of"), std::string::npos) << refused;
     o.max_memory_mib = fast;  // a budget given is the budget, whatever the machine
     SimplifyReport given;
     plan_within_budget(torus, resolve_config(o, nullptr), given, lean - 1);
@@ -417,13 +407,8 @@ TEST(Simplify, AnInputOfZeroAreaFacesIsRefusedWithItsName) {
             o.metric = m;
             o.measure = measure;
             o.target_faces = 1;
-            try {
-                simplify(line, o);
-                ADD_FAILURE() << "simplified a mesh without area";
-            } catch (const Error& e) {
-                EXPECT_EQ(e.kind(), ErrorKind::InvalidMesh);
-                EXPECT_NE(std::string(e.what()).find("every face has zero area"), std::string::npos) << e.what();
-            }
+            const std::string refused = pnsimp::test::error_of([&] { simplify(line, o); }, ErrorKind::InvalidMesh);
+            EXPECT_NE(refused.find("every face has zero area"), std::string::npos) << refused;
         }
     pnsimp::test::TempDir tmp;
     write_mesh(tmp.file("line.obj"), line);

@@ -98,13 +98,7 @@ TEST(Tessellate, ProgressRisesToOneAndACancelAtAnyCallStopsIt) {
 // the allocation itself would not fail, the kernel would kill the process as the pages fill.
 TEST(Tessellate, AnOutputBeyond32BitIndicesOrThisMachinesMemoryIsRefusedUpFront) {
     const auto message = [](const TriangleMesh& base, int n) {
-        try {
-            tessellate(base, n);
-        } catch (const Error& e) {
-            EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
-            return std::string(e.what());
-        }
-        return std::string("no refusal");
+        return pnsimp::test::error_of([&] { tessellate(base, n); }, ErrorKind::InvalidArgument);
     };
     TriangleMesh big = shapes::torus(64, 40);  // 5120 faces: 5.4e9 triangles at N = 1024
     big.normals = angle_weighted_normals(big);

@@ -15,6 +15,7 @@
 
 #include <optional>
 
+#include "pnsimp/errors.h"
 #include "pnsimp/expert.h"
 #include "pnsimp/mesh.h"
 #include "pnsimp/simplify.h"
@@ -22,6 +23,20 @@
 namespace pnsimp::test {
 
 namespace fs = std::filesystem;
+
+/// The message of the pnsimp::Error that f() throws, its kind checked; a test failure (and an
+/// empty message) where f() throws nothing.
+template <class F>
+std::string error_of(F&& f, ErrorKind kind) {
+    try {
+        f();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), kind) << e.what();
+        return e.what();
+    }
+    ADD_FAILURE() << "no pnsimp::Error thrown";
+    return {};
+}
 
 /// Real-mesh tests skip inputs above this many faces in sanitizer builds (they run 10–20× slower
 /// there); the release suite runs them all.
