@@ -18,7 +18,7 @@ void erase_value(std::vector<T>& v, const T& x) {
 }  // namespace
 
 CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases,
-                           const std::function<bool(double)>& progress)
+                           const std::function<bool(double)>& progress, int threads)
     : pos(mesh.positions.begin(), mesh.positions.end()), normal(normals.begin(), normals.end()) {
     const auto step_done = [&] { report_progress(progress, 0.0, "simplification"); };
     const std::size_t nv = mesh.positions.size();
@@ -48,7 +48,7 @@ CollapseMesh::CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, 
         for (std::size_t v = 0; v < nv; ++v) neighbors[v].reserve(count[v]);
     }
     {
-        const std::vector<char> nm = non_manifold_vertex_flags(mesh);
+        const std::vector<char> nm = non_manifold_vertex_flags(mesh, threads);
         locked.assign(nm.begin(), nm.end());
     }
     step_done();

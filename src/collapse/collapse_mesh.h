@@ -37,8 +37,9 @@ public:
     /// `mesh` without degenerate faces; `normals` empty or #V unit normals, carried through the
     /// collapses. Non-manifold edges and vertices are locked. `progress` (at 0) is asked between
     /// the build's steps (a second each on millions of faces); false stops it with Error(Cancelled).
+    /// `threads` as EngineConfig's (1 in a tile, which runs beside the others).
     CollapseMesh(const TriangleMesh& mesh, std::vector<Vec3> normals, const CreaseRules& creases,
-                 const std::function<bool(double)>& progress = {});
+                 const std::function<bool(double)>& progress = {}, int threads = 0);
 
     std::size_t num_edges() const { return num_edges_; }
     std::size_t faces() const { return faces_; }        ///< alive

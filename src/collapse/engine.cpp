@@ -169,7 +169,7 @@ CollapseResult finish(CollapseMesh& mesh, Cost& cost, const EngineConfig& config
 CollapseResult collapse_qem(const TriangleMesh& input, std::vector<Vec3> normals, const CreaseRules& creases,
                             const EngineConfig& config, const QemCostConfig& cost_config, TriangleMesh* release) {
     if (runs_in_tiles(input, creases, config)) return collapse_qem_in_tiles(input, std::move(normals), config, cost_config, release);
-    CollapseMesh mesh(input, std::move(normals), creases, config.progress);
+    CollapseMesh mesh(input, std::move(normals), creases, config.progress, config.threads);
     QemCost cost(mesh, cost_config, config.progress);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);
@@ -180,7 +180,7 @@ CollapseResult collapse_pn(const TriangleMesh& input, std::vector<Vec3> normals,
                            TriangleMesh* release) {
     if (weights.empty() && runs_in_tiles(input, creases, config))
         return collapse_pn_in_tiles(input, std::move(normals), config, cost_config, release);
-    CollapseMesh mesh(input, std::move(normals), creases, config.progress);
+    CollapseMesh mesh(input, std::move(normals), creases, config.progress, config.threads);
     PnCost cost(mesh, std::move(weights), cost_config, config.progress);
     if (release) *release = TriangleMesh{};
     return finish(mesh, cost, config);

@@ -116,7 +116,7 @@ TileResult run_tile_with(Tile tile, const TileSettings& s, const Model& model, c
     ec.max_normal_change_deg = s.max_normal_change_deg;
     ec.threads = 1;
     ec.progress = progress;
-    CollapseMesh cm(tile.mesh, std::move(tile.normals), CreaseRules{});
+    CollapseMesh cm(tile.mesh, std::move(tile.normals), CreaseRules{}, {}, ec.threads);
     tile.mesh = TriangleMesh{};
     cm.frozen = std::move(tile.frozen);
     auto cost = model.make(cm);
@@ -340,7 +340,7 @@ CollapseResult collapse_in_tiles(const TriangleMesh& in, std::vector<Vec3> norma
     Stitched s = stitch(results, input_vertices);
     EngineStats total;
     for (const TileResult& r : results) add_runs(total, r.stats);
-    CollapseMesh cm(s.mesh, std::move(s.normals), CreaseRules{});
+    CollapseMesh cm(s.mesh, std::move(s.normals), CreaseRules{}, {}, config.threads);
     cm.region_normal = std::move(s.region);
     if (base.pn) {
         s.carried.edge.assign(cm.num_edges(), Quadric{});

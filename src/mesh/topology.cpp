@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "util/huge_page_allocator.h"
+#include "util/parallel_ranges.h"
 
 namespace pnsimp {
 
@@ -130,16 +131,16 @@ namespace {
 constexpr std::uint32_t kLinearLink = 32;  // faces at a vertex up to which its link is searched linearly
 }  // namespace
 
-std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh) {
+std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh, int threads) {
     const std::size_t nv = mesh.positions.size();
     std::vector<char> flags(nv, 0);
     // The link of v (the opposite edges of its triangles) is one edge-connected piece iff the
     // triangles around v form one fan. Each vertex is decided alone (a flag of its own), so the
     // vertices are split among the cores.
     const VertexFaces vf = vertex_faces(mesh.triangles, nv, /*skip_degenerate=*/true);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    parallel_ranges(nv, threads, 4096, [&](std::size_t lo, std::size_t hi) {
         std::vector<std::uint32_t> link, parent, ends;
-        for (std::size_t v = r.begin(); v < r.end(); ++v) {
+        for (std::size_t v = lo; v < hi; ++v) {
             const std::uint32_t b = vf.begin(v), e = vf.end(v);
             if (e - b < 2) continue;
             // Each face's two other corners as indices into `link`, its distinct vertices. A vertex

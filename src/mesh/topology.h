@@ -72,6 +72,8 @@ struct VertexFaces {
 VertexFaces vertex_faces(const std::vector<Triangle>& triangles, std::size_t num_vertices, bool skip_degenerate);
 
 /// 1 for a vertex whose non-degenerate incident triangles do not form one edge-connected fan.
-std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh);
+/// On `threads` threads (0: all cores; 1 where the caller is one of several running at once, as
+/// a tile is); the flags do not depend on it.
+std::vector<char> non_manifold_vertex_flags(const TriangleMesh& mesh, int threads = 0);
 
 }  // namespace pnsimp
