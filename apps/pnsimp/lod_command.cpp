@@ -50,6 +50,9 @@ struct Opts {
     bool json = false, quiet = false;
 };
 
+// Level i's file: what the outputs' check names before any work and what the manifest lists.
+std::string level_file(const Opts& o, std::size_t i) { return fmt::format("{}_lod{}.{}", o.prefix, i, o.format); }
+
 // A glTF scene's levels: each triangle primitive its own chain (in its mesh's frame, bounds
 // relative to its own diagonal), each level written as the whole scene with that level's
 // primitives, and PREFIX.glb holding every level under its own root node, materials, textures
@@ -80,7 +83,7 @@ int lod_scene(const Opts& o, const LodOptions& lo, bool by_error) {
                              {"rms_rel", st.measured_diagonal > 0 ? st.measured_rms / st.measured_diagonal : 0}});
             levels[i].push_back(&chains[k][i].mesh);
         }
-        manifest["levels"].push_back({{"level", i}, {"faces", faces}, {"file", fmt::format("{}_lod{}.{}", o.prefix, i, o.format)},
+        manifest["levels"].push_back({{"level", i}, {"faces", faces}, {"file", level_file(o, i)},
                                       {by_error ? "max_error_rel" : "target_fraction", chains.front()[i].requested},
                                       {"max_rel", worst}, {"primitives", prims}});
         if (!o.quiet && !o.json) fmt::print(stderr, "  level {}  {:>8} faces  Hausdorff ≤ {:.4f} % of each primitive's diagonal\n", i, faces, 100 * worst);
@@ -143,7 +146,7 @@ Command add_lod(CLI::App& app, bool all) {
 
         // Every file the levels will be written to, checked before any work (at most one per step).
         std::vector<std::string> outputs;
-        for (std::size_t i = 0; i < steps.size(); ++i) outputs.push_back(fmt::format("{}_lod{}.{}", o->prefix, i, o->format));
+        for (std::size_t i = 0; i < steps.size(); ++i) outputs.push_back(level_file(*o, i));
         outputs.push_back(o->prefix + ".glb");
         outputs.push_back(o->prefix + ".json");
         require_outputs({o->in}, outputs);
@@ -167,7 +170,7 @@ Command add_lod(CLI::App& app, bool all) {
         for (std::size_t i = 0; i < chain.size(); ++i) {
             const SimplifyReport& st = chain[i].report;
             manifest["levels"].push_back({{"level", i}, {"faces", st.output_faces}, {"vertices", st.output_vertices},
-                                          {"file", fmt::format("{}_lod{}.{}", o->prefix, i, o->format)}, {"glb_mesh", i},
+                                          {"file", level_file(*o, i)}, {"glb_mesh", i},
                                           {by_error ? "max_error_rel" : "target_fraction", chain[i].requested},
                                           {"error", {{"max", st.measured_max}, {"mean", st.measured_mean}, {"rms", st.measured_rms},
                                                      {"max_rel", st.measured_max / diagonal}, {"mean_rel", st.measured_mean / diagonal},

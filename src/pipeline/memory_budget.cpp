@@ -97,13 +97,11 @@ MemoryPlan plan_within_budget(const TriangleMesh& input, const Config& c, Simpli
         report.memory_without_candidates = !plan.candidates;
         return report.memory_estimate_mib <= budget;
     };
-    const bool fast_fits = fits();
-    if (!given && fast_fits) {  // as without a budget: nothing to report
-        report.memory_estimate_mib = 0;
-        return plan;
-    }
+    // Where the machine's memory holds the fastest way, the run is as without a budget: nothing
+    // to report.
+    if (!given && memory_need_mib(faces, c, plan.tree, shape) <= budget) return plan;
     report.memory_budget_mib = budget;
-    if (fast_fits) return plan;
+    if (fits()) return plan;
     plan.tree = SurfaceIndex::Tree::Small;
     if (fits()) return plan;
     if (c.adaptive) {
